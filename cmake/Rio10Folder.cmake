@@ -1,0 +1,34 @@
+# rio10_folder(NAME DEPS ...): one static library `rio10_NAME` from the folder's *.cc files
+# (minus *_test.cc and *_main.cc) and one test executable per *_test.cc, registered in CTest
+# as `NAME/foo_test`. Adding a file to a folder needs no CMake edit.
+function(rio10_folder name)
+  cmake_parse_arguments(ARG "" "" "DEPS;TEST_DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+  list(FILTER sources EXCLUDE REGEX "_(test|main)\\.cc$")
+  set(lib rio10_${name})
+  if(sources)
+    add_library(${lib} STATIC ${sources})
+    target_include_directories(${lib} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${lib} PUBLIC ${ARG_DEPS})
+  else()
+    add_library(${lib} INTERFACE)
+    target_include_directories(${lib} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${lib} INTERFACE ${ARG_DEPS})
+  endif()
+  if(NOT RIO10_BUILD_TESTS)
+    return()
+  endif()
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+  foreach(test_source ${tests})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    set(exe ${name}_${test_name})
+    add_executable(${exe} ${test_source})
+    target_link_libraries(${exe} PRIVATE ${lib} rio10_testing ${ARG_TEST_DEPS} GTest::gmock
+                                         GTest::gtest_main)
+    set_target_properties(${exe} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+    add_test(NAME ${name}/${test_name} COMMAND ${exe})
+    set_tests_properties(${name}/${test_name} PROPERTIES
+      ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR};RIO10_BINARY_DIR=${PROJECT_BINARY_DIR}"
+      TIMEOUT 600)
+  endforeach()
+endfunction()

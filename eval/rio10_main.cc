@@ -1,0 +1,52 @@
+// `rio10 VERB [options]`: a dispatch table over the verbs; each verb documents itself in
+// `rio10 VERB --help`.
+#include <array>
+#include <cstdio>
+#include <cstring>
+#include <string_view>
+
+#include "eval/verbs.h"
+
+namespace {
+
+struct Verb {
+  std::string_view name;
+  std::string_view summary;
+  int (*run)(int argc, char** argv);
+};
+
+int RunVersion(int, char**) {
+  std::printf("rio10 0.1.0\n");
+  return 0;
+}
+
+constexpr auto kVerbs = std::to_array<Verb>({
+    {"version", "print the toolkit version", RunVersion},
+});
+
+void PrintUsage(std::FILE* out) {
+  std::fprintf(out,
+               "rio10: evaluation toolkit for the RIO10 indoor camera re-localization benchmark\n\n"
+               "Usage: rio10 VERB [options]    (rio10 VERB --help for the options of a verb)\n\n"
+               "Verbs:\n");
+  for (const Verb& verb : kVerbs) {
+    std::fprintf(out, "  %-12.*s %.*s\n", static_cast<int>(verb.name.size()), verb.name.data(),
+                 static_cast<int>(verb.summary.size()), verb.summary.data());
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
+    PrintUsage(argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  if (std::strcmp(argv[1], "--version") == 0) return RunVersion(argc, argv);
+  for (const Verb& verb : kVerbs) {
+    if (verb.name == argv[1]) return verb.run(argc - 1, argv + 1);
+  }
+  std::fprintf(stderr, "rio10: unknown verb '%s'\n\n", argv[1]);
+  PrintUsage(stderr);
+  return 2;
+}

@@ -1,0 +1,8 @@
+// The `rio10` verbs implemented in eval/ and submissions/. Each parses its own options
+// (CLI11), checks paths, calls one library function and returns the exit code:
+// 0 success, 1 the input is unusable or the job failed, 2 bad arguments.
+#pragma once
+
+namespace rio10 {
+
+}  // namespace rio10

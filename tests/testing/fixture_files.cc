@@ -1,0 +1,55 @@
+#include "tests/testing/fixture_files.h"
+
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
+
+namespace rio10::testing {
+namespace {
+
+void CreateParent(const std::filesystem::path& path) {
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+}
+
+void WriteMat(const std::filesystem::path& path, const cv::Mat& image) {
+  CreateParent(path);
+  if (!cv::imwrite(path.string(), image)) {
+    throw std::runtime_error("fixture: cannot write " + path.string());
+  }
+}
+
+cv::Mat Wrap16(const Image<std::uint16_t>& image) {
+  return cv::Mat(image.height, image.width, CV_16UC1,
+                 const_cast<std::uint16_t*>(image.pixels.data()))
+      .clone();
+}
+
+}  // namespace
+
+void WriteTextFile(const std::filesystem::path& path, std::string_view contents) {
+  CreateParent(path);
+  std::ofstream out(path, std::ios::binary);
+  out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+  if (!out) throw std::runtime_error("fixture: cannot write " + path.string());
+}
+
+void WriteDepthPngFixture(const std::filesystem::path& path, const DepthImage& depth_mm) {
+  WriteMat(path, Wrap16(depth_mm));
+}
+
+void WriteInstancePngFixture(const std::filesystem::path& path, const InstanceImage& ids) {
+  WriteMat(path, Wrap16(ids));
+}
+
+void WriteColorFixture(const std::filesystem::path& path, const ColorImage& color) {
+  cv::Mat bgr(color.height, color.width, CV_8UC3);
+  for (int row = 0; row < color.height; ++row) {
+    for (int col = 0; col < color.width; ++col) {
+      const Rgb8 p = color.at(col, row);
+      bgr.at<cv::Vec3b>(row, col) = cv::Vec3b(p.b, p.g, p.r);
+    }
+  }
+  WriteMat(path, bgr);
+}
+
+}  // namespace rio10::testing
