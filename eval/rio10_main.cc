@@ -6,6 +6,8 @@
 #include <string_view>
 
 #include "eval/verbs.h"
+#include "server/verbs.h"
+#include "submissions/verbs.h"
 
 namespace {
 
