@@ -7,5 +7,49 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/benchmark/official_benchmark_data.cc.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              benchmark/metadata.json benchmark/intrinsics.txt)
 rio10_folder(eval DEPS rio10_render rio10_metrics ${OpenCV_LIBS} nlohmann_json::nlohmann_json
-             TBB::tbb Qhull::qhull_r Qhull::qhullcpp PkgConfig::ZSTD CLI11::CLI11 Threads::Threads)
+             TBB::tbb Qhull::qhull_r Qhull::qhullcpp PkgConfig::ZSTD CLI11::CLI11 Threads::Threads ZLIB::ZLIB)
 target_sources(rio10_eval PRIVATE ${RIO10_BENCHMARK_CC})
+
+# report.html (eval/report_html.cc): the page script and style are bundled from npm packages
+# (web/src/*.entry.js -> <build>/web/<name>.js, .css and their CSP hashes) and embedded as
+# string constants. The outputs of every entry are listed here, so other folders can embed
+# theirs from RIO10_WEB_OUT_DIR after add_dependencies(<target> rio10_web_bundles).
+find_program(RIO10_NPM npm)
+if(NOT RIO10_NPM)
+  message(FATAL_ERROR "npm not found: the report page bundles npm packages (run scripts/setup.sh)")
+endif()
+set(RIO10_WEB_DIR ${PROJECT_SOURCE_DIR}/web)
+set(RIO10_WEB_OUT_DIR ${PROJECT_BINARY_DIR}/web CACHE INTERNAL "web bundles (npm run build)")
+file(GLOB_RECURSE rio10_web_sources CONFIGURE_DEPENDS LIST_DIRECTORIES false ${RIO10_WEB_DIR}/src/*)
+file(GLOB rio10_web_entries CONFIGURE_DEPENDS ${RIO10_WEB_DIR}/src/*.entry.js)
+set(rio10_web_outputs "")
+foreach(entry ${rio10_web_entries})
+  get_filename_component(entry_name ${entry} NAME)
+  string(REGEX REPLACE "\\.entry\\.js$" "" entry_name ${entry_name})
+  foreach(ext js js.sha256 css css.sha256)
+    list(APPEND rio10_web_outputs ${RIO10_WEB_OUT_DIR}/${entry_name}.${ext})
+  endforeach()
+endforeach()
+add_custom_command(
+  OUTPUT ${rio10_web_outputs}
+  COMMAND ${CMAKE_COMMAND} -DWEB_DIR=${RIO10_WEB_DIR} -DOUT_DIR=${RIO10_WEB_OUT_DIR}
+          -DNPM=${RIO10_NPM} -P ${PROJECT_SOURCE_DIR}/cmake/NpmBuild.cmake
+  DEPENDS ${rio10_web_sources} ${RIO10_WEB_DIR}/build.mjs ${RIO10_WEB_DIR}/package.json
+          ${RIO10_WEB_DIR}/package-lock.json ${PROJECT_SOURCE_DIR}/cmake/NpmBuild.cmake
+  COMMENT "Bundling web/src/*.entry.js from npm packages (npm run build)"
+  VERBATIM)
+add_custom_target(rio10_web_bundles DEPENDS ${rio10_web_outputs})
+set(rio10_report_assets_cc ${CMAKE_CURRENT_BINARY_DIR}/report_page_assets.cc)
+set(rio10_report_assets
+    ${RIO10_WEB_OUT_DIR}/report.js ${RIO10_WEB_OUT_DIR}/report.js.sha256
+    ${RIO10_WEB_OUT_DIR}/report.css ${RIO10_WEB_OUT_DIR}/report.css.sha256)
+add_custom_command(
+  OUTPUT ${rio10_report_assets_cc}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${rio10_report_assets_cc} -DNAMESPACE=rio10::report_assets
+          "-DINPUTS=${RIO10_WEB_OUT_DIR}/report.js|${RIO10_WEB_OUT_DIR}/report.js.sha256|${RIO10_WEB_OUT_DIR}/report.css|${RIO10_WEB_OUT_DIR}/report.css.sha256"
+          "-DSYMBOLS=kScript|kScriptHash|kStyle|kStyleHash"
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
+  DEPENDS ${rio10_report_assets} ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
+  COMMENT "Embedding the report page bundle"
+  VERBATIM)
+target_sources(rio10_eval PRIVATE ${rio10_report_assets_cc})
