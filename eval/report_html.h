@@ -28,6 +28,11 @@ namespace rio10 {
 // Does not validate the document's shape: the page shows what it can and names what it can't.
 std::string RenderReportHtml(const nlohmann::json& document);
 
+// `value` as compact JSON that is safe as the text of a <script type="application/json"> element
+// in HTML (and inside JS source): `<`, `>`, `&`, U+2028, U+2029 become \u escapes, invalid UTF-8
+// becomes U+FFFD. JSON.parse of the element's textContent gives back `value`.
+std::string JsonForScriptElement(const nlohmann::json& value);
+
 // Writes RenderReportHtml(document) to `path` atomically (eval/atomic_file.h).
 Status WriteReportHtml(const std::filesystem::path& path, const nlohmann::json& document);
 
