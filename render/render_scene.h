@@ -16,45 +16,72 @@
 
 namespace rio10 {
 
+// How rays are traced: 16-wide packets over 8x8 pixel tiles (the default, fastest) or one
+// rtcIntersect1 call per pixel (the plain reference loop the benchmark compares against).
+// Both give the same images.
+enum class RayMode { kPackets16, kSingleRays };
+
 struct RenderOptions {
-  double near_m = 0.1;   // closer hits are ignored (the ray starts there)
-  double far_m = 10.0;   // hits beyond are a miss (depth 0)
+  double near_m = 0.1;  // hits with camera z < near are ignored (the ray starts there)
+  double far_m = 10.0;  // hits with camera z > far are a miss (depth 0)
   bool depth = true;
+  // Texture (bilinear, clamped at the edges) when the mesh has UVs, else interpolated vertex
+  // colour, else mid-grey (128) for a hit; black for a miss.
   bool color = false;
-  bool instances = false;  // instance and class ids from the mesh's per-vertex ids
+  // Instance and class ids from the mesh's per-vertex ids: the id of the hit triangle's corner
+  // with the largest barycentric weight (the nearest vertex; ties go to the first corner).
+  bool instances = false;
+  RayMode ray_mode = RayMode::kPackets16;
 };
 
+// One row of the visibility table (like the 3RScan renderer's visibility.txt and bb.txt).
+// Pixel counts are instance-id pixels as in RenderedFrame::instance_ids.
 struct InstanceVisibility {
   std::uint16_t instance_id = 0;
-  std::uint16_t class_id = 0;
-  int visible_px = 0;
-  int min_col = 0, min_row = 0, max_col = 0, max_row = 0;  // inclusive 2D box
-  double truncation_ratio = 0;  // pixels inside the image / pixels with a 2x field of view
-  double occlusion_ratio = 0;   // visible pixels / pixels when rendered alone
+  std::uint16_t class_id = 0;  // the most frequent class id among the instance's vertices
+  int visible_px = 0;          // pixels of the instance in the normal render
+  int min_col = 0, min_row = 0, max_col = 0, max_row = 0;  // inclusive 2D box of those pixels
+  // Truncation: pixels inside the image / pixels in a render with a field of view twice as
+  // wide and high at the same angular resolution (same fx, fy on a 2W x 2H image with the
+  // principal point moved by (W/2, H/2), so its central W x H block is exactly the image).
+  int wide_fov_px = 0;
+  double truncation_ratio = 0;
+  // Occlusion: visible pixels / pixels when only the triangles touching the instance are
+  // rendered (clamped to 1 against ties between coplanar triangles).
+  int alone_px = 0;
+  double occlusion_ratio = 0;
 };
 
 struct RenderedFrame {
-  DepthImage depth_mm;           // camera z in millimetres (uint16), 0 = no surface
-  ColorImage color;              // texture (bilinear) or vertex colour; empty if not asked
-  InstanceImage instance_ids;    // 0 = none; empty if not asked
+  DepthImage depth_mm;         // camera z in millimetres (uint16), 0 = no surface
+  ColorImage color;            // texture (bilinear) or vertex colour; empty if not asked
+  InstanceImage instance_ids;  // 0 = none; empty if not asked
   Image<std::uint16_t> class_ids;
 };
 
 class RenderScene {
  public:
   // Validates the mesh (indices in range, attribute lengths) and builds the Embree scene.
+  // Fails with a message when the mesh is invalid or Embree reports an error.
   static Expected<RenderScene> Create(const Mesh& mesh);
+  static Expected<RenderScene> Create(Mesh&& mesh);  // same, without copying the mesh
   RenderScene(RenderScene&&) noexcept;
   RenderScene& operator=(RenderScene&&) noexcept;
   ~RenderScene();
 
-  // `intrinsics` gives the image size; `world_from_cam` the camera-to-world pose.
+  // `intrinsics` gives the image size; `world_from_cam` the camera-to-world pose. Throws
+  // std::invalid_argument for non-positive focal lengths or image size, or near >= far.
   RenderedFrame Render(const Intrinsics& intrinsics, const Pose& world_from_cam,
                        const RenderOptions& options = {}) const;
-  // Per-instance visibility table (visible pixels, box, truncation, occlusion).
+  // Per-instance visibility table (visible pixels, box, truncation, occlusion), sorted by
+  // instance id; lists the instances with at least one visible pixel. Empty when the mesh has
+  // no instance ids. Uses options.near_m/far_m/ray_mode only. `frame`, when given, must be a
+  // Render() of the same camera with instances on (saves rendering it again).
   std::vector<InstanceVisibility> Visibility(const Intrinsics& intrinsics,
                                              const Pose& world_from_cam,
-                                             const RenderOptions& options = {}) const;
+                                             const RenderOptions& options = {},
+                                             const RenderedFrame* frame = nullptr) const;
+  const Mesh& mesh() const;
 
  private:
   struct Impl;
