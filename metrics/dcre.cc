@@ -1,7 +1,11 @@
 #include "metrics/dcre.h"
 
+#include <immintrin.h>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <string>
 
 namespace rio10 {
@@ -20,44 +24,166 @@ struct RowSetup {
   bool behind_counts_as_failure;
 };
 
-// Pixels [col0, col0 + count) of one row: adds the clamped normalised displacements e to acc[8]
-// (eight independent lanes so the compiler can vectorise the reduction without fast-math) and
-// returns the number of valid pixels. Cloned for AVX-512/AVX2 with a runtime choice; math-errno
-// is off here so that sqrt vectorises (its argument is a sum of squares, never negative).
-__attribute__((target_clones("avx512f", "avx2", "default"), optimize("no-math-errno"))) std::int64_t
-SumRowSpan(const RowSetup& s, const std::uint16_t* depth_mm, int col0, int count, double* acc) {
-  constexpr int kChunk = 128;
-  alignas(64) double e[kChunk];
+// One pixel, scalar: the arithmetic every SIMD lane below repeats. Returns e (0 for D = 0).
+inline double PixelError(const RowSetup& s, std::uint16_t raw, double col, double behind_limit) {
+  const double d_m = static_cast<double>(raw) * 0.001;
+  const double x = d_m * (s.ax * col + s.bx) + s.tx;
+  const double y = d_m * (s.ay * col + s.by) + s.ty;
+  const double z = d_m * (s.az * col + s.bz) + s.tz;
+  const double inv_z = 1.0 / z;
+  const double du = s.fx * x * inv_z + s.cx - col;
+  const double dv = s.fy * y * inv_z + s.cy_minus_row;
+  const double e_raw = std::sqrt(du * du + dv * dv) * s.inv_diagonal_px;
+  // NaN (0/0) compares false and clamps like the official fmin(NaN, 1) = 1.
+  double e = e_raw < 1.0 ? e_raw : 1.0;
+  if (z <= behind_limit) e = 1.0;
+  return raw != 0 ? e : 0.0;
+}
+
+// Points with X'z <= 0 get e = 1 when the limit is 0 (z <= 0 fails), never when it is -inf.
+double BehindLimit(const RowSetup& s) {
+  return s.behind_counts_as_failure ? 0.0 : -std::numeric_limits<double>::infinity();
+}
+
+std::int64_t SumRowScalar(const RowSetup& s, const std::uint16_t* depth_mm, int begin, int end,
+                          double* acc) {
+  const double behind_limit = BehindLimit(s);
   std::int64_t valid = 0;
-  for (int start = 0; start < count; start += kChunk) {
-    const int n = std::min(kChunk, count - start);
-    const std::uint16_t* p = depth_mm + start;
-    for (int i = 0; i < n; ++i) {
-      const double col = static_cast<double>(col0 + start + i);
-      const double d_m = static_cast<double>(p[i]) * 0.001;
-      const double x = d_m * (s.ax * col + s.bx) + s.tx;
-      const double y = d_m * (s.ay * col + s.by) + s.ty;
-      const double z = d_m * (s.az * col + s.bz) + s.tz;
-      const double inv_z = 1.0 / z;
-      const double du = s.fx * x * inv_z + s.cx - col;
-      const double dv = s.fy * y * inv_z + s.cy_minus_row;
-      const double e_raw = std::sqrt(du * du + dv * dv) * s.inv_diagonal_px;
-      // NaN (0/0) compares false and clamps like the official fmin(NaN, 1) = 1.
-      double clamped = e_raw < 1.0 ? e_raw : 1.0;
-      if (s.behind_counts_as_failure) clamped = z > 0 ? clamped : 1.0;
-      e[i] = p[i] != 0 ? clamped : 0.0;
-      valid += p[i] != 0 ? 1 : 0;
-    }
-    int i = 0;
-    for (; i + 8 <= n; i += 8) {
-      for (int lane = 0; lane < 8; ++lane) acc[lane] += e[i + lane];
-    }
-    for (; i < n; ++i) acc[i % 8] += e[i];
+  for (int col = begin; col < end; ++col) {
+    acc[col % 8] += PixelError(s, depth_mm[col], static_cast<double>(col), behind_limit);
+    valid += depth_mm[col] != 0;
   }
   return valid;
 }
 
+// The same arithmetic, 4 and 8 pixels at a time. Hand-written intrinsics because the
+// project builds without -march and GCC will not auto-vectorise sqrt without -fno-math-errno;
+// chosen at run time from the CPU. Division and sqrt are IEEE-exact in every width.
+__attribute__((target("avx2,fma"))) std::int64_t SumRowAvx2(const RowSetup& s,
+                                                            const std::uint16_t* depth_mm,
+                                                            int count, double* acc) {
+  const __m256d ax = _mm256_set1_pd(s.ax), ay = _mm256_set1_pd(s.ay), az = _mm256_set1_pd(s.az);
+  const __m256d bx = _mm256_set1_pd(s.bx), by = _mm256_set1_pd(s.by), bz = _mm256_set1_pd(s.bz);
+  const __m256d tx = _mm256_set1_pd(s.tx), ty = _mm256_set1_pd(s.ty), tz = _mm256_set1_pd(s.tz);
+  const __m256d fx = _mm256_set1_pd(s.fx), fy = _mm256_set1_pd(s.fy), cx = _mm256_set1_pd(s.cx);
+  const __m256d cy_minus_row = _mm256_set1_pd(s.cy_minus_row);
+  const __m256d inv_diagonal = _mm256_set1_pd(s.inv_diagonal_px);
+  const __m256d behind_limit = _mm256_set1_pd(BehindLimit(s));
+  const __m256d one = _mm256_set1_pd(1.0), milli = _mm256_set1_pd(0.001);
+  const __m256d zero = _mm256_setzero_pd(), step = _mm256_set1_pd(4.0);
+  __m256d col = _mm256_setr_pd(0, 1, 2, 3);
+  __m256d sum = _mm256_setzero_pd();
+  std::int64_t valid = 0;
+  int i = 0;
+  for (; i + 4 <= count; i += 4) {
+    std::uint64_t packed;
+    std::memcpy(&packed, depth_mm + i, sizeof(packed));
+    const __m256d raw =
+        _mm256_cvtepi32_pd(_mm_cvtepu16_epi32(_mm_cvtsi64_si128(static_cast<long long>(packed))));
+    const __m256d d_m = _mm256_mul_pd(raw, milli);
+    const __m256d x = _mm256_fmadd_pd(d_m, _mm256_fmadd_pd(ax, col, bx), tx);
+    const __m256d y = _mm256_fmadd_pd(d_m, _mm256_fmadd_pd(ay, col, by), ty);
+    const __m256d z = _mm256_fmadd_pd(d_m, _mm256_fmadd_pd(az, col, bz), tz);
+    const __m256d inv_z = _mm256_div_pd(one, z);
+    const __m256d du = _mm256_fmadd_pd(_mm256_mul_pd(fx, x), inv_z, _mm256_sub_pd(cx, col));
+    const __m256d dv = _mm256_fmadd_pd(_mm256_mul_pd(fy, y), inv_z, cy_minus_row);
+    const __m256d e_raw =
+        _mm256_mul_pd(_mm256_sqrt_pd(_mm256_fmadd_pd(du, du, _mm256_mul_pd(dv, dv))), inv_diagonal);
+    __m256d e = _mm256_min_pd(e_raw, one);  // NaN -> second operand, 1
+    e = _mm256_blendv_pd(e, one, _mm256_cmp_pd(z, behind_limit, _CMP_LE_OQ));
+    const __m256d is_valid = _mm256_cmp_pd(raw, zero, _CMP_NEQ_OQ);
+    sum = _mm256_add_pd(sum, _mm256_and_pd(e, is_valid));
+    valid += __builtin_popcount(static_cast<unsigned>(_mm256_movemask_pd(is_valid)));
+    col = _mm256_add_pd(col, step);
+  }
+  alignas(32) double lanes[4];
+  _mm256_store_pd(lanes, sum);
+  for (int lane = 0; lane < 4; ++lane) acc[lane] += lanes[lane];
+  return valid + SumRowScalar(s, depth_mm, i, count, acc);
+}
+
+// GCC 12 flags its own _mm512_undefined_pd() inside the AVX-512 intrinsics (a known false
+// positive): silenced for this one function.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+__attribute__((target("avx512f"))) std::int64_t SumRowAvx512(const RowSetup& s,
+                                                             const std::uint16_t* depth_mm,
+                                                             int count, double* acc) {
+  const __m512d ax = _mm512_set1_pd(s.ax), ay = _mm512_set1_pd(s.ay), az = _mm512_set1_pd(s.az);
+  const __m512d bx = _mm512_set1_pd(s.bx), by = _mm512_set1_pd(s.by), bz = _mm512_set1_pd(s.bz);
+  const __m512d tx = _mm512_set1_pd(s.tx), ty = _mm512_set1_pd(s.ty), tz = _mm512_set1_pd(s.tz);
+  const __m512d fx = _mm512_set1_pd(s.fx), fy = _mm512_set1_pd(s.fy), cx = _mm512_set1_pd(s.cx);
+  const __m512d cy_minus_row = _mm512_set1_pd(s.cy_minus_row);
+  const __m512d inv_diagonal = _mm512_set1_pd(s.inv_diagonal_px);
+  const __m512d behind_limit = _mm512_set1_pd(BehindLimit(s));
+  const __m512d one = _mm512_set1_pd(1.0), milli = _mm512_set1_pd(0.001);
+  const __m512d step = _mm512_set1_pd(8.0);
+  __m512d col = _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7);
+  __m512d sum = _mm512_setzero_pd();
+  std::int64_t valid = 0;
+  int i = 0;
+  for (; i + 8 <= count; i += 8) {
+    const __m128i raw16 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(depth_mm + i));
+    const __m256i raw32 = _mm256_cvtepu16_epi32(raw16);
+    const __m512d raw = _mm512_cvtepi32_pd(raw32);
+    const __m512d d_m = _mm512_mul_pd(raw, milli);
+    const __m512d x = _mm512_fmadd_pd(d_m, _mm512_fmadd_pd(ax, col, bx), tx);
+    const __m512d y = _mm512_fmadd_pd(d_m, _mm512_fmadd_pd(ay, col, by), ty);
+    const __m512d z = _mm512_fmadd_pd(d_m, _mm512_fmadd_pd(az, col, bz), tz);
+    const __m512d inv_z = _mm512_div_pd(one, z);
+    const __m512d du = _mm512_fmadd_pd(_mm512_mul_pd(fx, x), inv_z, _mm512_sub_pd(cx, col));
+    const __m512d dv = _mm512_fmadd_pd(_mm512_mul_pd(fy, y), inv_z, cy_minus_row);
+    const __m512d e_raw =
+        _mm512_mul_pd(_mm512_sqrt_pd(_mm512_fmadd_pd(du, du, _mm512_mul_pd(dv, dv))), inv_diagonal);
+    __m512d e = _mm512_min_pd(e_raw, one);  // NaN -> second operand, 1
+    e = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(z, behind_limit, _CMP_LE_OQ), e, one);
+    const __mmask8 is_valid = _mm512_cmp_pd_mask(raw, _mm512_setzero_pd(), _CMP_NEQ_OQ);
+    sum = _mm512_mask_add_pd(sum, is_valid, sum, e);
+    valid += __builtin_popcount(static_cast<unsigned>(is_valid));
+    col = _mm512_add_pd(col, step);
+  }
+  alignas(64) double lanes[8];
+  _mm512_store_pd(lanes, sum);
+  for (int lane = 0; lane < 8; ++lane) acc[lane] += lanes[lane];
+  return valid + SumRowScalar(s, depth_mm, i, count, acc);
+}
+
+#pragma GCC diagnostic pop
+
+enum class SimdLevel { kScalar, kAvx2, kAvx512 };
+
+SimdLevel DetectSimd() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return SimdLevel::kAvx512;
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return SimdLevel::kAvx2;
+  return SimdLevel::kScalar;
+}
+
+// Adds the e of one row's pixels to acc[8] (independent lanes: a vectorisable reduction
+// without fast-math) and returns the number of valid pixels.
+std::atomic<int> forced_simd_level{-1};
+
+std::int64_t SumRow(const RowSetup& s, const std::uint16_t* depth_mm, int count, double* acc) {
+  static const SimdLevel detected = DetectSimd();
+  const int forced = forced_simd_level.load(std::memory_order_relaxed);
+  const SimdLevel level =
+      forced >= 0 ? std::min(static_cast<SimdLevel>(forced), detected) : detected;
+  switch (level) {
+    case SimdLevel::kAvx512:
+      return SumRowAvx512(s, depth_mm, count, acc);
+    case SimdLevel::kAvx2:
+      return SumRowAvx2(s, depth_mm, count, acc);
+    case SimdLevel::kScalar:
+      break;
+  }
+  return SumRowScalar(s, depth_mm, 0, count, acc);
+}
+
 }  // namespace
+
+namespace dcre_internal {
+void LimitSimdForTesting(int level) { forced_simd_level.store(level); }
+}  // namespace dcre_internal
 
 Intrinsics IntrinsicsForDepth(const Intrinsics& intrinsics, int width_px, int height_px) {
   if (intrinsics.width_px == width_px && intrinsics.height_px == height_px) return intrinsics;
@@ -107,8 +233,8 @@ DisplacementSum SumClampedPixelDisplacement(DepthView depth_mm, const Intrinsics
     s.bz = r(2, 1) * ry + r(2, 2) - s.az * cx;
     s.cy_minus_row = cy - row;
     result.valid_pixels +=
-        SumRowSpan(s, depth_mm.pixels.data() + static_cast<std::size_t>(row) * depth_mm.width, 0,
-                   depth_mm.width, acc);
+        SumRow(s, depth_mm.pixels.data() + static_cast<std::size_t>(row) * depth_mm.width,
+               depth_mm.width, acc);
     if (stop_above < std::numeric_limits<double>::infinity()) {
       const double partial =
           ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));

@@ -64,4 +64,9 @@ Expected<double> DcreStraightforward(DepthView depth_mm, const Intrinsics& intri
                                      const Pose& world_from_cam, const Pose& world_from_cam_hat,
                                      const DcreOptions& options = {});
 
+namespace dcre_internal {
+// Tests only: cap the SIMD width of the kernel (0 scalar, 1 AVX2, 2 AVX-512, -1 = detect).
+void LimitSimdForTesting(int level);
+}  // namespace dcre_internal
+
 }  // namespace rio10

@@ -148,7 +148,14 @@ TEST(Dcre, DegenerateInputsAreErrors) {
   EXPECT_FALSE(Dcre(DepthImage{}, OfficialLikeIntrinsics(), Pose{}, Pose{}).ok());
 }
 
-TEST(Dcre, FastKernelAgreesWithStraightforwardFormula) {
+class DcreSimd : public ::testing::TestWithParam<int> {
+ protected:
+  void SetUp() override { dcre_internal::LimitSimdForTesting(GetParam()); }
+  void TearDown() override { dcre_internal::LimitSimdForTesting(-1); }
+};
+
+// Every code path (scalar, AVX2, AVX-512; capped to what the CPU has) against the formula.
+TEST_P(DcreSimd, FastKernelAgreesWithStraightforwardFormula) {
   std::mt19937 rng(7);
   const Intrinsics k = OfficialLikeIntrinsics();
   for (int trial = 0; trial < 40; ++trial) {
@@ -167,6 +174,8 @@ TEST(Dcre, FastKernelAgreesWithStraightforwardFormula) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(AllWidths, DcreSimd, ::testing::Values(0, 1, 2));
 
 TEST(Dcre, AgreesWithOfficialFloatEvaluatorTo1e5) {
   std::mt19937 rng(11);
