@@ -1,0 +1,108 @@
+#include "submissions/leaderboard_db.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "tests/testing/temp_dir.h"
+
+namespace rio10 {
+namespace {
+
+std::string ReadAll(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+std::filesystem::path CopyFixture(const testing::TempDir& dir, const std::string& name) {
+  const std::filesystem::path source =
+      testing::SourceDir() / "tests/fixtures/leaderboard_db" / name;
+  const std::filesystem::path target = dir / name;
+  std::filesystem::copy_file(source, target);
+  return target;
+}
+
+std::int64_t Count(sqlite::Database& db, const std::string& sql) {
+  sqlite::Query query(db.Prepare(sql));
+  EXPECT_TRUE(*query.Step());
+  return query.GetInt64(0);
+}
+
+TEST(LeaderboardDb, CompiledMigrationsMatchTheSqlFiles) {
+  int expected_version = 1;
+  for (const Migration& migration : LeaderboardMigrations()) {
+    EXPECT_EQ(migration.version, expected_version++);
+    EXPECT_EQ(migration.sql,
+              ReadAll(testing::SourceDir() / "schemas/migrations" / std::string(migration.file)))
+        << migration.file << " differs from its compiled copy in leaderboard_db.cc";
+  }
+  EXPECT_EQ(LatestLeaderboardSchemaVersion(), 1);
+}
+
+TEST(LeaderboardDb, MigratesAnEmptyVersion0Fixture) {
+  testing::TempDir dir;
+  const auto path = CopyFixture(dir, "v0_empty.sqlite");
+  Expected<sqlite::Database> db = OpenLeaderboardDatabase(path);
+  ASSERT_TRUE(db.ok()) << db.message();
+  EXPECT_EQ(*ReadSchemaVersion(*db), 1);
+  EXPECT_EQ(Count(*db, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name IN "
+                       "('users', 'api_tokens', 'sessions', 'submissions', 'results')"),
+            5);
+  sqlite::Query mode(db->Prepare("PRAGMA journal_mode"));
+  ASSERT_TRUE(*mode.Step());
+  EXPECT_EQ(mode.GetString(0), "wal");
+}
+
+TEST(LeaderboardDb, OpensAVersion1FixtureKeepingItsRows) {
+  testing::TempDir dir;
+  const auto path = CopyFixture(dir, "v1_with_data.sqlite");
+  Expected<sqlite::Database> db = OpenLeaderboardDatabase(path);
+  ASSERT_TRUE(db.ok()) << db.message();
+  EXPECT_EQ(*ReadSchemaVersion(*db), 1);
+  sqlite::Query query(
+      db->Prepare("SELECT u.name, s.method, s.status FROM submissions s JOIN users u "
+                  "ON u.id = s.user_id WHERE s.id = 7"));
+  ASSERT_TRUE(*query.Step());
+  EXPECT_EQ(query.GetString(0), "alice");
+  EXPECT_EQ(query.GetString(1), "Grove v2");
+  EXPECT_EQ(query.GetString(2), "queued");
+}
+
+TEST(LeaderboardDb, RefusesANewerVersionAndLeavesTheFileUntouched) {
+  testing::TempDir dir;
+  const auto path = CopyFixture(dir, "v99_future.sqlite");
+  const std::string before = ReadAll(path);
+  Expected<sqlite::Database> db = OpenLeaderboardDatabase(path);
+  ASSERT_FALSE(db.ok());
+  EXPECT_NE(db.message().find("schema version 99"), std::string::npos) << db.message();
+  EXPECT_NE(db.message().find("up to 1"), std::string::npos) << db.message();
+  EXPECT_NE(db.message().find("Refusing to start"), std::string::npos) << db.message();
+  EXPECT_EQ(ReadAll(path), before);
+  EXPECT_TRUE(std::filesystem::exists(path));
+}
+
+TEST(LeaderboardDb, CreatesAFreshDatabaseAndReopensIt) {
+  testing::TempDir dir;
+  {
+    Expected<sqlite::Database> db = OpenLeaderboardDatabase(dir / "new.sqlite");
+    ASSERT_TRUE(db.ok()) << db.message();
+    ASSERT_TRUE(db->Exec("INSERT INTO users (name, created_at) VALUES ('bob', 1)").ok());
+  }
+  Expected<sqlite::Database> again = OpenLeaderboardDatabase(dir / "new.sqlite");
+  ASSERT_TRUE(again.ok()) << again.message();
+  EXPECT_EQ(Count(*again, "SELECT COUNT(*) FROM users"), 1);
+}
+
+TEST(LeaderboardDb, WithoutCreateAMissingFileIsAnError) {
+  testing::TempDir dir;
+  LeaderboardDbOptions options;
+  options.create = false;
+  EXPECT_FALSE(OpenLeaderboardDatabase(dir / "none.sqlite", options).ok());
+  EXPECT_FALSE(std::filesystem::exists(dir / "none.sqlite"));
+}
+
+}  // namespace
+}  // namespace rio10

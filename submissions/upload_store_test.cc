@@ -1,0 +1,96 @@
+#include "submissions/upload_store.h"
+
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <fstream>
+
+#include "tests/testing/temp_dir.h"
+
+namespace rio10 {
+namespace {
+
+std::string Gzip(std::string_view text) {
+  z_stream stream{};
+  EXPECT_EQ(deflateInit2(&stream, 9, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY), Z_OK);
+  std::string out(deflateBound(&stream, text.size()) + 64, '\0');
+  stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
+  stream.avail_in = static_cast<uInt>(text.size());
+  stream.next_out = reinterpret_cast<Bytef*>(out.data());
+  stream.avail_out = static_cast<uInt>(out.size());
+  EXPECT_EQ(deflate(&stream, Z_FINISH), Z_STREAM_END);
+  out.resize(stream.total_out);
+  deflateEnd(&stream);
+  return out;
+}
+
+TEST(UploadStore, Sha256OfKnownStrings) {
+  EXPECT_EQ(Sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+}
+
+TEST(UploadStore, StoresByContentHashAndReadsBack) {
+  testing::TempDir dir;
+  Expected<UploadStore> store = UploadStore::Open(dir / "store");
+  ASSERT_TRUE(store.ok()) << store.message();
+  Expected<std::string> digest = store->Put("abc");
+  ASSERT_TRUE(digest.ok()) << digest.message();
+  EXPECT_EQ(*digest, Sha256Hex("abc"));
+  EXPECT_EQ(store->PathOf(*digest), dir / "store/objects/ba" / *digest);
+  EXPECT_TRUE(store->Contains(*digest));
+  EXPECT_EQ(*store->Get(*digest), "abc");
+  // Same bytes again: same object, no temp file left behind.
+  EXPECT_EQ(*store->Put("abc"), *digest);
+  EXPECT_TRUE(std::filesystem::is_empty(dir / "store/tmp"));
+}
+
+TEST(UploadStore, DetectsCorruptionAndRejectsBadDigests) {
+  testing::TempDir dir;
+  Expected<UploadStore> store = UploadStore::Open(dir / "store");
+  ASSERT_TRUE(store.ok());
+  const std::string digest = *store->Put("hello");
+  {
+    std::ofstream out(store->PathOf(digest), std::ios::binary | std::ios::trunc);
+    out << "hellO";
+  }
+  Expected<std::string> corrupt = store->Get(digest);
+  ASSERT_FALSE(corrupt.ok());
+  EXPECT_NE(corrupt.message().find("corrupt"), std::string::npos);
+  EXPECT_FALSE(store->Get("../../etc/passwd").ok());
+  EXPECT_FALSE(store->Contains("../../etc/passwd"));
+  EXPECT_FALSE(store->Get(std::string(64, 'a')).ok());  // well-formed but missing
+}
+
+TEST(DecodeUpload, PassesPlainTextAndInflatesGzipIncludingMultipleMembers) {
+  const DecodedUpload plain = DecodeUpload("a b c\n", 100);
+  EXPECT_EQ(plain.failure, DecodeFailure::kNone);
+  EXPECT_FALSE(plain.was_gzip);
+  EXPECT_EQ(plain.text, "a b c\n");
+  const DecodedUpload gz = DecodeUpload(Gzip("line 1\n") + Gzip("line 2\n"), 100);
+  EXPECT_EQ(gz.failure, DecodeFailure::kNone) << gz.message;
+  EXPECT_TRUE(gz.was_gzip);
+  EXPECT_EQ(gz.text, "line 1\nline 2\n");
+}
+
+TEST(DecodeUpload, StopsAtTheDecompressedCap) {
+  const std::string bomb = Gzip(std::string(10'000'000, '0'));
+  ASSERT_LT(bomb.size(), 20'000u);
+  const DecodedUpload decoded = DecodeUpload(bomb, 1'000'000);
+  EXPECT_EQ(decoded.failure, DecodeFailure::kTooLarge);
+  EXPECT_TRUE(decoded.text.empty());
+  EXPECT_NE(decoded.message.find("1000000"), std::string::npos) << decoded.message;
+  EXPECT_EQ(DecodeUpload(std::string(101, 'x'), 100).failure, DecodeFailure::kTooLarge);
+}
+
+TEST(DecodeUpload, TruncatedOrCorruptGzipIsReported) {
+  const std::string gz = Gzip("seq01_02/frame-000000 1 0 0 0 0 0 0\n");
+  const DecodedUpload truncated = DecodeUpload(gz.substr(0, gz.size() / 2), 1000);
+  EXPECT_EQ(truncated.failure, DecodeFailure::kCorrupt);
+  EXPECT_NE(truncated.message.find("truncated"), std::string::npos) << truncated.message;
+  std::string garbage = gz;
+  for (std::size_t i = 10; i < garbage.size(); ++i) garbage[i] = static_cast<char>(0xff);
+  EXPECT_EQ(DecodeUpload(garbage, 1000).failure, DecodeFailure::kCorrupt);
+}
+
+}  // namespace
+}  // namespace rio10
