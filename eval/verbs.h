@@ -5,4 +5,7 @@
 
 namespace rio10 {
 
+int RunRetrieval(int argc, char** argv); // eval/verb_retrieval.cc
+int RunObjects(int argc, char** argv);   // eval/verb_objects.cc
+
 }  // namespace rio10
