@@ -279,6 +279,14 @@ class Parser {
       return;
     }
     const bool kapture = options_.convention == PoseConvention::kKapture;
+    if (!kapture && line.find(',') != std::string_view::npos && SplitCommas(line).count >= 8) {
+      Problem(Severity::kError, "column-count", line_number, line,
+              "columns are separated by commas; expected 8 or 9 columns separated by spaces or "
+              "tabs",
+              "for a kapture trajectories.txt use --convention kapture; otherwise separate the "
+              "columns by spaces");
+      return;
+    }
     const Columns columns = kapture ? SplitCommas(line) : SplitBlanks(line);
     const bool count_ok = kapture ? columns.count == 9 : (columns.count == 8 || columns.count == 9);
     if (!count_ok) {
