@@ -1,0 +1,67 @@
+// The leaderboard web service: the JSON API under /api/v1 (docs/API.md), the pages (web/),
+// /healthz and /metrics, over cpp-httplib with an explicit thread pool, timeouts and upload
+// limits, plus optional in-process scoring workers (worker_pool.h). The test ground truth is
+// only read by the scorer; no route serves files from the hidden folder.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "metrics/expected.h"
+#include "server/worker_pool.h"
+#include "submissions/job_queue.h"
+
+namespace rio10 {
+
+struct ServerOptions {
+  std::filesystem::path data_root;      // the dataset (frames of val and test)
+  std::filesystem::path hidden_gt_dir;  // DIR/test_gt.txt (+ optional DIR/val_gt.txt)
+  std::filesystem::path db_path;
+  std::filesystem::path store_dir;
+  std::optional<std::filesystem::path> web_dir;  // web/ (pages/ and dist/); none: no pages
+  std::string host = "127.0.0.1";
+  int port = 8010;                      // 0: an ephemeral port (see LeaderboardServer::port)
+  int http_threads = 16;                // httplib task queue size
+  int scoring_workers = 1;              // in-process scoring threads (0: only external workers)
+  std::size_t max_upload_bytes = 64u << 20;        // request body, compressed or not
+  std::size_t max_decompressed_bytes = 256u << 20; // after gunzip
+  std::size_t max_small_body_bytes = 64u << 10;    // JSON and form bodies of other routes
+  SubmissionLimits limits;
+  QueueOptions queue;
+  int read_timeout_s = 30;
+  int write_timeout_s = 30;
+  int keep_alive_max_count = 100;
+  int login_failures_per_window = 5;    // per account name and per remote address
+  int login_window_s = 900;
+  std::int64_t session_lifetime_s = 7 * 24 * 3600;
+  bool secure_cookies = false;          // add `Secure` (behind HTTPS)
+  int debug_score_delay_ms = 0;         // tests: slow scoring down
+  bool quiet = false;
+};
+
+class LeaderboardServer {
+ public:
+  // Opens (and migrates) the database, the store and the dataset, lists the split frames,
+  // binds the socket and starts the scoring workers. Fails with a message naming what is wrong.
+  static Expected<std::unique_ptr<LeaderboardServer>> Start(const ServerOptions& options,
+                                                            Scorer scorer);
+  ~LeaderboardServer();
+  LeaderboardServer(const LeaderboardServer&) = delete;
+  LeaderboardServer& operator=(const LeaderboardServer&) = delete;
+
+  int port() const;  // the bound port
+  // Serves until Stop() (from another thread or a signal handler thread).
+  void Run();
+  void Stop();
+
+ private:
+  LeaderboardServer() = default;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rio10

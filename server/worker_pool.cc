@@ -1,0 +1,213 @@
+#include "server/worker_pool.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "server/accounts.h"
+#include "submissions/leaderboard_db.h"
+#include "submissions/upload_store.h"
+
+namespace rio10 {
+namespace {
+
+std::int64_t NowSeconds() {
+  return std::chrono::duration_cast<std::chrono::seconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string HostName() {
+  char name[256] = {};
+  if (gethostname(name, sizeof(name) - 1) != 0) return "localhost";
+  std::string host(name);
+  for (char& c : host) {
+    if (c == ':') c = '_';
+  }
+  return host;
+}
+
+}  // namespace
+
+std::string MakeLeaseOwner(std::string_view role, int index) {
+  std::string owner = HostName();
+  owner.append(":").append(std::to_string(getpid())).append(":");
+  owner.append(role).append("-").append(std::to_string(index)).append("-");
+  owner.append(RandomHexToken(4));
+  return owner;
+}
+
+Expected<int> RequeueJobsOfDeadProcesses(sqlite::Database& db, const QueueOptions& options) {
+  Expected<std::vector<std::string>> owners = RunningOwners(db);
+  if (!owners.ok()) return owners.error();
+  const std::string host = HostName();
+  int requeued = 0;
+  for (const std::string& owner : *owners) {
+    const std::size_t first = owner.find(':');
+    const std::size_t second = owner.find(':', first + 1);
+    if (first == std::string::npos || second == std::string::npos) continue;
+    if (owner.substr(0, first) != host) continue;  // another machine: its lease decides
+    const long pid = std::strtol(owner.c_str() + first + 1, nullptr, 10);
+    if (pid <= 0) continue;
+    if (kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive
+    Expected<int> changed = RequeueOwner(db, owner, options);
+    if (!changed.ok()) return changed.error();
+    requeued += *changed;
+  }
+  return requeued;
+}
+
+struct WorkerPool::Impl {
+  WorkerPoolOptions options;
+  Scorer scorer;
+  UploadStore store;
+  std::vector<std::thread> threads;
+  std::mutex mutex;
+  std::condition_variable wake;
+  bool stopping = false;
+  std::atomic<std::int64_t> finished{0};
+  std::atomic<std::int64_t> failed{0};
+  std::atomic<int> busy{0};
+
+  Impl(WorkerPoolOptions o, Scorer s, UploadStore st)
+      : options(std::move(o)), scorer(std::move(s)), store(std::move(st)) {}
+
+  void Log(const std::string& line) {
+    if (!options.quiet) std::fprintf(stderr, "%s\n", line.c_str());
+  }
+
+  // Waits up to `ms`; true when stopping.
+  bool SleepOrStop(int ms) {
+    std::unique_lock<std::mutex> lock(mutex);
+    return wake.wait_for(lock, std::chrono::milliseconds(ms), [&] { return stopping; });
+  }
+  bool Stopping() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return stopping;
+  }
+
+  void Run(int index) {
+    const std::string owner = MakeLeaseOwner(options.role, index);
+    Expected<sqlite::Database> opened = OpenLeaderboardDatabase(options.db_path);
+    if (!opened.ok()) {
+      Log("worker " + owner + ": " + opened.message());
+      return;
+    }
+    sqlite::Database db = std::move(*opened);
+    while (!Stopping()) {
+      Expected<std::optional<ClaimedJob>> claimed =
+          ClaimNextJob(db, owner, NowSeconds(), options.queue);
+      if (!claimed.ok()) {
+        Log("worker " + owner + ": cannot claim a job: " + claimed.message());
+        if (SleepOrStop(options.poll_interval_ms * 5)) return;
+        continue;
+      }
+      if (!claimed->has_value()) {
+        if (SleepOrStop(options.poll_interval_ms)) return;
+        continue;
+      }
+      busy.fetch_add(1);
+      Process(db, owner, **claimed);
+      busy.fetch_sub(1);
+    }
+  }
+
+  void Process(sqlite::Database& db, const std::string& owner, const ClaimedJob& job) {
+    // Keeps the lease alive while scoring runs (its own connection: this thread is busy).
+    std::mutex beat_mutex;
+    std::condition_variable beat_wake;
+    bool done = false;
+    std::thread heartbeat([&] {
+      Expected<sqlite::Database> beat_db = OpenLeaderboardDatabase(options.db_path);
+      if (!beat_db.ok()) return;
+      const auto period = std::chrono::seconds(std::max<std::int64_t>(1, options.queue.lease_s / 3));
+      std::unique_lock<std::mutex> lock(beat_mutex);
+      while (!beat_wake.wait_for(lock, period, [&] { return done; })) {
+        (void)RenewLease(*beat_db, job.submission_id, owner, NowSeconds(), options.queue);
+      }
+    });
+    if (options.debug_score_delay_ms > 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(options.debug_score_delay_ms));
+    }
+    Expected<std::string> contents = store.Get(job.content_sha256);
+    Expected<JobResult> result =
+        contents.ok() ? scorer(job, *contents)
+                      : Expected<JobResult>(Error{
+                            "the uploaded file is no longer readable on the server; upload it "
+                            "again (this did not use your quota)"});
+    {
+      std::lock_guard<std::mutex> lock(beat_mutex);
+      done = true;
+    }
+    beat_wake.notify_all();
+    heartbeat.join();
+    if (!contents.ok()) Log("submission " + std::to_string(job.submission_id) + ": " + contents.message());
+    const std::int64_t now = NowSeconds();
+    if (result.ok()) {
+      Expected<RecordOutcome> recorded = RecordResult(db, job.submission_id, owner, *result, now);
+      if (!recorded.ok()) {
+        // Left running: the lease ends and another attempt records it.
+        Log("submission " + std::to_string(job.submission_id) +
+            ": cannot record the result: " + recorded.message());
+        return;
+      }
+      finished.fetch_add(1);
+      Log("submission " + std::to_string(job.submission_id) + " scored by " + owner +
+          (*recorded == RecordOutcome::kAlreadyRecorded ? " (already recorded)" : ""));
+    } else {
+      Status failed_status = FailJob(db, job.submission_id, result.message(), now);
+      failed.fetch_add(1);
+      Log("submission " + std::to_string(job.submission_id) + " failed: " + result.message() +
+          (failed_status.ok() ? "" : " (not recorded: " + failed_status.message() + ")"));
+    }
+  }
+};
+
+Expected<std::unique_ptr<WorkerPool>> WorkerPool::Start(const WorkerPoolOptions& options,
+                                                        Scorer scorer) {
+  Expected<UploadStore> store = UploadStore::Open(options.store_dir);
+  if (!store.ok()) return store.error();
+  {
+    Expected<sqlite::Database> db = OpenLeaderboardDatabase(options.db_path);
+    if (!db.ok()) return db.error();
+    Expected<int> requeued = RequeueJobsOfDeadProcesses(*db, options.queue);
+    if (!requeued.ok()) return requeued.error();
+    if (*requeued > 0 && !options.quiet) {
+      std::fprintf(stderr, "re-queued %d job(s) of processes that stopped while scoring\n",
+                   *requeued);
+    }
+  }
+  std::unique_ptr<WorkerPool> pool(new WorkerPool());
+  pool->impl_ = std::make_unique<Impl>(options, std::move(scorer), std::move(*store));
+  for (int i = 0; i < options.threads; ++i) {
+    pool->impl_->threads.emplace_back([impl = pool->impl_.get(), i] { impl->Run(i); });
+  }
+  return pool;
+}
+
+WorkerPool::~WorkerPool() { Stop(); }
+
+void WorkerPool::Stop() {
+  if (!impl_) return;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    impl_->stopping = true;
+  }
+  impl_->wake.notify_all();
+  for (std::thread& thread : impl_->threads) {
+    if (thread.joinable()) thread.join();
+  }
+}
+
+std::int64_t WorkerPool::jobs_finished() const { return impl_->finished.load(); }
+std::int64_t WorkerPool::jobs_failed() const { return impl_->failed.load(); }
+int WorkerPool::busy() const { return impl_->busy.load(); }
+
+}  // namespace rio10

@@ -1,0 +1,63 @@
+// Scoring workers: threads that claim jobs from the leaderboard database (job_queue.h), score
+// them with a Scorer and record the result exactly once. Used inside `rio10 serve` and by
+// `rio10 worker` processes; any number of both can run against one database and store.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "metrics/expected.h"
+#include "submissions/job_queue.h"
+#include "submissions/sqlite_db.h"
+
+namespace rio10 {
+
+// Scores the stored file of a claimed job. An Error's message becomes the submission's
+// `reason`, so it must be safe to show the user (never test ground truth).
+using Scorer =
+    std::function<Expected<JobResult>(const ClaimedJob& job, const std::string& contents)>;
+
+struct WorkerPoolOptions {
+  std::filesystem::path db_path;
+  std::filesystem::path store_dir;
+  int threads = 1;
+  QueueOptions queue;
+  int poll_interval_ms = 200;
+  int debug_score_delay_ms = 0;  // tests: hold each job this long before scoring
+  std::string role = "worker";   // part of the lease owner id
+  bool quiet = false;            // no log lines on stderr
+};
+
+// "host:pid:role-N-nonce": the lease owner id of one worker thread.
+std::string MakeLeaseOwner(std::string_view role, int index);
+
+// Re-queues running jobs whose lease owner is a process of this host that no longer exists
+// (a killed server or worker), without waiting for the lease to end.
+Expected<int> RequeueJobsOfDeadProcesses(sqlite::Database& db, const QueueOptions& options);
+
+class WorkerPool {
+ public:
+  static Expected<std::unique_ptr<WorkerPool>> Start(const WorkerPoolOptions& options,
+                                                     Scorer scorer);
+  ~WorkerPool();  // Stop()
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  // Finishes the jobs in progress and joins the threads.
+  void Stop();
+  std::int64_t jobs_finished() const;
+  std::int64_t jobs_failed() const;
+  int busy() const;  // threads scoring right now
+
+ private:
+  WorkerPool() = default;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rio10
