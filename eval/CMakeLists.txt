@@ -53,3 +53,16 @@ add_custom_command(
   COMMENT "Embedding the report page bundle"
   VERBATIM)
 target_sources(rio10_eval PRIVATE ${rio10_report_assets_cc})
+if(RIO10_BUILD_TESTS)
+  # The report page in headless Chromium (Debian's, driven by playwright-core from web/).
+  find_program(RIO10_NODE node)
+  add_executable(write_report_fixture ${PROJECT_SOURCE_DIR}/tests/browser/write_report_fixture.cc)
+  target_link_libraries(write_report_fixture PRIVATE rio10_eval)
+  set_target_properties(write_report_fixture PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                        ${PROJECT_BINARY_DIR}/tests)
+  add_test(NAME browser/report_page_test
+           COMMAND ${RIO10_NODE} --test ${PROJECT_SOURCE_DIR}/tests/browser/report_page_test.mjs)
+  set_tests_properties(browser/report_page_test PROPERTIES
+    ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR};RIO10_BINARY_DIR=${PROJECT_BINARY_DIR};RIO10_WRITE_REPORT_FIXTURE=$<TARGET_FILE:write_report_fixture>;RIO10_CHROMIUM=/usr/bin/chromium"
+    LABELS browser TIMEOUT 300)
+endif()

@@ -6,7 +6,8 @@
 //          series: [{name, x: [numbers], y: [numbers or null], color?}]}
 //   bar:  {kind: "bar", title?, x_label?, y_label?, y_min?, y_max?, categories: [strings],
 //          series: [{name, values: [numbers or null], color?}]}
-// Without y_min/y_max, an axis whose values all lie in [0, 1] is drawn as 0..1 (fractions).
+// Without y_min/y_max, a y axis whose values all lie in [0, 1] is drawn as 0..1 (fractions);
+// an x axis without bounds fits the data.
 import {
   BarController,
   BarElement,
@@ -91,11 +92,11 @@ function numberOrNull(value) {
   return isFiniteNumber(value) ? value : null;
 }
 
-// The 0..1 default for fraction axes: applies when no bound is given and every value fits.
+// The given bounds; for y axes without bounds 0..1 when every value is a fraction.
 function axisBounds(spec, axis, values) {
   const min = optionalNumber(spec, `${axis}_min`);
   const max = optionalNumber(spec, `${axis}_max`);
-  if (min !== undefined || max !== undefined) return { min, max };
+  if (min !== undefined || max !== undefined || axis !== 'y') return { min, max };
   const finite = values.filter(isFiniteNumber);
   if (finite.length > 0 && finite.every((v) => v >= 0 && v <= 1)) return { min: 0, max: 1 };
   return {};
