@@ -3,4 +3,6 @@
 
 namespace rio10 {
 
+int RunValidate(int argc, char** argv);  // submissions/verb_validate.cc
+
 }  // namespace rio10

@@ -1,0 +1,369 @@
+#include "submissions/validation.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <unordered_map>
+#include <utility>
+
+namespace rio10 {
+namespace {
+
+using Severity = PoseFileProblem::Severity;
+
+PoseFileProblem SplitProblem(Severity severity, std::string code, int line, std::string message,
+                             std::string hint) {
+  PoseFileProblem problem;
+  problem.severity = severity;
+  problem.code = std::move(code);
+  problem.line = line;
+  problem.message = std::move(message);
+  problem.hint = std::move(hint);
+  return problem;
+}
+
+std::string Examples(const std::vector<FrameExample>& examples, std::size_t total) {
+  std::string out;
+  for (const FrameExample& example : examples) {
+    if (!out.empty()) out += ", ";
+    out += example.frame.ToString() + " (line " + std::to_string(example.line) + ")";
+  }
+  if (total > examples.size()) out += ", ...";
+  return out;
+}
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0;
+  const std::size_t middle = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + middle, values.end());
+  const double upper = values[middle];
+  if (values.size() % 2 == 1) return upper;
+  const double lower = *std::max_element(values.begin(), values.begin() + middle);
+  return 0.5 * (lower + upper);
+}
+
+std::string Metres(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3f m", value);
+  return buffer;
+}
+
+std::string InvertedHint(PoseConvention convention) {
+  switch (convention) {
+    case PoseConvention::kCameraToWorld:
+      return "the poses look world-to-camera: run with --convention world-to-camera (or write "
+             "camera-to-world poses: t is the camera centre)";
+    case PoseConvention::kWorldToCamera:
+      return "the poses look camera-to-world already: drop --convention world-to-camera";
+    case PoseConvention::kKapture:
+      return "kapture trajectories are world-to-camera, but these poses look camera-to-world: "
+             "write them in the RIO10 format (camera-to-world) instead";
+  }
+  return "";
+}
+
+InversionCheck CheckInversion(const std::vector<PoseRecord>& records,
+                              const std::vector<PoseRecord>& ground_truth,
+                              const ValidationOptions& options) {
+  std::unordered_map<std::uint64_t, const Pose*> truth;
+  truth.reserve(ground_truth.size());
+  for (const PoseRecord& record : ground_truth) {
+    truth.emplace(record.frame.Key(), &record.world_from_cam);
+  }
+  std::vector<double> as_given;
+  std::vector<double> inverted;
+  for (const PoseRecord& record : records) {
+    const auto it = truth.find(record.frame.Key());
+    if (it == truth.end()) continue;
+    const Eigen::Vector3d& centre = it->second->translation;
+    as_given.push_back((record.world_from_cam.translation - centre).norm());
+    inverted.push_back((record.world_from_cam.Inverse().translation - centre).norm());
+  }
+  InversionCheck check;
+  check.frames = as_given.size();
+  check.median_dt_m_as_given = Median(std::move(as_given));
+  check.median_dt_m_inverted = Median(std::move(inverted));
+  check.looks_inverted =
+      check.frames >= options.min_inversion_frames &&
+      check.median_dt_m_as_given >= options.min_median_dt_m &&
+      check.median_dt_m_inverted < options.inverted_ratio * check.median_dt_m_as_given;
+  return check;
+}
+
+std::string SeverityName(const PoseFileProblem& problem) {
+  return problem.is_error() ? "error" : "warning";
+}
+
+}  // namespace
+
+ValidationReport ValidatePoseFile(const PoseFile& file, Split split,
+                                  const std::vector<FrameId>& split_frames,
+                                  const std::vector<PoseRecord>* ground_truth,
+                                  const ValidationOptions& options) {
+  ValidationReport report;
+  report.file = file.name;
+  report.split = split;
+  report.convention = file.convention;
+  report.lines = file.lines;
+  report.comment_lines = file.comment_lines;
+  report.pose_lines = file.records.size() + file.non_finite.size();
+  report.normalised = file.normalised;
+  report.non_finite = file.non_finite.size();
+  report.has_confidence = file.has_confidence;
+  report.problems = file.problems;
+  report.problems_dropped = file.problems_dropped;
+  report.errors = file.error_count();
+  report.warnings = file.warning_count();
+
+  // Split frames -> coverage row.
+  std::map<SequenceId, std::size_t> row_of;
+  for (const FrameId& frame : split_frames) row_of.emplace(frame.sequence, 0);
+  for (auto& [sequence, row] : row_of) {
+    row = report.coverage.size();
+    report.coverage.push_back(SequenceCoverage{sequence});
+  }
+  std::unordered_map<std::uint64_t, std::size_t> frame_row;
+  frame_row.reserve(split_frames.size());
+  for (const FrameId& frame : split_frames) {
+    if (frame_row.emplace(frame.Key(), row_of[frame.sequence]).second) {
+      ++report.coverage[row_of[frame.sequence]].expected;
+    }
+  }
+  report.expected = frame_row.size();
+
+  std::map<std::string, std::size_t> ignored_by_split;  // for the `--split` hint
+  const auto classify = [&](const PoseRecord& record, bool finite) {
+    const auto it = frame_row.find(record.frame.Key());
+    if (it != frame_row.end()) {
+      SequenceCoverage& row = report.coverage[it->second];
+      ++(finite ? row.predicted : row.non_finite);
+      return;
+    }
+    if (row_of.contains(record.frame.sequence)) {
+      if (report.unknown_examples.size() < options.max_examples) {
+        report.unknown_examples.push_back({record.frame, record.line});
+      }
+      ++report.unknown;
+      return;
+    }
+    if (report.ignored_examples.size() < options.max_examples) {
+      report.ignored_examples.push_back({record.frame, record.line});
+    }
+    ++report.ignored;
+    if (options.benchmark != nullptr) {
+      const auto other = options.benchmark->SplitOf(record.frame.sequence);
+      ++ignored_by_split[other ? std::string(SplitName(*other)) : "none"];
+    }
+  };
+  for (const PoseRecord& record : file.records) classify(record, true);
+  for (const PoseRecord& record : file.non_finite) classify(record, false);
+  // Examples in line order (records and non-finite lines were classified separately).
+  const auto by_line = [](const FrameExample& a, const FrameExample& b) { return a.line < b.line; };
+  std::sort(report.ignored_examples.begin(), report.ignored_examples.end(), by_line);
+  std::sort(report.unknown_examples.begin(), report.unknown_examples.end(), by_line);
+
+  std::size_t non_finite_in_split = 0;
+  for (SequenceCoverage& row : report.coverage) {
+    row.missing = row.expected - row.predicted;
+    report.predicted += row.predicted;
+    non_finite_in_split += row.non_finite;
+  }
+  report.missing = report.expected - report.predicted;
+
+  std::vector<PoseFileProblem> added;
+  const std::string split_name(SplitName(split));
+  if (report.ignored > 0) {
+    std::string hint = "they are not scored; remove them, or check --split";
+    if (!ignored_by_split.empty()) {
+      const auto most =
+          std::max_element(ignored_by_split.begin(), ignored_by_split.end(),
+                           [](const auto& a, const auto& b) { return a.second < b.second; });
+      if (most->first != "none") {
+        hint = "they are not scored; most belong to the " + most->first +
+               " split: remove them, or use --split " + most->first;
+      } else {
+        hint = "their sequences are not part of the benchmark: check the sequence ids";
+      }
+    }
+    added.push_back(SplitProblem(
+        Severity::kWarning, "ignored-frames", report.ignored_examples.front().line,
+        std::to_string(report.ignored) + " frame(s) of sequences outside the " + split_name +
+            " split are ignored: " + Examples(report.ignored_examples, report.ignored),
+        std::move(hint)));
+  }
+  if (report.unknown > 0) {
+    added.push_back(SplitProblem(Severity::kWarning, "unknown-frames",
+                                 report.unknown_examples.front().line,
+                                 std::to_string(report.unknown) + " frame(s) of " + split_name +
+                                     " sequences are not frames of the split and are ignored: " +
+                                     Examples(report.unknown_examples, report.unknown),
+                                 "check the frame numbering: ids are the file names of the dataset "
+                                 "(seqXX_YY/frame-NNNNNN, the first frame is frame-000000)"));
+  }
+  if (report.pose_lines > 0 && report.predicted == 0) {
+    std::string hint = "predict the frames of the " + split_name + " split";
+    if (!ignored_by_split.empty()) {
+      const auto most =
+          std::max_element(ignored_by_split.begin(), ignored_by_split.end(),
+                           [](const auto& a, const auto& b) { return a.second < b.second; });
+      if (most->first != "none" && most->first != split_name) {
+        hint = "the file holds frames of the " + most->first + " split: use --split " + most->first;
+      }
+    }
+    added.push_back(SplitProblem(
+        Severity::kError, "no-matching-frame", 0,
+        "none of the " + std::to_string(report.pose_lines) +
+            " pose lines is a finite pose of a frame of the " + split_name + " split (" +
+            std::to_string(report.expected) + " frames" +
+            (non_finite_in_split > 0
+                 ? "; " + std::to_string(non_finite_in_split) + " match but hold NaN/Inf)"
+                 : ")"),
+        std::move(hint)));
+  } else if (report.missing > 0 && report.expected > 0) {
+    std::string message = std::to_string(report.missing) + " of " +
+                          std::to_string(report.expected) + " frames of the " + split_name +
+                          " split are not predicted";
+    if (non_finite_in_split > 0) {
+      message += " (" + std::to_string(non_finite_in_split) + " of them with NaN/Inf)";
+    }
+    added.push_back(SplitProblem(Severity::kWarning, "missing-frames", 0,
+                                 message + "; they count as failures",
+                                 "predict every frame of the split; the coverage table lists "
+                                 "the missing frames per sequence"));
+  }
+  if (ground_truth != nullptr) {
+    report.inversion = CheckInversion(file.records, *ground_truth, options);
+    if (report.inversion->looks_inverted) {
+      added.push_back(SplitProblem(
+          Severity::kWarning, "inverted-poses", 0,
+          "the poses look inverted: median translation error " +
+              Metres(report.inversion->median_dt_m_as_given) + " as read (" +
+              std::string(PoseConventionName(file.convention)) + "), " +
+              Metres(report.inversion->median_dt_m_inverted) + " with every pose inverted (" +
+              std::to_string(report.inversion->frames) + " frames)",
+          InvertedHint(file.convention)));
+    }
+  }
+  for (PoseFileProblem& problem : added) {
+    ++(problem.is_error() ? report.errors : report.warnings);
+    report.problems.push_back(std::move(problem));
+  }
+  std::stable_sort(
+      report.problems.begin(), report.problems.end(),
+      [](const PoseFileProblem& a, const PoseFileProblem& b) { return a.line < b.line; });
+  report.usable = report.errors == 0 && report.predicted > 0;
+  return report;
+}
+
+std::string FormatValidationText(const ValidationReport& report) {
+  std::string out;
+  for (const PoseFileProblem& problem : report.problems) {
+    out += report.file;
+    if (problem.line > 0) out += ":" + std::to_string(problem.line);
+    out += ": " + SeverityName(problem) + ": " + problem.message + " [" + problem.code + "]\n";
+    if (!problem.text.empty()) out += "  | " + problem.text + "\n";
+    if (!problem.hint.empty()) out += "  hint: " + problem.hint + "\n";
+  }
+  if (report.problems_dropped > 0) {
+    out += report.file + ": " + std::to_string(report.problems_dropped) +
+           " more problem(s) not shown (raise --max-problems to see them)\n";
+  }
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer,
+                "%s: %zu lines: %zu pose lines (%zu with NaN/Inf), %zu comment or blank, "
+                "%zu quaternion(s) normalised%s\n",
+                report.file.c_str(), report.lines, report.pose_lines, report.non_finite,
+                report.comment_lines, report.normalised,
+                report.has_confidence ? ", confidence column" : "");
+  out += buffer;
+  const std::string split_name(SplitName(report.split));
+  std::snprintf(buffer, sizeof buffer,
+                "split %s: %zu frames expected, %zu predicted, %zu not predicted (count as "
+                "failures); %zu ignored (outside the split), %zu unknown\n",
+                split_name.c_str(), report.expected, report.predicted, report.missing,
+                report.ignored, report.unknown);
+  out += buffer;
+  if (!report.coverage.empty()) {
+    std::snprintf(buffer, sizeof buffer, "  %-10s %9s %10s %11s %8s\n", "sequence", "expected",
+                  "predicted", "non-finite", "missing");
+    out += buffer;
+    for (const SequenceCoverage& row : report.coverage) {
+      std::snprintf(buffer, sizeof buffer, "  %-10s %9zu %10zu %11zu %8zu\n",
+                    row.sequence.ToString().c_str(), row.expected, row.predicted, row.non_finite,
+                    row.missing);
+      out += buffer;
+    }
+  }
+  if (report.inversion && report.inversion->frames > 0) {
+    out += "inverted-poses check: median translation error " +
+           Metres(report.inversion->median_dt_m_as_given) + " as read, " +
+           Metres(report.inversion->median_dt_m_inverted) + " inverted (" +
+           std::to_string(report.inversion->frames) + " frames with ground truth)\n";
+  }
+  out += report.file + ": " + (report.usable ? "usable" : "NOT usable") + " (" +
+         std::to_string(report.errors) + " error(s), " + std::to_string(report.warnings) +
+         " warning(s))\n";
+  return out;
+}
+
+nlohmann::json ValidationReportToJson(const ValidationReport& report) {
+  using nlohmann::json;
+  json problems = json::array();
+  for (const PoseFileProblem& p : report.problems) {
+    problems.push_back({{"severity", SeverityName(p)},
+                        {"code", p.code},
+                        {"line", p.line},
+                        {"other_line", p.other_line},
+                        {"text", p.text},
+                        {"message", p.message},
+                        {"hint", p.hint}});
+  }
+  const auto examples = [](const std::vector<FrameExample>& list) {
+    json out = json::array();
+    for (const FrameExample& e : list)
+      out.push_back({{"frame", e.frame.ToString()}, {"line", e.line}});
+    return out;
+  };
+  json coverage = json::array();
+  for (const SequenceCoverage& row : report.coverage) {
+    coverage.push_back({{"sequence", row.sequence.ToString()},
+                        {"expected", row.expected},
+                        {"predicted", row.predicted},
+                        {"non_finite", row.non_finite},
+                        {"missing", row.missing}});
+  }
+  json inversion = nullptr;
+  if (report.inversion) {
+    inversion = {{"frames", report.inversion->frames},
+                 {"median_dt_m_as_given", report.inversion->median_dt_m_as_given},
+                 {"median_dt_m_inverted", report.inversion->median_dt_m_inverted},
+                 {"looks_inverted", report.inversion->looks_inverted}};
+  }
+  return {{"schema", kValidationReportSchemaId},
+          {"file", report.file},
+          {"split", SplitName(report.split)},
+          {"convention", PoseConventionName(report.convention)},
+          {"usable", report.usable},
+          {"errors", report.errors},
+          {"warnings", report.warnings},
+          {"problems_dropped", report.problems_dropped},
+          {"has_confidence", report.has_confidence},
+          {"counts",
+           {{"lines", report.lines},
+            {"comment_lines", report.comment_lines},
+            {"pose_lines", report.pose_lines},
+            {"normalised", report.normalised},
+            {"non_finite", report.non_finite},
+            {"ignored", report.ignored},
+            {"unknown", report.unknown},
+            {"expected", report.expected},
+            {"predicted", report.predicted},
+            {"missing", report.missing}}},
+          {"problems", std::move(problems)},
+          {"ignored_examples", examples(report.ignored_examples)},
+          {"unknown_examples", examples(report.unknown_examples)},
+          {"coverage", std::move(coverage)},
+          {"inversion_check", std::move(inversion)}};
+}
+
+}  // namespace rio10
