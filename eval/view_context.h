@@ -19,8 +19,8 @@ struct ViewContextOptions {
 
 struct ViewContextResult {
   double volume_m3 = 0;
-  std::size_t points = 0;       // valid pixels + the camera centre
-  std::size_t hull_input = 0;   // points passed to Qhull after the prefilter
+  std::size_t points = 0;      // valid pixels + the camera centre
+  std::size_t hull_input = 0;  // points passed to Qhull after the prefilter
 };
 
 // `depth_mm` W x H (0 = none); `intrinsics` the sequence's, scaled to the depth map's width as
