@@ -11,9 +11,8 @@ rio10_folder(eval DEPS rio10_render rio10_metrics ${OpenCV_LIBS} nlohmann_json::
 target_sources(rio10_eval PRIVATE ${RIO10_BENCHMARK_CC})
 
 # report.html (eval/report_html.cc): the page script and style are bundled from npm packages
-# (web/src/*.entry.js -> <build>/web/<name>.js, .css and their CSP hashes) and embedded as
-# string constants. The outputs of every entry are listed here, so other folders can embed
-# theirs from RIO10_WEB_OUT_DIR after add_dependencies(<target> rio10_web_bundles).
+# (web/src/<name>.entry.js -> <build>/web/<name>.js, .css and their CSP hashes, one command for
+# all entries, target rio10_web_bundles) and embedded as string constants.
 find_program(RIO10_NPM npm)
 if(NOT RIO10_NPM)
   message(FATAL_ERROR "npm not found: the report page bundles npm packages (run scripts/setup.sh)")
@@ -39,20 +38,30 @@ add_custom_command(
   COMMENT "Bundling web/src/*.entry.js from npm packages (npm run build)"
   VERBATIM)
 add_custom_target(rio10_web_bundles DEPENDS ${rio10_web_outputs})
-set(rio10_report_assets_cc ${CMAKE_CURRENT_BINARY_DIR}/report_page_assets.cc)
-set(rio10_report_assets
-    ${RIO10_WEB_OUT_DIR}/report.js ${RIO10_WEB_OUT_DIR}/report.js.sha256
-    ${RIO10_WEB_OUT_DIR}/report.css ${RIO10_WEB_OUT_DIR}/report.css.sha256)
-add_custom_command(
-  OUTPUT ${rio10_report_assets_cc}
-  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${rio10_report_assets_cc} -DNAMESPACE=rio10::report_assets
-          "-DINPUTS=${RIO10_WEB_OUT_DIR}/report.js|${RIO10_WEB_OUT_DIR}/report.js.sha256|${RIO10_WEB_OUT_DIR}/report.css|${RIO10_WEB_OUT_DIR}/report.css.sha256"
-          "-DSYMBOLS=kScript|kScriptHash|kStyle|kStyleHash"
-          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
-  DEPENDS ${rio10_report_assets} ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
-  COMMENT "Embedding the report page bundle"
-  VERBATIM)
-target_sources(rio10_eval PRIVATE ${rio10_report_assets_cc})
+# rio10_embed_web_bundle(TARGET ENTRY NAMESPACE): compiles web/src/ENTRY.entry.js's bundle into
+# TARGET as NAMESPACE::kScript, kScriptHash, kStyle, kStyleHash (std::string_view chunks, with
+# kScriptChunkCount... see cmake/EmbedFile.cmake; the hashes are CSP sources 'sha256-...').
+# Usable from any folder added after this one (e.g. the leaderboard pages in server/).
+function(rio10_embed_web_bundle target entry namespace)
+  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/web/src/${entry}.entry.js)
+    message(FATAL_ERROR "rio10_embed_web_bundle: web/src/${entry}.entry.js does not exist")
+  endif()
+  set(dir ${RIO10_WEB_OUT_DIR})
+  set(cc ${CMAKE_CURRENT_BINARY_DIR}/${entry}_page_assets.cc)
+  add_custom_command(
+    OUTPUT ${cc}
+    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${cc} -DNAMESPACE=${namespace}
+            "-DINPUTS=${dir}/${entry}.js|${dir}/${entry}.js.sha256|${dir}/${entry}.css|${dir}/${entry}.css.sha256"
+            "-DSYMBOLS=kScript|kScriptHash|kStyle|kStyleHash"
+            -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
+    DEPENDS ${dir}/${entry}.js ${dir}/${entry}.js.sha256 ${dir}/${entry}.css
+            ${dir}/${entry}.css.sha256 ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
+    COMMENT "Embedding the ${entry} page bundle"
+    VERBATIM)
+  target_sources(${target} PRIVATE ${cc})
+  add_dependencies(${target} rio10_web_bundles)
+endfunction()
+rio10_embed_web_bundle(rio10_eval report rio10::report_assets)
 if(RIO10_BUILD_TESTS)
   # The report page in headless Chromium (Debian's, driven by playwright-core from web/).
   find_program(RIO10_NODE node)

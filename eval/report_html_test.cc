@@ -139,6 +139,28 @@ TEST(RenderReportHtml, InlinesTheChartBundleAndStyleWithoutExternalReferences) {
   EXPECT_THAT(page, Not(HasSubstr("<link")));
 }
 
+std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The embedded chunks (cmake/EmbedFile.cmake, several raw literals for the ~200 kB bundle)
+// join back into the esbuild output byte for byte.
+TEST(RenderReportHtml, InlinesTheBundleExactlyAsBuilt) {
+  const std::filesystem::path bundle = testing::BinaryDir() / "web" / "report.js";
+  const std::filesystem::path style = testing::BinaryDir() / "web" / "report.css";
+  ASSERT_TRUE(std::filesystem::exists(bundle)) << bundle << " (run through ctest)";
+  const std::string page = RenderReportHtml(Document("m"));
+  const std::string script = ReadFile(bundle);
+  EXPECT_GT(script.size(), 60'000u);  // more than one chunk
+  EXPECT_THAT(page, HasSubstr("<script>" + script + "</script>"));
+  EXPECT_THAT(page, HasSubstr("<style>" + ReadFile(style) + "</style>"));
+  EXPECT_THAT(
+      page, HasSubstr("script-src " + ReadFile(testing::BinaryDir() / "web" / "report.js.sha256")));
+}
+
 TEST(RenderReportHtml, ADocumentWithoutTitleOrObjectShapeStillGivesAPage) {
   EXPECT_THAT(RenderReportHtml(nlohmann::json::array()), HasSubstr("<title>rio10 report</title>"));
   EXPECT_THAT(RenderReportHtml({{"sections", nlohmann::json::array()}}),
@@ -150,10 +172,7 @@ TEST(WriteReportHtml, WritesThePageAndReportsAnUnwritablePath) {
   const nlohmann::json document = Document("m");
   const std::filesystem::path path = dir / "out" / "report.html";
   ASSERT_TRUE(WriteReportHtml(path, document)) << WriteReportHtml(path, document).message();
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  EXPECT_EQ(text.str(), RenderReportHtml(document));
+  EXPECT_EQ(ReadFile(path), RenderReportHtml(document));
 
   std::ofstream(dir / "a_file") << "x";
   const Status status = WriteReportHtml(dir / "a_file" / "report.html", document);
