@@ -5,6 +5,8 @@
 
 namespace rio10 {
 
+int RunSynth(int argc, char** argv);     // eval/verb_synth.cc
+int RunBaseline(int argc, char** argv);  // eval/verb_baseline.cc
 int RunRetrieval(int argc, char** argv); // eval/verb_retrieval.cc
 int RunObjects(int argc, char** argv);   // eval/verb_objects.cc
 
