@@ -215,7 +215,6 @@ export function chartConfig(spec) {
   const title = optionalString(spec, 'title');
   Object.assign(config.options, {
     animation: false,
-    responsiveAnimationDuration: 0,
     maintainAspectRatio: false,
   });
   Object.assign(config.options.plugins ?? (config.options.plugins = {}), {
