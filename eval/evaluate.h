@@ -28,6 +28,7 @@ struct EvaluateOptions {
   bool behind_camera_counts_as_failure = false;          // SPEC 4: off = official arithmetic
   int threads = 0;                                       // 0 = all cores
   bool quiet = true;                                     // no progress line
+  int curve_samples = 251;  // points of each cumulative curve (x = 0 .. max, inclusive)
 };
 
 struct FrameErrors {
@@ -44,10 +45,25 @@ struct EvaluationResult {
   std::string summary_text;         // the content of summary.txt
 };
 
+// Ground truth: the split's frames (per-frame pose.txt, or the records of
+// options.ground_truth_file whose sequence belongs to the split), in benchmark order.
+// Predictions must be usable (PoseFile::usable()); records of frames outside the split are
+// ignored and counted, non-finite ones count as not predicted. Errors (each naming the file):
+// ground truth unreadable, no prediction matching the split, a predicted frame whose depth map
+// is missing, unreadable or has no valid pixel (never scored), a depth store of another split or
+// lacking the frame. Depth maps are read only for predicted frames.
 Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& predictions,
                                     const EvaluateOptions& options);
 
-// Writes DIR/errors.txt, DIR/summary.json, DIR/summary.txt and DIR/report.html atomically.
+// errors.txt contents: `frame_id dt dr dcre` per predicted frame, ground-truth order, numbers
+// in shortest round-trip form.
+std::string FormatErrorsFile(const std::vector<FrameErrors>& errors);
+// Reads an errors file (ours or the official evaluator's): `frame_id dt dr dcre` per line,
+// '#' comments; errors name the line. A frame twice is an error.
+Expected<std::vector<FrameErrors>> ReadErrorsFile(const std::filesystem::path& path);
+
+// Writes DIR/errors.txt, DIR/summary.json, DIR/summary.txt and DIR/report.html atomically
+// (creating DIR).
 Status WriteEvaluationOutputs(const EvaluationResult& result, const std::filesystem::path& out_dir);
 
 }  // namespace rio10

@@ -29,6 +29,9 @@ constexpr auto kVerbs = std::to_array<Verb>({
     {"baseline", "baseline re-localizers (image retrieval, ORB + PnP) writing a pose file", rio10::RunBaseline},
     {"retrieval", "scene retrieval top-1/3/5 of 3DSSG scene graphs (3D-3D or 2D-3D)", rio10::RunRetrieval},
     {"objects", "object instance re-localization recall, symmetry- and look-alike-aware", rio10::RunObjects},
+    {"eval", "score camera re-localization predictions: DCRE, recall, filters, report", rio10::RunEval},
+    {"filters", "challenge filters of stats.txt: frame counts, per-filter e_f(0.15)", rio10::RunFilters},
+    {"pack-depth", "pack a split's depth maps into a checksummed zstd store for eval", rio10::RunPackDepth},
 });
 
 void PrintUsage(std::FILE* out) {

@@ -9,5 +9,8 @@ int RunSynth(int argc, char** argv);     // eval/verb_synth.cc
 int RunBaseline(int argc, char** argv);  // eval/verb_baseline.cc
 int RunRetrieval(int argc, char** argv); // eval/verb_retrieval.cc
 int RunObjects(int argc, char** argv);   // eval/verb_objects.cc
+int RunEval(int argc, char** argv);      // eval/verb_eval.cc
+int RunFilters(int argc, char** argv);   // eval/verb_filters.cc
+int RunPackDepth(int argc, char** argv); // eval/verb_pack_depth.cc
 
 }  // namespace rio10

@@ -191,6 +191,11 @@ Intrinsics IntrinsicsForDepth(const Intrinsics& intrinsics, int width_px, int he
 }
 
 Eigen::Isometry3d CamHatFromCam(const Pose& world_from_cam, const Pose& world_from_cam_hat) {
+  // The same pose: exactly the identity (R^T R would be off by rounding).
+  if (world_from_cam.rotation.coeffs() == world_from_cam_hat.rotation.coeffs() &&
+      world_from_cam.translation == world_from_cam_hat.translation) {
+    return Eigen::Isometry3d::Identity();
+  }
   const Eigen::Matrix3d world_from_cam_hat_rot =
       world_from_cam_hat.rotation.normalized().toRotationMatrix();
   Eigen::Isometry3d cam_hat_from_cam = Eigen::Isometry3d::Identity();
@@ -225,6 +230,11 @@ DisplacementSum SumClampedPixelDisplacement(DepthView depth_mm, const Intrinsics
 
   DisplacementSum result;
   result.diagonal_px = diagonal_px;
+  if (r.isIdentity(0.0) && t.isZero(0.0)) {
+    // X' = X: every displacement is exactly 0 (the general arithmetic leaves ~1e-13 px).
+    for (const std::uint16_t d : depth_mm.pixels) result.valid_pixels += d != 0;
+    return result;
+  }
   double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   for (int row = 0; row < depth_mm.height; ++row) {
     const double ry = (row - cy) / fy;

@@ -78,7 +78,11 @@ TEST(Dcre, IdentityPredictionIsZero) {
   const Pose truth = RandomPose(rng, 3.0, 2.0, Pose{});
   const auto dcre = Dcre(depth, OfficialLikeIntrinsics(), truth, truth);
   ASSERT_TRUE(dcre.ok()) << dcre.message();
-  EXPECT_NEAR(*dcre, 0.0, 1e-12);
+  EXPECT_EQ(*dcre, 0.0);  // exactly
+  // A pose equal up to rounding: zero up to rounding.
+  Pose almost = truth;
+  almost.rotation.coeffs() *= 1.0 + 1e-16;
+  EXPECT_NEAR(*Dcre(depth, OfficialLikeIntrinsics(), truth, almost), 0.0, 1e-12);
 }
 
 TEST(Dcre, TranslationAlongXOnFrontoParallelPlane) {
