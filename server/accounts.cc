@@ -50,8 +50,8 @@ Error NoSuchUser(std::string_view name) {
 Expected<std::string> IssueToken(sqlite::Database& db, std::int64_t user_id, std::int64_t now_s) {
   std::string token = "rio10_";
   token.append(RandomHexToken(32));
-  Query insert(db.Prepare(
-      "INSERT INTO api_tokens (user_id, token_sha256, created_at) VALUES (?1, ?2, ?3)"));
+  Query insert(
+      db.Prepare("INSERT INTO api_tokens (user_id, token_sha256, created_at) VALUES (?1, ?2, ?3)"));
   insert.Bind(1, user_id).Bind(2, Sha256Hex(token)).Bind(3, now_s);
   Status inserted = insert.Run();
   if (!inserted.ok()) return inserted.error();
@@ -188,10 +188,10 @@ Status SetPassword(sqlite::Database& db, std::string_view name, std::string_view
 
 Expected<std::optional<User>> AuthenticateToken(sqlite::Database& db, std::string_view token) {
   if (token.size() != 70 || token.substr(0, 6) != "rio10_") return std::optional<User>();
-  Query query(db.Prepare(
-      "SELECT u.id, u.name, u.disabled, u.password_hash IS NOT NULL, u.created_at "
-      "FROM api_tokens t JOIN users u ON u.id = t.user_id "
-      "WHERE t.token_sha256 = ?1 AND t.revoked_at IS NULL AND u.disabled = 0"));
+  Query query(
+      db.Prepare("SELECT u.id, u.name, u.disabled, u.password_hash IS NOT NULL, u.created_at "
+                 "FROM api_tokens t JOIN users u ON u.id = t.user_id "
+                 "WHERE t.token_sha256 = ?1 AND t.revoked_at IS NULL AND u.disabled = 0"));
   query.Bind(1, Sha256Hex(token));
   Expected<bool> row = query.Step();
   if (!row.ok()) return row.error();
@@ -205,8 +205,9 @@ Expected<std::optional<User>> VerifyPassword(sqlite::Database& db, std::string_v
   std::optional<User> found;
   std::string hash;
   {
-    Query query(db.Prepare("SELECT id, name, disabled, password_hash IS NOT NULL, created_at, "
-                           "password_hash FROM users WHERE name = ?1"));
+    Query query(
+        db.Prepare("SELECT id, name, disabled, password_hash IS NOT NULL, created_at, "
+                   "password_hash FROM users WHERE name = ?1"));
     query.Bind(1, name);
     Expected<bool> row = query.Step();
     if (!row.ok()) return row.error();
@@ -229,8 +230,7 @@ Expected<std::optional<User>> VerifyPassword(sqlite::Database& db, std::string_v
     (void)ignored;
     return std::optional<User>();
   }
-  const bool match =
-      crypto_pwhash_str_verify(hash.c_str(), password.data(), password.size()) == 0;
+  const bool match = crypto_pwhash_str_verify(hash.c_str(), password.data(), password.size()) == 0;
   if (!match || found->disabled) return std::optional<User>();
   return found;
 }
@@ -242,9 +242,9 @@ Expected<Session> CreateSession(sqlite::Database& db, const User& user, std::int
   session.cookie_value = RandomHexToken(32);
   session.csrf_token = RandomHexToken(32);
   session.expires_at = now_s + lifetime_s;
-  Query insert(db.Prepare(
-      "INSERT INTO sessions (id_sha256, user_id, csrf_token, created_at, expires_at) "
-      "VALUES (?1, ?2, ?3, ?4, ?5)"));
+  Query insert(
+      db.Prepare("INSERT INTO sessions (id_sha256, user_id, csrf_token, created_at, expires_at) "
+                 "VALUES (?1, ?2, ?3, ?4, ?5)"));
   insert.Bind(1, Sha256Hex(session.cookie_value))
       .Bind(2, user.id)
       .Bind(3, session.csrf_token)
@@ -255,14 +255,13 @@ Expected<Session> CreateSession(sqlite::Database& db, const User& user, std::int
   return session;
 }
 
-Expected<std::optional<Session>> LookupSession(sqlite::Database& db,
-                                               std::string_view cookie_value,
+Expected<std::optional<Session>> LookupSession(sqlite::Database& db, std::string_view cookie_value,
                                                std::int64_t now_s) {
   if (cookie_value.size() != 64) return std::optional<Session>();
-  Query query(db.Prepare(
-      "SELECT u.id, u.name, u.disabled, u.password_hash IS NOT NULL, u.created_at, "
-      "s.csrf_token, s.expires_at FROM sessions s JOIN users u ON u.id = s.user_id "
-      "WHERE s.id_sha256 = ?1 AND s.expires_at > ?2 AND u.disabled = 0"));
+  Query query(
+      db.Prepare("SELECT u.id, u.name, u.disabled, u.password_hash IS NOT NULL, u.created_at, "
+                 "s.csrf_token, s.expires_at FROM sessions s JOIN users u ON u.id = s.user_id "
+                 "WHERE s.id_sha256 = ?1 AND s.expires_at > ?2 AND u.disabled = 0"));
   query.Bind(1, Sha256Hex(cookie_value)).Bind(2, now_s);
   Expected<bool> row = query.Step();
   if (!row.ok()) return row.error();

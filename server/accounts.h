@@ -58,8 +58,8 @@ struct Session {
 
 Expected<Session> CreateSession(sqlite::Database& db, const User& user, std::int64_t now_s,
                                 std::int64_t lifetime_s);
-Expected<std::optional<Session>> LookupSession(sqlite::Database& db,
-                                               std::string_view cookie_value, std::int64_t now_s);
+Expected<std::optional<Session>> LookupSession(sqlite::Database& db, std::string_view cookie_value,
+                                               std::int64_t now_s);
 Status DeleteSession(sqlite::Database& db, std::string_view cookie_value);
 
 // Constant-time comparison of two secrets.

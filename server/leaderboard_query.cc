@@ -102,9 +102,9 @@ Expected<std::vector<SubmissionRow>> ListUserSubmissions(sqlite::Database& db,
 
 Expected<std::optional<std::string>> LoadErrorsText(sqlite::Database& db, std::int64_t id) {
   // The split check is repeated here so no caller can reach test errors even by mistake.
-  Query q(db.Prepare(
-      "SELECT r.errors_text FROM results r JOIN submissions s ON s.id = r.submission_id "
-      "WHERE r.submission_id = ?1 AND s.split = 'val' AND s.deleted_at IS NULL"));
+  Query q(
+      db.Prepare("SELECT r.errors_text FROM results r JOIN submissions s ON s.id = r.submission_id "
+                 "WHERE r.submission_id = ?1 AND s.split = 'val' AND s.deleted_at IS NULL"));
   q.Bind(1, id);
   Expected<bool> row = q.Step();
   if (!row.ok()) return row.error();
@@ -233,13 +233,12 @@ Expected<nlohmann::json> BuildLeaderboard(sqlite::Database& db, std::string_view
       {"split", split}, {"sort", sort.key}, {"metrics", metrics}, {"entries", entries}};
 }
 
-Status UpdateSubmissionMetadata(sqlite::Database& db, std::int64_t id,
-                                const MetadataPatch& patch) {
-  Query q(db.Prepare(
-      "UPDATE submissions SET method = COALESCE(?2, method), "
-      "description = COALESCE(?3, description), paper_url = COALESCE(?4, paper_url), "
-      "code_url = COALESCE(?5, code_url), public = COALESCE(?6, public) "
-      "WHERE id = ?1 AND deleted_at IS NULL"));
+Status UpdateSubmissionMetadata(sqlite::Database& db, std::int64_t id, const MetadataPatch& patch) {
+  Query q(
+      db.Prepare("UPDATE submissions SET method = COALESCE(?2, method), "
+                 "description = COALESCE(?3, description), paper_url = COALESCE(?4, paper_url), "
+                 "code_url = COALESCE(?5, code_url), public = COALESCE(?6, public) "
+                 "WHERE id = ?1 AND deleted_at IS NULL"));
   q.Bind(1, id)
       .Bind(2, patch.method)
       .Bind(3, patch.description)

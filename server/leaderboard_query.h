@@ -38,7 +38,7 @@ struct SubmissionRow {
   std::string validation_json;
   std::optional<std::string> summary_json;  // when finished
   std::optional<std::string> summary_text;
-  bool has_errors = false;                  // per-frame errors stored (val only)
+  bool has_errors = false;  // per-frame errors stored (val only)
 };
 
 // nullopt when no such submission or it was deleted.
@@ -53,8 +53,8 @@ Expected<std::optional<std::string>> LoadErrorsText(sqlite::Database& db, std::i
 nlohmann::json SubmissionToJson(const SubmissionRow& row, bool detail);
 
 struct LeaderboardMetric {
-  std::string_view key;     // key in summary.json "metrics"
-  std::string_view label;   // column header
+  std::string_view key;    // key in summary.json "metrics"
+  std::string_view label;  // column header
   bool higher_is_better;
 };
 // e_a_0.05m_5deg (the default sort), e_f_0.05, e_f_0.15, median_dt_m, median_dr_deg, na,

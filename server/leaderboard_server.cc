@@ -1,6 +1,5 @@
 #include "server/leaderboard_server.h"
 
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -296,10 +295,9 @@ struct LeaderboardServer::Impl {
     return req.method == "POST" && req.path == "/api/v1/submissions";
   }
 
-  httplib::Server::HandlerResponse PreRouting(const httplib::Request& req,
-                                              httplib::Response& res) {
-    const bool body_method = req.method == "POST" || req.method == "PUT" ||
-                             req.method == "PATCH" || req.method == "DELETE";
+  httplib::Server::HandlerResponse PreRouting(const httplib::Request& req, httplib::Response& res) {
+    const bool body_method = req.method == "POST" || req.method == "PUT" || req.method == "PATCH" ||
+                             req.method == "DELETE";
     if (!body_method) return httplib::Server::HandlerResponse::Unhandled;
     const bool upload = IsUploadRoute(req);
     const std::size_t cap = upload ? options.max_upload_bytes : options.max_small_body_bytes;
@@ -311,8 +309,8 @@ struct LeaderboardServer::Impl {
         SendError(res, 400, "bad_content_length", "Content-Length is not a number");
       } else if (static_cast<std::uint64_t>(*bytes) > cap) {
         SendError(res, 413, "payload_too_large",
-                  "the request body has " + length + " bytes; the limit is " +
-                      std::to_string(cap) + (upload ? " (gzip the file: it is accepted)" : ""));
+                  "the request body has " + length + " bytes; the limit is " + std::to_string(cap) +
+                      (upload ? " (gzip the file: it is accepted)" : ""));
       } else {
         return httplib::Server::HandlerResponse::Unhandled;
       }
@@ -322,9 +320,10 @@ struct LeaderboardServer::Impl {
       if (upload) return httplib::Server::HandlerResponse::Unhandled;
       SendError(res, 411, "length_required",
                 "send a Content-Length header (chunked bodies are accepted only for uploads)");
+    } else if (req.method == "DELETE") {
+      return httplib::Server::HandlerResponse::Unhandled;  // no body expected (RFC 9110)
     } else {
-      SendError(res, 411, "length_required",
-                "send a Content-Length header (0 for an empty body)");
+      SendError(res, 411, "length_required", "send a Content-Length header (0 for an empty body)");
     }
     res.set_header("Connection", "close");  // the unread body must not be parsed as a request
     return httplib::Server::HandlerResponse::Handled;
@@ -452,11 +451,10 @@ struct LeaderboardServer::Impl {
     ValidationOptions validation_options;
     validation_options.benchmark = &dataset->benchmark();
     // The hint compares against ground truth: only the public val poses, never test.
-    const ValidationReport report =
-        ValidatePoseFile(parsed, which, which == Split::kTest ? test_frames : val_frames,
-                         which == Split::kVal && !val_ground_truth.empty() ? &val_ground_truth
-                                                                           : nullptr,
-                         validation_options);
+    const ValidationReport report = ValidatePoseFile(
+        parsed, which, which == Split::kTest ? test_frames : val_frames,
+        which == Split::kVal && !val_ground_truth.empty() ? &val_ground_truth : nullptr,
+        validation_options);
     upload_validate_us_total.fetch_add(std::chrono::duration_cast<std::chrono::microseconds>(
                                            std::chrono::steady_clock::now() - started)
                                            .count());
@@ -533,11 +531,11 @@ struct LeaderboardServer::Impl {
       return std::nullopt;
     }
     *is_owner = row->has_value() && caller->has_value() && (*caller)->user.id == (*row)->user_id;
-    if (!row->has_value() ||
-        (!*is_owner && !((*row)->is_public && (*row)->status == "finished"))) {
-      SendError(res, 404, "not_found", "no submission " + std::string(req.matches[1]) +
-                                           " that you may see (private submissions are visible "
-                                           "to their owner only)");
+    if (!row->has_value() || (!*is_owner && !((*row)->is_public && (*row)->status == "finished"))) {
+      SendError(res, 404, "not_found",
+                "no submission " + std::string(req.matches[1]) +
+                    " that you may see (private submissions are visible "
+                    "to their owner only)");
       return std::nullopt;
     }
     return std::move(**row);
@@ -568,7 +566,8 @@ struct LeaderboardServer::Impl {
       SendError(res, 403, "test_errors_hidden",
                 "per-frame errors of test submissions are never published (the test ground "
                 "truth stays hidden); the summary, per-scene and per-filter results are in "
-                "GET /api/v1/submissions/" + std::to_string(row->id));
+                "GET /api/v1/submissions/" +
+                    std::to_string(row->id));
       return;
     }
     if (row->status != "finished") {
@@ -611,7 +610,8 @@ struct LeaderboardServer::Impl {
       for (const LeaderboardMetric& metric : LeaderboardMetrics()) {
         known.append(known.empty() ? "" : ", ").append(metric.key);
       }
-      SendError(res, 400, "bad_sort", "unknown sort metric '" + sort_key + "'; use one of " + known);
+      SendError(res, 400, "bad_sort",
+                "unknown sort metric '" + sort_key + "'; use one of " + known);
       return;
     }
     const std::string key = split + "|" + sort_key;
@@ -763,8 +763,7 @@ struct LeaderboardServer::Impl {
       return;
     }
     if (caller->has_value()) {
-      SendJson(res, 200,
-               {{"user", (*caller)->user.name}, {"csrf_token", (*caller)->csrf_token}});
+      SendJson(res, 200, {{"user", (*caller)->user.name}, {"csrf_token", (*caller)->csrf_token}});
       return;
     }
     // Anonymous: a pre-login CSRF token (double submit: cookie + form field).
@@ -810,8 +809,8 @@ struct LeaderboardServer::Impl {
     const std::int64_t now = NowSeconds();
     const std::string name_key = "name:" + name;
     const std::string addr_key = "addr:" + req.remote_addr;
-    const std::int64_t wait =
-        std::max(login_limiter->BlockedFor(name_key, now), login_limiter->BlockedFor(addr_key, now));
+    const std::int64_t wait = std::max(login_limiter->BlockedFor(name_key, now),
+                                       login_limiter->BlockedFor(addr_key, now));
     if (wait > 0) {
       res.set_header("Retry-After", std::to_string(wait));
       SendError(res, 429, "too_many_login_attempts",
@@ -870,8 +869,7 @@ struct LeaderboardServer::Impl {
         << "rio10_uploads_total{outcome=\"rejected\"} " << uploads_rejected.load() << "\n"
         << "# HELP rio10_upload_validate_seconds_total Time spent decoding and validating "
            "uploads.\n# TYPE rio10_upload_validate_seconds_total counter\n"
-        << "rio10_upload_validate_seconds_total " << upload_validate_us_total.load() / 1e6
-        << "\n";
+        << "rio10_upload_validate_seconds_total " << upload_validate_us_total.load() / 1e6 << "\n";
     if (std::optional<DbPool::Lease> db = Db(res)) {
       Expected<std::vector<std::pair<std::string, std::int64_t>>> counts =
           CountSubmissionsByStatus(**db);
@@ -931,24 +929,25 @@ struct LeaderboardServer::Impl {
   }
 
   void Routes() {
-    http.set_pre_routing_handler(
-        [this](const httplib::Request& req, httplib::Response& res) { return PreRouting(req, res); });
+    http.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+      return PreRouting(req, res);
+    });
     http.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
       res.set_header("X-Content-Type-Options", "nosniff");
       res.set_header("Referrer-Policy", "no-referrer");
     });
-    http.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req,
-                                                                   httplib::Response& res) {
-      if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-      if (res.status == 404) {
-        SendError(res, 404, "not_found", "no route " + req.method + " " + req.path);
-      } else if (res.status == 413) {
-        SendError(res, 413, "payload_too_large", "the request body is too large");
-      } else {
-        SendError(res, res.status, "http_error", "HTTP " + std::to_string(res.status));
-      }
-      return httplib::Server::HandlerResponse::Handled;
-    }));
+    http.set_error_handler(httplib::Server::HandlerWithResponse(
+        [](const httplib::Request& req, httplib::Response& res) {
+          if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+          if (res.status == 404) {
+            SendError(res, 404, "not_found", "no route " + req.method + " " + req.path);
+          } else if (res.status == 413) {
+            SendError(res, 413, "payload_too_large", "the request body is too large");
+          } else {
+            SendError(res, res.status, "http_error", "HTTP " + std::to_string(res.status));
+          }
+          return httplib::Server::HandlerResponse::Handled;
+        }));
     http.set_exception_handler(
         [this](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
           std::string what = "unknown";
@@ -958,7 +957,8 @@ struct LeaderboardServer::Impl {
             what = e.what();
           } catch (...) {
           }
-          if (!options.quiet) std::fprintf(stderr, "%s %s: %s\n", req.method.c_str(), req.path.c_str(), what.c_str());
+          if (!options.quiet)
+            std::fprintf(stderr, "%s %s: %s\n", req.method.c_str(), req.path.c_str(), what.c_str());
           SendError(res, 500, "internal_error", "the server failed on this request");
         });
     http.set_logger([this](const httplib::Request& req, const httplib::Response& res) {
@@ -966,27 +966,28 @@ struct LeaderboardServer::Impl {
       ++requests[{req.method, res.status}];
     });
 
-    http.Post("/api/v1/submissions", [this](const httplib::Request& req, httplib::Response& res,
-                                            const httplib::ContentReader& reader) {
-      PostSubmission(req, res, reader);
-    });
+    http.Post("/api/v1/submissions",
+              [this](const httplib::Request& req, httplib::Response& res,
+                     const httplib::ContentReader& reader) { PostSubmission(req, res, reader); });
     http.Get("/api/v1/submissions",
              [this](const httplib::Request& req, httplib::Response& res) { ListMine(req, res); });
-    http.Get(R"(/api/v1/submissions/([^/]+))",
-             [this](const httplib::Request& req, httplib::Response& res) { GetSubmission(req, res); });
+    http.Get(
+        R"(/api/v1/submissions/([^/]+))",
+        [this](const httplib::Request& req, httplib::Response& res) { GetSubmission(req, res); });
     http.Get(R"(/api/v1/submissions/([^/]+)/errors)",
              [this](const httplib::Request& req, httplib::Response& res) { GetErrors(req, res); });
-    http.Patch(R"(/api/v1/submissions/([^/]+))", [this](const httplib::Request& req,
-                                                        httplib::Response& res) {
-      PatchSubmission(req, res);
-    });
-    http.Delete(R"(/api/v1/submissions/([^/]+))",
-                [this](const httplib::Request& req, httplib::Response& res) { DeleteOwn(req, res); });
+    http.Patch(
+        R"(/api/v1/submissions/([^/]+))",
+        [this](const httplib::Request& req, httplib::Response& res) { PatchSubmission(req, res); });
+    http.Delete(
+        R"(/api/v1/submissions/([^/]+))",
+        [this](const httplib::Request& req, httplib::Response& res) { DeleteOwn(req, res); });
     http.Get("/api/v1/leaderboard", [this](const httplib::Request& req, httplib::Response& res) {
       GetLeaderboard(req, res);
     });
-    http.Get("/api/v1/session",
-             [this](const httplib::Request& req, httplib::Response& res) { SessionInfo(req, res); });
+    http.Get("/api/v1/session", [this](const httplib::Request& req, httplib::Response& res) {
+      SessionInfo(req, res);
+    });
     http.Post("/api/v1/login",
               [this](const httplib::Request& req, httplib::Response& res) { Login(req, res); });
     http.Post("/api/v1/logout",
@@ -1002,13 +1003,13 @@ struct LeaderboardServer::Impl {
       SendJson(res, 200, {{"status", "ok"}, {"schema_version", *version}});
     });
     http.Get("/metrics", [this](const httplib::Request&, httplib::Response& res) { Metrics(res); });
-    http.Get("/", [this](const httplib::Request&, httplib::Response& res) { Page("leaderboard", res); });
+    http.Get("/",
+             [this](const httplib::Request&, httplib::Response& res) { Page("leaderboard", res); });
     http.Get(R"(/method/(\d+))",
              [this](const httplib::Request&, httplib::Response& res) { Page("method", res); });
     for (const char* page : {"upload", "mine", "login"}) {
-      http.Get(std::string("/") + page, [this, page](const httplib::Request&, httplib::Response& res) {
-        Page(page, res);
-      });
+      http.Get(std::string("/") + page,
+               [this, page](const httplib::Request&, httplib::Response& res) { Page(page, res); });
     }
     http.Get(R"(/static/([a-z][a-z0-9_-]{0,40})\.(js|css))",
              [this](const httplib::Request& req, httplib::Response& res) { Static(req, res); });

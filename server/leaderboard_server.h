@@ -24,22 +24,22 @@ struct ServerOptions {
   std::filesystem::path store_dir;
   std::optional<std::filesystem::path> web_dir;  // web/ (pages/ and dist/); none: no pages
   std::string host = "127.0.0.1";
-  int port = 8010;                      // 0: an ephemeral port (see LeaderboardServer::port)
-  int http_threads = 16;                // httplib task queue size
-  int scoring_workers = 1;              // in-process scoring threads (0: only external workers)
-  std::size_t max_upload_bytes = 64u << 20;        // request body, compressed or not
-  std::size_t max_decompressed_bytes = 256u << 20; // after gunzip
-  std::size_t max_small_body_bytes = 64u << 10;    // JSON and form bodies of other routes
+  int port = 8010;          // 0: an ephemeral port (see LeaderboardServer::port)
+  int http_threads = 16;    // httplib task queue size
+  int scoring_workers = 1;  // in-process scoring threads (0: only external workers)
+  std::size_t max_upload_bytes = 64u << 20;         // request body, compressed or not
+  std::size_t max_decompressed_bytes = 256u << 20;  // after gunzip
+  std::size_t max_small_body_bytes = 64u << 10;     // JSON and form bodies of other routes
   SubmissionLimits limits;
   QueueOptions queue;
   int read_timeout_s = 30;
   int write_timeout_s = 30;
   int keep_alive_max_count = 100;
-  int login_failures_per_window = 5;    // per account name and per remote address
+  int login_failures_per_window = 5;  // per account name and per remote address
   int login_window_s = 900;
   std::int64_t session_lifetime_s = 7 * 24 * 3600;
-  bool secure_cookies = false;          // add `Secure` (behind HTTPS)
-  int debug_score_delay_ms = 0;         // tests: slow scoring down
+  bool secure_cookies = false;   // add `Secure` (behind HTTPS)
+  int debug_score_delay_ms = 0;  // tests: slow scoring down
   bool quiet = false;
 };
 

@@ -127,7 +127,8 @@ struct WorkerPool::Impl {
     std::thread heartbeat([&] {
       Expected<sqlite::Database> beat_db = OpenLeaderboardDatabase(options.db_path);
       if (!beat_db.ok()) return;
-      const auto period = std::chrono::seconds(std::max<std::int64_t>(1, options.queue.lease_s / 3));
+      const auto period =
+          std::chrono::seconds(std::max<std::int64_t>(1, options.queue.lease_s / 3));
       std::unique_lock<std::mutex> lock(beat_mutex);
       while (!beat_wake.wait_for(lock, period, [&] { return done; })) {
         (void)RenewLease(*beat_db, job.submission_id, owner, NowSeconds(), options.queue);
@@ -148,7 +149,8 @@ struct WorkerPool::Impl {
     }
     beat_wake.notify_all();
     heartbeat.join();
-    if (!contents.ok()) Log("submission " + std::to_string(job.submission_id) + ": " + contents.message());
+    if (!contents.ok())
+      Log("submission " + std::to_string(job.submission_id) + ": " + contents.message());
     const std::int64_t now = NowSeconds();
     if (result.ok()) {
       Expected<RecordOutcome> recorded = RecordResult(db, job.submission_id, owner, *result, now);

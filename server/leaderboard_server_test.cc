@@ -1,0 +1,434 @@
+// The HTTP API over a real socket on 127.0.0.1 (ephemeral port), with a stand-in Scorer (the
+// real one is exercised by server/end_to_end_test.cc): uploads, statuses, leaderboard, every
+// 4xx path with its JSON error, auth, sessions and CSRF, the daily quota, body limits.
+#include "server/leaderboard_server.h"
+
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+
+#include "server/accounts.h"
+#include "server/test_world.h"
+#include "submissions/leaderboard_db.h"
+#include "tests/testing/temp_dir.h"
+
+// After Eigen: <resolv.h> (from httplib) defines `_res`.
+#include <httplib.h>
+
+namespace rio10 {
+namespace {
+
+using Json = nlohmann::json;
+
+// Scores a file by its first line `# score X`: e_a = X, median_dt_m = 1 - X.
+Expected<JobResult> FakeScorer(const ClaimedJob& job, const std::string& contents) {
+  double score = 0;
+  if (std::sscanf(contents.c_str(), "# score %lf", &score) != 1) {
+    return Error{"fake scorer: no '# score' line in " + job.file_name};
+  }
+  Json summary = {{"metrics",
+                   {{"e_a_0.05m_5deg", score},
+                    {"median_dt_m", 1 - score},
+                    {"median_dr_deg", 2.0},
+                    {"e_f_0.05", score},
+                    {"e_f_0.15", score},
+                    {"na", 0.0},
+                    {"outlier_a_0.5m_25deg", 0.0},
+                    {"outlier_f_0.5", 0.0}}},
+                  {"per_scene", Json::array({{{"scene", 1}, {"e_a_0.05m_5deg", score}}})},
+                  {"filters", Json::object()}};
+  JobResult result;
+  result.summary_json = summary.dump();
+  result.summary_text = "fake table\n";
+  if (job.split == "val") result.errors_text = "seq01_02/frame-000000 0.01 0.5 0.02\n";
+  return result;
+}
+
+std::string Gzip(std::string_view text) {
+  z_stream stream{};
+  deflateInit2(&stream, 9, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY);
+  std::string out(deflateBound(&stream, text.size()) + 64, '\0');
+  stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
+  stream.avail_in = static_cast<uInt>(text.size());
+  stream.next_out = reinterpret_cast<Bytef*>(out.data());
+  stream.avail_out = static_cast<uInt>(out.size());
+  deflate(&stream, Z_FINISH);
+  out.resize(stream.total_out);
+  deflateEnd(&stream);
+  return out;
+}
+
+// Sends raw bytes and returns the whole answer (for framings httplib's client will not make).
+std::string RawRequest(int port, const std::string& bytes) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
+    close(fd);
+    return "";
+  }
+  timeval timeout{5, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof(timeout));
+  (void)send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL);
+  std::string answer;
+  char buffer[4096];
+  while (true) {
+    const ssize_t n = recv(fd, buffer, sizeof(buffer), 0);
+    if (n <= 0) break;
+    answer.append(buffer, static_cast<std::size_t>(n));
+    if (answer.find("\r\n\r\n") != std::string::npos) {
+      // Stop once the declared body is in (the server may keep the connection open).
+      const std::size_t head_end = answer.find("\r\n\r\n") + 4;
+      const std::size_t at = answer.find("Content-Length: ");
+      if (at != std::string::npos && at < head_end) {
+        const std::size_t length = std::stoul(answer.substr(at + 16));
+        if (answer.size() >= head_end + length) break;
+      }
+    }
+  }
+  close(fd);
+  return answer;
+}
+
+class ServerTest : public ::testing::Test {
+ protected:
+  void StartServer(int scoring_workers, SubmissionLimits limits = {3, 10}) {
+    world_ = testing::WriteTestWorld(dir_.path());
+    ServerOptions options;
+    options.data_root = world_.data;
+    options.hidden_gt_dir = world_.hidden;
+    options.db_path = dir_ / "lb.sqlite";
+    options.store_dir = dir_ / "store";
+    options.port = 0;
+    options.http_threads = 8;
+    options.scoring_workers = scoring_workers;
+    options.limits = limits;
+    options.max_upload_bytes = 200'000;
+    options.max_decompressed_bytes = 1'000'000;
+    options.login_failures_per_window = 3;
+    options.quiet = true;
+    {
+      Expected<sqlite::Database> db = OpenLeaderboardDatabase(options.db_path);
+      ASSERT_TRUE(db.ok()) << db.message();
+      ann_ = AddUser(*db, "ann", 0)->token;
+      ben_ = AddUser(*db, "ben", 0)->token;
+      ASSERT_TRUE(SetPassword(*db, "ann", "correct horse").ok());
+    }
+    Expected<std::unique_ptr<LeaderboardServer>> server =
+        LeaderboardServer::Start(options, FakeScorer);
+    ASSERT_TRUE(server.ok()) << server.message();
+    server_ = std::move(*server);
+    thread_ = std::thread([this] { server_->Run(); });
+    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+    client_->set_read_timeout(10, 0);
+    for (int i = 0; i < 100 && !client_->Get("/healthz"); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  void TearDown() override {
+    if (server_) server_->Stop();
+    if (thread_.joinable()) thread_.join();
+    server_.reset();
+  }
+  httplib::Headers Bearer(const std::string& token) {
+    return {{"Authorization", "Bearer " + token}};
+  }
+  httplib::Result Upload(const std::string& token, const std::string& file,
+                         const std::string& split, const std::string& method, bool is_public = true,
+                         const std::string& extra_name = "", const std::string& extra_value = "") {
+    httplib::MultipartFormDataItems items = {
+        {"file", file, "pred.txt", "text/plain"},
+        {"method", method, "", ""},
+        {"split", split, "", ""},
+        {"public", is_public ? "true" : "false", "", ""},
+    };
+    if (!extra_name.empty()) items.push_back({extra_name, extra_value, "", ""});
+    return client_->Post("/api/v1/submissions", Bearer(token), items);
+  }
+  std::string ValFile(double score) {
+    return "# score " + std::to_string(score) + "\n" + testing::ValPrediction(world_, 0.0);
+  }
+  std::string TestFile(double score) {
+    return "# score " + std::to_string(score) + "\n" + testing::TestPrediction(world_);
+  }
+  Json WaitFinished(std::int64_t id, const std::string& token) {
+    Json body;
+    for (int i = 0; i < 200; ++i) {
+      auto res = client_->Get("/api/v1/submissions/" + std::to_string(id), Bearer(token));
+      if (!res) continue;
+      body = Json::parse(res->body);
+      if (body["status"] == "finished" || body["status"] == "failed") return body;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return body;
+  }
+  static void ExpectError(const httplib::Result& res, int status, const std::string& code) {
+    ASSERT_TRUE(res) << "no answer";
+    EXPECT_EQ(res->status, status) << res->body;
+    Json body = Json::parse(res->body, nullptr, false);
+    ASSERT_TRUE(body.is_object()) << res->body;
+    EXPECT_EQ(body["error"]["code"], code) << res->body;
+    EXPECT_TRUE(body["error"]["message"].is_string() &&
+                !body["error"]["message"].get<std::string>().empty());
+    EXPECT_EQ(res->get_header_value("Content-Type"), "application/json");
+  }
+
+  testing::TempDir dir_;
+  testing::TestWorld world_;
+  std::string ann_, ben_;
+  std::unique_ptr<LeaderboardServer> server_;
+  std::thread thread_;
+  std::unique_ptr<httplib::Client> client_;
+};
+
+TEST_F(ServerTest, UploadIsQueuedScoredAndRanked) {
+  StartServer(1);
+  auto res = Upload(ann_, ValFile(0.4), "val", "Method A");
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 202) << res->body;
+  const Json accepted = Json::parse(res->body);
+  const std::int64_t a = accepted["id"];
+  EXPECT_EQ(accepted["status"], "queued");
+  EXPECT_TRUE(accepted["validation"]["usable"].get<bool>());
+  Json done = WaitFinished(a, ann_);
+  ASSERT_EQ(done["status"], "finished") << done.dump();
+  EXPECT_DOUBLE_EQ(done["metrics"]["e_a_0.05m_5deg"].get<double>(), 0.4);
+  EXPECT_EQ(done["per_scene"][0]["scene"], 1);
+  // A better run of the same method replaces it; ben's entry ranks by the metric.
+  const std::int64_t b = Json::parse(Upload(ann_, ValFile(0.7), "val", "Method A")->body)["id"];
+  const std::int64_t c = Json::parse(Upload(ben_, ValFile(0.5), "val", "Method B")->body)["id"];
+  const std::int64_t hidden =
+      Json::parse(Upload(ben_, ValFile(0.9), "val", "Private", false)->body)["id"];
+  for (std::int64_t id : {b, hidden}) WaitFinished(id, id == b ? ann_ : ben_);
+  WaitFinished(c, ben_);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // leaderboard cache
+  auto board = client_->Get("/api/v1/leaderboard?split=val");
+  ASSERT_TRUE(board);
+  ASSERT_EQ(board->status, 200);
+  const Json entries = Json::parse(board->body)["entries"];
+  ASSERT_EQ(entries.size(), 2u) << board->body;
+  EXPECT_EQ(entries[0]["id"], b);
+  EXPECT_EQ(entries[0]["rank"], 1);
+  EXPECT_EQ(entries[1]["id"], c);
+  // Sorted by a lower-is-better metric: median_dt = 1 - score, same order.
+  const Json by_dt =
+      Json::parse(client_->Get("/api/v1/leaderboard?split=val&sort=median_dt_m")->body);
+  EXPECT_EQ(by_dt["entries"][0]["id"], b);
+  EXPECT_TRUE(Json::parse(client_->Get("/api/v1/leaderboard?split=test")->body)["entries"].empty());
+  // The owner sees their list; per-frame errors of val are available.
+  const Json mine = Json::parse(client_->Get("/api/v1/submissions", Bearer(ann_))->body);
+  EXPECT_EQ(mine["submissions"].size(), 2u);
+  auto errors = client_->Get("/api/v1/submissions/" + std::to_string(a) + "/errors", Bearer(ann_));
+  ASSERT_EQ(errors->status, 200);
+  EXPECT_EQ(Json::parse(errors->body)["errors"][0]["frame"], "seq01_02/frame-000000");
+}
+
+TEST_F(ServerTest, ValidationFailureIs422WithTheLineLevelReportAndStoresNothing) {
+  StartServer(0);
+  const std::string bad =
+      "seq01_02/frame-000000 1 0 0 0 0 0\nseq01_02/frame-000001 x 0 0 0 0 0 0\n";
+  auto res = Upload(ann_, bad, "val", "M");
+  ExpectError(res, 422, "validation_failed");
+  const Json body = Json::parse(res->body);
+  EXPECT_FALSE(body["validation"]["usable"].get<bool>());
+  std::set<int> lines;
+  for (const Json& problem : body["validation"]["problems"])
+    lines.insert(problem["line"].get<int>());
+  EXPECT_TRUE(lines.count(1) && lines.count(2)) << res->body;  // wrong column count, bad number
+  EXPECT_NE(body["validation_text"].get<std::string>().find("pred.txt:2:"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::is_empty(dir_ / "store/objects"));
+  // A file that matches no frame of the split is an error too (test frames sent as val).
+  ExpectError(Upload(ann_, testing::TestPrediction(world_), "val", "M"), 422, "validation_failed");
+}
+
+TEST_F(ServerTest, EveryClientErrorHasAJsonBody) {
+  StartServer(1);
+  const std::string file = ValFile(0.5);
+  // Auth.
+  ExpectError(client_->Post("/api/v1/submissions", file, "text/plain"), 401, "unauthorized");
+  ExpectError(Upload("rio10_" + std::string(64, '0'), file, "val", "M"), 401, "invalid_token");
+  ExpectError(client_->Get("/api/v1/submissions", Bearer("nonsense")), 401, "invalid_token");
+  // Fields.
+  ExpectError(Upload(ann_, file, "train", "M"), 400, "bad_split");
+  ExpectError(Upload(ann_, file, "val", ""), 400, "bad_field");
+  ExpectError(Upload(ann_, file, "val", "M", true, "paper_url", "javascript:alert(1)"), 400,
+              "bad_field");
+  ExpectError(Upload(ann_, file, "val", "M", true, "public", "maybe"), 400, "bad_field");
+  ExpectError(client_->Post("/api/v1/submissions", Bearer(ann_),
+                            httplib::MultipartFormDataItems{{"method", "M", "", ""}}),
+              400, "missing_file");
+  // Gzip: corrupt and bomb.
+  ExpectError(Upload(ann_, Gzip(file).substr(0, 20), "val", "M"), 422, "bad_gzip");
+  ExpectError(Upload(ann_, Gzip(std::string(5'000'000, '#')), "val", "M"), 413,
+              "decompressed_too_large");
+  // Body size with a Content-Length and chunked without one.
+  ExpectError(Upload(ann_, std::string(300'000, '#'), "val", "M"), 413, "payload_too_large");
+  {
+    std::size_t sent = 0;
+    auto res = client_->Post(
+        "/api/v1/submissions?method=M&split=val", Bearer(ann_),
+        [&](std::size_t, httplib::DataSink& sink) {
+          if (sent >= 400'000) {
+            sink.done();
+            return true;
+          }
+          const std::string chunk(10'000, '#');
+          sent += chunk.size();
+          return sink.write(chunk.data(), chunk.size());
+        },
+        "text/plain");
+    ExpectError(res, 413, "payload_too_large");
+  }
+  const std::string chunked_patch =
+      RawRequest(server_->port(),
+                 "PATCH /api/v1/submissions/1 HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n"
+                 "Authorization: Bearer " +
+                     ann_ + "\r\n\r\n5\r\nhello\r\n0\r\n\r\n");
+  EXPECT_NE(chunked_patch.find("HTTP/1.1 411"), std::string::npos) << chunked_patch;
+  EXPECT_NE(chunked_patch.find("\"length_required\""), std::string::npos) << chunked_patch;
+  // Submissions of others and missing ones.
+  const std::int64_t mine = Json::parse(Upload(ann_, file, "val", "Mine", false)->body)["id"];
+  WaitFinished(mine, ann_);
+  const std::string path = "/api/v1/submissions/" + std::to_string(mine);
+  ExpectError(client_->Get(path, Bearer(ben_)), 404, "not_found");
+  ExpectError(client_->Get(path), 404, "not_found");
+  ExpectError(client_->Get(path + "/errors", Bearer(ben_)), 404, "not_found");
+  ExpectError(client_->Patch(path, Bearer(ben_), "{\"public\":true}", "application/json"), 404,
+              "not_found");
+  ExpectError(client_->Delete(path, Bearer(ben_)), 404, "not_found");
+  ExpectError(client_->Get("/api/v1/submissions/999999", Bearer(ann_)), 404, "not_found");
+  ExpectError(client_->Get("/api/v1/submissions/abc", Bearer(ann_)), 404, "not_found");
+  // PATCH bodies.
+  ExpectError(client_->Patch(path, Bearer(ann_), "public=1", "text/plain"), 415,
+              "unsupported_media_type");
+  ExpectError(client_->Patch(path, Bearer(ann_), "{nope", "application/json"), 400, "bad_json");
+  ExpectError(client_->Patch(path, Bearer(ann_), "{\"split\":\"test\"}", "application/json"), 400,
+              "bad_field");
+  ExpectError(client_->Patch(path, Bearer(ann_), "{\"code_url\":\"ftp://x\"}", "application/json"),
+              400, "bad_field");
+  // Leaderboard parameters, unknown routes.
+  ExpectError(client_->Get("/api/v1/leaderboard?split=train"), 400, "bad_split");
+  ExpectError(client_->Get("/api/v1/leaderboard?split=val&sort=speed"), 400, "bad_sort");
+  ExpectError(client_->Get("/api/v1/nothing"), 404, "not_found");
+  // The owner may edit and delete; then it is gone for everyone.
+  auto patched = client_->Patch(path, Bearer(ann_), "{\"public\":true,\"method\":\"Renamed\"}",
+                                "application/json");
+  ASSERT_EQ(patched->status, 200) << patched->body;
+  EXPECT_EQ(Json::parse(patched->body)["method"], "Renamed");
+  EXPECT_EQ(client_->Get(path, Bearer(ben_))->status, 200);  // public and finished now
+  EXPECT_EQ(client_->Delete(path, Bearer(ann_))->status, 204);
+  ExpectError(client_->Get(path, Bearer(ann_)), 404, "not_found");
+}
+
+TEST_F(ServerTest, TestPerFrameErrorsAreRefusedAndUnfinishedErrorsAre409) {
+  StartServer(0);
+  const std::int64_t test_id = Json::parse(Upload(ann_, TestFile(0.5), "test", "T")->body)["id"];
+  ExpectError(
+      client_->Get("/api/v1/submissions/" + std::to_string(test_id) + "/errors", Bearer(ann_)), 403,
+      "test_errors_hidden");
+  const std::int64_t val_id = Json::parse(Upload(ann_, ValFile(0.5), "val", "V")->body)["id"];
+  ExpectError(
+      client_->Get("/api/v1/submissions/" + std::to_string(val_id) + "/errors", Bearer(ann_)), 409,
+      "not_finished");
+  EXPECT_EQ(Json::parse(client_->Get("/api/v1/submissions/" + std::to_string(val_id), Bearer(ann_))
+                            ->body)["status"],
+            "queued");
+}
+
+TEST_F(ServerTest, DailyTestQuotaCountsAcceptedUploadsOnly) {
+  StartServer(0, SubmissionLimits{3, 100});
+  ExpectError(Upload(ann_, "garbage line\n", "test", "T"), 422, "validation_failed");
+  for (int i = 0; i < 3; ++i) {
+    auto res = Upload(ann_, TestFile(0.1 * i), "test", "T");
+    ASSERT_EQ(res->status, 202) << res->body;
+  }
+  auto refused = Upload(ann_, TestFile(0.9), "test", "T");
+  ExpectError(refused, 429, "daily_quota_exceeded");
+  EXPECT_FALSE(refused->get_header_value("Retry-After").empty());
+  EXPECT_EQ(Upload(ann_, ValFile(0.9), "val", "V")->status, 202);    // val is not limited
+  EXPECT_EQ(Upload(ben_, TestFile(0.9), "test", "T")->status, 202);  // per user
+}
+
+TEST_F(ServerTest, ConcurrentJobsPerUserAreLimited) {
+  StartServer(0, SubmissionLimits{100, 2});
+  EXPECT_EQ(Upload(ann_, ValFile(0.1), "val", "V")->status, 202);
+  EXPECT_EQ(Upload(ann_, ValFile(0.2), "val", "V")->status, 202);
+  ExpectError(Upload(ann_, ValFile(0.3), "val", "V"), 429, "too_many_active_jobs");
+}
+
+TEST_F(ServerTest, RawBodyWithQueryParametersAndGzipIsAccepted) {
+  StartServer(1);
+  auto res = client_->Post("/api/v1/submissions?method=Raw&split=val&public=1", Bearer(ann_),
+                           Gzip(ValFile(0.3)), "application/gzip");
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 202) << res->body;
+  EXPECT_EQ(WaitFinished(Json::parse(res->body)["id"], ann_)["status"], "finished");
+}
+
+TEST_F(ServerTest, SessionLoginNeedsCsrfAndIsRateLimited) {
+  StartServer(0);
+  // The pre-login CSRF token comes with its cookie.
+  auto session = client_->Get("/api/v1/session");
+  ASSERT_EQ(session->status, 200);
+  const std::string csrf = Json::parse(session->body)["csrf_token"];
+  const std::string set_cookie = session->get_header_value("Set-Cookie");
+  EXPECT_NE(set_cookie.find("HttpOnly"), std::string::npos);
+  EXPECT_NE(set_cookie.find("SameSite=Strict"), std::string::npos);
+  const std::string anon_cookie = set_cookie.substr(0, set_cookie.find(';'));
+  httplib::Headers with_cookie = {{"Cookie", anon_cookie}};
+  ExpectError(client_->Post("/api/v1/login", with_cookie,
+                            Json{{"name", "ann"}, {"password", "correct horse"}}.dump(),
+                            "application/json"),
+              403, "csrf_failed");
+  auto login = [&](const std::string& password) {
+    return client_->Post("/api/v1/login", with_cookie,
+                         Json{{"name", "ann"}, {"password", password}, {"csrf_token", csrf}}.dump(),
+                         "application/json");
+  };
+  auto ok = login("correct horse");
+  ASSERT_EQ(ok->status, 200) << ok->body;
+  const std::string session_cookie =
+      ok->get_header_value("Set-Cookie").substr(0, ok->get_header_value("Set-Cookie").find(';'));
+  const std::string session_csrf = Json::parse(ok->body)["csrf_token"];
+  EXPECT_NE(ok->get_header_value("Set-Cookie").find("HttpOnly"), std::string::npos);
+  // Reading with the cookie works; writing needs the session's CSRF token.
+  httplib::Headers cookie = {{"Cookie", session_cookie}};
+  EXPECT_EQ(client_->Get("/api/v1/submissions", cookie)->status, 200);
+  httplib::MultipartFormDataItems items = {{"file", ValFile(0.5), "p.txt", "text/plain"},
+                                           {"method", "Web", "", ""},
+                                           {"split", "val", "", ""}};
+  ExpectError(client_->Post("/api/v1/submissions", cookie, items), 403, "csrf_failed");
+  items.push_back({"csrf_token", session_csrf, "", ""});
+  EXPECT_EQ(client_->Post("/api/v1/submissions", cookie, items)->status, 202);
+  // Wrong passwords: 401, then 429 after the limit (3 in this test).
+  for (int i = 0; i < 3; ++i) ExpectError(login("wrong password"), 401, "bad_credentials");
+  auto blocked = login("correct horse");
+  ExpectError(blocked, 429, "too_many_login_attempts");
+  EXPECT_FALSE(blocked->get_header_value("Retry-After").empty());
+}
+
+TEST_F(ServerTest, HealthAndPrometheusMetrics) {
+  StartServer(0);
+  auto health = client_->Get("/healthz");
+  ASSERT_EQ(health->status, 200);
+  EXPECT_EQ(Json::parse(health->body)["schema_version"], 1);
+  EXPECT_EQ(Upload(ann_, ValFile(0.1), "val", "V")->status, 202);
+  auto metrics = client_->Get("/metrics");
+  ASSERT_EQ(metrics->status, 200);
+  EXPECT_NE(metrics->body.find("# TYPE rio10_http_requests_total counter"), std::string::npos);
+  EXPECT_NE(metrics->body.find("rio10_submissions{status=\"queued\"} 1"), std::string::npos)
+      << metrics->body;
+  EXPECT_NE(metrics->body.find("rio10_uploads_total{outcome=\"accepted\"} 1"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rio10

@@ -1,0 +1,75 @@
+#include "server/scoring.h"
+
+#include <cstdio>
+#include <memory>
+
+#include "eval/dataset.h"
+#include "eval/pose_file.h"
+
+namespace rio10 {
+
+std::string FormatFrameErrors(const EvaluationResult& result) {
+  std::string out;
+  out.reserve(result.errors.size() * 48);
+  char line[160];
+  for (const FrameErrors& e : result.errors) {
+    const int n = std::snprintf(line, sizeof(line), "%s %.9g %.9g %.9g\n",
+                                e.frame.ToString().c_str(), e.dt_m, e.dr_deg, e.dcre);
+    out.append(line, static_cast<std::size_t>(n));
+  }
+  return out;
+}
+
+Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config) {
+  Expected<Dataset> dataset = Dataset::Open(config.data_root);
+  if (!dataset.ok()) return dataset.error();
+  if (!std::filesystem::is_regular_file(config.hidden_gt_dir / "test_gt.txt")) {
+    return Error{"--hidden-gt " + config.hidden_gt_dir.string() + ": no test_gt.txt"};
+  }
+  auto shared = std::make_shared<const Dataset>(std::move(*dataset));
+  return Scorer(
+      [shared, config](const ClaimedJob& job, const std::string& contents) -> Expected<JobResult> {
+        const bool test = job.split == "test";
+        const PoseFile predictions = ParsePoseFile(contents, job.file_name);
+        if (!predictions.usable()) {
+          // Validated at upload; only a parser change between upload and scoring gets here.
+          return Error{job.file_name + " no longer passes validation (" +
+                       std::to_string(predictions.error_count()) +
+                       " errors); run `rio10 validate` on it and upload it again"};
+        }
+        EvaluateOptions options;
+        options.split = test ? Split::kTest : Split::kVal;
+        if (test) {
+          options.ground_truth_file = config.hidden_gt_dir / "test_gt.txt";
+        } else if (std::filesystem::is_regular_file(config.hidden_gt_dir / "val_gt.txt")) {
+          options.ground_truth_file = config.hidden_gt_dir / "val_gt.txt";
+        }
+        if (std::filesystem::is_regular_file(config.hidden_gt_dir / "stats.txt")) {
+          options.stats_file = config.hidden_gt_dir / "stats.txt";
+        }
+        options.threads = config.threads_per_job;
+        options.quiet = true;
+        Expected<EvaluationResult> result = Evaluate(*shared, predictions, options);
+        if (!result.ok()) {
+          if (!config.quiet) {
+            std::fprintf(stderr, "submission %lld: scoring failed: %s\n",
+                         static_cast<long long>(job.submission_id), result.message().c_str());
+          }
+          if (test) {
+            // The message may quote the hidden ground truth: the user gets a generic reason.
+            return Error{
+                "scoring failed on the server's side (reference data problem); the "
+                "administrators can see the details in the server log. This did not "
+                "use your quota: failed jobs do not count"};
+          }
+          return Error{"scoring failed: " + result.message()};
+        }
+        JobResult out;
+        out.summary_json = result->summary.dump();
+        out.summary_text = result->summary_text;
+        if (!test) out.errors_text = FormatFrameErrors(*result);
+        return out;
+      });
+}
+
+}  // namespace rio10

@@ -1,0 +1,28 @@
+// The Scorer of the leaderboard: parses a stored upload and runs eval/evaluate.h against the
+// dataset and the hidden ground truth (SPEC sections 3, 4). Test per-frame errors are dropped
+// here and never stored; failure messages of test jobs never quote the hidden files.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+
+#include "eval/evaluate.h"
+#include "metrics/expected.h"
+#include "server/worker_pool.h"
+
+namespace rio10 {
+
+struct ScoringConfig {
+  std::filesystem::path data_root;
+  std::filesystem::path hidden_gt_dir;  // test_gt.txt, optional val_gt.txt and stats.txt
+  int threads_per_job = 1;
+  bool quiet = false;  // no log of the full failure messages on stderr
+};
+
+// Opens the dataset once; the returned Scorer is thread-safe.
+Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config);
+
+// `frame_id dt dr dcre` lines (SPEC section 4, the official errors file).
+std::string FormatFrameErrors(const EvaluationResult& result);
+
+}  // namespace rio10
