@@ -15,11 +15,13 @@
 namespace rio10 {
 
 enum class PngEncoder {
-  kSpng,    // libspng, zlib level 1, no filtering heuristics beyond libspng's defaults
+  kSpng,    // libspng at zlib `level`, libspng's default filter choice
   kOpenCv,  // cv::imencode with IMWRITE_PNG_COMPRESSION = level
   kOiio,    // OpenImageIO with its default PNG settings (the slow reference)
 };
-inline constexpr PngEncoder kDefaultPngEncoder = PngEncoder::kSpng;
+// OpenCV at level 1 measured fastest (540x960 depth: OpenCV 7.0 ms, libspng 11.9 ms,
+// OpenImageIO 15.4 ms CPU per image; docs/PERFORMANCE.md "Renderer").
+inline constexpr PngEncoder kDefaultPngEncoder = PngEncoder::kOpenCv;
 
 // A 16-bit single-channel PNG in memory. `level` is the zlib level (ignored by kOiio).
 Expected<std::string> EncodePng16(const Image<std::uint16_t>& image,

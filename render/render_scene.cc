@@ -19,7 +19,8 @@
 namespace rio10 {
 namespace {
 
-constexpr int kTilePx = 8;  // tiles of 8x8 pixels = four 16-ray packets of 8x2
+constexpr int kTilePx = 8;  // tiles of 8x8 pixels = four 16-ray packets
+constexpr int kPacketCols = 8, kPacketRows = 16 / kPacketCols;  // 8x2 (4x4 measured no faster)
 
 // Flush denormals to zero on the calling render thread (Embree's recommendation) and restore
 // the caller's floating-point mode afterwards, so other work on the same TBB worker is unaffected.
@@ -132,36 +133,38 @@ void Trace(RTCScene scene, const RayCamera& cam, const PixelRect& rect, RayMode 
             }
             continue;
           }
-          // Packets of 8 columns x 2 rows.
-          for (int pr0 = tr0; pr0 < tr1; pr0 += 2) {
-            alignas(64) RTCRayHit16 rh;
-            alignas(64) int valid[16];
-            for (int i = 0; i < 16; ++i) {
-              const int col = tc0 + (i & 7);
-              const int row = pr0 + (i >> 3);
-              valid[i] = (col < tc1 && row < tr1) ? -1 : 0;
-              const float fc = static_cast<float>(col), fr = static_cast<float>(row);
-              rh.ray.org_x[i] = cam.org[0];
-              rh.ray.org_y[i] = cam.org[1];
-              rh.ray.org_z[i] = cam.org[2];
-              rh.ray.dir_x[i] = fc * cam.dir_col[0] + fr * cam.dir_row[0] + cam.dir_base[0];
-              rh.ray.dir_y[i] = fc * cam.dir_col[1] + fr * cam.dir_row[1] + cam.dir_base[1];
-              rh.ray.dir_z[i] = fc * cam.dir_col[2] + fr * cam.dir_row[2] + cam.dir_base[2];
-              rh.ray.tnear[i] = cam.near_m;
-              rh.ray.tfar[i] = cam.far_m;
-              rh.ray.time[i] = 0;
-              rh.ray.mask[i] = 0xFFFFFFFFu;
-              rh.ray.id[i] = 0;
-              rh.ray.flags[i] = 0;
-              rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-              rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
-              rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-            }
-            rtcIntersect16(valid, scene, &context, &rh);
-            for (int i = 0; i < 16; ++i) {
-              if (valid[i] == 0 || rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
-              shade(tc0 + (i & 7), pr0 + (i >> 3),
-                    Hit{rh.ray.tfar[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i]});
+          // Packets of kPacketCols x kPacketRows pixels.
+          for (int pr0 = tr0; pr0 < tr1; pr0 += kPacketRows) {
+            for (int pc0 = tc0; pc0 < tc1; pc0 += kPacketCols) {
+              alignas(64) RTCRayHit16 rh;
+              alignas(64) int valid[16];
+              for (int i = 0; i < 16; ++i) {
+                const int col = pc0 + i % kPacketCols;
+                const int row = pr0 + i / kPacketCols;
+                valid[i] = (col < tc1 && row < tr1) ? -1 : 0;
+                const float fc = static_cast<float>(col), fr = static_cast<float>(row);
+                rh.ray.org_x[i] = cam.org[0];
+                rh.ray.org_y[i] = cam.org[1];
+                rh.ray.org_z[i] = cam.org[2];
+                rh.ray.dir_x[i] = fc * cam.dir_col[0] + fr * cam.dir_row[0] + cam.dir_base[0];
+                rh.ray.dir_y[i] = fc * cam.dir_col[1] + fr * cam.dir_row[1] + cam.dir_base[1];
+                rh.ray.dir_z[i] = fc * cam.dir_col[2] + fr * cam.dir_row[2] + cam.dir_base[2];
+                rh.ray.tnear[i] = cam.near_m;
+                rh.ray.tfar[i] = cam.far_m;
+                rh.ray.time[i] = 0;
+                rh.ray.mask[i] = 0xFFFFFFFFu;
+                rh.ray.id[i] = 0;
+                rh.ray.flags[i] = 0;
+                rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+                rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+                rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+              }
+              rtcIntersect16(valid, scene, &context, &rh);
+              for (int i = 0; i < 16; ++i) {
+                if (valid[i] == 0 || rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
+                shade(pc0 + i % kPacketCols, pr0 + i / kPacketCols,
+                      Hit{rh.ray.tfar[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i]});
+              }
             }
           }
         }

@@ -10,6 +10,8 @@
 #include <thread>
 #include <vector>
 
+#include "metrics/dcre.h"
+
 namespace rio10 {
 namespace {
 
@@ -179,28 +181,30 @@ TEST(RenderScene, SphereDepthMatchesClosedFormWithin1mm) {
 }
 
 TEST(RenderScene, DcreOfOwnRenderedDepthIsZero) {
-  // SPEC section 4: back-project each pixel with the depth, map through inv(P^) * P with
-  // P^ = P, project: the displacement is 0 for every pixel with depth.
+  // SPEC section 4 with metrics/dcre.h: the rendered depth evaluated against its own pose.
   auto scene = RenderScene::Create(BoxRoom({-2, -3, 0}, {2.5f, 3.5f, 2.6f}));
   ASSERT_TRUE(scene.ok()) << scene.message();
   const Pose pose = LookingPose({0.3, -0.5, 1.2}, 30, -10, 5);
   const RenderedFrame frame = scene->Render(kSmallCamera, pose);
-  const Eigen::Isometry3d rel = pose.Inverse().WorldFromCam() * pose.WorldFromCam();
-  const double diag = std::hypot(135.0, 240.0);
-  double sum = 0;
-  int n = 0;
+  Expected<double> own = Dcre(frame.depth_mm, kSmallCamera, pose, pose);
+  ASSERT_TRUE(own.ok()) << own.message();
+  EXPECT_NEAR(*own, 0.0, 1e-9);
+  // And the depth is the geometry: a pose 10 cm off gives the displacement the closed-form
+  // depth gives (same DCRE to 1e-4 from mm rounding).
+  Pose off = pose;
+  off.translation.x() += 0.1;
+  DepthImage exact(135, 240);
   for (int row = 0; row < 240; ++row) {
     for (int col = 0; col < 135; ++col) {
-      const std::uint16_t d = frame.depth_mm.at(col, row);
-      if (d == 0) continue;
-      const Eigen::Vector3d x = kSmallCamera.BackProject(col, row, d / 1000.0);
-      const Eigen::Vector2d uv = kSmallCamera.Project(rel * x);
-      sum += std::min((uv - Eigen::Vector2d(col, row)).norm() / diag, 1.0);
-      ++n;
+      exact.at(col, row) = static_cast<std::uint16_t>(std::lround(
+          1000.0 * BoxDepth({-2, -3, 0}, {2.5, 3.5, 2.6}, kSmallCamera, pose, col, row)));
     }
   }
-  ASSERT_EQ(n, 135 * 240);
-  EXPECT_NEAR(sum / n, 0.0, 1e-9);
+  Expected<double> rendered_off = Dcre(frame.depth_mm, kSmallCamera, pose, off);
+  Expected<double> exact_off = Dcre(exact, kSmallCamera, pose, off);
+  ASSERT_TRUE(rendered_off.ok() && exact_off.ok());
+  EXPECT_GT(*rendered_off, 0.01);
+  EXPECT_NEAR(*rendered_off, *exact_off, 1e-4);
 }
 
 TEST(RenderScene, NearAndFarClip) {
