@@ -32,6 +32,7 @@ constexpr auto kVerbs = std::to_array<Verb>({
     {"eval", "score camera re-localization predictions: DCRE, recall, filters, report", rio10::RunEval},
     {"filters", "challenge filters of stats.txt: frame counts, per-filter e_f(0.15)", rio10::RunFilters},
     {"pack-depth", "pack a split's depth maps into a checksummed zstd store for eval", rio10::RunPackDepth},
+    {"stats", "regenerate stats.txt: scene change, frame difficulty, pose novelty", rio10::RunStats},
 });
 
 void PrintUsage(std::FILE* out) {

@@ -12,5 +12,6 @@ int RunObjects(int argc, char** argv);   // eval/verb_objects.cc
 int RunEval(int argc, char** argv);      // eval/verb_eval.cc
 int RunFilters(int argc, char** argv);   // eval/verb_filters.cc
 int RunPackDepth(int argc, char** argv); // eval/verb_pack_depth.cc
+int RunStats(int argc, char** argv);     // eval/verb_stats.cc
 
 }  // namespace rio10
