@@ -105,6 +105,9 @@ test('tables show every row, N/A for null, numbers formatted', async () => {
   tables.forEach((rows, i) => assert.equal(rows.length, expected[i].table.rows.length));
   assert.deepEqual(tables[0][1], [XSS, '0.1235', 'N/A', '0.0001234', '0.5', '1', '12']);
   assert.equal(tables[0][0][6], '165744');
+  // A rounded number keeps its exact value in the cell's tooltip.
+  const titles = await page.$$eval('table tbody tr:nth-child(2) td', (cells) => cells.map((c) => c.title));
+  assert.deepEqual(titles, ['', '0.123456', '', '', '', '', '']);
 });
 
 test('script-like method names are literal text and create no elements', async () => {

@@ -44,6 +44,7 @@ function renderTable(table) {
       const value = cells[c];
       const td = tr.insertCell();
       td.textContent = c < cells.length ? formatCell(value) : '';
+      if (typeof value === 'number' && td.textContent !== String(value)) td.title = String(value);
       if (c < cells.length && c > 0 && isNumericCell(value)) td.className = 'num';
       if (value === null) td.classList.add('na');
     }
