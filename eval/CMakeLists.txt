@@ -7,7 +7,7 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/benchmark/official_benchmark_data.cc.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              benchmark/metadata.json benchmark/intrinsics.txt)
 rio10_folder(eval DEPS rio10_render rio10_metrics ${OpenCV_LIBS} nlohmann_json::nlohmann_json
-             TBB::tbb Qhull::qhull_r Qhull::qhullcpp PkgConfig::ZSTD CLI11::CLI11 Threads::Threads ZLIB::ZLIB)
+             TBB::tbb Qhull::qhull_r Qhull::qhullcpp PkgConfig::ZSTD CLI11::CLI11 Threads::Threads ZLIB::ZLIB deflate)
 target_sources(rio10_eval PRIVATE ${RIO10_BENCHMARK_CC})
 
 # report.html (eval/report_html.cc): the page script and style are bundled from npm packages

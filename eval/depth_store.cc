@@ -18,6 +18,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "eval/depth_png.h"
 #include "eval/progress.h"
 
 namespace rio10 {
@@ -360,6 +361,7 @@ Expected<PackDepthStats> PackDepthStore(const Dataset& dataset, const PackDepthO
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   tbb::enumerable_thread_specific<std::unique_ptr<ZSTD_CCtx, CctxDeleter>> cctx(
       [] { return std::unique_ptr<ZSTD_CCtx, CctxDeleter>(ZSTD_createCCtx()); });
+  tbb::enumerable_thread_specific<DepthImage> depth_buffers;
   // Batches keep memory bounded and the file in frame order.
   constexpr std::size_t kBatch = 64;
   std::vector<std::string> compressed(kBatch);
@@ -371,13 +373,13 @@ Expected<PackDepthStats> PackDepthStore(const Dataset& dataset, const PackDepthO
       tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
         errors[i].reset();
         const FrameId& frame = (*frames)[start + i];
-        auto depth = ReadDepthPng(dataset.DepthPath(frame));
-        if (!depth) {
-          errors[i] = Error{"frame " + frame.ToString() + ": " + depth.message()};
+        DepthImage& depth = depth_buffers.local();
+        if (auto s = ReadDepthPngFast(dataset.DepthPath(frame), &depth); !s) {
+          errors[i] = Error{"frame " + frame.ToString() + ": " + s.message()};
           return;
         }
-        sizes[i] = {depth->width, depth->height};
-        auto c = Compress(*depth, options.zstd_level, cctx.local().get());
+        sizes[i] = {depth.width, depth.height};
+        auto c = Compress(depth, options.zstd_level, cctx.local().get());
         if (!c) {
           errors[i] = c.error();
           return;

@@ -14,6 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include "eval/atomic_file.h"
+#include "eval/depth_png.h"
 #include "eval/depth_store.h"
 #include "eval/evaluation_report.h"
 #include "eval/progress.h"
@@ -338,14 +339,12 @@ Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& pred
       } else {
         const fs::path path = dataset.DepthPath(g.frame);
         depth_name = path.string();
-        auto png = ReadDepthPng(path);
-        if (!png) {
-          errors[k] = Error{png.message() + " (depth map of ground-truth frame " +
-                            g.frame.ToString() + ")"};
+        if (auto s = ReadDepthPngFast(path, &depth); !s) {
+          errors[k] =
+              Error{s.message() + " (depth map of ground-truth frame " + g.frame.ToString() + ")"};
           failed = true;
           return;
         }
-        depth = std::move(*png);
       }
       auto dcre = Dcre(depth, intrinsics.at(g.frame.sequence), g.world_from_cam, p.world_from_cam,
                        dcre_options);
