@@ -42,18 +42,16 @@ class Collector {
            std::string message, std::string hint) {
     if (file_->problems.size() >= max_problems_) {
       ++file_->problems_dropped;
-      if (severity == Severity::kError) ++dropped_errors_;
+      if (severity == Severity::kError) ++file_->errors_dropped;
       return;
     }
     file_->problems.push_back(
         {severity, line, std::move(where), Truncate(text), std::move(message), std::move(hint)});
   }
-  std::size_t dropped_errors() const { return dropped_errors_; }
 
  private:
   ObjectPredictionFile* file_;
   std::size_t max_problems_;
-  std::size_t dropped_errors_ = 0;
 };
 
 // The same (rescan, instance) twice: error naming both places.
@@ -352,13 +350,13 @@ void ParseJson(std::string_view contents, ObjectPredictionFile* file, Collector*
 std::size_t ObjectPredictionFile::error_count() const {
   std::size_t count = 0;
   for (const auto& problem : problems) count += problem.severity == Severity::kError ? 1 : 0;
-  return count + problems_dropped;  // dropped problems are counted as errors (conservative)
+  return count + errors_dropped;
 }
 
 std::size_t ObjectPredictionFile::warning_count() const {
   std::size_t count = 0;
   for (const auto& problem : problems) count += problem.severity == Severity::kWarning ? 1 : 0;
-  return count;
+  return count + problems_dropped - errors_dropped;
 }
 
 ObjectPredictionFile ParseObjectPredictions(std::string_view contents, std::string_view name,

@@ -54,10 +54,11 @@ struct ObjectPredictionFile {
   std::vector<ObjectPrediction> records;     // usable predictions in file order
   std::vector<ObjectPrediction> non_finite;  // NaN/Inf or null: not predicted (transform unset)
   std::vector<ObjectPredictionProblem> problems;  // in file order, capped
-  std::size_t problems_dropped = 0;
-  std::size_t lines = 0;          // physical lines (text form)
-  std::size_t comment_lines = 0;  // '#' and blank lines
-  std::size_t normalised = 0;     // quaternions normalised with a warning
+  std::size_t problems_dropped = 0;               // problems beyond the cap, still counted
+  std::size_t errors_dropped = 0;                 // the errors among them
+  std::size_t lines = 0;                          // physical lines (text form)
+  std::size_t comment_lines = 0;                  // '#' and blank lines
+  std::size_t normalised = 0;                     // quaternions normalised with a warning
   std::size_t error_count() const;
   std::size_t warning_count() const;
   bool usable() const { return error_count() == 0; }

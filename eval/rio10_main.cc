@@ -27,6 +27,7 @@ constexpr auto kVerbs = std::to_array<Verb>({
     {"validate", "check a pose file against a split: problems by line, coverage", rio10::RunValidate},
     {"synth", "generate a synthetic RIO10 world (rooms, re-scans, renders, annotations)", rio10::RunSynth},
     {"baseline", "baseline re-localizers (image retrieval, ORB + PnP) writing a pose file", rio10::RunBaseline},
+    {"render", "render depth, colour, instance ids and visibility of a mesh for poses", rio10::RunRender},
     {"retrieval", "scene retrieval top-1/3/5 of 3DSSG scene graphs (3D-3D or 2D-3D)", rio10::RunRetrieval},
     {"objects", "object instance re-localization recall, symmetry- and look-alike-aware", rio10::RunObjects},
     {"eval", "score camera re-localization predictions: DCRE, recall, filters, report", rio10::RunEval},

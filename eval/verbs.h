@@ -7,6 +7,7 @@ namespace rio10 {
 
 int RunSynth(int argc, char** argv);     // eval/verb_synth.cc
 int RunBaseline(int argc, char** argv);  // eval/verb_baseline.cc
+int RunRender(int argc, char** argv);    // eval/verb_render.cc
 int RunRetrieval(int argc, char** argv); // eval/verb_retrieval.cc
 int RunObjects(int argc, char** argv);   // eval/verb_objects.cc
 int RunEval(int argc, char** argv);      // eval/verb_eval.cc
