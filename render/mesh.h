@@ -12,8 +12,8 @@
 namespace rio10 {
 
 struct Mesh {
-  std::vector<Eigen::Vector3f> vertices;    // world coordinates, metres
-  std::vector<Eigen::Vector3i> triangles;   // vertex indices, counter-clockwise seen from outside
+  std::vector<Eigen::Vector3f> vertices;   // world coordinates, metres
+  std::vector<Eigen::Vector3i> triangles;  // vertex indices, counter-clockwise seen from outside
   // Optional per-corner texture coordinates (3 per triangle, u right, v up as in OBJ), and the
   // texture they index; empty when the mesh has none.
   std::vector<Eigen::Vector2f> corner_uvs;

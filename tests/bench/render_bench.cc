@@ -10,11 +10,13 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <random>
 #include <vector>
 
 #include "render/image_writers.h"
+#include "render/mesh_io.h"
 #include "render/render_scene.h"
 
 namespace rio10 {
@@ -250,6 +252,51 @@ void BM_EncodeDepthPng_Oiio(benchmark::State& state) { EncodePng(state, PngEncod
 BENCHMARK(BM_EncodeDepthPng_Spng)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EncodeDepthPng_OpenCv)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_EncodeDepthPng_Oiio)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Reading the ~300k-triangle room back from files our writers produced (in the temp folder).
+const std::filesystem::path& MeshFiles() {
+  static const std::filesystem::path dir = [] {
+    const auto d = std::filesystem::temp_directory_path() / "rio10-render-bench";
+    Mesh m = RoomMesh();
+    m.vertex_instance_ids.assign(m.vertices.size(), 3);
+    m.vertex_class_ids.assign(m.vertices.size(), 5);
+    m.corner_uvs.assign(3 * m.triangles.size(), Eigen::Vector2f(0.5f, 0.5f));
+    m.texture = ColorImage(1024, 1024, Rgb8{90, 80, 70});
+    if (!WritePly(m, d / "labels.ply", true).ok() || !WriteObj(m, d, "mesh").ok()) {
+      throw std::runtime_error("cannot write the benchmark meshes to " + d.string());
+    }
+    return d;
+  }();
+  return dir;
+}
+
+void BM_ReadPlyBinary(benchmark::State& state) {
+  const auto path = MeshFiles() / "labels.ply";
+  for (auto _ : state) {
+    Expected<Mesh> mesh = ReadPlyMesh(path);
+    if (!mesh.ok()) state.SkipWithError(mesh.message().c_str());
+    benchmark::DoNotOptimize(mesh);
+  }
+}
+BENCHMARK(BM_ReadPlyBinary)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_ReadObjWithTexture(benchmark::State& state) {
+  const auto path = MeshFiles() / "mesh.obj";
+  for (auto _ : state) {
+    Expected<Mesh> mesh = ReadObjMesh(path);
+    if (!mesh.ok()) state.SkipWithError(mesh.message().c_str());
+    benchmark::DoNotOptimize(mesh);
+  }
+}
+BENCHMARK(BM_ReadObjWithTexture)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_SceneBuild(benchmark::State& state) {
+  for (auto _ : state) {
+    auto scene = RenderScene::Create(RoomMesh());
+    benchmark::DoNotOptimize(scene);
+  }
+}
+BENCHMARK(BM_SceneBuild)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace rio10
