@@ -19,53 +19,93 @@ struct Tile {
   double count;  // valid pixels
 };
 
-std::vector<Tile> MakeTiles(DepthView depth_mm, const Intrinsics& k, int tile_px) {
-  std::vector<Tile> tiles;
-  for (int r0 = 0; r0 < depth_mm.height; r0 += tile_px) {
-    for (int c0 = 0; c0 < depth_mm.width; c0 += tile_px) {
-      const int r1 = std::min(r0 + tile_px, depth_mm.height);
-      const int c1 = std::min(c0 + tile_px, depth_mm.width);
-      double lo[3] = {std::numeric_limits<double>::infinity(),
-                      std::numeric_limits<double>::infinity(),
-                      std::numeric_limits<double>::infinity()};
-      double hi[3] = {-lo[0], -lo[0], -lo[0]};
-      Tile tile{};
-      tile.col_lo = tile.row_lo = std::numeric_limits<double>::infinity();
-      tile.col_hi = tile.row_hi = -std::numeric_limits<double>::infinity();
-      for (int row = r0; row < r1; ++row) {
-        for (int col = c0; col < c1; ++col) {
-          const std::uint16_t raw = depth_mm.at(col, row);
-          if (raw == 0) continue;
-          const Eigen::Vector3d p = k.BackProject(col, row, raw * 0.001);
-          for (int a = 0; a < 3; ++a) {
-            lo[a] = std::min(lo[a], p[a]);
-            hi[a] = std::max(hi[a], p[a]);
-          }
-          tile.col_lo = std::min<double>(tile.col_lo, col);
-          tile.col_hi = std::max<double>(tile.col_hi, col);
-          tile.row_lo = std::min<double>(tile.row_lo, row);
-          tile.row_hi = std::max<double>(tile.row_hi, row);
-          tile.count += 1;
+// Axis-aligned box of a tile's points and its pixel box, before it becomes a Tile.
+struct TileBox {
+  double lo[3], hi[3];
+  int col_lo, col_hi, row_lo, row_hi;
+  double count = 0;
+};
+
+Tile ToTile(const TileBox& box) {
+  Tile tile{};
+  double r2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    tile.centre[a] = 0.5 * (box.lo[a] + box.hi[a]);
+    const double half = 0.5 * (box.hi[a] - box.lo[a]);
+    r2 += half * half;
+  }
+  // The box's half diagonal bounds every point's distance from the centre.
+  tile.radius_m = std::sqrt(r2) * (1 + 1e-9) + 1e-9;
+  tile.col_lo = box.col_lo;
+  tile.col_hi = box.col_hi;
+  tile.row_lo = box.row_lo;
+  tile.row_hi = box.row_hi;
+  tile.count = box.count;
+  return tile;
+}
+
+void Merge(TileBox& into, const TileBox& box) {
+  if (box.count == 0) return;
+  if (into.count == 0) {
+    into = box;
+    return;
+  }
+  for (int a = 0; a < 3; ++a) {
+    into.lo[a] = std::min(into.lo[a], box.lo[a]);
+    into.hi[a] = std::max(into.hi[a], box.hi[a]);
+  }
+  into.col_lo = std::min(into.col_lo, box.col_lo);
+  into.col_hi = std::max(into.col_hi, box.col_hi);
+  into.row_lo = std::min(into.row_lo, box.row_lo);
+  into.row_hi = std::max(into.row_hi, box.row_hi);
+  into.count += box.count;
+}
+
+// Fine tiles of fine_px from one pass over the pixels; coarse tiles of factor x factor fine
+// tiles by merging their boxes.
+void MakeTiles(DepthView depth_mm, const Intrinsics& k, int fine_px, int factor,
+               std::vector<Tile>* fine, std::vector<Tile>* coarse) {
+  const int tiles_x = (depth_mm.width + fine_px - 1) / fine_px;
+  const int tiles_y = (depth_mm.height + fine_px - 1) / fine_px;
+  std::vector<TileBox> boxes(static_cast<std::size_t>(tiles_x) * tiles_y);
+  for (int row = 0; row < depth_mm.height; ++row) {
+    const double y_per_m = (row - k.cy) / k.fy;
+    TileBox* box_row = &boxes[static_cast<std::size_t>(row / fine_px) * tiles_x];
+    for (int col = 0; col < depth_mm.width; ++col) {
+      const std::uint16_t raw = depth_mm.at(col, row);
+      if (raw == 0) continue;
+      const double d = raw * 0.001;
+      const double p[3] = {d * ((col - k.cx) / k.fx), d * y_per_m, d};
+      TileBox& box = box_row[col / fine_px];
+      if (box.count == 0) {
+        for (int a = 0; a < 3; ++a) box.lo[a] = box.hi[a] = p[a];
+        box.col_lo = box.col_hi = col;
+        box.row_lo = box.row_hi = row;
+      } else {
+        for (int a = 0; a < 3; ++a) {
+          box.lo[a] = std::min(box.lo[a], p[a]);
+          box.hi[a] = std::max(box.hi[a], p[a]);
         }
+        box.col_lo = std::min(box.col_lo, col);
+        box.col_hi = std::max(box.col_hi, col);
+        box.row_hi = row;
       }
-      if (tile.count == 0) continue;
-      for (int a = 0; a < 3; ++a) tile.centre[a] = 0.5 * (lo[a] + hi[a]);
-      double r2 = 0;
-      for (int row = r0; row < r1; ++row) {
-        for (int col = c0; col < c1; ++col) {
-          const std::uint16_t raw = depth_mm.at(col, row);
-          if (raw == 0) continue;
-          const Eigen::Vector3d p = k.BackProject(col, row, raw * 0.001);
-          const double dx = p.x() - tile.centre[0], dy = p.y() - tile.centre[1],
-                       dz = p.z() - tile.centre[2];
-          r2 = std::max(r2, dx * dx + dy * dy + dz * dz);
-        }
-      }
-      tile.radius_m = std::sqrt(r2) * (1 + 1e-9) + 1e-9;
-      tiles.push_back(tile);
+      box.count += 1;
     }
   }
-  return tiles;
+  const int coarse_x = (tiles_x + factor - 1) / factor, coarse_y = (tiles_y + factor - 1) / factor;
+  std::vector<TileBox> merged(static_cast<std::size_t>(coarse_x) * coarse_y);
+  for (int ty = 0; ty < tiles_y; ++ty) {
+    for (int tx = 0; tx < tiles_x; ++tx) {
+      const TileBox& box = boxes[static_cast<std::size_t>(ty) * tiles_x + tx];
+      if (box.count == 0) continue;
+      fine->push_back(ToTile(box));
+      Merge(merged[static_cast<std::size_t>(ty / factor) * coarse_x + tx / factor], box);
+    }
+  }
+  for (const TileBox& box : merged) {
+    if (box.count > 0) coarse->push_back(ToTile(box));
+  }
 }
 
 // Interval of a / b for a in [a_lo, a_hi], b in [b_lo, b_hi] not containing 0: the extremes
@@ -174,11 +214,12 @@ Expected<double> PoseNoveltyPx(DepthView depth_mm, const Intrinsics& intrinsics,
   const double diagonal_px = std::sqrt(static_cast<double>(depth_mm.width) * depth_mm.width +
                                        static_cast<double>(depth_mm.height) * depth_mm.height);
   const double inv_diagonal = 1.0 / diagonal_px;
-  const std::vector<Tile> coarse = MakeTiles(depth_mm, k, std::max(1, options.coarse_tile_px));
+  std::vector<Tile> coarse, fine;
+  const int fine_px = std::max(1, options.fine_tile_px);
+  MakeTiles(depth_mm, k, fine_px, std::max(1, options.coarse_tile_px / fine_px), &fine, &coarse);
   if (coarse.empty()) {
     return Error{"pose novelty: the depth map has no valid pixel (every depth is 0)"};
   }
-  const std::vector<Tile> fine = MakeTiles(depth_mm, k, std::max(1, options.fine_tile_px));
 
   const std::size_t n = training_world_from_cam.size();
   st.candidates = static_cast<std::int64_t>(n);

@@ -28,9 +28,9 @@
 namespace rio10 {
 
 struct PoseNoveltyOptions {
-  int coarse_tile_px = 32;
   int fine_tile_px = 8;
-  DcreOptions dcre;  // passed to the DCRE kernel (X'z <= 0 follows the same arithmetic)
+  int coarse_tile_px = 64;  // rounded down to a multiple of fine_tile_px
+  DcreOptions dcre;         // passed to the DCRE kernel (X'z <= 0 follows the same arithmetic)
 };
 
 // What the search did (for benchmarks and tests).
