@@ -79,7 +79,11 @@ std::string SanitizedUtf8(std::string_view text, std::size_t max_chars) {
 }
 
 std::string Quote(std::string_view value) {
-  return "\"" + SanitizedUtf8(value, kMaxQuoteChars) + "\"";
+  // Appends instead of `"\"" + ...`: GCC 12 -O3 reports a false -Wrestrict on the latter.
+  std::string out(1, '"');
+  out += SanitizedUtf8(value, kMaxQuoteChars);
+  out += '"';
+  return out;
 }
 
 struct Columns {
@@ -633,11 +637,21 @@ Expected<PoseFile> ReadPoseFile(const fs::path& path, const PoseFileOptions& opt
   if (fs::is_directory(path, ec)) return Error{path.string() + ": is a folder, not a pose file"};
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{path.string() + ": file not found or not readable"};
+  // One read into a buffer of the file's size (istreambuf_iterator is 4x slower than parsing).
   std::string bytes;
+  constexpr std::size_t kChunk = std::size_t{1} << 20;
   const auto size = fs::file_size(path, ec);
-  if (!ec) bytes.reserve(size);
-  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  std::size_t capacity = ec ? kChunk : static_cast<std::size_t>(size) + 1;
+  std::size_t used = 0;
+  while (true) {
+    bytes.resize(capacity);
+    in.read(bytes.data() + used, static_cast<std::streamsize>(capacity - used));
+    used += static_cast<std::size_t>(in.gcount());
+    if (!in) break;
+    capacity += kChunk;  // the file grew, or its size is unknown
+  }
   if (in.bad()) return Error{path.string() + ": read error"};
+  bytes.resize(used);
   const std::string name = path.filename().string();
   if (IsGzip(bytes)) {
     auto text = GunzipBytes(bytes, path.string(), options.max_decompressed_bytes);
