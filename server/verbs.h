@@ -12,5 +12,7 @@ int RunWorker(int argc, char** argv);
 int RunAdmin(int argc, char** argv);
 // `rio10 submit --server URL --token TOKEN [--split test] --method NAME PRED.txt`
 int RunSubmit(int argc, char** argv);
+// `rio10 demo [--dir DIR]`: synthetic world, baselines, stats, reports, local leaderboard
+int RunDemo(int argc, char** argv);
 
 }  // namespace rio10
