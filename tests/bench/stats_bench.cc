@@ -222,7 +222,8 @@ void BM_FrameStats5000(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_FrameStats5000)->Unit(benchmark::kMillisecond)->Iterations(16);
+// The renders run on TBB workers: count the whole process's CPU time.
+BENCHMARK(BM_FrameStats5000)->Unit(benchmark::kMillisecond)->Iterations(16)->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace rio10
