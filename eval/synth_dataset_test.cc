@@ -313,9 +313,12 @@ TEST_F(SynthDatasetTest, SceneGraphsUseTheInstancesOfEachScan) {
       const int subject = r[0], object = r[1];
       EXPECT_TRUE(label_of.count(subject) && label_of.count(object)) << r.dump();
       predicates.insert(r[3].get<std::string>());
-      if (r[3] == "standing on" && label_of[subject] == "chair")
+      if (r[3] == "standing on" && label_of[subject] == "chair") {
         EXPECT_EQ(label_of[object], "floor");
-      if (r[3] == "hanging on") EXPECT_EQ(label_of[object], "wall");
+      }
+      if (r[3] == "hanging on") {
+        EXPECT_EQ(label_of[object], "wall");
+      }
     }
     for (const char* p : {"standing on", "lying on", "hanging on", "same as"}) {
       EXPECT_TRUE(predicates.count(p)) << p << " in " << scan["scan"];
