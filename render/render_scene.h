@@ -53,7 +53,9 @@ struct InstanceVisibility {
 };
 
 struct RenderedFrame {
-  DepthImage depth_mm;         // camera z in millimetres (uint16), 0 = no surface
+  // Camera z (not the ray length) in millimetres rounded to nearest, 0 = no surface (also for
+  // a surface beyond 65.535 m, which uint16 cannot hold).
+  DepthImage depth_mm;
   ColorImage color;            // texture (bilinear) or vertex colour; empty if not asked
   InstanceImage instance_ids;  // 0 = none; empty if not asked
   Image<std::uint16_t> class_ids;
