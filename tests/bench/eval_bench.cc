@@ -93,7 +93,7 @@ void BM_DecodePngOnly(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_DecodePngOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DecodePngOnly)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 // Straightforward, single thread: decode with OpenCV, then every pixel through a 4x4
 // homogeneous matrix product, projection and clamp (the official algorithm, in double).
@@ -127,7 +127,10 @@ void BM_StraightforwardOfficialAlgorithm(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_StraightforwardOfficialAlgorithm)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_StraightforwardOfficialAlgorithm)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // The DCRE kernel alone on a decoded frame, one thread (no I/O).
 void BM_DcreKernelOnly(benchmark::State& state) {
@@ -139,7 +142,7 @@ void BM_DcreKernelOnly(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_DcreKernelOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DcreKernelOnly)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 // One frame out of the depth store (pread + zstd + checksum), one thread.
 void BM_DepthStoreReadOnly(benchmark::State& state) {
@@ -154,7 +157,10 @@ void BM_DepthStoreReadOnly(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_DepthStoreReadOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DepthStoreReadOnly)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // Evaluate() end to end (ground truth, matching, depth, scores, summary) with Arg threads.
 void RunEvaluate(benchmark::State& state, bool from_store) {
@@ -175,8 +181,18 @@ void RunEvaluate(benchmark::State& state, bool from_store) {
 }
 void BM_EvaluateFromPng(benchmark::State& state) { RunEvaluate(state, false); }
 void BM_EvaluateFromDepthStore(benchmark::State& state) { RunEvaluate(state, true); }
-BENCHMARK(BM_EvaluateFromPng)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_EvaluateFromDepthStore)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EvaluateFromPng)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_EvaluateFromDepthStore)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace rio10
