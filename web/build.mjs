@@ -2,9 +2,19 @@
 // for inline use under a Content-Security-Policy, writes <outdir>/<name>.js.sha256 holding
 // 'sha256-<base64>' of the exact bytes. Every entry also gets <outdir>/<name>.css (empty when the
 // entry imports no CSS) and its .sha256, so build systems can list the outputs up front.
+// The leaderboard pages src/pages/<name>.html are copied to <outdir>/pages/, so <outdir> is
+// the folder `rio10 serve --web` serves (pages/<name>.html and /static/<name>.js|css).
 // Usage: node build.mjs [--outdir DIR]   (default: dist/ next to this file)
 import { createHash } from 'node:crypto';
-import { existsSync, mkdirSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import {
+  copyFileSync,
+  existsSync,
+  mkdirSync,
+  readdirSync,
+  readFileSync,
+  rmSync,
+  writeFileSync,
+} from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import * as esbuild from 'esbuild';
@@ -68,5 +78,19 @@ for (const name of Object.keys(entryPoints)) {
     checkInlineSafe(file, bytes.toString('latin1'));
     writeFileSync(`${file}.sha256`, cspHash(bytes));
   }
+}
+// The pages load their bundle from /static/ and hold no inline script or style (the server's
+// Content-Security-Policy allows neither).
+const pagesDir = join(srcDir, 'pages');
+const pagesOut = join(outdir, 'pages');
+mkdirSync(pagesOut, { recursive: true });
+for (const name of readdirSync(pagesDir).filter((n) => n.endsWith('.html')).sort()) {
+  const file = join(pagesDir, name);
+  const html = readFileSync(file, 'utf8');
+  const inline = /<script(?![^>]*\ssrc=)[^>]*>|<style|\sstyle=|\son[a-z]+=/i.exec(html);
+  if (inline) throw new Error(`${file}: inline script or style ${JSON.stringify(inline[0])} (blocked by the CSP)`);
+  const page = name.slice(0, -'.html'.length);
+  if (!(page in entryPoints)) throw new Error(`${file}: no src/${page}.entry.js for its /static/${page}.js`);
+  copyFileSync(file, join(pagesOut, name));
 }
 console.log(`built ${Object.keys(entryPoints).join(', ')} into ${outdir}`);

@@ -1,0 +1,198 @@
+// The method page (`/method/ID`): one submission from GET /api/v1/submissions/ID: its
+// metadata, status, summary and per-scene metrics, the cumulative DCRE, dt and dr curves and
+// the per-filter e_f(0.15) bars, drawn with the chart code of report.html (charts.js).
+import { renderChart } from './charts.js';
+import { formatCell } from './format.js';
+import {
+  METRICS,
+  api,
+  element,
+  externalLink,
+  formatTime,
+  main,
+  problem,
+  renderHeader,
+  start,
+  statusBadge,
+} from './site.js';
+import './site.css';
+
+// Same axes as the offline report (eval/evaluation_report.cc).
+const CURVES = [
+  { key: 'dcre', title: 'DCRE', x_label: 'DCRE', x_max: 0.25 },
+  { key: 'dt_m', title: 'Translation error', x_label: 'dt (m)', x_max: 0.5 },
+  { key: 'dr_deg', title: 'Rotation error', x_label: 'dr (deg)', x_max: 20 },
+];
+
+function submissionId() {
+  const match = /^\/method\/(\d+)\/?$/.exec(window.location.pathname);
+  return match ? match[1] : null;
+}
+
+function metricsRow(name, frames, metrics) {
+  const row = [name, frames === undefined || frames === null ? '' : String(frames)];
+  for (const m of METRICS) {
+    row.push(formatCell(metrics && typeof metrics === 'object' ? metrics[m.key] : null));
+  }
+  return row;
+}
+
+function metricsTable(submission) {
+  const summary = submission.summary && typeof submission.summary === 'object' ? submission.summary : {};
+  const rows = [
+    metricsRow('all', summary.frames ? summary.frames.ground_truth : null, submission.metrics),
+  ];
+  for (const scene of Array.isArray(submission.per_scene) ? submission.per_scene : []) {
+    if (scene && typeof scene === 'object') rows.push(metricsRow(String(scene.scene ?? ''), scene.frames, scene.metrics));
+  }
+  const columns = ['scene', 'frames', ...METRICS.map((m) => m.label)];
+  const wrapper = element('div', 'rio10-table-wrapper');
+  const table = element('table', 'rio10-table rio10-metrics');
+  const head = table.createTHead().insertRow();
+  columns.forEach((name, c) => {
+    const th = element('th', c > 0 ? 'num' : '', name);
+    th.scope = 'col';
+    head.appendChild(th);
+  });
+  const body = table.createTBody();
+  for (const row of rows) {
+    const tr = body.insertRow();
+    row.forEach((text, c) => {
+      const td = tr.insertCell();
+      td.textContent = text;
+      if (c > 0) td.className = text === 'N/A' ? 'num na' : 'num';
+    });
+  }
+  wrapper.appendChild(table);
+  return wrapper;
+}
+
+function chartSection(title, spec, charts) {
+  const section = element('section', 'rio10-chart-section');
+  section.appendChild(element('h2', '', title));
+  try {
+    renderChart(section, spec);
+  } catch (error) {
+    section.appendChild(problem(`This chart could not be drawn: ${error.message}`));
+  }
+  charts.appendChild(section);
+}
+
+function renderCharts(submission, container) {
+  const name = String(submission.method ?? 'submission');
+  const curves = submission.curves && typeof submission.curves === 'object' ? submission.curves : {};
+  const charts = element('div', 'rio10-charts');
+  for (const c of CURVES) {
+    const curve = curves[c.key];
+    if (!curve || !Array.isArray(curve.x) || !Array.isArray(curve.y)) continue;
+    chartSection(
+      `Cumulative ${c.title}`,
+      {
+        kind: 'line',
+        x_label: c.x_label,
+        y_label: 'fraction of ground-truth frames below x',
+        x_min: 0,
+        x_max: c.x_max,
+        y_min: 0,
+        y_max: 1,
+        series: [{ name, x: curve.x, y: curve.y }],
+      },
+      charts,
+    );
+  }
+  if (Array.isArray(submission.filters) && submission.filters.length > 0) {
+    const filters = submission.filters.filter((f) => f && typeof f === 'object');
+    chartSection(
+      'Challenge filters: e_f(0.15)',
+      {
+        kind: 'bar',
+        x_label: 'filter',
+        y_label: 'e_f(0.15)',
+        y_min: 0,
+        y_max: 1,
+        categories: filters.map((f) => String(f.name ?? '')),
+        series: [{ name, values: filters.map((f) => (typeof f['e_f_0.15'] === 'number' ? f['e_f_0.15'] : null)) }],
+      },
+      charts,
+    );
+  }
+  if (charts.childElementCount === 0) {
+    container.appendChild(element('p', 'rio10-note', 'No curves in this result.'));
+    return;
+  }
+  container.appendChild(charts);
+  if (!Array.isArray(submission.filters)) {
+    container.appendChild(
+      element('p', 'rio10-note', 'No challenge-filter breakdown: the server has no stats.txt for this split.'),
+    );
+  }
+}
+
+function renderSubmission(submission, root) {
+  const title = String(submission.method ?? '');
+  document.title = `${title} - RIO10 leaderboard`;
+  root.appendChild(element('h1', 'rio10-method-name', title));
+  const meta = element('p', 'rio10-meta');
+  meta.append(
+    `#${submission.id} by `,
+    element('span', 'rio10-user', String(submission.user ?? '')),
+    ` on the ${String(submission.split ?? '')} split, submitted ${formatTime(submission.created_at)} `,
+    statusBadge(String(submission.status ?? '')),
+  );
+  if (submission.owner === true) meta.append(` (yours, ${submission.public ? 'public' : 'private'})`);
+  root.appendChild(meta);
+  if (typeof submission.description === 'string' && submission.description !== '') {
+    root.appendChild(element('p', 'rio10-description', submission.description));
+  }
+  const links = element('p', 'rio10-links');
+  for (const [label, url] of [
+    ['Paper', submission.paper_url],
+    ['Code', submission.code_url],
+  ]) {
+    const link = externalLink(url, url);
+    if (link) links.append(`${label}: `, link, ' ');
+  }
+  if (links.childNodes.length > 0) root.appendChild(links);
+
+  if (submission.status !== 'finished') {
+    if (submission.status === 'failed') {
+      root.appendChild(problem(`Scoring failed: ${String(submission.reason ?? 'no reason recorded')}`));
+    } else {
+      root.appendChild(
+        element('p', 'rio10-note', `This submission is ${String(submission.status)}; the results appear once it is scored.`),
+      );
+    }
+    return;
+  }
+  root.appendChild(element('h2', '', 'Summary'));
+  root.appendChild(metricsTable(submission));
+  renderCharts(submission, root);
+  if (submission.errors_available === true) {
+    const errors = element('a', '', 'per-frame errors (JSON)');
+    errors.href = `/api/v1/submissions/${encodeURIComponent(submission.id)}/errors`;
+    const p = element('p', 'rio10-note');
+    p.append('Validation split: ', errors, '.');
+    root.appendChild(p);
+  }
+}
+
+start(async () => {
+  const root = main();
+  const header = renderHeader('/method');
+  const id = submissionId();
+  if (id === null) {
+    root.appendChild(problem('No submission id in the address (/method/ID).'));
+    await header;
+    return;
+  }
+  let submission;
+  try {
+    submission = await api('GET', `/api/v1/submissions/${id}`);
+  } catch (error) {
+    root.appendChild(problem(`Submission ${id} could not be loaded: ${error.message}`));
+    await header;
+    return;
+  }
+  renderSubmission(submission, root);
+  await header;
+});
