@@ -16,7 +16,10 @@ find_package(Threads REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)  # depth store codec
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)  # depth store checksums
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
+pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 if(RIO10_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -7,8 +7,10 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/benchmark/official_benchmark_data.cc.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              benchmark/metadata.json benchmark/intrinsics.txt)
 rio10_folder(eval DEPS rio10_render rio10_metrics ${OpenCV_LIBS} nlohmann_json::nlohmann_json
-             TBB::tbb Qhull::qhull_r Qhull::qhullcpp PkgConfig::ZSTD CLI11::CLI11 Threads::Threads ZLIB::ZLIB deflate)
+             TBB::tbb Qhull::qhull_r Qhull::qhullcpp PkgConfig::ZSTD CLI11::CLI11 Threads::Threads ZLIB::ZLIB PkgConfig::DEFLATE)
 target_sources(rio10_eval PRIVATE ${RIO10_BENCHMARK_CC})
+# The depth store (eval/depth_store_codec.cc): lz4 or zstd frames, XXH3 checksums.
+target_link_libraries(rio10_eval PRIVATE PkgConfig::LZ4 PkgConfig::XXHASH)
 
 # report.html (eval/report_html.cc): the page script and style are bundled from npm packages
 # (web/src/<name>.entry.js -> <build>/web/<name>.js, .css and their CSP hashes, one command for

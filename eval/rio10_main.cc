@@ -30,10 +30,15 @@ constexpr auto kVerbs = std::to_array<Verb>({
     {"render", "render depth, colour, instance ids and visibility of a mesh for poses", rio10::RunRender},
     {"retrieval", "scene retrieval top-1/3/5 of 3DSSG scene graphs (3D-3D or 2D-3D)", rio10::RunRetrieval},
     {"objects", "object instance re-localization recall, symmetry- and look-alike-aware", rio10::RunObjects},
+    {"stats", "regenerate stats.txt: scene change, frame difficulty, pose novelty", rio10::RunStats},
     {"eval", "score camera re-localization predictions: DCRE, recall, filters, report", rio10::RunEval},
     {"filters", "challenge filters of stats.txt: frame counts, per-filter e_f(0.15)", rio10::RunFilters},
     {"pack-depth", "pack a split's depth maps into a checksummed zstd store for eval", rio10::RunPackDepth},
-    {"stats", "regenerate stats.txt: scene change, frame difficulty, pose novelty", rio10::RunStats},
+    {"serve", "run the leaderboard web service (API, pages, scoring workers)", rio10::RunServe},
+    {"worker", "score queued leaderboard submissions beside `rio10 serve`", rio10::RunWorker},
+    {"admin", "leaderboard accounts: add-user, reset-token, disable, set-password, list", rio10::RunAdmin},
+    {"submit", "upload a pose file to a leaderboard and wait for the score", rio10::RunSubmit},
+    {"demo", "synthetic world, baselines, stats, reports and a local leaderboard in one go", rio10::RunDemo},
 });
 
 void PrintUsage(std::FILE* out) {

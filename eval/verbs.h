@@ -10,9 +10,9 @@ int RunBaseline(int argc, char** argv);  // eval/verb_baseline.cc
 int RunRender(int argc, char** argv);    // eval/verb_render.cc
 int RunRetrieval(int argc, char** argv); // eval/verb_retrieval.cc
 int RunObjects(int argc, char** argv);   // eval/verb_objects.cc
+int RunStats(int argc, char** argv);     // eval/verb_stats.cc
 int RunEval(int argc, char** argv);      // eval/verb_eval.cc
 int RunFilters(int argc, char** argv);   // eval/verb_filters.cc
 int RunPackDepth(int argc, char** argv); // eval/verb_pack_depth.cc
-int RunStats(int argc, char** argv);     // eval/verb_stats.cc
 
 }  // namespace rio10

@@ -12,7 +12,8 @@ RIO10_APT_PACKAGES=(
   libeigen3-dev libopencv-dev libembree-dev libopenimageio-dev libcpp-httplib-dev
   libsqlite3-dev nlohmann-json3-dev libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libqhull-dev libsodium-dev libtinyobjloader-dev libnanoflann-dev libzstd-dev
-  libspng-dev zlib1g-dev libpng-dev sqlite3
+  liblz4-dev libxxhash-dev
+  libspng-dev libdeflate-dev zlib1g-dev libpng-dev sqlite3
   nodejs npm chromium
 )
 
