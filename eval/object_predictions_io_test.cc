@@ -35,12 +35,10 @@ TEST(ParseObjectPredictions, TextFormQuaternionAndMatrixLines) {
   EXPECT_EQ(file.records[0].line, 3);
   EXPECT_TRUE(file.records[0].rescan_from_reference.col(3).head(3).isApprox(
       Eigen::Vector3d(0.1, 0.2, 0.3)));
-  EXPECT_EQ(file.records[1].rescan_from_reference.col(3).head(3),
-            Eigen::Vector3d(0.5, 0.25, -1));
+  EXPECT_EQ(file.records[1].rescan_from_reference.col(3).head(3), Eigen::Vector3d(0.5, 0.25, -1));
   // 90 degrees about z: x goes to y.
-  EXPECT_TRUE(
-      (file.records[2].rescan_from_reference.topLeftCorner(3, 3) * Eigen::Vector3d::UnitX())
-          .isApprox(Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE((file.records[2].rescan_from_reference.topLeftCorner(3, 3) * Eigen::Vector3d::UnitX())
+                  .isApprox(Eigen::Vector3d::UnitY()));
 }
 
 const ObjectPredictionProblem& OnlyProblem(const ObjectPredictionFile& file) {

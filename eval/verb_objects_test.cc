@@ -56,10 +56,11 @@ TEST(ObjectsVerb, ScoresATextPredictionFile) {
                          "re1 1 1 0 0 0 0.05 1 0\n"
                          "re1 2 1 0 0 0 0 0 0\n"
                          "re7 3 1 0 0 0 0 0 0\n");
-  ASSERT_EQ(RunVerb({"--annotations", (dir / "3RScan.json").string(), "--predictions",
-                 (dir / "pred.txt").string(), "--centers", (dir / "centers.txt").string(),
-                 "--objects", (dir / "objects.json").string(), "--out", (dir / "out").string()}),
-            0);
+  ASSERT_EQ(
+      RunVerb({"--annotations", (dir / "3RScan.json").string(), "--predictions",
+               (dir / "pred.txt").string(), "--centers", (dir / "centers.txt").string(),
+               "--objects", (dir / "objects.json").string(), "--out", (dir / "out").string()}),
+      0);
   for (const char* name : {"summary.json", "summary.txt", "report.html", "instances.txt"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / name)) << name;
   }
@@ -96,8 +97,8 @@ TEST(ObjectsVerb, JsonPredictionsAndCentresFromLabelsPly) {
       {"instance": 1, "quaternion": [1, 0, 0, 0], "translation": [0.15, 1, 0]},
       {"instance": 2, "transform": null}]}]})");
   ASSERT_EQ(RunVerb({"--annotations", (dir / "3RScan.json").string(), "--predictions",
-                 (dir / "pred.json").string(), "--data", (dir / "data").string(), "--out",
-                 (dir / "out").string()}),
+                     (dir / "pred.json").string(), "--data", (dir / "data").string(), "--out",
+                     (dir / "out").string()}),
             0);
   const auto summary = nlohmann::json::parse(Slurp(dir / "out/summary.json"));
   EXPECT_EQ(summary["counts"]["predicted"], 1);
@@ -123,17 +124,17 @@ TEST(ObjectsVerb, ExitCodes) {
   EXPECT_EQ(RunVerb({"--annotations", annotations, "--predictions", good, "--out", out}),
             2);  // no centres
   EXPECT_EQ(RunVerb({"--annotations", annotations, "--predictions", (dir / "none.txt").string(),
-                 "--centers", centers, "--out", out}),
+                     "--centers", centers, "--out", out}),
             2);
   EXPECT_EQ(RunVerb({"--annotations", annotations, "--predictions", (dir / "bad.txt").string(),
-                 "--centers", centers, "--out", out}),
+                     "--centers", centers, "--out", out}),
             1);
   EXPECT_EQ(RunVerb({"--annotations", annotations, "--predictions", (dir / "unknown.txt").string(),
-                 "--centers", centers, "--out", out}),
+                     "--centers", centers, "--out", out}),
             1);
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
-  EXPECT_EQ(RunVerb({"--annotations", annotations, "--predictions", good, "--centers", centers, "--out",
-                 out}),
+  EXPECT_EQ(RunVerb({"--annotations", annotations, "--predictions", good, "--centers", centers,
+                     "--out", out}),
             0);
 }
 

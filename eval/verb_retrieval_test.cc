@@ -56,7 +56,7 @@ TEST(RetrievalVerb, RescanQueriesWriteAllOutputs) {
   testing::TempDir dir;
   WriteGraphs(dir);
   ASSERT_EQ(RunVerb({"--objects", (dir / "objects.json").string(), "--relationships",
-                 (dir / "relationships.json").string(), "--out", (dir / "out").string()}),
+                     (dir / "relationships.json").string(), "--out", (dir / "out").string()}),
             0);
   for (const char* name : {"summary.json", "summary.txt", "ranks.txt", "report.html"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / name)) << name;
@@ -83,11 +83,12 @@ TEST(RetrievalVerb, FrameQueriesWithAnnotations) {
   image.pixels = {1, 2, 3, 0};  // floor, chair, table of seq01_02
   testing::WriteInstancePngFixture(dir / "data/semantics/seq01_02/frame-000004.instances.png",
                                    image);
-  ASSERT_EQ(RunVerb({"--objects", (dir / "objects.json").string(), "--relationships",
-                 (dir / "relationships.json").string(), "--annotations",
-                 (dir / "3RScan.json").string(), "--frames", (dir / "data").string(), "--queries",
-                 "frames", "--similarity", "simpson", "--out", (dir / "out").string()}),
-            0);
+  ASSERT_EQ(
+      RunVerb({"--objects", (dir / "objects.json").string(), "--relationships",
+               (dir / "relationships.json").string(), "--annotations",
+               (dir / "3RScan.json").string(), "--frames", (dir / "data").string(), "--queries",
+               "frames", "--similarity", "simpson", "--out", (dir / "out").string()}),
+      0);
   const auto summary = nlohmann::json::parse(Slurp(dir / "out/summary.json"));
   EXPECT_EQ(summary["counts"]["queries"], 1);
   EXPECT_EQ(summary["counts"]["rescans_without_frames"], 1);
@@ -104,18 +105,18 @@ TEST(RetrievalVerb, ExitCodes) {
   const std::string out = (dir / "out").string();
   EXPECT_EQ(RunVerb({"--objects", objects, "--out", out}), 2);  // --relationships missing
   EXPECT_EQ(RunVerb({"--objects", (dir / "nope.json").string(), "--relationships", relationships,
-                 "--out", out}),
+                     "--out", out}),
             2);
-  EXPECT_EQ(RunVerb({"--objects", objects, "--relationships", relationships, "--similarity", "cosine",
-                 "--out", out}),
+  EXPECT_EQ(RunVerb({"--objects", objects, "--relationships", relationships, "--similarity",
+                     "cosine", "--out", out}),
             2);
   EXPECT_EQ(RunVerb({"--objects", objects, "--relationships", relationships, "--queries", "frames",
-                 "--out", out}),
+                     "--out", out}),
             2);  // frames without --frames
   testing::WriteTextFile(dir / "bad.json",
                          R"({"scans": [{"scan": "seq01_01", "objects": [{"id": "1"}]}]})");
   EXPECT_EQ(RunVerb({"--objects", (dir / "bad.json").string(), "--relationships", relationships,
-                 "--out", out}),
+                     "--out", out}),
             1);
   EXPECT_FALSE(std::filesystem::exists(dir / "out/summary.json"));
 }

@@ -22,7 +22,8 @@ struct Image {
 
   Image() = default;
   Image(int width_px, int height_px, T fill = T{})
-      : width(width_px), height(height_px),
+      : width(width_px),
+        height(height_px),
         pixels(static_cast<std::size_t>(width_px) * static_cast<std::size_t>(height_px), fill) {}
 
   T& at(int col, int row) { return pixels[static_cast<std::size_t>(row) * width + col]; }
