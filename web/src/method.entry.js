@@ -79,9 +79,13 @@ function chartSection(title, spec, charts) {
 }
 
 function renderCharts(submission, container) {
-  const name = String(submission.method ?? 'submission');
+  // The legend line is short: long method names are cut (the full name is the page title).
+  const method = String(submission.method ?? 'submission');
+  const name = method.length > 48 ? `${method.slice(0, 45)}...` : method;
   const curves = submission.curves && typeof submission.curves === 'object' ? submission.curves : {};
+  // Attached before drawing: a responsive chart takes its size from the laid-out container.
   const charts = element('div', 'rio10-charts');
+  container.appendChild(charts);
   for (const c of CURVES) {
     const curve = curves[c.key];
     if (!curve || !Array.isArray(curve.x) || !Array.isArray(curve.y)) continue;
@@ -117,10 +121,9 @@ function renderCharts(submission, container) {
     );
   }
   if (charts.childElementCount === 0) {
-    container.appendChild(element('p', 'rio10-note', 'No curves in this result.'));
+    charts.replaceWith(element('p', 'rio10-note', 'No curves in this result.'));
     return;
   }
-  container.appendChild(charts);
   if (!Array.isArray(submission.filters)) {
     container.appendChild(
       element('p', 'rio10-note', 'No challenge-filter breakdown: the server has no stats.txt for this split.'),
