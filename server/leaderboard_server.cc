@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <deque>
 #include <fstream>
@@ -30,9 +31,11 @@ namespace {
 using Json = nlohmann::json;
 constexpr const char* kSessionCookie = "rio10_session";
 constexpr const char* kAnonCsrfCookie = "rio10_csrf";
+// The pages (web/src/pages) load only /static/<page>.js and .css and call the API: nothing
+// inline, nothing from elsewhere, no plugins, no framing.
 constexpr const char* kPageCsp =
-    "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
-    "connect-src 'self'; form-action 'self'; base-uri 'none'; frame-ancestors 'none'";
+    "default-src 'none'; script-src 'self'; style-src 'self'; connect-src 'self'; "
+    "img-src 'self'; form-action 'self'; base-uri 'none'; frame-ancestors 'none'";
 
 std::int64_t NowSeconds() {
   return std::chrono::duration_cast<std::chrono::seconds>(
@@ -202,9 +205,18 @@ struct LeaderboardServer::Impl {
   std::unique_ptr<LoginLimiter> login_limiter;
   int bound_port = 0;
 
-  // Leaderboard answers cached for a second (64 concurrent readers hit one query).
+  // Leaderboard answers cached for a second per (split, sort). One request rebuilds an
+  // expired answer while the others keep getting the previous one, and requests that find no
+  // answer yet wait for the one being built: concurrent readers never rebuild in parallel.
+  struct CachedBoard {
+    std::chrono::steady_clock::time_point built;
+    std::string body;         // empty until built
+    bool refreshing = false;  // a request is building a new body
+  };
   std::mutex cache_mutex;
-  std::map<std::string, std::pair<std::chrono::steady_clock::time_point, std::string>> cache;
+  std::condition_variable cache_built;
+  std::map<std::string, CachedBoard> cache;
+  std::uint64_t cache_generation = 0;  // bumped by InvalidateCache
 
   // /metrics counters.
   std::mutex metrics_mutex;
@@ -216,6 +228,8 @@ struct LeaderboardServer::Impl {
   void InvalidateCache() {
     std::lock_guard<std::mutex> lock(cache_mutex);
     cache.clear();
+    ++cache_generation;
+    cache_built.notify_all();
   }
 
   // --- authentication -------------------------------------------------------------------
@@ -616,25 +630,46 @@ struct LeaderboardServer::Impl {
     }
     const std::string key = split + "|" + sort_key;
     const auto now = std::chrono::steady_clock::now();
+    std::uint64_t generation = 0;
+    bool owner = false;  // this request builds the cached answer
     {
-      std::lock_guard<std::mutex> lock(cache_mutex);
-      auto found = cache.find(key);
-      if (found != cache.end() && now - found->second.first < std::chrono::seconds(1)) {
-        res.set_content(found->second.second, "application/json");
+      std::unique_lock<std::mutex> lock(cache_mutex);
+      CachedBoard* entry = &cache[key];
+      if (entry->body.empty() && entry->refreshing) {
+        cache_built.wait_for(lock, std::chrono::seconds(5), [&] {
+          auto found = cache.find(key);
+          return found == cache.end() || !found->second.refreshing;
+        });
+        entry = &cache[key];
+      }
+      if (!entry->body.empty() &&
+          (entry->refreshing || now - entry->built < std::chrono::seconds(1))) {
+        res.set_content(entry->body, "application/json");
         return;
       }
+      if (!entry->refreshing) entry->refreshing = owner = true;
+      generation = cache_generation;
     }
     std::optional<DbPool::Lease> db = Db(res);
-    if (!db) return;
-    Expected<Json> board = BuildLeaderboard(**db, split, *sort);
+    Expected<Json> board =
+        db ? BuildLeaderboard(**db, split, *sort) : Expected<Json>(Error{"no database"});
+    std::string body = board.ok() ? board->dump() : std::string();
+    if (owner) {
+      std::lock_guard<std::mutex> lock(cache_mutex);
+      if (generation == cache_generation) {
+        CachedBoard& entry = cache[key];
+        entry.refreshing = false;
+        if (board.ok()) {
+          entry.built = now;
+          entry.body = body;
+        }
+      }
+      cache_built.notify_all();
+    }
+    if (!db) return;  // Db() answered 503
     if (!board.ok()) {
       SendError(res, 503, "database_unavailable", board.message());
       return;
-    }
-    std::string body = board->dump();
-    {
-      std::lock_guard<std::mutex> lock(cache_mutex);
-      cache[key] = {now, body};
     }
     res.set_content(body, "application/json");
   }
@@ -897,6 +932,9 @@ struct LeaderboardServer::Impl {
   }
 
   // --- pages ----------------------------------------------------------------------------
+  // --web DIR is what `node web/build.mjs --outdir DIR` writes (the CMake build: build/web):
+  // DIR/pages/NAME.html, served at /, /method/ID, /upload, /mine, /login, and the bundles
+  // DIR/NAME.js and DIR/NAME.css, served at /static/NAME.js|css.
   void Page(const std::string& name, httplib::Response& res) {
     if (!options.web_dir) {
       SendError(res, 404, "no_pages", "this server runs without --web: only the API is served");
@@ -919,11 +957,15 @@ struct LeaderboardServer::Impl {
       SendError(res, 404, "no_pages", "this server runs without --web");
       return;
     }
-    const std::string bytes = ReadFileOrEmpty(*options.web_dir / "dist" / (name + "." + ext));
-    if (bytes.empty() && ext == "js") {
-      SendError(res, 404, "not_found", "no bundle " + name + ".js (run `npm run build` in web/)");
+    const std::filesystem::path file = *options.web_dir / (name + "." + ext);
+    if (!std::filesystem::is_regular_file(file)) {
+      SendError(res, 404, "not_found",
+                "no bundle " + name + "." + ext + " in --web " + options.web_dir->string() +
+                    " (build it: cmake --build build, or npm run build in web/)");
       return;
     }
+    const std::string bytes = ReadFileOrEmpty(file);
+    res.set_header("Content-Security-Policy", kPageCsp);
     res.set_header("Cache-Control", "no-cache");
     res.set_content(bytes, ext == "js" ? "text/javascript; charset=utf-8" : "text/css");
   }

@@ -1,6 +1,8 @@
 // `rio10 serve`: the leaderboard web service with in-process scoring workers.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 
 #include "server/leaderboard_server.h"
 #include "server/scoring.h"
@@ -8,6 +10,20 @@
 #include "server/verbs.h"
 
 namespace rio10 {
+namespace {
+
+// <dir of the executable>/web when it holds the built pages (build/rio10 -> build/web).
+std::optional<std::filesystem::path> DefaultWebDir() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return std::nullopt;
+  const std::filesystem::path web = exe.parent_path() / "web";
+  if (!std::filesystem::is_regular_file(web / "pages" / "leaderboard.html", ec))
+    return std::nullopt;
+  return web;
+}
+
+}  // namespace
 
 int RunServe(int argc, char** argv) {
   CLI::App app{
@@ -29,8 +45,11 @@ int RunServe(int argc, char** argv) {
   app.add_option("--store", options.store_dir, "folder for uploaded files (by content hash)")
       ->required();
   app.add_option("--web", web_dir,
-                 "web/ folder with pages/ and dist/ (npm run build); "
-                 "without it only the API is served");
+                 "folder of the built pages (pages/*.html, *.js, *.css: `node web/build.mjs "
+                 "--outdir DIR`); default: web/ next to the rio10 executable (the CMake build "
+                 "writes build/web/) if it holds pages/, else only the API is served");
+  bool no_web = false;
+  app.add_flag("--no-web", no_web, "serve only the API, no pages");
   app.add_option("--host", options.host, "address to listen on")->capture_default_str();
   app.add_option("--port", options.port, "port (0: any free port, printed)")->capture_default_str();
   app.add_option("--workers", options.scoring_workers,
@@ -71,7 +90,23 @@ int RunServe(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  if (!web_dir.empty()) options.web_dir = web_dir;
+  if (!web_dir.empty() && no_web) {
+    std::fprintf(stderr, "rio10 serve: --web and --no-web exclude each other\n");
+    return 2;
+  }
+  if (!web_dir.empty()) {
+    if (!std::filesystem::is_regular_file(std::filesystem::path(web_dir) / "pages" /
+                                          "leaderboard.html")) {
+      std::fprintf(stderr,
+                   "rio10 serve: --web %s: no pages/leaderboard.html (build the pages with "
+                   "`node web/build.mjs --outdir %s`)\n",
+                   web_dir.c_str(), web_dir.c_str());
+      return 2;
+    }
+    options.web_dir = web_dir;
+  } else if (!no_web) {
+    options.web_dir = DefaultWebDir();
+  }
   options.max_upload_bytes = max_upload_mb << 20;
   options.max_decompressed_bytes = max_text_mb << 20;
   ScoringConfig scoring;
@@ -93,6 +128,11 @@ int RunServe(int argc, char** argv) {
   LeaderboardServer* running = server->get();
   signals.Start([running] { running->Stop(); });
   std::printf("rio10 serve: listening on http://%s:%d/\n", options.host.c_str(), running->port());
+  if (!options.quiet) {
+    std::fprintf(stderr, "rio10 serve: %s%s\n",
+                 options.web_dir ? "pages from " : "no pages (API only)",
+                 options.web_dir ? options.web_dir->c_str() : "");
+  }
   std::fflush(stdout);
   running->Run();
   return 0;
