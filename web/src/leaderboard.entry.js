@@ -60,7 +60,7 @@ function columns(board) {
   for (const name of filterNames(board.entries)) {
     list.push({
       key: `filter:${name}`,
-      label: `${name} e_f(0.15)`,
+      label: name,
       title: `e_f(0.15) over the frames of the "${name}" challenge filter (higher is better)`,
       numeric: true,
       descFirst: true,
@@ -173,7 +173,9 @@ async function renderBoard(split, container) {
       'p',
       'rio10-note',
       `${count} ${count === 1 ? 'entry' : 'entries'} on the ${split} split: the best public, scored ` +
-        'submission per user and method, ranked by e_a(0.05m,5deg). Click a column header to sort.',
+        'submission per user and method, ranked by e_a(0.05m,5deg). Columns after the metrics: ' +
+        'e_f(0.15) over the frames of each challenge filter (SPEC section 5). Click a column ' +
+        'header to sort.',
     ),
   );
   if (count === 0) {
