@@ -23,6 +23,7 @@ const INJECTED = '<img src=x onerror=window.__pwned=1><script>window.__pwned=1</
 const DESCRIPTION = 'Tom & Jerry <b>not bold</b> <a href="javascript:window.__pwned=1">click</a>';
 const JS_URL = 'javascript:window.__pwned=1//';
 const PASSWORD = 'correct horse battery';
+const FAIL_REASON = 'scoring failed: <script>window.__pwned=1</script> try again';
 
 let work;
 let server;
@@ -229,7 +230,7 @@ before(async () => {
   const webArgs = process.env.RIO10_WEB_DIR ? ['--web', process.env.RIO10_WEB_DIR] : [];
   server = await startServer([
     'serve', '--data', world, '--hidden-gt', hidden, '--db', db, '--store', join(work, 'store'),
-    '--port', '0', '--workers', '1', '--quiet', ...webArgs,
+    '--port', '0', '--workers', '1', '--jobs-per-user', '8', '--quiet', ...webArgs,
   ]);
   base = server.url;
 
@@ -250,13 +251,21 @@ before(async () => {
   );
   assert.equal(worse.status, 202, JSON.stringify(worse.json));
   ids.worse = worse.json.id;
-  for (const id of [ids.injected, ids.worse]) {
+  const failing = await upload({ method: 'Failing method', split: 'val' }, valPrediction(valGt, 0.02));
+  assert.equal(failing.status, 202, JSON.stringify(failing.json));
+  ids.failing = failing.json.id;
+  for (const id of [ids.injected, ids.worse, ids.failing]) {
     const scored = await waitScored(id);
     assert.equal(scored.status, 'finished', JSON.stringify(scored.reason));
   }
   // Defence in depth: a javascript: URL that reached the database anyway (an older server,
   // a manual edit) must still not become a link.
   execFileSync('sqlite3', [db, `UPDATE submissions SET paper_url = '${JS_URL}' WHERE id = ${ids.injected}`]);
+  // A failed job as /mine shows it, with a reason that tries injection too.
+  execFileSync('sqlite3', [
+    db,
+    `UPDATE submissions SET status = 'failed', reason = '${FAIL_REASON}' WHERE id = ${ids.failing}`,
+  ]);
   browser = await launchChromium();
 });
 
@@ -426,11 +435,17 @@ test('sign in, my submissions: statuses, visibility switch, upload report and de
   seen.httpErrors.length = 0;
   assert.equal(await page.textContent('.rio10-user'), 'alice');
   const rows = await page.$$eval('table.rio10-mine tbody tr', (trs) =>
-    trs.map((tr) => ({ id: tr.dataset.id, status: tr.dataset.status, method: tr.cells[1].textContent })),
+    trs.map((tr) => ({
+      id: tr.dataset.id,
+      status: tr.querySelector('.rio10-status').textContent,
+      reason: tr.querySelector('.rio10-reason')?.textContent ?? null,
+      method: tr.cells[1].textContent,
+    })),
   );
   assert.deepEqual(rows, [
-    { id: String(ids.worse), status: 'finished', method: 'Zeta baseline' },
-    { id: String(ids.injected), status: 'finished', method: INJECTED },
+    { id: String(ids.failing), status: 'failed', reason: FAIL_REASON, method: 'Failing method' },
+    { id: String(ids.worse), status: 'finished', reason: null, method: 'Zeta baseline' },
+    { id: String(ids.injected), status: 'finished', reason: null, method: INJECTED },
   ]);
   await page.screenshot({ path: join(shotDir, 'mine_page.png'), fullPage: true });
 
