@@ -50,6 +50,13 @@ const entries = readdirSync(srcDir)
   .sort();
 if (entries.length === 0) throw new Error(`${srcDir}: no *.entry.js files`);
 
+// Page code builds the DOM with createElement/textContent only: no HTML parsing of strings.
+for (const name of readdirSync(srcDir).filter((n) => n.endsWith('.js'))) {
+  const text = readFileSync(join(srcDir, name), 'utf8');
+  const parsing = /\b(innerHTML|outerHTML|insertAdjacentHTML|document\.write|createContextualFragment)\b/.exec(text);
+  if (parsing) throw new Error(`${join(srcDir, name)}: uses ${parsing[1]} (build the DOM with textContent)`);
+}
+
 mkdirSync(outdir, { recursive: true });
 const entryPoints = Object.fromEntries(
   entries.map((name) => [name.slice(0, -'.entry.js'.length), join(srcDir, name)]),
