@@ -1,5 +1,7 @@
 #include "metrics/pose_novelty.h"
 
+#include "metrics/pose_novelty_rows.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -97,6 +99,94 @@ TEST(PoseNovelty, IsZeroForATrainingPose) {
   const double value = PoseNoveltyPx(depth, k, query, training).value();
   EXPECT_NEAR(value, 0.0, 1e-9);
   EXPECT_EQ(value, PoseNoveltyBruteForcePx(depth, k, query, training).value());
+}
+
+TEST(PoseNovelty, TiesAndATrainingPoseEqualToTheQueryGiveTheBruteForceValue) {
+  const DepthImage depth = RoomDepth(120, 90);
+  const Intrinsics k = Camera(120, 90);
+  Pose query;
+  query.translation = {0.2, -0.4, 0.9};
+  query.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()));
+  std::vector<Pose> training = TrainingPoses(query, 40, 9);
+  // Exact ties: every pose twice, the copies far apart in the list.
+  const std::vector<Pose> copy = training;
+  training.insert(training.end(), copy.begin(), copy.end());
+  PoseNoveltyStats stats;
+  const double brute = PoseNoveltyBruteForcePx(depth, k, query, training).value();
+  EXPECT_EQ(PoseNoveltyPx(depth, k, query, training, {}, &stats).value(), brute);
+  EXPECT_GE(stats.best_index, 0);
+  // The query itself among them, at the end: exactly 0, found whatever the order.
+  training.push_back(query);
+  EXPECT_EQ(PoseNoveltyPx(depth, k, query, training, {}, &stats).value(), 0.0);
+  EXPECT_EQ(stats.best_index, static_cast<std::int64_t>(training.size()) - 1);
+  EXPECT_EQ(PoseNoveltyBruteForcePx(depth, k, query, training).value(), 0.0);
+}
+
+// A dense trajectory past the query (steps of 2 mm and 0.05 deg, like a 30 Hz scan): many
+// poses within a few percent of the best, so the band sums and the whole-image re-sum are used.
+std::vector<Pose> DenseTrajectory(const Pose& query, int count) {
+  std::vector<Pose> poses;
+  for (int j = 0; j < count; ++j) {
+    const double s = j - count / 2;
+    Pose p = query;
+    p.translation += Eigen::Vector3d(0.002 * s, 0.05, 0.0005 * s);
+    p.rotation = (query.rotation * Eigen::Quaterniond(Eigen::AngleAxisd(
+                                       0.0009 * s + 0.02, Eigen::Vector3d(0.1, 1, 0).normalized())))
+                     .normalized();
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+TEST(PoseNovelty, EqualsBruteForceOnADenseTrajectoryWithEverySimdWidth) {
+  const DepthImage depth = RoomDepth(135, 240);
+  const Intrinsics k = Camera(135, 240);
+  Pose query;
+  query.translation = {1, 0.5, 1.2};
+  const std::vector<Pose> training = DenseTrajectory(query, 200);
+  const double brute = PoseNoveltyBruteForcePx(depth, k, query, training).value();
+  for (const int simd : {0, 1, 2, -1}) {
+    pose_novelty_internal::LimitSimdForTesting(simd);
+    PoseNoveltyStats stats;
+    EXPECT_EQ(PoseNoveltyPx(depth, k, query, training, {}, &stats).value(), brute) << simd;
+    EXPECT_GT(stats.bands_summed, 0) << simd;
+    EXPECT_GE(stats.full_sums, 1) << simd;
+    EXPECT_LT(stats.full_sums, 50) << simd;
+  }
+  pose_novelty_internal::LimitSimdForTesting(-1);
+}
+
+TEST(PoseNovelty, BehindTheCameraOptionEqualsBruteForce) {
+  const DepthImage depth = RoomDepth(160, 120);
+  const Intrinsics k = Camera(160, 120);
+  Pose query;
+  query.translation = {0.1, 0.2, 0.3};
+  // Wide spread: many training cameras see some points behind them.
+  std::vector<Pose> training = TrainingPoses(query, 60, 5);
+  const std::vector<Pose> dense = DenseTrajectory(query, 40);
+  training.insert(training.end(), dense.begin(), dense.end());
+  PoseNoveltyOptions options;
+  options.dcre.behind_camera_counts_as_failure = true;
+  EXPECT_EQ(PoseNoveltyPx(depth, k, query, training, options).value(),
+            PoseNoveltyBruteForcePx(depth, k, query, training, options.dcre).value());
+}
+
+TEST(DisplacementRows, BandsAddUpToTheWholeImageKernel) {
+  const DepthImage depth = RoomDepth(101, 77);  // widths that leave SIMD remainders
+  const Intrinsics k = Camera(101, 77);
+  std::mt19937 rng(4);
+  Pose query;
+  const Eigen::Isometry3d rel = CamHatFromCam(query, Perturbed(query, 0.2, 0.1, rng));
+  const double whole = SumClampedPixelDisplacement(depth, k, rel).sum_normalized;
+  for (const int simd : {0, 1, 2, -1}) {
+    pose_novelty_internal::LimitSimdForTesting(simd);
+    const DisplacementRows rows(depth, k, rel, {});
+    double bands = 0;
+    for (int row = 0; row < 77; row += 8) bands += rows.SumNormalized(row, std::min(row + 8, 77));
+    EXPECT_NEAR(bands, whole, 1e-12 * whole) << simd;
+    EXPECT_EQ(rows.SumNormalized(10, 10), 0.0);
+  }
+  pose_novelty_internal::LimitSimdForTesting(-1);
 }
 
 TEST(PoseNovelty, KnownDisplacementOfAPureShift) {

@@ -1,7 +1,7 @@
 // stats.txt benchmarks (docs/PERFORMANCE.md, "Stats"): pose novelty pruned against brute force
-// on the same inputs (identical values asserted before timing), and whole-frame statistics
-// (two renders, the four change measures, VoL, Context, pose novelty) on a synthetic room at
-// the official 540 x 960 with a 5,000-pose training trajectory.
+// on the same inputs (identical values asserted before timing, all 16 queries x 5,000 poses), and
+// whole-frame statistics (two renders, the four change measures, VoL, Context, pose novelty) on a
+// synthetic room at the official 540 x 960 with a 5,000-pose training trajectory.
 //   build-*/bench/stats_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
@@ -176,28 +176,75 @@ void BM_PoseNoveltyPruned500(benchmark::State& state) {
 }
 BENCHMARK(BM_PoseNoveltyPruned500)->Unit(benchmark::kMillisecond)->Iterations(40);
 
-// The full 5,000-pose training sequence, all 16 queries (identical to brute force checked on 2).
+// Brute force over all 5,000 poses for every query, computed once (outside any timing) and
+// compared bit for bit with the pruned search below.
+const std::vector<double>& BruteForce5000() {
+  static const std::vector<double> values = [] {
+    const Inputs& in = SharedInputs();
+    std::vector<double> out;
+    for (std::size_t q = 0; q < in.queries.size(); ++q) {
+      out.push_back(
+          PoseNoveltyBruteForcePx(in.depth[q], kIntrinsics, in.queries[q], in.training).value());
+    }
+    return out;
+  }();
+  return values;
+}
+
+// The full 5,000-pose training sequence by brute force, timed directly (not extrapolated).
+void BM_PoseNoveltyBruteForce5000(benchmark::State& state) {
+  const Inputs& in = SharedInputs();
+  int q = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        PoseNoveltyBruteForcePx(in.depth[q % 16], kIntrinsics, in.queries[q % 16], in.training));
+    ++q;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PoseNoveltyBruteForce5000)->Unit(benchmark::kMillisecond)->Iterations(4);
+
+// The pruned search on the same 5,000 poses, all 16 queries (each identical to brute force,
+// checked before timing).
 void BM_PoseNoveltyPruned5000(benchmark::State& state) {
   const Inputs& in = SharedInputs();
-  static const bool checked = (CheckIdentical(in.training, 2), true);
+  static const bool checked = [&] {
+    for (std::size_t q = 0; q < in.queries.size(); ++q) {
+      const double pruned =
+          PoseNoveltyPx(in.depth[q], kIntrinsics, in.queries[q], in.training).value();
+      if (pruned != BruteForce5000()[q]) {
+        std::fprintf(stderr, "MISMATCH query %zu: brute %.17g pruned %.17g\n", q,
+                     BruteForce5000()[q], pruned);
+        std::abort();
+      }
+    }
+    return true;
+  }();
   (void)checked;
   int q = 0;
   PoseNoveltyStats stats;
-  std::int64_t summed = 0, coarse = 0, fine = 0;
+  std::int64_t summed = 0, coarse = 0, fine = 0, stopped = 0, bands = 0, full = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(
         PoseNoveltyPx(in.depth[q % 16], kIntrinsics, in.queries[q % 16], in.training, {}, &stats));
     summed += stats.summed;
     coarse += stats.pruned_by_coarse_bound;
     fine += stats.pruned_by_fine_bound;
+    stopped += stats.stopped_early;
+    bands += stats.bands_summed;
+    full += stats.full_sums;
     ++q;
   }
-  state.counters["summed_per_query"] = double(summed) / state.iterations();
-  state.counters["coarse_pruned"] = double(coarse) / state.iterations();
-  state.counters["fine_pruned"] = double(fine) / state.iterations();
+  const double n = static_cast<double>(state.iterations());
+  state.counters["coarse_pruned"] = double(coarse) / n;
+  state.counters["fine_pruned"] = double(fine) / n;
+  state.counters["summed"] = double(summed) / n;
+  state.counters["stopped_early"] = double(stopped) / n;
+  state.counters["bands_summed"] = double(bands) / n;  // of 120 per whole image
+  state.counters["full_sums"] = double(full) / n;
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_PoseNoveltyPruned5000)->Unit(benchmark::kMillisecond)->Iterations(16);
+BENCHMARK(BM_PoseNoveltyPruned5000)->Unit(benchmark::kMillisecond)->Iterations(48);
 
 void BM_ViewContext(benchmark::State& state) {
   const Inputs& in = SharedInputs();
@@ -223,7 +270,10 @@ void BM_FrameStats5000(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 // The renders run on TBB workers: count the whole process's CPU time.
-BENCHMARK(BM_FrameStats5000)->Unit(benchmark::kMillisecond)->Iterations(16)->MeasureProcessCPUTime();
+BENCHMARK(BM_FrameStats5000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(16)
+    ->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace rio10
