@@ -1108,6 +1108,9 @@ Expected<std::unique_ptr<LeaderboardServer>> LeaderboardServer::Start(const Serv
   impl.http.set_read_timeout(options.read_timeout_s, 0);
   impl.http.set_write_timeout(options.write_timeout_s, 0);
   impl.http.set_keep_alive_max_count(static_cast<std::size_t>(options.keep_alive_max_count));
+  // httplib writes the status line and headers, then the body: without TCP_NODELAY the body
+  // waits for the client's delayed ACK (~40 ms per answer on a keep-alive connection).
+  impl.http.set_tcp_nodelay(true);
   impl.http.set_payload_max_length(options.max_upload_bytes);
   impl.Routes();
   if (options.port == 0) {

@@ -1,6 +1,7 @@
 #include "server/worker_pool.h"
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -17,6 +18,8 @@
 
 namespace rio10 {
 namespace {
+
+constexpr int kScoringNice = 10;
 
 std::int64_t NowSeconds() {
   return std::chrono::duration_cast<std::chrono::seconds>(
@@ -95,6 +98,13 @@ struct WorkerPool::Impl {
 
   void Run(int index) {
     const std::string owner = MakeLeaseOwner(options.role, index);
+    // Scoring is CPU-bound: at nice 10 (Linux: per thread, inherited by the threads it
+    // starts) it cannot starve the HTTP threads of this process or host. Lowering one's own
+    // priority needs no privilege; a failure only costs API latency.
+    if (setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), kScoringNice) != 0) {
+      Log("worker " + owner + ": cannot lower the scoring priority to nice " +
+          std::to_string(kScoringNice));
+    }
     Expected<sqlite::Database> opened = OpenLeaderboardDatabase(options.db_path);
     if (!opened.ok()) {
       Log("worker " + owner + ": " + opened.message());

@@ -1,0 +1,131 @@
+// `rio10 admin` and `rio10 submit` against a real `rio10 serve` process (the real scorer on the
+// tiny test world): a token printed once, an upload that shows the validation report, waits
+// and prints the score table; a broken file's line-level report; gzip; the daily test quota;
+// reset and disabled tokens (issue 8, items 2 and 7).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include "server/process_test_util.h"
+#include "server/test_world.h"
+#include "tests/testing/fixture_files.h"
+#include "tests/testing/temp_dir.h"
+
+namespace rio10 {
+namespace {
+
+using testing::CliRun;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using testing::RunRio10;
+
+class SubmitCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    world_ = testing::WriteTestWorld(dir_.path());
+    std::filesystem::create_directories(dir_ / "store");
+    db_ = (dir_ / "lb.sqlite").string();
+    const CliRun added = RunRio10(dir_.path(), {"admin", "--db", db_, "add-user", "ann"});
+    ASSERT_EQ(added.exit_code, 0) << added.errors;
+    EXPECT_THAT(added.errors, HasSubstr("shown once"));
+    token_ = added.output.substr(0, added.output.find('\n'));
+    ASSERT_EQ(token_.size(), 6u + 64u) << added.output;
+    serve_ = std::make_unique<testing::ChildProcess>(
+        std::vector<std::string>{
+            "serve", "--data", world_.data.string(), "--hidden-gt", world_.hidden.string(), "--db",
+            db_, "--store", (dir_ / "store").string(), "--port", "0", "--workers", "1", "--quiet"},
+        dir_ / "serve");
+    const std::string port = serve_->WaitForOutput(R"(listening on http://127\.0\.0\.1:(\d+)/)",
+                                                   std::chrono::seconds(20));
+    ASSERT_FALSE(port.empty()) << serve_->Stderr();
+    url_ = "http://127.0.0.1:" + port;
+  }
+
+  CliRun Submit(const std::string& token, const std::string& file,
+                std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {"submit", "--server", url_, "--token", token};
+    args.insert(args.end(), extra.begin(), extra.end());
+    args.push_back(file);
+    return RunRio10(dir_.path(), args);
+  }
+
+  std::string WriteFile(const std::string& name, const std::string& text) {
+    testing::WriteTextFile(dir_ / name, text);
+    return (dir_ / name).string();
+  }
+
+  testing::TempDir dir_;
+  testing::TestWorld world_;
+  std::string db_, token_, url_;
+  std::unique_ptr<testing::ChildProcess> serve_;
+};
+
+TEST_F(SubmitCliTest, UploadsShowsTheReportWaitsAndPrintsTheTable) {
+  const std::string pred = WriteFile("pred.txt", testing::ValPrediction(world_, 0.01));
+  const CliRun run = Submit(token_, pred, {"--method", "CLI method", "--public"});
+  ASSERT_EQ(run.exit_code, 0) << run.output << run.errors;
+  EXPECT_THAT(run.output, HasSubstr("pred.txt"));  // the validation report
+  EXPECT_THAT(run.output, HasSubstr("accepted as submission 1"));
+  EXPECT_THAT(run.errors, HasSubstr("status: finished"));
+  // The summary table of the real scorer (summary.txt): its header and the per-scene rows.
+  EXPECT_THAT(run.output, HasSubstr("e_f(.15)")) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("Per scene")) << run.output;
+}
+
+TEST_F(SubmitCliTest, ABrokenFileShowsTheLineLevelReportAndFails) {
+  const std::string bad = WriteFile(
+      "bad.txt", testing::ValPrediction(world_, 0.0) + "seq01_02/frame-000009 1 0 0 0 x 0 0\n");
+  const CliRun run = Submit(token_, bad, {"--method", "Broken"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.errors, HasSubstr("refused (HTTP 422)"));
+  EXPECT_THAT(run.output, HasSubstr("bad.txt:5:")) << run.output;
+  EXPECT_THAT(run.output, Not(HasSubstr("accepted")));
+}
+
+TEST_F(SubmitCliTest, GzipTestUploadsAndTheDailyQuota) {
+  const std::string text = testing::TestPrediction(world_);
+  std::string gz(compressBound(text.size()) + 64, '\0');
+  {
+    z_stream stream{};
+    deflateInit2(&stream, 6, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY);
+    stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
+    stream.avail_in = static_cast<uInt>(text.size());
+    stream.next_out = reinterpret_cast<Bytef*>(gz.data());
+    stream.avail_out = static_cast<uInt>(gz.size());
+    deflate(&stream, Z_FINISH);
+    gz.resize(stream.total_out);
+    deflateEnd(&stream);
+  }
+  const std::string file = WriteFile("test.txt.gz", gz);
+  for (int i = 0; i < 3; ++i) {
+    const CliRun run = Submit(token_, file, {"--split", "test", "--method", "T"});
+    EXPECT_EQ(run.exit_code, 0) << run.output << run.errors;
+    EXPECT_THAT(run.errors, HasSubstr("status: finished"));
+  }
+  const CliRun refused = Submit(token_, file, {"--split", "test", "--method", "T", "--no-wait"});
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_THAT(refused.errors, HasSubstr("refused (HTTP 429)"));
+  EXPECT_THAT(refused.errors, HasSubstr("test submissions for today"));
+}
+
+TEST_F(SubmitCliTest, ResetAndDisabledTokensAreRefused) {
+  const std::string pred = WriteFile("pred.txt", testing::ValPrediction(world_, 0.01));
+  const CliRun reset = RunRio10(dir_.path(), {"admin", "--db", db_, "reset-token", "ann"});
+  ASSERT_EQ(reset.exit_code, 0) << reset.errors;
+  const std::string fresh = reset.output.substr(0, reset.output.find('\n'));
+  const CliRun old = Submit(token_, pred, {"--method", "M", "--no-wait"});
+  EXPECT_EQ(old.exit_code, 1);
+  EXPECT_THAT(old.errors, HasSubstr("HTTP 401"));
+  EXPECT_EQ(Submit(fresh, pred, {"--method", "M", "--no-wait"}).exit_code, 0);
+  ASSERT_EQ(RunRio10(dir_.path(), {"admin", "--db", db_, "disable", "ann"}).exit_code, 0);
+  const CliRun disabled = Submit(fresh, pred, {"--method", "M", "--no-wait"});
+  EXPECT_EQ(disabled.exit_code, 1);
+  EXPECT_THAT(disabled.errors, HasSubstr("HTTP 401"));
+  const CliRun list = RunRio10(dir_.path(), {"admin", "--db", db_, "list"});
+  EXPECT_EQ(list.exit_code, 0);
+  EXPECT_THAT(list.output, HasSubstr("disabled"));
+  EXPECT_THAT(list.output, Not(HasSubstr(fresh)));  // tokens are never shown again
+}
+
+}  // namespace
+}  // namespace rio10
