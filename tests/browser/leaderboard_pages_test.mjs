@@ -514,3 +514,25 @@ test('state-changing calls without the CSRF token are refused for session users'
   assert.equal(status, 403);
   await page.close();
 });
+
+test('--no-web serves only the API; --web without built pages is refused', async () => {
+  const args = [
+    'serve', '--data', join(work, 'world'), '--hidden-gt', join(work, 'world.hidden'),
+    '--db', join(work, 'board.sqlite'), '--store', join(work, 'store'), '--port', '0', '--workers', '0',
+  ];
+  const apiOnly = await startServer([...args, '--quiet', '--no-web']);
+  try {
+    const page = await fetch(`${apiOnly.url}/`);
+    assert.equal(page.status, 404);
+    assert.equal((await page.json()).error.code, 'no_pages');
+    assert.equal((await fetch(`${apiOnly.url}/static/leaderboard.js`)).status, 404);
+    assert.equal((await fetch(`${apiOnly.url}/healthz`)).status, 200);
+  } finally {
+    apiOnly.child.kill('SIGTERM');
+    await new Promise((r) => (apiOnly.child.exitCode !== null ? r() : apiOnly.child.on('exit', r)));
+  }
+  assert.throws(
+    () => run([...args, '--web', join(work, 'world')]),
+    (error) => error.status === 2 && /no pages\/leaderboard\.html/.test(error.stderr),
+  );
+});
