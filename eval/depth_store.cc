@@ -3,8 +3,7 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <zstd.h>
-#include <zstd_errors.h>
+#include <xxhash.h>
 
 #include <algorithm>
 #include <atomic>
@@ -30,9 +29,9 @@ static_assert(std::endian::native == std::endian::little,
 namespace {
 
 constexpr char kMagic[8] = {'R', 'I', 'O', '1', '0', 'D', 'P', 'T'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
 constexpr std::size_t kHeaderBytes = 64;
-constexpr std::size_t kEntryBytes = 40;
+constexpr std::size_t kEntryBytes = 48;
 
 struct Header {
   char magic[8];
@@ -42,30 +41,26 @@ struct Header {
   std::uint64_t index_offset;
   std::uint64_t index_bytes;
   std::uint64_t file_bytes;
-  std::uint64_t index_fnv;
-  std::uint64_t reserved;
+  std::uint64_t index_checksum;
+  std::uint32_t codec;
+  std::uint32_t reserved;
 };
 static_assert(sizeof(Header) == kHeaderBytes);
 
 struct Entry {
   std::uint64_t key;
   std::uint64_t offset;
-  std::uint64_t compressed_bytes;
+  std::uint64_t stored_bytes;
   std::uint32_t width;
   std::uint32_t height;
   std::uint64_t checksum;
+  std::uint32_t transform;
+  std::uint32_t reserved;
 };
 static_assert(sizeof(Entry) == kEntryBytes);
 
-// FNV-1a: the index is small (40 bytes a frame), a simple hash is enough to catch damage.
-std::uint64_t Fnv1a64(const void* data, std::size_t bytes) {
-  std::uint64_t hash = 0xcbf29ce484222325ull;
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < bytes; ++i) {
-    hash ^= p[i];
-    hash *= 0x100000001b3ull;
-  }
-  return hash;
+std::uint64_t IndexChecksum(const void* data, std::size_t bytes) {
+  return XXH3_64bits(data, bytes);
 }
 
 FrameId FrameOfKey(std::uint64_t key) {
@@ -88,37 +83,10 @@ bool PreadAll(int fd, void* buffer, std::size_t bytes, std::uint64_t offset) {
   return true;
 }
 
-// zstd keeps the low 32 bits of XXH64 as the last 4 bytes of a frame with a checksum.
-std::uint64_t FrameChecksum(const std::string& compressed) {
-  std::uint32_t value = 0;
-  if (compressed.size() >= 4) std::memcpy(&value, compressed.data() + compressed.size() - 4, 4);
-  return value;
-}
-
-Expected<std::string> Compress(const DepthImage& depth, int level, ZSTD_CCtx* cctx) {
-  const std::size_t raw_bytes = depth.pixels.size() * sizeof(std::uint16_t);
-  std::string out(ZSTD_compressBound(raw_bytes), '\0');
-  ZSTD_CCtx_reset(cctx, ZSTD_reset_session_and_parameters);
-  ZSTD_CCtx_setParameter(cctx, ZSTD_c_compressionLevel, level);
-  ZSTD_CCtx_setParameter(cctx, ZSTD_c_checksumFlag, 1);
-  const std::size_t n =
-      ZSTD_compress2(cctx, out.data(), out.size(), depth.pixels.data(), raw_bytes);
-  if (ZSTD_isError(n)) return Error{std::string("zstd: ") + ZSTD_getErrorName(n)};
-  out.resize(n);
-  return out;
-}
-
-struct CctxDeleter {
-  void operator()(ZSTD_CCtx* c) const { ZSTD_freeCCtx(c); }
-};
-struct DctxDeleter {
-  void operator()(ZSTD_DCtx* d) const { ZSTD_freeDCtx(d); }
-};
-
 // Streams frames to a temporary file next to `out`, then renames it into place.
 class StoreWriter {
  public:
-  static Expected<StoreWriter> Create(const fs::path& out, Split split) {
+  static Expected<StoreWriter> Create(const fs::path& out, Split split, DepthCodec codec) {
     StoreWriter w;
     w.out_ = out;
     w.tmp_ = out;
@@ -130,6 +98,7 @@ class StoreWriter {
     w.file_ = std::fopen(w.tmp_.c_str(), "wb");
     if (!w.file_) return Error{out.string() + ": cannot create the depth store"};
     w.split_ = split;
+    w.codec_ = codec;
     const Header blank{};
     if (std::fwrite(&blank, sizeof(blank), 1, w.file_) != 1) {
       return Error{out.string() + ": write failed"};
@@ -144,6 +113,7 @@ class StoreWriter {
     std::swap(tmp_, other.tmp_);
     std::swap(file_, other.file_);
     std::swap(split_, other.split_);
+    std::swap(codec_, other.codec_);
     std::swap(offset_, other.offset_);
     std::swap(entries_, other.entries_);
     return *this;
@@ -156,14 +126,15 @@ class StoreWriter {
     }
   }
 
-  Status Add(const FrameId& frame, int width, int height, const std::string& compressed) {
-    if (std::fwrite(compressed.data(), 1, compressed.size(), file_) != compressed.size()) {
+  Status Add(const FrameId& frame, int width, int height, const EncodedDepth& encoded) {
+    const std::string& bytes = encoded.bytes;
+    if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) {
       return Error{out_.string() + ": write failed (disk full?)"};
     }
-    entries_.push_back(Entry{frame.Key(), offset_, compressed.size(),
-                             static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height),
-                             FrameChecksum(compressed)});
-    offset_ += compressed.size();
+    entries_.push_back(Entry{frame.Key(), offset_, bytes.size(), static_cast<std::uint32_t>(width),
+                             static_cast<std::uint32_t>(height), encoded.checksum,
+                             static_cast<std::uint32_t>(encoded.transform), 0});
+    offset_ += bytes.size();
     return OkStatus();
   }
 
@@ -181,7 +152,8 @@ class StoreWriter {
     header.index_offset = offset_;
     header.index_bytes = index_bytes;
     header.file_bytes = offset_ + index_bytes;
-    header.index_fnv = Fnv1a64(entries_.data(), index_bytes);
+    header.index_checksum = IndexChecksum(entries_.data(), index_bytes);
+    header.codec = static_cast<std::uint32_t>(codec_);
     if (std::fseek(file_, 0, SEEK_SET) != 0 ||
         std::fwrite(&header, sizeof(header), 1, file_) != 1 || std::fflush(file_) != 0 ||
         ::fsync(::fileno(file_)) != 0) {
@@ -202,20 +174,27 @@ class StoreWriter {
   fs::path out_, tmp_;
   std::FILE* file_ = nullptr;
   Split split_ = Split::kVal;
+  DepthCodec codec_ = DepthCodec::kLz4;
   std::uint64_t offset_ = 0;
   std::vector<Entry> entries_;
 };
 
 }  // namespace
 
+// Per reading thread: the stored bytes of the frame being decoded and the codec state.
+struct ReadScratch {
+  std::string stored;
+  DepthCodecScratch codec;
+};
+
 struct DepthStore::Impl {
   fs::path path;
   int fd = -1;
   Split split = Split::kVal;
+  DepthCodec codec = DepthCodec::kLz4;
   std::vector<Entry> entries;
   std::unordered_map<FrameId, std::size_t> index;
-  mutable tbb::enumerable_thread_specific<std::unique_ptr<ZSTD_DCtx, DctxDeleter>> dctx;
-  mutable tbb::enumerable_thread_specific<std::string> buffers;
+  mutable tbb::enumerable_thread_specific<ReadScratch> scratch;
   ~Impl() {
     if (fd >= 0) ::close(fd);
   }
@@ -247,6 +226,11 @@ Expected<DepthStore> DepthStore::Open(const fs::path& path) {
                  ", this toolkit reads version " + std::to_string(kVersion) +
                  ": re-pack it with `rio10 pack-depth`"};
   }
+  if (header.codec != static_cast<std::uint32_t>(DepthCodec::kLz4) &&
+      header.codec != static_cast<std::uint32_t>(DepthCodec::kZstd)) {
+    return Error{name + ": damaged depth store header (unknown codec " +
+                 std::to_string(header.codec) + ")"};
+  }
   if (header.file_bytes != file_bytes) {
     return Error{name + ": truncated or damaged depth store: " + std::to_string(file_bytes) +
                  " bytes, its header says " + std::to_string(header.file_bytes)};
@@ -258,16 +242,18 @@ Expected<DepthStore> DepthStore::Open(const fs::path& path) {
     return Error{name + ": damaged depth store header"};
   }
   impl->split = static_cast<Split>(header.split);
+  impl->codec = static_cast<DepthCodec>(header.codec);
   impl->entries.resize(header.frame_count);
   if (!PreadAll(impl->fd, impl->entries.data(), header.index_bytes, header.index_offset)) {
     return Error{name + ": cannot read the depth store index"};
   }
-  if (Fnv1a64(impl->entries.data(), header.index_bytes) != header.index_fnv) {
+  if (IndexChecksum(impl->entries.data(), header.index_bytes) != header.index_checksum) {
     return Error{name + ": damaged depth store (index checksum mismatch)"};
   }
   for (std::size_t i = 0; i < impl->entries.size(); ++i) {
     const Entry& e = impl->entries[i];
-    if (e.offset < kHeaderBytes || e.offset + e.compressed_bytes > header.index_offset) {
+    if (e.offset < kHeaderBytes || e.stored_bytes > header.index_offset ||
+        e.offset > header.index_offset - e.stored_bytes) {
       return Error{name + ": damaged depth store (frame " + FrameOfKey(e.key).ToString() +
                    " points outside the data)"};
     }
@@ -278,6 +264,7 @@ Expected<DepthStore> DepthStore::Open(const fs::path& path) {
 
 const fs::path& DepthStore::path() const { return impl_->path; }
 Split DepthStore::split() const { return impl_->split; }
+DepthCodec DepthStore::codec() const { return impl_->codec; }
 std::size_t DepthStore::size() const { return impl_->entries.size(); }
 bool DepthStore::Contains(const FrameId& frame) const { return impl_->index.contains(frame); }
 
@@ -290,35 +277,29 @@ std::vector<FrameId> DepthStore::Frames() const {
 
 Status DepthStore::Read(const FrameId& frame, DepthImage* depth_mm) const {
   const auto it = impl_->index.find(frame);
-  const std::string name = impl_->path.string();
+  // Messages are built only on failure: a read allocates nothing once the buffers are warm.
+  const auto failure = [&](const std::string& what) {
+    return Error{impl_->path.string() + ": frame " + frame.ToString() + ": " + what};
+  };
   if (it == impl_->index.end()) {
-    return Error{name + ": frame " + frame.ToString() + " is not in the depth store (packed for " +
-                 std::string(SplitName(impl_->split)) + "; re-pack it for this split)"};
+    return Error{impl_->path.string() + ": frame " + frame.ToString() +
+                 " is not in the depth store (packed for " + std::string(SplitName(impl_->split)) +
+                 "; re-pack it for this split)"};
   }
   const Entry& e = impl_->entries[it->second];
-  std::string& buffer = impl_->buffers.local();
-  buffer.resize(e.compressed_bytes);
-  if (!PreadAll(impl_->fd, buffer.data(), e.compressed_bytes, e.offset)) {
-    return Error{name + ": frame " + frame.ToString() + ": read error"};
+  ReadScratch& scratch = impl_->scratch.local();
+  scratch.stored.resize(e.stored_bytes);
+  if (!PreadAll(impl_->fd, scratch.stored.data(), e.stored_bytes, e.offset)) {
+    return failure("read error");
   }
-  auto& dctx = impl_->dctx.local();
-  if (!dctx) dctx.reset(ZSTD_createDCtx());
-  const std::size_t pixels = static_cast<std::size_t>(e.width) * e.height;
-  depth_mm->width = static_cast<int>(e.width);
-  depth_mm->height = static_cast<int>(e.height);
-  depth_mm->pixels.resize(pixels);
-  const std::size_t n =
-      ZSTD_decompressDCtx(dctx.get(), depth_mm->pixels.data(), pixels * sizeof(std::uint16_t),
-                          buffer.data(), buffer.size());
-  if (ZSTD_isError(n)) {
-    const bool checksum = ZSTD_getErrorCode(n) == ZSTD_error_checksum_wrong;
-    return Error{name + ": frame " + frame.ToString() +
-                 (checksum
-                      ? ": checksum mismatch (damaged depth store)"
-                      : std::string(": damaged depth store (zstd: ") + ZSTD_getErrorName(n) + ")")};
+  if (auto s = DecodeDepth(scratch.stored, impl_->codec, static_cast<DepthTransform>(e.transform),
+                           static_cast<int>(e.width), static_cast<int>(e.height), &scratch.codec,
+                           depth_mm);
+      !s) {
+    return failure("damaged depth store (" + s.message() + ")");
   }
-  if (n != pixels * sizeof(std::uint16_t)) {
-    return Error{name + ": frame " + frame.ToString() + ": damaged depth store (size mismatch)"};
+  if (DepthPixelChecksum(depth_mm->pixels.data(), depth_mm->pixels.size()) != e.checksum) {
+    return failure("checksum mismatch (damaged depth store)");
   }
   return OkStatus();
 }
@@ -330,18 +311,19 @@ Expected<DepthImage> DepthStore::Read(const FrameId& frame) const {
 }
 
 Status WriteDepthStore(const fs::path& out, Split split, const std::vector<FrameId>& frames,
-                       const std::vector<DepthImage>& depth_maps, int zstd_level) {
+                       const std::vector<DepthImage>& depth_maps, const DepthCodecOptions& codec) {
   if (frames.size() != depth_maps.size()) {
     throw std::invalid_argument("WriteDepthStore: frames and depth maps differ in length");
   }
-  auto writer = StoreWriter::Create(out, split);
+  auto writer = StoreWriter::Create(out, split, codec.codec);
   if (!writer) return writer.error();
-  std::unique_ptr<ZSTD_CCtx, CctxDeleter> cctx(ZSTD_createCCtx());
+  DepthCodecScratch scratch;
+  EncodedDepth encoded;
   for (std::size_t i = 0; i < frames.size(); ++i) {
-    auto compressed = Compress(depth_maps[i], zstd_level, cctx.get());
-    if (!compressed) return Error{out.string() + ": " + compressed.message()};
-    if (auto s = writer->Add(frames[i], depth_maps[i].width, depth_maps[i].height, *compressed);
-        !s) {
+    if (auto s = EncodeDepth(depth_maps[i], codec, &scratch, &encoded); !s) {
+      return Error{out.string() + ": frame " + frames[i].ToString() + ": " + s.message()};
+    }
+    if (auto s = writer->Add(frames[i], depth_maps[i].width, depth_maps[i].height, encoded); !s) {
       return s.error();
     }
   }
@@ -354,17 +336,17 @@ Expected<PackDepthStats> PackDepthStore(const Dataset& dataset, const PackDepthO
                                         const fs::path& out) {
   auto frames = dataset.ListFrames(options.split);
   if (!frames) return frames.error();
-  auto writer = StoreWriter::Create(out, options.split);
+  if (auto why = CheckDepthCodecLevel(options.codec)) return Error{out.string() + ": " + *why};
+  auto writer = StoreWriter::Create(out, options.split, options.codec.codec);
   if (!writer) return writer.error();
   PackDepthStats stats;
   Progress progress("pack-depth", frames->size(), options.quiet);
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
-  tbb::enumerable_thread_specific<std::unique_ptr<ZSTD_CCtx, CctxDeleter>> cctx(
-      [] { return std::unique_ptr<ZSTD_CCtx, CctxDeleter>(ZSTD_createCCtx()); });
+  tbb::enumerable_thread_specific<DepthCodecScratch> scratch;
   tbb::enumerable_thread_specific<DepthImage> depth_buffers;
   // Batches keep memory bounded and the file in frame order.
   constexpr std::size_t kBatch = 64;
-  std::vector<std::string> compressed(kBatch);
+  std::vector<EncodedDepth> encoded(kBatch);
   std::vector<std::pair<int, int>> sizes(kBatch);
   std::vector<std::optional<Error>> errors(kBatch);
   for (std::size_t start = 0; start < frames->size(); start += kBatch) {
@@ -379,19 +361,16 @@ Expected<PackDepthStats> PackDepthStore(const Dataset& dataset, const PackDepthO
           return;
         }
         sizes[i] = {depth.width, depth.height};
-        auto c = Compress(depth, options.zstd_level, cctx.local().get());
-        if (!c) {
-          errors[i] = c.error();
+        if (auto s = EncodeDepth(depth, options.codec, &scratch.local(), &encoded[i]); !s) {
+          errors[i] = Error{"frame " + frame.ToString() + ": " + s.message()};
           return;
         }
-        compressed[i] = std::move(*c);
         progress.Advance();
       });
     });
     for (std::size_t i = 0; i < n; ++i) {
       if (errors[i]) return *errors[i];
-      if (auto s =
-              writer->Add((*frames)[start + i], sizes[i].first, sizes[i].second, compressed[i]);
+      if (auto s = writer->Add((*frames)[start + i], sizes[i].first, sizes[i].second, encoded[i]);
           !s) {
         return s.error();
       }

@@ -1,16 +1,19 @@
 // Depth store: the rendered depth maps of one split packed once for repeated scoring
-// (`rio10 pack-depth`, read by `rio10 eval --depth-store`).
+// (`rio10 pack-depth`, read by `rio10 eval --depth-store`). docs/FORMATS.md, "Depth store".
 //
-// File layout (little-endian):
+// File layout, format version 2 (little-endian):
 //   header, 64 bytes: magic "RIO10DPT", format version u32, split u32, frame count u64,
-//     index offset u64, index bytes u64, file bytes u64, index FNV-1a-64 u64, 8 bytes zero
-//   frame data: one zstd frame per depth map (raw uint16 row-major, content checksum on:
-//     XXH64 of the pixels, verified by zstd on every read)
-//   index: per frame, in frame order, 40 bytes: frame key u64 (FrameId::Key), offset u64,
-//     compressed bytes u64, width u32, height u32, pixel checksum u64 (XXH64 low 32 bits as
-//     zstd stores it, for messages)
-// A truncated file, a foreign file, a store of another split or version, a frame missing from
-// the store and a checksum mismatch are errors that name the file (and frame).
+//     index offset u64, index bytes u64, file bytes u64, index checksum u64 (XXH3-64),
+//     codec u32 (1 lz4, 2 zstd), 4 bytes zero
+//   frame data: per depth map, its byte planes compressed with the codec
+//     (eval/depth_store_codec.h)
+//   index: per frame, in frame order, 48 bytes: frame key u64 (FrameId::Key), offset u64,
+//     stored bytes u64, width u32, height u32, pixel checksum u64 (XXH3-64 of the decoded
+//     uint16 pixels, verified on every read), transform u32 (0 byte planes, 1 row delta + byte
+//     planes), 4 bytes zero
+// A truncated file, a foreign file, a store of another split or format version (version 1 was
+// zstd over raw uint16), a frame missing from the store and a checksum mismatch are errors that
+// name the file (and frame).
 #pragma once
 
 #include <cstdint>
@@ -21,6 +24,7 @@
 
 #include "eval/benchmark.h"
 #include "eval/dataset.h"
+#include "eval/depth_store_codec.h"
 #include "eval/frame_id.h"
 #include "metrics/expected.h"
 #include "metrics/image.h"
@@ -37,12 +41,14 @@ class DepthStore {
 
   const std::filesystem::path& path() const;
   Split split() const;
+  DepthCodec codec() const;
   std::size_t size() const;  // frames
   bool Contains(const FrameId& frame) const;
   std::vector<FrameId> Frames() const;  // in stored order
 
-  // Decompresses one frame into `depth_mm` (reusing its buffer). Thread-safe: any number of
-  // threads may read at once (pread, a decompression context per thread).
+  // Decodes one frame into `depth_mm` (reusing its buffer) and verifies its checksum.
+  // Thread-safe: any number of threads may read at once (pread, per-thread read buffer and
+  // codec state: no allocation per frame once warm).
   Status Read(const FrameId& frame, DepthImage* depth_mm) const;
   Expected<DepthImage> Read(const FrameId& frame) const;
 
@@ -54,8 +60,8 @@ class DepthStore {
 
 struct PackDepthOptions {
   Split split = Split::kVal;
-  int zstd_level = 1;  // 1 packs ~3x faster than 3 for a few percent more bytes
-  int threads = 0;     // 0 = all cores
+  DepthCodecOptions codec;  // lz4 fast by default: the fastest to decode
+  int threads = 0;          // 0 = all cores
   bool quiet = true;
 };
 
@@ -74,6 +80,7 @@ Expected<PackDepthStats> PackDepthStore(const Dataset& dataset, const PackDepthO
 // Packs given depth maps (for tests and tools): frames[i] has depth maps[i].
 Status WriteDepthStore(const std::filesystem::path& out, Split split,
                        const std::vector<FrameId>& frames,
-                       const std::vector<DepthImage>& depth_maps, int zstd_level = 1);
+                       const std::vector<DepthImage>& depth_maps,
+                       const DepthCodecOptions& codec = {});
 
 }  // namespace rio10

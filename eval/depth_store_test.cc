@@ -28,8 +28,8 @@ struct StoreFixture {
   std::vector<FrameId> frames = {Frame(1, 2, 0), Frame(1, 2, 1), Frame(2, 2, 5)};
   std::vector<DepthImage> maps = {RandomDepth(54, 96, 1), RandomDepth(54, 96, 2),
                                   RandomDepth(27, 48, 3)};
-  StoreFixture() {
-    const Status s = WriteDepthStore(path, Split::kVal, frames, maps);
+  explicit StoreFixture(DepthCodecOptions codec = {}) {
+    const Status s = WriteDepthStore(path, Split::kVal, frames, maps, codec);
     if (!s) throw std::runtime_error(s.message());
   }
 };
@@ -43,10 +43,13 @@ void FlipByte(const fs::path& path, std::uint64_t offset) {
   f.put(static_cast<char>(c ^ 0x5a));
 }
 
-TEST(DepthStore, RoundTrip) {
-  StoreFixture fx;
+class DepthStoreCodecs : public ::testing::TestWithParam<DepthCodecOptions> {};
+
+TEST_P(DepthStoreCodecs, RoundTrip) {
+  StoreFixture fx(GetParam());
   const auto store = DepthStore::Open(fx.path);
   ASSERT_TRUE(store.ok()) << store.message();
+  EXPECT_EQ(store->codec(), GetParam().codec);
   EXPECT_EQ(store->split(), Split::kVal);
   EXPECT_EQ(store->size(), 3u);
   EXPECT_EQ(store->Frames(), fx.frames);
@@ -61,6 +64,75 @@ TEST(DepthStore, RoundTrip) {
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.message().find("seq03_02/frame-000000 is not in the depth store"),
             std::string::npos);
+}
+
+TEST_P(DepthStoreCodecs, CorruptPixelDataFailsTheChecksum) {
+  StoreFixture fx(GetParam());
+  // Into the middle of the first frame's stored bytes (right after the header).
+  FlipByte(fx.path, 64 + 200);
+  const auto store = DepthStore::Open(fx.path);
+  ASSERT_TRUE(store.ok());  // the index is intact
+  const auto depth = store->Read(fx.frames[0]);
+  ASSERT_FALSE(depth.ok());
+  EXPECT_NE(depth.message().find(fx.path.string() + ": frame seq01_02/frame-000000: "),
+            std::string::npos)
+      << depth.message();
+  EXPECT_NE(depth.message().find("damaged depth store"), std::string::npos) << depth.message();
+  EXPECT_TRUE(store->Read(fx.frames[1]).ok());
+}
+
+INSTANTIATE_TEST_SUITE_P(Codecs, DepthStoreCodecs,
+                         ::testing::Values(DepthCodecOptions{DepthCodec::kLz4, 0},
+                                           DepthCodecOptions{DepthCodec::kLz4, 9},
+                                           DepthCodecOptions{DepthCodec::kZstd, 1}),
+                         [](const auto& info) {
+                           return std::string(DepthCodecName(info.param.codec)) +
+                                  std::to_string(info.param.level);
+                         });
+
+TEST(DepthStore, PixelsThatDecodeButDifferFailTheChecksum) {
+  // All-equal pixels: lz4 stores a few literals and one long match; flipping the first
+  // literal still decodes, to other pixels.
+  testing::TempDir dir;
+  const fs::path path = dir / "val.depth";
+  ASSERT_TRUE(WriteDepthStore(path, Split::kVal, {Frame(1, 2, 0)},
+                              {DepthImage(64, 64, std::uint16_t{1234})}));
+  FlipByte(path, 64 + 1);
+  const auto store = DepthStore::Open(path);
+  ASSERT_TRUE(store.ok()) << store.message();
+  const auto depth = store->Read(Frame(1, 2, 0));
+  ASSERT_FALSE(depth.ok());
+  EXPECT_NE(depth.message().find("seq01_02/frame-000000: checksum mismatch (damaged depth store)"),
+            std::string::npos)
+      << depth.message();
+}
+
+TEST(DepthStore, OlderFormatVersionAsksToRepack) {
+  StoreFixture fx;
+  std::fstream f(fx.path, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekp(8);  // the version, right after the magic
+  const char version_1[4] = {1, 0, 0, 0};
+  f.write(version_1, 4);
+  f.close();
+  const auto store = DepthStore::Open(fx.path);
+  ASSERT_FALSE(store.ok());
+  EXPECT_NE(store.message().find(fx.path.string() + ": depth store format version 1, this "
+                                                    "toolkit reads version 2: re-pack it with "
+                                                    "`rio10 pack-depth`"),
+            std::string::npos)
+      << store.message();
+}
+
+TEST(DepthStore, UnknownCodecIsAnError) {
+  StoreFixture fx;
+  std::fstream f(fx.path, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekp(56);  // the codec
+  const char codec_9[4] = {9, 0, 0, 0};
+  f.write(codec_9, 4);
+  f.close();
+  const auto store = DepthStore::Open(fx.path);
+  ASSERT_FALSE(store.ok());
+  EXPECT_NE(store.message().find("unknown codec 9"), std::string::npos) << store.message();
 }
 
 TEST(DepthStore, TruncatedStoreIsAnError) {
@@ -81,19 +153,6 @@ TEST(DepthStore, ForeignFileIsAnError) {
   ASSERT_FALSE(store.ok());
   EXPECT_NE(store.message().find("not a depth store"), std::string::npos);
   EXPECT_FALSE(DepthStore::Open(dir / "absent.depth").ok());
-}
-
-TEST(DepthStore, CorruptPixelDataFailsTheChecksum) {
-  StoreFixture fx;
-  // Into the middle of the first frame's compressed data (right after the header).
-  FlipByte(fx.path, 64 + 200);
-  const auto store = DepthStore::Open(fx.path);
-  ASSERT_TRUE(store.ok());  // the index is intact
-  const auto depth = store->Read(fx.frames[0]);
-  ASSERT_FALSE(depth.ok());
-  EXPECT_NE(depth.message().find("seq01_02/frame-000000"), std::string::npos);
-  EXPECT_NE(depth.message().find("damaged depth store"), std::string::npos) << depth.message();
-  EXPECT_TRUE(store->Read(fx.frames[1]).ok());
 }
 
 TEST(DepthStore, CorruptIndexIsAnError) {

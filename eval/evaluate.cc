@@ -327,19 +327,18 @@ Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& pred
       const std::size_t i = predicted_indices[k];
       const GroundTruthFrame& g = (*truth)[i];
       const PoseRecord& p = *prediction_of[i];
+      // Per-thread depth buffer (and, in the store, per-thread read and codec buffers): no
+      // allocation per frame once warm; messages are built only on failure. Each thread decodes
+      // and scores its own frames, so decoding overlaps the kernel across threads.
       DepthImage& depth = buffers.local();
-      std::string depth_name;
       if (store) {
-        depth_name = store->path().string() + ": frame " + g.frame.ToString();
         if (auto s = store->Read(g.frame, &depth); !s) {
           errors[k] = s.error();
           failed = true;
           return;
         }
       } else {
-        const fs::path path = dataset.DepthPath(g.frame);
-        depth_name = path.string();
-        if (auto s = ReadDepthPngFast(path, &depth); !s) {
+        if (auto s = ReadDepthPngFast(dataset.DepthPath(g.frame), &depth); !s) {
           errors[k] =
               Error{s.message() + " (depth map of ground-truth frame " + g.frame.ToString() + ")"};
           failed = true;
@@ -349,6 +348,9 @@ Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& pred
       auto dcre = Dcre(depth, intrinsics.at(g.frame.sequence), g.world_from_cam, p.world_from_cam,
                        dcre_options);
       if (!dcre) {
+        const std::string depth_name =
+            store ? store->path().string() + ": frame " + g.frame.ToString()
+                  : dataset.DepthPath(g.frame).string();
         errors[k] = Error{depth_name + ": " + dcre.message()};
         failed = true;
         return;

@@ -12,18 +12,26 @@ namespace rio10 {
 int RunPackDepth(int argc, char** argv) {
   CLI::App app{
       "Pack the rendered depth maps (ROOT/seqXX/seqXX_YY/frame-NNNNNN.rendered.depth.png) of a "
-      "split into one store of zstd-compressed raw uint16 frames with checksums, which "
-      "`rio10 eval --depth-store FILE` decodes several times faster than the PNGs.",
+      "split into one store (format version 2): per frame the uint16 pixels as two byte planes "
+      "(optionally row-delta coded, whichever is smaller), compressed with lz4 (default) or "
+      "zstd, with an XXH3-64 checksum verified on every read. `rio10 eval --depth-store FILE` "
+      "decodes a 540x960 frame in ~0.2 ms with lz4 (~0.35 ms with zstd, ~2.5 ms from the PNG). "
+      "Stores of format version 1 must be re-packed.",
       "rio10 pack-depth"};
-  std::string root, split_name = "val", out;
+  std::string root, split_name = "val", out, codec_name = "lz4";
   PackDepthOptions options;
   options.quiet = false;
   app.add_option("--data", root, "dataset ROOT")->required();
   app.add_option("--split", split_name, "split: train, val or test")->capture_default_str();
   app.add_option("--out", out, "store file to write (replaced atomically)")->required();
-  app.add_option("--level", options.zstd_level, "zstd compression level 1..19")
+  app.add_option("--codec", codec_name,
+                 "lz4 (fastest to decode) or zstd (~10% smaller, decodes ~2x slower)")
       ->capture_default_str()
-      ->check(CLI::Range(1, 19));
+      ->check(CLI::IsMember({"lz4", "zstd"}));
+  app.add_option("--level", options.codec.level,
+                 "lz4: 0 = fast, 3..12 = LZ4HC (packs 20-100x slower, a few % smaller); "
+                 "zstd: 1..19 (0 = 1)")
+      ->capture_default_str();
   app.add_option("--jobs", options.threads, "threads (0 = all cores)")->capture_default_str();
   app.add_flag("--quiet", options.quiet, "no progress line and no summary");
   try {
@@ -37,6 +45,11 @@ int RunPackDepth(int argc, char** argv) {
     return 2;
   }
   options.split = *split;
+  options.codec.codec = *ParseDepthCodec(codec_name);
+  if (auto why = CheckDepthCodecLevel(options.codec)) {
+    std::fprintf(stderr, "rio10 pack-depth: --level: %s\n", why->c_str());
+    return 2;
+  }
   auto dataset = Dataset::Open(root);
   if (!dataset) {
     std::fprintf(stderr, "rio10 pack-depth: %s\n", dataset.message().c_str());
@@ -51,8 +64,9 @@ int RunPackDepth(int argc, char** argv) {
   if (!options.quiet) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("packed %zu frames of %s into %s: %.1f MB (%.1f%% of raw) in %.1f s\n",
-                stats->frames, split_name.c_str(), out.c_str(), stats->stored_bytes / 1e6,
+    std::printf("packed %zu frames of %s into %s (%s): %.1f MB (%.1f%% of raw) in %.1f s\n",
+                stats->frames, split_name.c_str(), out.c_str(), codec_name.c_str(),
+                stats->stored_bytes / 1e6,
                 stats->raw_bytes ? 100.0 * stats->stored_bytes / stats->raw_bytes : 0.0, seconds);
   }
   return 0;
