@@ -937,7 +937,9 @@ struct LeaderboardServer::Impl {
   // DIR/NAME.js and DIR/NAME.css, served at /static/NAME.js|css.
   void Page(const std::string& name, httplib::Response& res) {
     if (!options.web_dir) {
-      SendError(res, 404, "no_pages", "this server runs without --web: only the API is served");
+      SendError(res, 404, "no_pages",
+                "this server runs without pages (--no-web, or no built pages next to the "
+                "executable and no --web DIR): only the API is served (docs/WEB.md)");
       return;
     }
     const std::string html = ReadFileOrEmpty(*options.web_dir / "pages" / (name + ".html"));
@@ -954,7 +956,7 @@ struct LeaderboardServer::Impl {
     const std::string name = req.matches[1];
     const std::string ext = req.matches[2];
     if (!options.web_dir) {
-      SendError(res, 404, "no_pages", "this server runs without --web");
+      SendError(res, 404, "no_pages", "this server runs without pages (docs/WEB.md)");
       return;
     }
     const std::filesystem::path file = *options.web_dir / (name + "." + ext);
