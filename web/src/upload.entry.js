@@ -32,7 +32,7 @@ function renderValidation(report, reportText, container) {
       const line = p.line > 0 ? String(p.line) + (p.other_line > 0 ? ` (and ${p.other_line})` : '') : 'file';
       return [line, severity, text(p.code), text(p.message), text(p.hint), text(p.text)];
     });
-    const table = simpleTable(['line', 'severity', 'code', 'problem', 'hint', 'text of the line'], rows, 99);
+    const table = simpleTable(['line', 'severity', 'code', 'problem', 'hint', 'text of the line'], rows, Infinity);
     table.querySelector('table').classList.add('rio10-problems');
     for (const row of table.querySelectorAll('tbody tr')) {
       for (const c of [3, 4, 5]) row.cells[c].classList.add('wrap');
