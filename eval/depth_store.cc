@@ -183,7 +183,7 @@ class StoreWriter {
 
 // Per reading thread: the stored bytes of the frame being decoded and the codec state.
 struct ReadScratch {
-  std::string stored;
+  GrowOnlyBuffer stored;
   DepthCodecScratch codec;
 };
 
@@ -288,11 +288,12 @@ Status DepthStore::Read(const FrameId& frame, DepthImage* depth_mm) const {
   }
   const Entry& e = impl_->entries[it->second];
   ReadScratch& scratch = impl_->scratch.local();
-  scratch.stored.resize(e.stored_bytes);
-  if (!PreadAll(impl_->fd, scratch.stored.data(), e.stored_bytes, e.offset)) {
+  std::uint8_t* stored = scratch.stored.Get(e.stored_bytes);
+  if (!PreadAll(impl_->fd, stored, e.stored_bytes, e.offset)) {
     return failure("read error");
   }
-  if (auto s = DecodeDepth(scratch.stored, impl_->codec, static_cast<DepthTransform>(e.transform),
+  if (auto s = DecodeDepth(std::string_view(reinterpret_cast<const char*>(stored), e.stored_bytes),
+                           impl_->codec, static_cast<DepthTransform>(e.transform),
                            static_cast<int>(e.width), static_cast<int>(e.height), &scratch.codec,
                            depth_mm);
       !s) {

@@ -74,7 +74,7 @@ void MergePlanes(const std::uint8_t* planes, int width, int height, bool row_del
 }  // namespace
 
 struct DepthCodecScratch::Impl {
-  std::vector<std::uint8_t> planes;
+  GrowOnlyBuffer planes;
   std::string candidate;
   std::unique_ptr<ZSTD_CCtx, CctxDeleter> cctx;
   std::unique_ptr<ZSTD_DCtx, DctxDeleter> dctx;
@@ -153,15 +153,15 @@ Status EncodeDepth(DepthView depth, const DepthCodecOptions& options, DepthCodec
                  std::to_string(depth.height) + " pixels is too large for the depth store"};
   }
   DepthCodecScratch::Impl& s = scratch->impl();
-  s.planes.resize(bytes);
+  std::uint8_t* planes = s.planes.Get(bytes);
   out->checksum = DepthPixelChecksum(depth.pixels.data(), pixels);
   // Both transforms, keep the smaller: row deltas win on smooth surfaces, plain planes on noise.
-  SplitPlanes(depth, false, s.planes.data());
-  if (auto st = Compress(s.planes.data(), bytes, options, s, &out->bytes); !st) return st;
+  SplitPlanes(depth, false, planes);
+  if (auto st = Compress(planes, bytes, options, s, &out->bytes); !st) return st;
   out->transform = DepthTransform::kBytePlanes;
   if (depth.height > 1) {
-    SplitPlanes(depth, true, s.planes.data());
-    if (auto st = Compress(s.planes.data(), bytes, options, s, &s.candidate); !st) return st;
+    SplitPlanes(depth, true, planes);
+    if (auto st = Compress(planes, bytes, options, s, &s.candidate); !st) return st;
     if (s.candidate.size() < out->bytes.size()) {
       std::swap(s.candidate, out->bytes);
       out->transform = DepthTransform::kRowDeltaBytePlanes;
@@ -182,17 +182,17 @@ Status DecodeDepth(std::string_view bytes, DepthCodec codec, DepthTransform tran
                  std::to_string(static_cast<std::uint32_t>(transform))};
   }
   DepthCodecScratch::Impl& s = scratch->impl();
-  s.planes.resize(raw_bytes);
+  std::uint8_t* planes = s.planes.Get(raw_bytes);
   if (codec == DepthCodec::kLz4) {
     if (bytes.size() > static_cast<std::size_t>(LZ4_MAX_INPUT_SIZE)) return Error{"lz4: too large"};
-    const int n = LZ4_decompress_safe(bytes.data(), reinterpret_cast<char*>(s.planes.data()),
+    const int n = LZ4_decompress_safe(bytes.data(), reinterpret_cast<char*>(planes),
                                       static_cast<int>(bytes.size()), static_cast<int>(raw_bytes));
     if (n < 0) return Error{"lz4: corrupt data"};
     if (static_cast<std::size_t>(n) != raw_bytes) return Error{"size mismatch"};
   } else if (codec == DepthCodec::kZstd) {
     if (!s.dctx) s.dctx.reset(ZSTD_createDCtx());
     const std::size_t n =
-        ZSTD_decompressDCtx(s.dctx.get(), s.planes.data(), raw_bytes, bytes.data(), bytes.size());
+        ZSTD_decompressDCtx(s.dctx.get(), planes, raw_bytes, bytes.data(), bytes.size());
     if (ZSTD_isError(n)) return Error{std::string("zstd: ") + ZSTD_getErrorName(n)};
     if (n != raw_bytes) return Error{"size mismatch"};
   } else {
@@ -201,7 +201,7 @@ Status DecodeDepth(std::string_view bytes, DepthCodec codec, DepthTransform tran
   depth_mm->width = width;
   depth_mm->height = height;
   depth_mm->pixels.resize(pixels);
-  MergePlanes(s.planes.data(), width, height, transform == DepthTransform::kRowDeltaBytePlanes,
+  MergePlanes(planes, width, height, transform == DepthTransform::kRowDeltaBytePlanes,
               depth_mm->pixels.data());
   return OkStatus();
 }

@@ -45,6 +45,22 @@ struct EncodedDepth {
   std::uint64_t checksum = 0;  // DepthPixelChecksum of the pixels
 };
 
+// A byte buffer that grows without zero-filling (what it holds is overwritten in full).
+class GrowOnlyBuffer {
+ public:
+  std::uint8_t* Get(std::size_t bytes) {
+    if (bytes > capacity_) {
+      data_ = std::make_unique_for_overwrite<std::uint8_t[]>(bytes);
+      capacity_ = bytes;
+    }
+    return data_.get();
+  }
+
+ private:
+  std::unique_ptr<std::uint8_t[]> data_;
+  std::size_t capacity_ = 0;
+};
+
 // Reusable encoder/decoder state (codec contexts, plane buffers): one per thread, so that
 // encoding or decoding a frame allocates nothing once the buffers have grown.
 class DepthCodecScratch {
