@@ -1,13 +1,18 @@
 // `rio10 demo`: the embedded default. Generates a small synthetic RIO10 world, runs the two
 // baseline re-localizers, regenerates stats.txt, scores the baselines (reports with the
-// challenge breakdown), then starts the leaderboard service with the baselines as entries.
+// challenge breakdown), scores scene retrieval and a "nothing moved" object baseline, then
+// starts the leaderboard service with the baselines as entries.
 // Each step is the verb a user would run, called with the arguments printed; a rerun reuses
 // every output that exists.
-#include <CLI/CLI.hpp>
+// Eigen before httplib.h: <resolv.h>, which httplib includes, defines a macro `_res`.
+#include "eval/object_annotations_io.h"
+// (the line above must stay first)
+
 #include <httplib.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -64,6 +69,23 @@ Expected<std::string> DemoToken(const fs::path& db_path, const fs::path& token_p
   return token->token;
 }
 
+// The "nothing moved" object baseline: the identity for every annotated rigid change, so that
+// `rio10 objects` has a prediction file to score (its recall is that of objects that barely
+// moved or whose symmetry hides the motion).
+Status WriteStaticObjectPredictions(const fs::path& annotations_path, const fs::path& out) {
+  Expected<ObjectAnnotations> annotations = ReadObjectAnnotations(annotations_path);
+  if (!annotations.ok()) return annotations.error();
+  std::string text = "# rescan_id instance_id qw qx qy qz tx ty tz (the identity: nothing moved)\n";
+  for (const SceneAnnotation& scene : annotations->scenes) {
+    for (const RescanAnnotation& rescan : scene.rescans) {
+      for (const RigidChange& change : rescan.rigid) {
+        text += rescan.id + " " + std::to_string(change.instance_reference) + " 1 0 0 0 0 0 0\n";
+      }
+    }
+  }
+  return WriteFileAtomically(out, text);
+}
+
 bool WaitForHealthy(const std::string& host, int port, pid_t server_pid) {
   httplib::Client client(host, port);
   client.set_connection_timeout(1, 0);
@@ -81,7 +103,8 @@ bool WaitForHealthy(const std::string& host, int port, pid_t server_pid) {
 int RunDemo(int argc, char** argv) {
   CLI::App app{
       "The embedded default: generate a synthetic RIO10 world, run the baseline re-localizers, "
-      "regenerate stats.txt, score the baselines and serve them on a local leaderboard. "
+      "regenerate stats.txt, score the baselines, scene retrieval and object re-localization, and "
+      "serve the camera baselines on a local leaderboard. "
       "A rerun reuses what exists (delete DIR to start over).",
       "rio10 demo"};
   std::string dir = "demo";
@@ -107,8 +130,8 @@ int RunDemo(int argc, char** argv) {
   const fs::path world = work / "world";
   const fs::path hidden = work / "world.hidden";
   const fs::path predictions = work / "predictions";
-  const std::vector<std::string> quiet_arg = quiet ? std::vector<std::string>{"--quiet"}
-                                                   : std::vector<std::string>{};
+  const std::vector<std::string> quiet_arg =
+      quiet ? std::vector<std::string>{"--quiet"} : std::vector<std::string>{};
   auto with_quiet = [&](std::vector<std::string> args) {
     args.insert(args.end(), quiet_arg.begin(), quiet_arg.end());
     return args;
@@ -138,21 +161,29 @@ int RunDemo(int argc, char** argv) {
     for (const std::string split : {"val", "test"}) {
       const fs::path out = predictions / (method + "_" + split + ".txt");
       if (fs::exists(out)) continue;
-      if (RunStep(RunBaseline, with_quiet({"baseline", "--method", method, "--data",
-                                           world.string(), "--split", split, "--out",
-                                           out.string()})) != 0) {
+      if (RunStep(RunBaseline, with_quiet({"baseline", "--method", method, "--data", world.string(),
+                                           "--split", split, "--out", out.string()})) != 0) {
         return 1;
       }
     }
   }
 
-  // 3. stats.txt of the validation split (resumable by itself).
-  const fs::path stats = work / "stats_val.txt";
+  // 3. stats.txt of both splits (the test poses from the hidden ground truth; resumable by
+  // itself). The offline eval reads the val rows; the leaderboard's scorer finds the file in the
+  // hidden folder and adds the per-filter results.
+  const fs::path stats = work / "stats.txt";
   if (!fs::exists(stats)) {
-    if (RunStep(RunStats, with_quiet({"stats", "--data", world.string(), "--split", "val",
+    if (RunStep(RunStats, with_quiet({"stats", "--data", world.string(), "--split", "val", "test",
+                                      "--ground-truth", (hidden / "test_gt.txt").string(),
                                       "--out", stats.string()})) != 0) {
       return 1;
     }
+  }
+  fs::copy_file(stats, hidden / "stats.txt", fs::copy_options::skip_existing, ec);
+  if (ec) {
+    std::fprintf(stderr, "rio10 demo: cannot copy %s to %s: %s\n", stats.c_str(),
+                 (hidden / "stats.txt").c_str(), ec.message().c_str());
+    return 1;
   }
 
   // 4. Offline scores with the challenge breakdown.
@@ -169,11 +200,37 @@ int RunDemo(int argc, char** argv) {
   RunStep(RunFilters, {"filters", "--stats", stats.string(), "--errors",
                        (work / "eval" / "pnp_val" / "errors.txt").string()});
 
+  // 5. Scene retrieval (3D-3D and 2D-3D) and object re-localization of the "nothing moved"
+  // baseline on the world's annotations.
+  const std::string objects_json = (world / "objects.json").string();
+  const std::string relationships_json = (world / "relationships.json").string();
+  for (const std::string queries : {"rescans", "frames"}) {
+    const fs::path out = work / "retrieval" / queries;
+    if (RunStep(RunRetrieval, {"retrieval", "--objects", objects_json, "--relationships",
+                               relationships_json, "--frames", world.string(), "--queries", queries,
+                               "--quiet", "--out", out.string()}) != 0) {
+      return 1;
+    }
+    reports.push_back(out / "report.html");
+  }
+  const fs::path static_objects = predictions / "objects_static.txt";
+  if (const Status written = WriteStaticObjectPredictions(world / "3RScan.json", static_objects);
+      !written.ok()) {
+    std::fprintf(stderr, "rio10 demo: %s\n", written.message().c_str());
+    return 1;
+  }
+  if (RunStep(RunObjects, {"objects", "--annotations", (world / "3RScan.json").string(),
+                           "--predictions", static_objects.string(), "--data", world.string(),
+                           "--quiet", "--out", (work / "objects" / "static").string()}) != 0) {
+    return 1;
+  }
+  reports.push_back(work / "objects" / "static" / "report.html");
+
   std::printf("\nOffline reports:\n");
   for (const fs::path& report : reports) std::printf("  file://%s\n", report.c_str());
   if (no_serve) return 0;
 
-  // 5. The leaderboard with the baselines as entries.
+  // 6. The leaderboard with the baselines as entries.
   const fs::path db = work / "leaderboard.sqlite";
   Expected<std::string> token = DemoToken(db, work / "baselines-token.txt");
   if (!token.ok()) {
@@ -186,13 +243,16 @@ int RunDemo(int argc, char** argv) {
     std::fprintf(stderr, "rio10 demo: cannot find the rio10 executable\n");
     return 1;
   }
-  std::vector<std::string> serve_args = {exe,         "serve",      "--data",
-                                         world.string(), "--hidden-gt", hidden.string(),
-                                         "--db",      db.string(),  "--store",
-                                         (work / "uploads").string(), "--host", host,
-                                         "--port",    std::to_string(port)};
+  std::vector<std::string> serve_args = {exe,           "serve",
+                                         "--data",      world.string(),
+                                         "--hidden-gt", hidden.string(),
+                                         "--db",        db.string(),
+                                         "--store",     (work / "uploads").string(),
+                                         "--host",      host,
+                                         "--port",      std::to_string(port)};
   std::fprintf(stderr, "\n[demo] rio10");
-  for (std::size_t i = 1; i < serve_args.size(); ++i) std::fprintf(stderr, " %s", serve_args[i].c_str());
+  for (std::size_t i = 1; i < serve_args.size(); ++i)
+    std::fprintf(stderr, " %s", serve_args[i].c_str());
   std::fprintf(stderr, "\n");
   std::vector<char*> serve_argv;
   for (std::string& arg : serve_args) serve_argv.push_back(arg.data());
@@ -204,8 +264,10 @@ int RunDemo(int argc, char** argv) {
   }
   const std::string url = "http://" + host + ":" + std::to_string(port);
   if (!WaitForHealthy(host, port, server_pid)) {
-    std::fprintf(stderr, "rio10 demo: the leaderboard did not come up at %s (port in use? "
-                         "try --port)\n", url.c_str());
+    std::fprintf(stderr,
+                 "rio10 demo: the leaderboard did not come up at %s (port in use? "
+                 "try --port)\n",
+                 url.c_str());
     ::kill(server_pid, SIGTERM);
     ::waitpid(server_pid, nullptr, 0);
     return 1;

@@ -8,3 +8,11 @@ endif()
 if(RIO10_BUILD_TESTS)
   add_subdirectory(browser)
 endif()
+if(RIO10_BUILD_TESTS)
+  # `rio10 demo` end to end (world, baselines, stats, reports in headless Chromium, retrieval,
+  # objects, the leaderboard with the baselines, a rerun that reuses everything).
+  add_test(NAME e2e/demo_test COMMAND ${RIO10_NODE} --test ${PROJECT_SOURCE_DIR}/tests/e2e/demo_test.mjs)
+  set_tests_properties(e2e/demo_test PROPERTIES
+    ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR};RIO10_EXE=$<TARGET_FILE:rio10>;RIO10_CHROMIUM=/usr/bin/chromium"
+    LABELS "e2e;browser" TIMEOUT 900)
+endif()

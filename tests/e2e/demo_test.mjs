@@ -1,0 +1,129 @@
+// `rio10 demo` end to end, as a new user runs it: a small synthetic world, both baselines,
+// stats, offline reports (each opened in headless Chromium), scene retrieval, object scoring,
+// the leaderboard with the baselines submitted; then a rerun that must reuse every output, and
+// the leaderboard served again from the demo's database. Run by CTest as e2e/demo_test.
+import assert from 'node:assert/strict';
+import { execFile, spawn } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync, rmSync, statSync } from 'node:fs';
+import { createServer } from 'node:net';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { after, before, test } from 'node:test';
+import { pathToFileURL } from 'node:url';
+import { promisify } from 'node:util';
+
+import { inspectReportPage } from '../browser/check_report_page.mjs';
+import { launchChromium, sourceDir, watchPage } from '../browser/chromium.mjs';
+
+const rio10 = process.env.RIO10_EXE ?? join(sourceDir, 'build', 'rio10');
+const run = promisify(execFile);
+
+function freePort() {
+  return new Promise((resolvePort, reject) => {
+    const server = createServer();
+    server.once('error', reject);
+    server.listen(0, '127.0.0.1', () => {
+      const { port } = server.address();
+      server.close(() => resolvePort(port));
+    });
+  });
+}
+
+async function demo(dir, port) {
+  const args = ['demo', '--dir', dir, '--scenes', '1', '--frames', '40', '--port', String(port),
+    '--exit-after-submit', '--quiet'];
+  return run(rio10, args, { maxBuffer: 64 << 20, timeout: 600_000 });
+}
+
+let work;
+let port;
+let first;
+
+before(async () => {
+  work = mkdtempSync(join(tmpdir(), 'rio10-demo-test-'));
+  port = await freePort();
+  first = await demo(join(work, 'demo'), port);
+});
+
+after(() => {
+  if (work) rmSync(work, { recursive: true, force: true });
+});
+
+test('the demo prints where to look: the leaderboard URL and every offline report', () => {
+  const { stdout } = first;
+  assert.match(stdout, new RegExp(`Leaderboard: http://127\\.0\\.0\\.1:${port}/`));
+  const reports = [...stdout.matchAll(/file:\/\/(\S+report\.html)/g)].map((m) => m[1]);
+  const expected = ['eval/retrieval_val', 'eval/pnp_val', 'retrieval/rescans', 'retrieval/frames',
+    'objects/static'];
+  for (const folder of expected) {
+    assert.ok(reports.some((r) => r.endsWith(`${folder}/report.html`)), `${folder} in ${stdout}`);
+  }
+  for (const report of reports) assert.ok(existsSync(report), report);
+});
+
+test('the challenge breakdown is computed from the regenerated stats', () => {
+  const summary = JSON.parse(readFileSync(join(work, 'demo', 'eval', 'pnp_val', 'summary.json'), 'utf8'));
+  const text = JSON.stringify(summary);
+  for (const name of ['well-textured', 'high context', 'easy changes']) assert.ok(text.includes(name), name);
+  const stats = readFileSync(join(work, 'demo', 'stats.txt'), 'utf8').trim().split('\n');
+  assert.equal(stats[0], 'frame\tNSSD\tNCCOEFF\tSemanticChange\tGeometricChange\tVoL\tContext\tPoseNovelity');
+  assert.equal(stats.length - 1, 40 + 2 * 40, 'one row per val and test frame of the one scene');
+  const hidden = readFileSync(join(work, 'demo', 'world.hidden', 'stats.txt'), 'utf8');
+  assert.equal(hidden, stats.join('\n') + '\n', 'the scorer gets the same stats.txt');
+});
+
+test('every camera re-localization report draws in headless Chromium without errors', async () => {
+  const browser = await launchChromium();
+  try {
+    for (const method of ['retrieval', 'pnp']) {
+      const page = await browser.context.newPage();
+      const seen = await watchPage(page);
+      await page.goto(pathToFileURL(join(work, 'demo', 'eval', `${method}_val`, 'report.html')).href);
+      const found = await inspectReportPage(page);
+      assert.deepEqual(seen.pageErrors, [], method);
+      assert.deepEqual(seen.consoleErrors, [], method);
+      assert.deepEqual(seen.foreignRequests, [], method);
+      assert.deepEqual(found.problems, [], method);
+      assert.ok(found.charts.length >= 4, `${method}: ${found.charts.length} charts`);
+      for (const chart of found.charts) assert.ok(chart.drawnFraction > 0.01, `${method}: blank chart`);
+      await page.close();
+    }
+  } finally {
+    await browser.close();
+  }
+});
+
+test('a rerun reuses the world, the predictions and the submissions', async () => {
+  const world = join(work, 'demo', 'world', 'metadata.json');
+  const prediction = join(work, 'demo', 'predictions', 'pnp_test.txt');
+  const before = [statSync(world).mtimeMs, statSync(prediction).mtimeMs];
+  const second = await demo(join(work, 'demo'), port);
+  assert.deepEqual([statSync(world).mtimeMs, statSync(prediction).mtimeMs], before);
+  assert.doesNotMatch(second.stderr, /\[demo\] rio10 (synth|baseline|submit) /);
+  assert.match(second.stderr, /reusing the world/);
+});
+
+test('the leaderboard holds both baselines on both splits, once each', async () => {
+  const dir = join(work, 'demo');
+  const server = spawn(rio10, ['serve', '--data', join(dir, 'world'), '--hidden-gt', join(dir, 'world.hidden'),
+    '--db', join(dir, 'leaderboard.sqlite'), '--store', join(dir, 'uploads'), '--port', String(port)],
+  { stdio: 'ignore' });
+  try {
+    const url = `http://127.0.0.1:${port}`;
+    for (let i = 0; i < 100; ++i) {
+      const ok = await fetch(`${url}/healthz`).then((r) => r.ok, () => false);
+      if (ok) break;
+      await new Promise((r) => setTimeout(r, 100));
+    }
+    for (const split of ['val', 'test']) {
+      const board = await (await fetch(`${url}/api/v1/leaderboard?split=${split}`)).json();
+      const text = JSON.stringify(board);
+      const entries = board.entries ?? board.rows ?? board.leaderboard ?? board;
+      assert.ok(Array.isArray(entries), text);
+      const methods = entries.map((e) => e.method).sort();
+      assert.deepEqual(methods, ['baseline-pnp', 'baseline-retrieval'], text);
+    }
+  } finally {
+    server.kill('SIGTERM');
+  }
+});
