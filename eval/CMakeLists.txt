@@ -31,6 +31,12 @@ foreach(entry ${rio10_web_entries})
     list(APPEND rio10_web_outputs ${RIO10_WEB_OUT_DIR}/${entry_name}.${ext})
   endforeach()
 endforeach()
+# The leaderboard pages are copied next to the bundles (what `rio10 serve` serves by default).
+file(GLOB rio10_web_pages CONFIGURE_DEPENDS ${RIO10_WEB_DIR}/src/pages/*.html)
+foreach(page ${rio10_web_pages})
+  get_filename_component(page_name ${page} NAME)
+  list(APPEND rio10_web_outputs ${RIO10_WEB_OUT_DIR}/pages/${page_name})
+endforeach()
 add_custom_command(
   OUTPUT ${rio10_web_outputs}
   COMMAND ${CMAKE_COMMAND} -DWEB_DIR=${RIO10_WEB_DIR} -DOUT_DIR=${RIO10_WEB_OUT_DIR}

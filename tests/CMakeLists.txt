@@ -7,8 +7,6 @@ if(RIO10_BUILD_BENCHMARKS)
 endif()
 if(RIO10_BUILD_TESTS)
   add_subdirectory(browser)
-endif()
-if(RIO10_BUILD_TESTS)
   # `rio10 demo` end to end (world, baselines, stats, reports in headless Chromium, retrieval,
   # objects, the leaderboard with the baselines, a rerun that reuses everything).
   add_test(NAME e2e/demo_test COMMAND ${RIO10_NODE} --test ${PROJECT_SOURCE_DIR}/tests/e2e/demo_test.mjs)
