@@ -155,14 +155,16 @@ Status EncodeDepth(DepthView depth, const DepthCodecOptions& options, DepthCodec
   DepthCodecScratch::Impl& s = scratch->impl();
   std::uint8_t* planes = s.planes.Get(bytes);
   out->checksum = DepthPixelChecksum(depth.pixels.data(), pixels);
-  // Both transforms, keep the smaller: row deltas win on smooth surfaces, plain planes on noise.
+  // Both transforms: row deltas win big on smooth surfaces, plain planes on noise. Row deltas
+  // are kept only when they save at least 1/16 of the bytes: a marginal gain can come from zstd
+  // Huffman-coding the low plane, which decodes ~4x slower than the raw literals of plain planes.
   SplitPlanes(depth, false, planes);
   if (auto st = Compress(planes, bytes, options, s, &out->bytes); !st) return st;
   out->transform = DepthTransform::kBytePlanes;
   if (depth.height > 1) {
     SplitPlanes(depth, true, planes);
     if (auto st = Compress(planes, bytes, options, s, &s.candidate); !st) return st;
-    if (s.candidate.size() < out->bytes.size()) {
+    if (s.candidate.size() < out->bytes.size() - out->bytes.size() / 16) {
       std::swap(s.candidate, out->bytes);
       out->transform = DepthTransform::kRowDeltaBytePlanes;
     }

@@ -5,8 +5,8 @@
 // The high-byte plane of depth in millimetres is nearly constant and compresses to almost
 // nothing, which neither codec finds in interleaved uint16; the planes make lz4 both smaller and
 // ~5x faster to decode than zstd on raw uint16 (docs/PERFORMANCE.md, "Scoring"). The encoder
-// tries both transforms and keeps the smaller. Undoing the planes and the delta is one SSE2
-// pass. The checksum is XXH3-64 of the decoded pixels.
+// tries both transforms and keeps row deltas when they save >= 1/16 of the bytes. Undoing the
+// planes and the delta is one SSE2 pass. The checksum is XXH3-64 of the decoded pixels.
 #pragma once
 
 #include <cstdint>
