@@ -1,5 +1,7 @@
 #include "server/leaderboard_server.h"
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -60,9 +62,35 @@ void SendError(httplib::Response& res, int status, std::string_view code, std::s
   res.set_content(body.dump(), "application/json");
 }
 
+// httplib 0.11 compresses every answer whose type is exactly "application/json" (or text/*)
+// for a client that accepts it, brotli first at quality 11: 360 ms for a 57 KB leaderboard,
+// on every request of every browser. With the charset parameter it leaves the body alone;
+// the leaderboard sends a gzip body it compressed once per rebuild instead.
+constexpr const char* kJsonType = "application/json; charset=utf-8";
+
 void SendJson(httplib::Response& res, int status, const Json& body) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  res.set_content(body.dump(), kJsonType);
+}
+
+std::string GzipText(std::string_view text) {
+  z_stream stream{};
+  if (deflateInit2(&stream, 6, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
+    return {};
+  }
+  std::string out(deflateBound(&stream, text.size()), '\0');
+  stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
+  stream.avail_in = static_cast<uInt>(text.size());
+  stream.next_out = reinterpret_cast<Bytef*>(out.data());
+  stream.avail_out = static_cast<uInt>(out.size());
+  const int result = deflate(&stream, Z_FINISH);
+  out.resize(stream.total_out);
+  deflateEnd(&stream);
+  return result == Z_STREAM_END ? out : std::string();
+}
+
+bool AcceptsGzip(const httplib::Request& req) {
+  return req.get_header_value("Accept-Encoding").find("gzip") != std::string::npos;
 }
 
 std::map<std::string, std::string> ParseCookies(const httplib::Request& req) {
@@ -211,6 +239,7 @@ struct LeaderboardServer::Impl {
   struct CachedBoard {
     std::chrono::steady_clock::time_point built;
     std::string body;         // empty until built
+    std::string gzip_body;    // the same, gzip-compressed (empty if compression failed)
     bool refreshing = false;  // a request is building a new body
   };
   std::mutex cache_mutex;
@@ -644,7 +673,7 @@ struct LeaderboardServer::Impl {
       }
       if (!entry->body.empty() &&
           (entry->refreshing || now - entry->built < std::chrono::seconds(1))) {
-        res.set_content(entry->body, "application/json");
+        SendBoard(req, res, entry->body, entry->gzip_body);
         return;
       }
       if (!entry->refreshing) entry->refreshing = owner = true;
@@ -654,6 +683,7 @@ struct LeaderboardServer::Impl {
     Expected<Json> board =
         db ? BuildLeaderboard(**db, split, *sort) : Expected<Json>(Error{"no database"});
     std::string body = board.ok() ? board->dump() : std::string();
+    const std::string gzip_body = board.ok() ? GzipText(body) : std::string();
     if (owner) {
       std::lock_guard<std::mutex> lock(cache_mutex);
       if (generation == cache_generation) {
@@ -662,6 +692,7 @@ struct LeaderboardServer::Impl {
         if (board.ok()) {
           entry.built = now;
           entry.body = body;
+          entry.gzip_body = gzip_body;
         }
       }
       cache_built.notify_all();
@@ -671,7 +702,18 @@ struct LeaderboardServer::Impl {
       SendError(res, 503, "database_unavailable", board.message());
       return;
     }
-    res.set_content(body, "application/json");
+    SendBoard(req, res, body, gzip_body);
+  }
+
+  static void SendBoard(const httplib::Request& req, httplib::Response& res,
+                        const std::string& body, const std::string& gzip_body) {
+    res.set_header("Vary", "Accept-Encoding");
+    if (!gzip_body.empty() && AcceptsGzip(req)) {
+      res.set_header("Content-Encoding", "gzip");
+      res.set_content(gzip_body, kJsonType);
+    } else {
+      res.set_content(body, kJsonType);
+    }
   }
 
   void ListMine(const httplib::Request& req, httplib::Response& res) {

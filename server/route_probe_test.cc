@@ -490,3 +490,39 @@ TEST(JsonSchemaCheckerTest, RejectsBrokenAnswers) {
 
 }  // namespace
 }  // namespace rio10
+
+namespace rio10 {
+namespace {
+
+// Browsers accept br: the leaderboard must come back as the gzip body compressed once per
+// rebuild (httplib would brotli-compress every answer at quality 11, ~360 ms for 57 KB).
+TEST_F(RouteProbeTest, LeaderboardIsPrecompressedGzipNotBrotliPerRequest) {
+  for (int i = 0; i < 3; ++i) {
+    UploadAndScore(i % 2 ? "ann" : "ben", testing::ValPrediction(world_, 0.01 * (i + 1)), "val",
+                   "Zip " + std::to_string(i), true);
+  }
+  httplib::Client raw("127.0.0.1", server_->port());
+  raw.set_decompress(false);
+  const std::string path = "/api/v1/leaderboard?split=val";
+  auto plain = raw.Get(path);
+  ASSERT_TRUE(plain);
+  EXPECT_TRUE(plain->get_header_value("Content-Encoding").empty());
+  auto zipped = raw.Get(path, {{"Accept-Encoding", "gzip, deflate, br"}});
+  ASSERT_TRUE(zipped);
+  EXPECT_EQ(zipped->status, 200);
+  EXPECT_EQ(zipped->get_header_value("Content-Encoding"), "gzip");
+  EXPECT_EQ(zipped->get_header_value("Vary"), "Accept-Encoding");
+  EXPECT_LT(zipped->body.size(), plain->body.size());
+  // httplib's client inflates it back to the same JSON.
+  auto inflated = client_->Get(path, {{"Accept-Encoding", "gzip"}});
+  ASSERT_TRUE(inflated);
+  EXPECT_EQ(Json::parse(inflated->body), Json::parse(plain->body));
+  EXPECT_EQ(Json::parse(plain->body)["entries"].size(), 3u);
+  // Other JSON answers are not compressed on the fly either.
+  auto health = raw.Get("/healthz", {{"Accept-Encoding", "br"}});
+  ASSERT_TRUE(health);
+  EXPECT_TRUE(health->get_header_value("Content-Encoding").empty());
+}
+
+}  // namespace
+}  // namespace rio10

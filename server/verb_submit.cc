@@ -54,6 +54,7 @@ int RunSubmit(int argc, char** argv) {
     std::fprintf(stderr, "rio10 submit: '%s' is not a usable server URL\n", server.c_str());
     return 2;
   }
+  client.set_tcp_nodelay(true);  // the body must not wait for the ACK of the headers
   client.set_read_timeout(120, 0);
   client.set_write_timeout(120, 0);
   const httplib::Headers auth = {{"Authorization", "Bearer " + token}};

@@ -1,0 +1,521 @@
+// The leaderboard service under load, over loopback (issue 8, item 9; figures in
+// docs/PERFORMANCE.md, "Leaderboard service"). A plain program rather than Google Benchmark
+// cases, since it reports latency percentiles of concurrent clients:
+//  1. GET /api/v1/leaderboard latency (p50, p90, p99, max) from 64 keep-alive connections,
+//     idle and while two submissions are scoring all the time (the real Evaluate-backed
+//     scorer on a synthetic world; a feeder re-uploads so two jobs are always running), with
+//     100 public entries on the board.
+//  2. Upload and validate a 165,744-line test file (the size of the full test split) over
+//     HTTP against a data root with the official test frame list: plain and gzip, client
+//     wall time to the 202, and the validation alone in-process.
+// Usage: server_bench [--connections 64] [--seconds 10] [--http-threads 16]
+//                     [--keep-alive-max 100] [--world DIR (reused)] [--only upload|leaderboard]
+#include <zlib.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <thread>
+
+#include "eval/benchmark.h"
+#include "eval/dataset.h"
+#include "eval/evaluate.h"
+#include "eval/pose_file.h"
+#include "eval/synth_dataset.h"
+#include "server/accounts.h"
+#include "server/leaderboard_server.h"
+#include "server/scoring.h"
+#include "submissions/job_queue.h"
+#include "submissions/leaderboard_db.h"
+#include "submissions/upload_store.h"
+#include "submissions/validation.h"
+#include "tests/testing/fixture_files.h"
+#include "tests/testing/temp_dir.h"
+
+// After Eigen: <resolv.h> (from httplib) defines `_res`.
+#include <httplib.h>
+
+namespace rio10 {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kTestFrames = 165744;
+
+double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+std::int64_t Now() {
+  return std::chrono::duration_cast<std::chrono::seconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+void Check(bool ok, const std::string& what) {
+  if (!ok) {
+    std::fprintf(stderr, "server_bench: %s\n", what.c_str());
+    std::exit(1);
+  }
+}
+
+std::string Gzip(std::string_view text) {
+  z_stream stream{};
+  deflateInit2(&stream, 6, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY);
+  std::string out(deflateBound(&stream, text.size()) + 64, '\0');
+  stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
+  stream.avail_in = static_cast<uInt>(text.size());
+  stream.next_out = reinterpret_cast<Bytef*>(out.data());
+  stream.avail_out = static_cast<uInt>(out.size());
+  deflate(&stream, Z_FINISH);
+  out.resize(stream.total_out);
+  deflateEnd(&stream);
+  return out;
+}
+
+struct Percentiles {
+  std::size_t n = 0;
+  double p50 = 0, p90 = 0, p99 = 0, max = 0;
+};
+Percentiles Summarise(std::vector<double> values) {
+  Percentiles p;
+  if (values.empty()) return p;
+  std::sort(values.begin(), values.end());
+  auto at = [&](double q) {
+    return values[std::min(values.size() - 1, static_cast<std::size_t>(q * values.size()))];
+  };
+  p.n = values.size();
+  p.p50 = at(0.50);
+  p.p90 = at(0.90);
+  p.p99 = at(0.99);
+  p.max = values.back();
+  return p;
+}
+
+// `connections` keep-alive clients GET `path` for `seconds`; latencies in ms. Each client
+// connects and makes one unmeasured request first (a burst of 64 connects overflows
+// httplib's listen backlog of 5, which costs 1-3 s SYN retransmits: not the steady state).
+std::vector<double> ReadLoad(int port, const std::string& path, int connections, double seconds,
+                             std::atomic<int>* failures) {
+  std::mutex mutex;
+  std::vector<double> all;
+  std::atomic<int> ready{0};
+  std::atomic<bool> go{false};
+  Clock::time_point end;
+  std::vector<std::thread> threads;
+  for (int i = 0; i < connections; ++i) {
+    threads.emplace_back([&] {
+      httplib::Client client("127.0.0.1", port);
+      client.set_keep_alive(true);
+      client.set_tcp_nodelay(true);  // as browsers do
+      client.set_read_timeout(30, 0);
+      if (!client.Get(path)) failures->fetch_add(1);
+      ready.fetch_add(1);
+      while (!go.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      std::vector<double> mine;
+      while (Clock::now() < end) {
+        const auto start = Clock::now();
+        auto res = client.Get(path);
+        mine.push_back(Ms(Clock::now() - start));
+        if (!res || res->status != 200) failures->fetch_add(1);
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      all.insert(all.end(), mine.begin(), mine.end());
+    });
+  }
+  while (ready.load() < connections) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  end = Clock::now() +
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  go = true;
+  for (std::thread& t : threads) t.join();
+  return all;
+}
+
+std::int64_t CountStatus(const fs::path& db_path, const std::string& where) {
+  thread_local std::optional<sqlite::Database> db;
+  if (!db) {
+    Expected<sqlite::Database> opened = OpenLeaderboardDatabase(db_path);
+    Check(opened.ok(), "open " + db_path.string());
+    db.emplace(std::move(*opened));
+  }
+  sqlite::Query q(db->Prepare("SELECT COUNT(*) FROM submissions WHERE " + where));
+  Expected<bool> row = q.Step();
+  return row.ok() && *row ? q.GetInt64(0) : -1;
+}
+
+// A val prediction for the synthetic world: ground truth plus noise.
+std::string NoisyValPrediction(const Dataset& dataset, const std::vector<FrameId>& frames,
+                               std::mt19937& random, double sigma_m) {
+  std::normal_distribution<double> noise(0, sigma_m);
+  std::string text;
+  for (const FrameId& frame : frames) {
+    Expected<Pose> pose = ReadPoseMatrixFile(dataset.PosePath(frame));
+    if (!pose.ok()) continue;
+    const Eigen::Quaterniond& q = pose->rotation;
+    char line[256];
+    std::snprintf(line, sizeof(line), "%s %.9f %.9f %.9f %.9f %.6f %.6f %.6f\n",
+                  frame.ToString().c_str(), q.w(), q.x(), q.y(), q.z(),
+                  pose->translation.x() + noise(random), pose->translation.y() + noise(random),
+                  pose->translation.z() + noise(random));
+    text += line;
+  }
+  return text;
+}
+
+struct LatencyOptions {
+  int connections = 64;
+  double seconds = 10;
+  int http_threads = 16;
+  int keep_alive_max_count = 100;
+  fs::path world;  // reused when it holds a synthetic world already
+};
+
+void LeaderboardLatency(const fs::path& dir, const LatencyOptions& bench) {
+  const int connections = bench.connections;
+  const double seconds = bench.seconds;
+  std::printf(
+      "== GET /api/v1/leaderboard, %d keep-alive connections, %d HTTP threads, %d requests per "
+      "connection ==\n",
+      connections, bench.http_threads, bench.keep_alive_max_count);
+  SynthOptions synth;
+  synth.root = bench.world.empty() ? dir / "world" : bench.world;
+  synth.scenes = 1;
+  synth.rescans = 2;
+  synth.frames = 300;
+  synth.quiet = true;
+  const auto synth_start = Clock::now();
+  SynthSummary summary;
+  if (fs::exists(synth.root / "synth.json")) {
+    summary.hidden_gt_dir = SynthHiddenGtDir(synth);
+  } else {
+    Expected<SynthSummary> made = GenerateSynthDataset(synth);
+    Check(made.ok(), "synth: " + (made.ok() ? "" : made.message()));
+    summary = *made;
+    std::printf("synthetic world: %zu frames in %.1f s\n", made->frames,
+                Ms(Clock::now() - synth_start) / 1000);
+  }
+  const SynthSummary* world = &summary;
+  Expected<Dataset> dataset = Dataset::Open(synth.root);
+  Check(dataset.ok(), "dataset");
+  Expected<std::vector<FrameId>> val_frames = dataset->ListFrames(Split::kVal);
+  Check(val_frames.ok(), "val frames");
+  std::mt19937 random(3);
+
+  ScoringConfig scoring;
+  scoring.data_root = synth.root;
+  scoring.hidden_gt_dir = world->hidden_gt_dir;
+  scoring.quiet = true;
+  Expected<Scorer> scorer = MakeEvaluationScorer(scoring);
+  Check(scorer.ok(), "scorer");
+
+  // 100 public finished entries (10 users x 10 methods) with a real summary.
+  const fs::path db_path = dir / "lb.sqlite";
+  std::vector<std::string> tokens;
+  {
+    Expected<sqlite::Database> db = OpenLeaderboardDatabase(db_path);
+    Check(db.ok(), "db");
+    Expected<UploadStore> store = UploadStore::Open(dir / "store");
+    Check(store.ok(), "store");
+    const std::string prediction = NoisyValPrediction(*dataset, *val_frames, random, 0.03);
+    ClaimedJob job;
+    job.split = "val";
+    job.file_name = "pred.txt";
+    const auto score_start = Clock::now();
+    Expected<JobResult> result = (*scorer)(job, prediction);
+    Check(result.ok(), "scoring: " + (result.ok() ? "" : result.message()));
+    std::printf("one val job (%zu frames) scores in %.0f ms\n", val_frames->size(),
+                Ms(Clock::now() - score_start));
+    const std::string digest = *store->Put(prediction);
+    for (int u = 0; u < 10; ++u) {
+      tokens.push_back(AddUser(*db, "user" + std::to_string(u), 0)->token);
+      for (int m = 0; m < 10; ++m) {
+        NewSubmission s;
+        s.user_id = u + 1;
+        s.split = "val";
+        s.method = "Method " + std::to_string(u) + "." + std::to_string(m);
+        s.description = "A method description of a reasonable length for the board.";
+        s.paper_url = "https://example.org/paper";
+        s.is_public = true;
+        s.content_sha256 = digest;
+        s.file_name = "pred.txt";
+        s.validation_json = "{}";
+        Expected<EnqueueOutcome> queued = EnqueueSubmission(*db, s, Now(), {1000, 1000});
+        Check(queued.ok() && queued->id, "enqueue");
+        Expected<std::optional<ClaimedJob>> claimed = ClaimNextJob(*db, "seed", Now(), {});
+        Check(claimed.ok() && claimed->has_value(), "claim");
+        Check(RecordResult(*db, (*claimed)->submission_id, "seed", *result, Now()).ok(), "record");
+      }
+    }
+  }
+
+  ServerOptions options;
+  options.data_root = synth.root;
+  options.hidden_gt_dir = world->hidden_gt_dir;
+  options.db_path = db_path;
+  options.store_dir = dir / "store";
+  options.port = 0;
+  options.http_threads = bench.http_threads;
+  options.keep_alive_max_count = bench.keep_alive_max_count;
+  options.scoring_workers = 2;
+  options.limits = {1000, 1000};
+  options.quiet = true;
+  Expected<std::unique_ptr<LeaderboardServer>> server = LeaderboardServer::Start(options, *scorer);
+  Check(server.ok(), "server: " + (server.ok() ? "" : server.message()));
+  std::thread serving([&] { (*server)->Run(); });
+  const int port = (*server)->port();
+  httplib::Client probe("127.0.0.1", port);
+  for (int i = 0; i < 100 && !probe.Get("/healthz"); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  auto board = probe.Get("/api/v1/leaderboard?split=val");
+  Check(board && board->status == 200, "leaderboard");
+  std::printf("leaderboard answer: %zu entries, %zu bytes\n",
+              Json::parse(board->body)["entries"].size(), board->body.size());
+
+  // What one answer costs with each Accept-Encoding a client may send (browsers: br, gzip).
+  for (const char* encoding : {"", "gzip, deflate", "gzip, deflate, br"}) {
+    httplib::Client one("127.0.0.1", port);
+    one.set_decompress(false);
+    std::vector<double> times;
+    std::size_t bytes = 0;
+    std::string used;
+    for (int i = 0; i < 30; ++i) {
+      const auto t0 = Clock::now();
+      auto res = one.Get("/api/v1/leaderboard?split=val", {{"Accept-Encoding", encoding}});
+      times.push_back(Ms(Clock::now() - t0));
+      Check(res && res->status == 200, "leaderboard");
+      bytes = res->body.size();
+      used = res->get_header_value("Content-Encoding");
+    }
+    std::printf("one client, Accept-Encoding '%s': %zu bytes (%s), p50 %.2f ms\n", encoding, bytes,
+                used.empty() ? "identity" : used.c_str(), Summarise(times).p50);
+  }
+  auto report = [&](const char* label, const std::vector<double>& latencies, int failures,
+                    double secs) {
+    const Percentiles p = Summarise(latencies);
+    std::printf(
+        "%-28s %7zu requests (%6.0f/s), p50 %6.2f ms, p90 %6.2f ms, p99 %6.2f ms, "
+        "max %7.2f ms, %d failed\n",
+        label, p.n, p.n / secs, p.p50, p.p90, p.p99, p.max, failures);
+  };
+  const std::string path = "/api/v1/leaderboard?split=val";
+  {
+    std::atomic<int> failures{0};
+    const std::vector<double> idle = ReadLoad(port, path, connections, seconds / 2, &failures);
+    report("idle", idle, failures.load(), seconds / 2);
+  }
+  // The feeder keeps two jobs running (and one queued) all the time.
+  std::atomic<bool> feeding{true};
+  std::atomic<int> uploads{0};
+  std::thread feeder([&] {
+    httplib::Client client("127.0.0.1", port);
+    client.set_read_timeout(60, 0);
+    std::mt19937 feed_random(11);
+    int user = 0;
+    while (feeding.load()) {
+      if (CountStatus(db_path, "status IN ('queued', 'running')") >= 3) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        continue;
+      }
+      httplib::MultipartFormDataItems items = {
+          {"file", NoisyValPrediction(*dataset, *val_frames, feed_random, 0.05), "p.txt",
+           "text/plain"},
+          {"method", "Fed " + std::to_string(uploads.load()), "", ""},
+          {"split", "val", "", ""},
+          {"public", "true", "", ""}};
+      auto res =
+          client.Post("/api/v1/submissions",
+                      {{"Authorization", "Bearer " + tokens[user++ % tokens.size()]}}, items);
+      if (res && res->status == 202) uploads.fetch_add(1);
+    }
+  });
+  while (CountStatus(db_path, "status = 'running'") < 2) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const std::int64_t finished_before = CountStatus(db_path, "status = 'finished'");
+  std::atomic<int> failures{0};
+  std::atomic<bool> sampling{true};
+  std::vector<std::int64_t> running_samples;
+  std::thread sampler([&] {
+    while (sampling.load()) {
+      running_samples.push_back(CountStatus(db_path, "status = 'running'"));
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  });
+  const std::vector<double> busy = ReadLoad(port, path, connections, seconds, &failures);
+  sampling = false;
+  sampler.join();
+  const std::int64_t scored = CountStatus(db_path, "status = 'finished'") - finished_before;
+  feeding = false;
+  feeder.join();
+  report("two submissions scoring", busy, failures.load(), seconds);
+  std::int64_t two = 0;
+  for (std::int64_t n : running_samples) two += n >= 2;
+  std::printf("jobs scored during the window: %lld; two jobs running in %lld of %zu samples\n",
+              static_cast<long long>(scored), static_cast<long long>(two), running_samples.size());
+  (*server)->Stop();
+  serving.join();
+}
+
+// A data root whose test split lists the official 54 test sequences with 165,744 frames in
+// all (empty frame files: only the names matter for validation) and 10 frames per val scan.
+void WriteOfficialFrameList(const fs::path& root) {
+  const Benchmark& official = Benchmark::Official();
+  const std::vector<SequenceId> test = official.Sequences(Split::kTest);
+  auto touch = [](const fs::path& path) { std::ofstream(path).put('\0'); };
+  for (const SequenceId sequence : official.Sequences(Split::kVal)) {
+    const fs::path seq_dir = root / sequence.ToString().substr(0, 5) / sequence.ToString();
+    fs::create_directories(seq_dir);
+    for (int i = 0; i < 10; ++i)
+      touch(seq_dir / FrameId{sequence, i}.FileStem().append(".color.jpg"));
+  }
+  for (std::size_t s = 0; s < test.size(); ++s) {
+    const fs::path seq_dir = root / test[s].ToString().substr(0, 5) / test[s].ToString();
+    fs::create_directories(seq_dir);
+    const int count = static_cast<int>(kTestFrames / test.size() + (s < kTestFrames % test.size()));
+    for (int i = 0; i < count; ++i) {
+      touch(seq_dir / FrameId{test[s], i}.FileStem().append(".color.jpg"));
+    }
+  }
+}
+
+std::string TestSplitFile(const std::vector<FrameId>& frames) {
+  std::mt19937 random(7);
+  std::normal_distribution<double> gauss(0, 1);
+  std::string out = "# frame_id qw qx qy qz tx ty tz confidence\n";
+  out.reserve(frames.size() * 110);
+  for (const FrameId& frame : frames) {
+    double q[4], norm = 0;
+    for (double& v : q) {
+      v = gauss(random);
+      norm += v * v;
+    }
+    norm = std::sqrt(norm);
+    char line[200];
+    std::snprintf(line, sizeof line, "%s %.9f %.9f %.9f %.9f %.6f %.6f %.6f %.4f\n",
+                  frame.ToString().c_str(), q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm,
+                  gauss(random), gauss(random), gauss(random), std::abs(gauss(random)));
+    out += line;
+  }
+  return out;
+}
+
+void UploadAndValidate(const fs::path& dir) {
+  std::printf("== upload and validate a %d-line test file ==\n", kTestFrames);
+  const fs::path root = dir / "official";
+  const auto list_start = Clock::now();
+  WriteOfficialFrameList(root);
+  Expected<Dataset> dataset = Dataset::Open(root);
+  Check(dataset.ok(), "official dataset: " + (dataset.ok() ? "" : dataset.message()));
+  Expected<std::vector<FrameId>> frames = dataset->ListFrames(Split::kTest);
+  Check(frames.ok() && frames->size() == kTestFrames, "test frame list");
+  std::printf("frame list of %zu files written and listed in %.1f s\n", frames->size(),
+              Ms(Clock::now() - list_start) / 1000);
+  const std::string text = TestSplitFile(*frames);
+  const std::string gz = Gzip(text);
+  testing::WriteTextFile(dir / "official.hidden" / "test_gt.txt", text);  // never read here
+  std::printf("file: %.1f MB plain, %.1f MB gzip\n", text.size() / 1e6, gz.size() / 1e6);
+
+  // In-process: parse + validate, the part of the request that is CPU.
+  std::vector<double> parse_ms, validate_ms;
+  for (int i = 0; i < 5; ++i) {
+    const auto t0 = Clock::now();
+    const PoseFile parsed = ParsePoseFile(text, "pred.txt");
+    const auto t1 = Clock::now();
+    ValidationOptions validation;
+    validation.benchmark = &dataset->benchmark();
+    const ValidationReport report =
+        ValidatePoseFile(parsed, Split::kTest, *frames, nullptr, validation);
+    const auto t2 = Clock::now();
+    Check(report.usable, "the generated file must be usable");
+    parse_ms.push_back(Ms(t1 - t0));
+    validate_ms.push_back(Ms(t2 - t1));
+  }
+  std::printf("in-process: parse p50 %.0f ms, validate against the split p50 %.0f ms\n",
+              Summarise(parse_ms).p50, Summarise(validate_ms).p50);
+
+  const fs::path db_path = dir / "upload.sqlite";
+  std::string token;
+  {
+    Expected<sqlite::Database> db = OpenLeaderboardDatabase(db_path);
+    token = AddUser(*db, "uploader", 0)->token;
+  }
+  ServerOptions options;
+  options.data_root = root;
+  options.hidden_gt_dir = dir / "official.hidden";
+  options.db_path = db_path;
+  options.store_dir = dir / "upload-store";
+  options.port = 0;
+  options.scoring_workers = 0;
+  options.limits = {1000, 1000};
+  options.quiet = true;
+  const auto start = Clock::now();
+  Expected<std::unique_ptr<LeaderboardServer>> server =
+      LeaderboardServer::Start(options, [](const ClaimedJob&, const std::string&) {
+        return Expected<JobResult>(Error{"not scored in this benchmark"});
+      });
+  Check(server.ok(), "server: " + (server.ok() ? "" : server.message()));
+  std::printf("server start (lists the official frames): %.0f ms\n", Ms(Clock::now() - start));
+  std::thread serving([&] { (*server)->Run(); });
+  httplib::Client client("127.0.0.1", (*server)->port());
+  client.set_tcp_nodelay(true);  // headers and body go out at once
+  client.set_read_timeout(60, 0);
+  client.set_write_timeout(60, 0);
+  for (int i = 0; i < 100 && !client.Get("/healthz"); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (const bool gzip : {false, true}) {
+    std::vector<double> wall;
+    for (int i = 0; i < 5; ++i) {
+      const auto t0 = Clock::now();
+      auto res = client.Post("/api/v1/submissions?method=Big&split=test",
+                             {{"Authorization", "Bearer " + token}}, gzip ? gz : text,
+                             gzip ? "application/gzip" : "text/plain");
+      wall.push_back(Ms(Clock::now() - t0));
+      Check(res && res->status == 202,
+            "upload: " + (res ? std::to_string(res->status) + " " + res->body.substr(0, 300)
+                              : httplib::to_string(res.error())));
+    }
+    const Percentiles p = Summarise(wall);
+    std::printf("HTTP upload %-5s -> 202: p50 %.0f ms, max %.0f ms (5 uploads)\n",
+                gzip ? "gzip" : "plain", p.p50, p.max);
+  }
+  (*server)->Stop();
+  serving.join();
+}
+
+}  // namespace
+}  // namespace rio10
+
+int main(int argc, char** argv) {
+  rio10::LatencyOptions latency;
+  bool upload = true, board = true;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i], value = argv[i + 1];
+    if (flag == "--connections") latency.connections = std::atoi(value.c_str());
+    if (flag == "--seconds") latency.seconds = std::atof(value.c_str());
+    if (flag == "--http-threads") latency.http_threads = std::atoi(value.c_str());
+    if (flag == "--keep-alive-max") latency.keep_alive_max_count = std::atoi(value.c_str());
+    if (flag == "--world") latency.world = value;
+    if (flag == "--only") {
+      upload = value == "upload";
+      board = value == "leaderboard";
+    }
+  }
+  std::printf("server_bench: %u hardware threads\n", std::thread::hardware_concurrency());
+  if (upload) {
+    rio10::testing::TempDir dir("rio10-server-bench");
+    rio10::UploadAndValidate(dir.path());
+  }
+  if (board) {
+    rio10::testing::TempDir dir("rio10-server-bench");
+    rio10::LeaderboardLatency(dir.path(), latency);
+  }
+  return 0;
+}
