@@ -75,12 +75,12 @@ Expected<double> PoseNoveltyPx(DepthView depth_mm, const Intrinsics& intrinsics,
 
   const std::size_t n = training_world_from_cam.size();
   st.candidates = static_cast<std::int64_t>(n);
-  std::vector<Eigen::Isometry3d> relative(n);
   std::vector<double> coarse_bound(n), estimate(n);
   for (std::size_t j = 0; j < n; ++j) {
-    relative[j] = CamHatFromCam(world_from_cam, training_world_from_cam[j]);
     const NoveltyBound b =
-        BoundTiles(coarse, 0, coarse.size(), MakeNoveltyBoundSetup(relative[j], k, inv_diagonal));
+        BoundTiles(coarse, 0, coarse.size(),
+                   MakeNoveltyBoundSetup(CamHatFromCam(world_from_cam, training_world_from_cam[j]),
+                                         k, inv_diagonal));
     coarse_bound[j] = b.lower_bound;
     estimate[j] = b.estimate;
   }
@@ -102,9 +102,11 @@ Expected<double> PoseNoveltyPx(DepthView depth_mm, const Intrinsics& intrinsics,
       ++st.pruned_by_coarse_bound;
       continue;
     }
+    // Recomputed for the few poses that get here rather than kept for all (the same bits).
+    const Eigen::Isometry3d relative = CamHatFromCam(world_from_cam, training_world_from_cam[j]);
     if (std::isfinite(best_sum)) {
       // Fine bound band by band, abandoned as soon as it exceeds the best.
-      const NoveltyBoundSetup setup = MakeNoveltyBoundSetup(relative[j], k, inv_diagonal);
+      const NoveltyBoundSetup setup = MakeNoveltyBoundSetup(relative, k, inv_diagonal);
       double total = 0;
       band_order.clear();
       for (std::size_t b = 0; b < bands && !(total > skip_above); ++b) {
@@ -125,7 +127,7 @@ Expected<double> PoseNoveltyPx(DepthView depth_mm, const Intrinsics& intrinsics,
       // total stays a lower bound of the pose's sum (exact sums of the bands done + bounds).
       std::sort(band_order.begin(), band_order.end(),
                 [&](std::size_t a, std::size_t b) { return band_gain[a] > band_gain[b]; });
-      const DisplacementRows rows(depth_mm, k, relative[j], options.dcre);
+      const DisplacementRows rows(depth_mm, k, relative, options.dcre);
       for (const std::size_t b : band_order) {
         const int row_begin = static_cast<int>(b) * band_rows;
         const double exact =
@@ -148,7 +150,7 @@ Expected<double> PoseNoveltyPx(DepthView depth_mm, const Intrinsics& intrinsics,
     const double stop_px = std::isfinite(best_sum) ? best_sum * (1 + 1e-12) * diagonal_px
                                                    : std::numeric_limits<double>::infinity();
     const DisplacementSum sum =
-        SumClampedPixelDisplacement(depth_mm, k, relative[j], options.dcre, stop_px);
+        SumClampedPixelDisplacement(depth_mm, k, relative, options.dcre, stop_px);
     if (sum.stopped_early) {  // worse after all (a near tie within the margin)
       ++st.stopped_early;
       continue;

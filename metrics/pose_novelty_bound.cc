@@ -34,6 +34,43 @@ void Merge(TileBox& into, const TileBox& box) {
   into.count += box.count;
 }
 
+// The valid pixels of pixels[begin, end) in one row.
+TileBox ScanChunk(const std::uint16_t* pixels, int begin, int end, int row) {
+  TileBox part{end, -1, row, row, 0xFFFF, 0, 0};
+  for (int col = begin; col < end; ++col) {
+    const std::uint16_t raw = pixels[col];
+    if (raw == 0) continue;
+    part.col_lo = std::min(part.col_lo, col);
+    part.col_hi = col;
+    part.d_lo = std::min(part.d_lo, raw);
+    part.d_hi = std::max(part.d_hi, raw);
+    ++part.count;
+  }
+  return part;
+}
+
+// The same for eight pixels at once: min and max depth by _mm_minpos_epu16 (the zeros moved
+// out of the way), first, last and count from the mask of valid pixels.
+__attribute__((target("sse4.1"))) TileBox ScanEightSse41(const std::uint16_t* pixels, int begin,
+                                                         int row) {
+  const __m128i raw = _mm_loadu_si128(reinterpret_cast<const __m128i*>(pixels + begin));
+  const __m128i is_zero = _mm_cmpeq_epi16(raw, _mm_setzero_si128());
+  const unsigned valid = ~static_cast<unsigned>(_mm_movemask_epi8(is_zero)) & 0xFFFFu;
+  TileBox part{};
+  if (valid == 0) return part;
+  // Zeros become 0xFFFF for the minimum; for the maximum, the minimum of ~raw (zeros give
+  // 0xFFFF, above every valid pixel's ~raw).
+  part.d_lo = static_cast<std::uint16_t>(
+      _mm_extract_epi16(_mm_minpos_epu16(_mm_or_si128(raw, is_zero)), 0));
+  part.d_hi = static_cast<std::uint16_t>(
+      0xFFFF - _mm_extract_epi16(_mm_minpos_epu16(_mm_xor_si128(raw, _mm_set1_epi16(-1))), 0));
+  part.col_lo = begin + __builtin_ctz(valid) / 2;
+  part.col_hi = begin + (31 - __builtin_clz(valid)) / 2;
+  part.row_lo = part.row_hi = row;
+  part.count = __builtin_popcount(valid) / 2;
+  return part;
+}
+
 void Append(const TileBox& box, NoveltyTiles* tiles) {
   // w as the kernel sees it, 1 / (raw * 0.001); the half width is widened by a relative 1e-12
   // against the rounding of these divisions.
@@ -45,6 +82,13 @@ void Append(const TileBox& box, NoveltyTiles* tiles) {
   tiles->row_half.push_back(0.5 * (box.row_hi - box.row_lo));
   tiles->w_half.push_back(0.5 * (w_hi - w_lo) + 1e-12 * w_hi);
   tiles->count.push_back(box.count);
+}
+
+void Reserve(std::size_t size, NoveltyTiles* tiles) {
+  for (std::vector<double>* v : {&tiles->col_mid, &tiles->row_mid, &tiles->w_mid, &tiles->col_half,
+                                 &tiles->row_half, &tiles->w_half, &tiles->count}) {
+    v->reserve(size);
+  }
 }
 
 // Empty tiles up to a multiple of kLanes: count 0 contributes 0 whatever the rest gives (the
@@ -270,28 +314,23 @@ void MakeNoveltyTiles(DepthView depth_mm, int fine_px, int factor, NoveltyTiles*
   const int tiles_x = (depth_mm.width + fine_px - 1) / fine_px;
   const int tiles_y = (depth_mm.height + fine_px - 1) / fine_px;
   std::vector<TileBox> boxes(static_cast<std::size_t>(tiles_x) * tiles_y);
+  const bool fast_chunks = pose_novelty_internal::SimdLevel() >= 1;  // AVX2 implies SSE4.1
   for (int row = 0; row < depth_mm.height; ++row) {
     TileBox* box_row = &boxes[static_cast<std::size_t>(row / fine_px) * tiles_x];
     const std::uint16_t* pixels = &depth_mm.pixels[static_cast<std::size_t>(row) * depth_mm.width];
     for (int tx = 0; tx < tiles_x; ++tx) {
       // This row's part of the tile, then merged into the tile's box.
       const int begin = tx * fine_px, end = std::min(begin + fine_px, depth_mm.width);
-      int col_lo = end, col_hi = -1, count = 0;
-      std::uint16_t d_lo = 0xFFFF, d_hi = 0;
-      for (int col = begin; col < end; ++col) {
-        const std::uint16_t raw = pixels[col];
-        if (raw == 0) continue;
-        col_lo = std::min(col_lo, col);
-        col_hi = col;
-        d_lo = std::min(d_lo, raw);
-        d_hi = std::max(d_hi, raw);
-        ++count;
-      }
-      if (count > 0) Merge(box_row[tx], {col_lo, col_hi, row, row, d_lo, d_hi, count});
+      const TileBox part = fast_chunks && end - begin == 8 ? ScanEightSse41(pixels, begin, row)
+                                                           : ScanChunk(pixels, begin, end, row);
+      if (part.count > 0) Merge(box_row[tx], part);
     }
   }
   const int coarse_x = (tiles_x + factor - 1) / factor, coarse_y = (tiles_y + factor - 1) / factor;
   std::vector<TileBox> merged(static_cast<std::size_t>(coarse_x) * coarse_y);
+  Reserve(boxes.size() + kLanes * tiles_y, fine);
+  Reserve(merged.size() + kLanes, coarse);
+  fine->band_first.reserve(static_cast<std::size_t>(tiles_y) + 1);
   for (int ty = 0; ty < tiles_y; ++ty) {
     fine->band_first.push_back(static_cast<int>(fine->size()));
     for (int tx = 0; tx < tiles_x; ++tx) {

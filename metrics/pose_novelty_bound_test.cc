@@ -74,6 +74,29 @@ TEST(PoseNoveltyBound, NeverExceedsTheExactSumOfItsPixels) {
   EXPECT_GT(bounded, 1000);  // and it is not vacuous: often above half the exact sum
 }
 
+// The eight-pixel SSE4.1 scan of the depth map builds exactly the tiles of the scalar scan.
+TEST(PoseNoveltyBound, TilesDoNotDependOnTheSimdWidth) {
+  const DepthImage depth = SceneDepth(101, 77);
+  NoveltyTiles tiles[2][2];
+  for (const int simd : {0, 1}) {
+    pose_novelty_internal::LimitSimdForTesting(simd);
+    MakeNoveltyTiles(depth, 8, 8, &tiles[simd][0], &tiles[simd][1]);
+  }
+  pose_novelty_internal::LimitSimdForTesting(-1);
+  for (int level = 0; level < 2; ++level) {
+    const NoveltyTiles& a = tiles[0][level];
+    const NoveltyTiles& b = tiles[1][level];
+    EXPECT_EQ(a.col_mid, b.col_mid);
+    EXPECT_EQ(a.row_mid, b.row_mid);
+    EXPECT_EQ(a.w_mid, b.w_mid);
+    EXPECT_EQ(a.col_half, b.col_half);
+    EXPECT_EQ(a.row_half, b.row_half);
+    EXPECT_EQ(a.w_half, b.w_half);
+    EXPECT_EQ(a.count, b.count);
+    EXPECT_EQ(a.band_first, b.band_first);
+  }
+}
+
 // The three widths compute the same bound up to rounding.
 TEST(PoseNoveltyBound, SimdWidthsAgree) {
   const DepthImage depth = SceneDepth(64, 48);
