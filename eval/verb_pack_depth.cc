@@ -12,11 +12,11 @@ namespace rio10 {
 int RunPackDepth(int argc, char** argv) {
   CLI::App app{
       "Pack the rendered depth maps (ROOT/seqXX/seqXX_YY/frame-NNNNNN.rendered.depth.png) of a "
-      "split into one store (format version 2): per frame the uint16 pixels as two byte planes "
-      "(optionally row-delta coded, whichever is smaller), compressed with lz4 (default) or "
-      "zstd, with an XXH3-64 checksum verified on every read. `rio10 eval --depth-store FILE` "
-      "decodes a 540x960 frame in ~0.2 ms with lz4 (~0.35 ms with zstd, ~2.5 ms from the PNG). "
-      "Stores of format version 1 must be re-packed.",
+      "split into one store (format version 2, docs/FORMATS.md): per frame the uint16 pixels as "
+      "two byte planes, row-delta coded when that saves >= 1/16, compressed with lz4 (default) "
+      "or zstd, with an XXH3-64 pixel checksum verified on every read. `rio10 eval --depth-store "
+      "FILE` reads a 540x960 frame in ~0.3 ms with lz4 (~0.45 ms with zstd; ~2.5 ms from the "
+      "PNG). Stores of format version 1 (zstd over raw uint16) must be re-packed.",
       "rio10 pack-depth"};
   std::string root, split_name = "val", out, codec_name = "lz4";
   PackDepthOptions options;
@@ -25,12 +25,13 @@ int RunPackDepth(int argc, char** argv) {
   app.add_option("--split", split_name, "split: train, val or test")->capture_default_str();
   app.add_option("--out", out, "store file to write (replaced atomically)")->required();
   app.add_option("--codec", codec_name,
-                 "lz4 (fastest to decode) or zstd (~10% smaller, decodes ~2x slower)")
+                 "lz4 (fastest to decode) or zstd (half the bytes of lz4 on rendered depth, "
+                 "~10% fewer on noisy depth; reads ~1.5x slower)")
       ->capture_default_str()
       ->check(CLI::IsMember({"lz4", "zstd"}));
   app.add_option("--level", options.codec.level,
-                 "lz4: 0 = fast, 3..12 = LZ4HC (packs 20-100x slower, a few % smaller); "
-                 "zstd: 1..19 (0 = 1)")
+                 "lz4: 0 = fast, 3..12 = LZ4HC (smaller and faster to read, packs 10-100x "
+                 "slower); zstd: 1..19 (0 = 1)")
       ->capture_default_str();
   app.add_option("--jobs", options.threads, "threads (0 = all cores)")->capture_default_str();
   app.add_flag("--quiet", options.quiet, "no progress line and no summary");
