@@ -24,6 +24,7 @@
 #include <utility>
 
 #include "render/image_writers.h"
+#include "render/obj_check.h"
 
 namespace rio10 {
 namespace {
@@ -299,7 +300,8 @@ class PlyAsciiReader {
   std::string bad_token_;
 };
 
-// What to keep from the vertex and face elements.
+// What to keep from the vertex and face elements. Elements that are not kept are still read
+// through, so a truncated body is an error even when only the vertices are wanted.
 struct PlyWanted {
   bool faces = true;
   std::string instance_name, class_name;
@@ -385,8 +387,7 @@ Status ReadPlyBody(Reader& reader, const PlyHeader& header, const PlyWanted& wan
       }
       if (std::find(slot.begin(), slot.end(), 7) != slot.end())
         data.class_ids.resize(element.count);
-    } else if (is_face) {
-      if (!wanted.faces) break;  // faces (and anything after them) are not needed
+    } else if (is_face && wanted.faces) {
       int i = element.Find("vertex_indices");
       if (i < 0) i = element.Find("vertex_index");
       if (i < 0 || !element.properties[i].is_list) {
@@ -451,7 +452,6 @@ Status ReadPlyBody(Reader& reader, const PlyHeader& header, const PlyWanted& wan
         }
       }
     }
-    if (is_vertex && !wanted.faces) break;  // labels need only the vertices
   }
   if (!saw_vertex) return Error{file + ": PLY has no 'vertex' element"};
   return OkStatus();
@@ -505,6 +505,11 @@ Expected<Mesh> ReadObjMesh(const fs::path& obj_path) {
   const std::string file = obj_path.string();
   std::error_code ec;
   if (!fs::is_regular_file(obj_path, ec)) return Error{file + ": no such file"};
+  {
+    Expected<std::string> text = ReadWholeFile(obj_path);
+    if (!text.ok()) return text.error();
+    if (Status checked = CheckObjText(*text, file); !checked.ok()) return checked.error();
+  }
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;

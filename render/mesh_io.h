@@ -24,7 +24,8 @@ struct PlyLabelNames {
   std::string class_id = "globalId";
 };
 
-// OBJ with its MTL and one diffuse texture (tinyobjloader; the texture through OpenImageIO).
+// OBJ with its MTL and one diffuse texture (tinyobjloader, after the line check of
+// render/obj_check.h; the texture through OpenImageIO).
 // Polygons are fan-triangulated; vertices keep the file's order. Vertex colours ("v x y z r g
 // b") are kept when every vertex has one. Fails when the file, a referenced material library
 // or texture is missing, an index is out of range, or materials use more than one texture.
@@ -37,7 +38,7 @@ Expected<Mesh> ReadObjMesh(const std::filesystem::path& obj_path);
 Expected<Mesh> ReadPlyMesh(const std::filesystem::path& ply_path, const PlyLabelNames& labels = {});
 
 // Per-vertex ids of a labels.ply: positions plus the two id properties, which must exist.
-// Faces are not needed and not read.
+// Faces are not kept, but the whole body is read, so a truncated file is an error.
 struct VertexLabels {
   std::vector<Eigen::Vector3f> positions;  // world metres
   std::vector<std::uint16_t> instance_ids;

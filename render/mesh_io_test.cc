@@ -187,8 +187,8 @@ TEST(MeshIo, ObjErrors) {
   WriteText(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 7\n");
   Expected<Mesh> bad = ReadObjMesh(dir / "bad.obj");
   ASSERT_FALSE(bad.ok());
-  EXPECT_THAT(bad.message(), HasSubstr("bad.obj: triangle 1 has vertex index"));
-  EXPECT_THAT(bad.message(), HasSubstr("out of range (3 vertices)"));
+  EXPECT_THAT(bad.message(),
+              HasSubstr("bad.obj: line 5: vertex index 7 out of range (3 v lines): 'f 1 2 7'"));
   EXPECT_THAT(ReadObjMesh(dir / "none.obj").message(), HasSubstr("none.obj: no such file"));
   EXPECT_THAT(ReadMesh(dir / "mesh.stl").message(), HasSubstr("unknown mesh format"));
 
@@ -198,6 +198,40 @@ TEST(MeshIo, ObjErrors) {
   ASSERT_TRUE(plain.ok()) << plain.message();
   EXPECT_EQ(plain->triangles.size(), 2u);
   EXPECT_TRUE(plain->vertex_colors.empty());
+}
+
+TEST(MeshIo, TruncatedObjAndLabelsPlyAreErrors) {
+  // A written mesh cut short in its face lines, and cut before its first face: both were
+  // accepted by tinyobjloader alone (the second as a mesh without triangles).
+  TempDir dir;
+  ASSERT_TRUE(WriteObj(SmallMesh(), dir.path(), "mesh").ok());
+  const std::string obj = ReadText(dir / "mesh.obj");
+  const std::size_t last_face = obj.rfind("\nf ");
+  ASSERT_NE(last_face, std::string::npos);
+  WriteText(dir / "mesh.obj", obj.substr(0, last_face + 6));  // "\nf 1/1 " and a bit
+  Expected<Mesh> cut_face = ReadObjMesh(dir / "mesh.obj");
+  ASSERT_FALSE(cut_face.ok());
+  EXPECT_THAT(cut_face.message(), HasSubstr("mesh.obj: line "));
+  EXPECT_THAT(cut_face.message(), HasSubstr("(truncated file?)"));
+  WriteText(dir / "mesh.obj", obj.substr(0, obj.find("\nf ") + 1));
+  Expected<Mesh> no_faces = ReadObjMesh(dir / "mesh.obj");
+  ASSERT_FALSE(no_faces.ok());
+  EXPECT_THAT(no_faces.message(), HasSubstr("mesh.obj: 4 vertices but no faces"));
+
+  // labels.ply cut inside its faces: the vertices (all the labels need) are complete, but the
+  // file is broken and says so.
+  ASSERT_TRUE(WritePly(SmallMesh(), dir / "labels.ply", true).ok());
+  const std::string ply = ReadText(dir / "labels.ply");
+  WriteText(dir / "cut.ply", ply.substr(0, ply.size() - 5));
+  Expected<VertexLabels> labels = ReadPlyLabels(dir / "cut.ply");
+  ASSERT_FALSE(labels.ok());
+  EXPECT_THAT(labels.message(), HasSubstr("cut.ply: truncated binary body: face 1 of 2"));
+  ASSERT_TRUE(WritePly(SmallMesh(), dir / "labels.ply", false).ok());
+  const std::string ascii = ReadText(dir / "labels.ply");
+  WriteText(dir / "cut.ply", ascii.substr(0, ascii.rfind("3 ")));
+  Expected<VertexLabels> ascii_labels = ReadPlyLabels(dir / "cut.ply");
+  ASSERT_FALSE(ascii_labels.ok());
+  EXPECT_THAT(ascii_labels.message(), HasSubstr("file ends early: face 1 of 2"));
 }
 
 TEST(MeshIo, AttachLabelsByNearestVertex) {
