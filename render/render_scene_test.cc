@@ -226,12 +226,12 @@ TEST(RenderScene, NearAndFarClip) {
   EXPECT_EQ(scene->Render(k, Pose{}, options).depth_mm.at(90, 50), 50);
 }
 
-TEST(RenderScene, CheckerTextureExactTexelsAndBilinearBetween) {
+TEST(RenderScene, CheckerTexturedQuadTexelsBilinearAndInstanceIds) {
   // A 2 m x 2 m quad at z = 2 m in front of the identity camera with fx = 160 covers cols
   // 20..180; its 4x4 texels are 40 px wide, so texel (i, j) has its centre at pixel
   // (40 + 40 i, 40 + 40 j) (v up in OBJ = image row 0 of the texture at the top).
   Mesh mesh;
-  AddFrontQuad(mesh, -1, 1, -1, 1, 2.0f);
+  AddFrontQuad(mesh, -1, 1, -1, 1, 2.0f, /*instance=*/6, /*cls=*/2);
   // Corners (x0,y0) (x1,y0) (x1,y1) (x0,y1); y0 = -1 is the top of the image: v = 1.
   for (int t = 0; t < 2; ++t) {
     const Eigen::Vector2f uv[4] = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
@@ -251,7 +251,27 @@ TEST(RenderScene, CheckerTextureExactTexelsAndBilinearBetween) {
   const Intrinsics k{160, 160, 100, 100, 200, 200};
   RenderOptions options;
   options.color = true;
+  options.instances = true;
   const RenderedFrame frame = scene->Render(k, Pose{}, options);
+  // Instance and class ids on the same textured quad: 6 / 2 on every pixel it covers (x in
+  // [-1, 1] at z = 2: cols and rows 20..180), 0 elsewhere.
+  int id_px = 0;
+  for (int row = 0; row < 200; ++row) {
+    for (int col = 0; col < 200; ++col) {
+      const bool inside = col >= 20 && col <= 180 && row >= 20 && row <= 180;
+      const bool interior = col > 20 && col < 180 && row > 20 && row < 180;
+      const std::uint16_t id = frame.instance_ids.at(col, row);
+      if (interior) {
+        EXPECT_EQ(id, 6) << col << "," << row;
+        EXPECT_EQ(frame.class_ids.at(col, row), 2) << col << "," << row;
+      } else if (!inside) {
+        EXPECT_EQ(id, 0) << col << "," << row;
+      }
+      id_px += id == 6;
+      EXPECT_EQ(id == 6, frame.depth_mm.at(col, row) != 0) << col << "," << row;
+    }
+  }
+  EXPECT_GE(id_px, 159 * 159);
   for (int j = 0; j < 4; ++j) {
     for (int i = 0; i < 4; ++i) {
       EXPECT_EQ(frame.color.at(40 + 40 * i, 40 + 40 * j), texel(i, j)) << i << "," << j;
