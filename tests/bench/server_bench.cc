@@ -8,7 +8,7 @@
 //  2. Upload and validate a 165,744-line test file (the size of the full test split) over
 //     HTTP against a data root with the official test frame list: plain and gzip, client
 //     wall time to the 202, and the validation alone in-process.
-// Usage: server_bench [--connections 64] [--seconds 10] [--http-threads 16]
+// Usage: server_bench [--connections 64] [--seconds 10] [--http-threads 128]
 //                     [--keep-alive-max 100] [--world DIR (reused)] [--only upload|leaderboard]
 #include <zlib.h>
 
@@ -115,13 +115,15 @@ std::vector<double> ReadLoad(int port, const std::string& path, int connections,
       client.set_keep_alive(true);
       client.set_tcp_nodelay(true);  // as browsers do
       client.set_read_timeout(30, 0);
-      if (!client.Get(path)) failures->fetch_add(1);
+      // What browsers send (the answer is gzip; httplib's client inflates it).
+      const httplib::Headers headers = {{"Accept-Encoding", "gzip, deflate, br"}};
+      if (!client.Get(path, headers)) failures->fetch_add(1);
       ready.fetch_add(1);
       while (!go.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
       std::vector<double> mine;
       while (Clock::now() < end) {
         const auto start = Clock::now();
-        auto res = client.Get(path);
+        auto res = client.Get(path, headers);
         mine.push_back(Ms(Clock::now() - start));
         if (!res || res->status != 200) failures->fetch_add(1);
       }
@@ -171,7 +173,7 @@ std::string NoisyValPrediction(const Dataset& dataset, const std::vector<FrameId
 struct LatencyOptions {
   int connections = 64;
   double seconds = 10;
-  int http_threads = 16;
+  int http_threads = ServerOptions{}.http_threads;
   int keep_alive_max_count = 100;
   fs::path world;  // reused when it holds a synthetic world already
 };
@@ -269,14 +271,16 @@ void LeaderboardLatency(const fs::path& dir, const LatencyOptions& bench) {
   Check(server.ok(), "server: " + (server.ok() ? "" : server.message()));
   std::thread serving([&] { (*server)->Run(); });
   const int port = (*server)->port();
-  httplib::Client probe("127.0.0.1", port);
-  for (int i = 0; i < 100 && !probe.Get("/healthz"); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  {
+    httplib::Client probe("127.0.0.1", port);  // closed before the load (it holds a thread)
+    for (int i = 0; i < 100 && !probe.Get("/healthz"); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    auto board = probe.Get("/api/v1/leaderboard?split=val");
+    Check(board && board->status == 200, "leaderboard");
+    std::printf("leaderboard answer: %zu entries, %zu bytes\n",
+                Json::parse(board->body)["entries"].size(), board->body.size());
   }
-  auto board = probe.Get("/api/v1/leaderboard?split=val");
-  Check(board && board->status == 200, "leaderboard");
-  std::printf("leaderboard answer: %zu entries, %zu bytes\n",
-              Json::parse(board->body)["entries"].size(), board->body.size());
 
   // What one answer costs with each Accept-Encoding a client may send (browsers: br, gzip).
   for (const char* encoding : {"", "gzip, deflate", "gzip, deflate, br"}) {
