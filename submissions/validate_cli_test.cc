@@ -296,6 +296,19 @@ TEST_F(ValidateCli, WrongSplitIsAnErrorWithHint) {
   EXPECT_THAT(run.errors, HasSubstr("holds no frame of the test split"));
 }
 
+TEST_F(ValidateCli, NonFiniteGroundTruthIsUnusableNotDropped) {
+  // A NaN ground-truth pose must not silently remove its frame from the expected frames.
+  std::vector<std::string> truth = truth_;
+  std::vector<std::string> columns = Columns(truth[7]);  // line 8
+  columns[5] = "nan";
+  truth[7] = JoinColumns(columns);
+  testing::WriteTextFile(dir_ / "GT_NAN.txt", Join(truth));
+  const CliRun run = RunRio10(dir_.path(), "validate --split val --ground-truth GT_NAN.txt GT.txt");
+  EXPECT_EQ(run.exit_code, 1) << run.output << run.errors;
+  EXPECT_THAT(run.errors, HasSubstr("GT_NAN.txt:8: error: ground-truth pose of " + columns[0] +
+                                    " holds NaN or Inf"));
+}
+
 TEST_F(ValidateCli, BadArgumentsExitTwo) {
   testing::WriteTextFile(dir_ / "PRED.txt", Join(truth_));
   EXPECT_EQ(RunRio10(dir_.path(), "validate --split val PRED.txt").exit_code, 2);

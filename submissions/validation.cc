@@ -175,14 +175,28 @@ ValidationReport ValidatePoseFile(const PoseFile& file, Split split,
   if (report.ignored > 0) {
     std::string hint = "they are not scored; remove them, or check --split";
     if (!ignored_by_split.empty()) {
-      const auto most =
-          std::max_element(ignored_by_split.begin(), ignored_by_split.end(),
-                           [](const auto& a, const auto& b) { return a.second < b.second; });
-      if (most->first != "none") {
-        hint = "they are not scored; most belong to the " + most->first +
-               " split: remove them, or use --split " + most->first;
-      } else {
+      // The split most of them belong to; frames of no benchmark sequence are named apart
+      // (a tie with them must not hide the split that the others belong to).
+      const auto none = ignored_by_split.find("none");
+      const std::size_t outside_benchmark = none == ignored_by_split.end() ? 0 : none->second;
+      std::string most_split;
+      std::size_t most_count = 0;
+      for (const auto& [name, count] : ignored_by_split) {
+        if (name != "none" && count > most_count) {
+          most_split = name;
+          most_count = count;
+        }
+      }
+      if (most_split.empty()) {
         hint = "their sequences are not part of the benchmark: check the sequence ids";
+      } else {
+        hint = "they are not scored; " +
+               std::string(most_count == report.ignored ? "they" : "most") + " belong to the " +
+               most_split + " split: remove them, or use --split " + most_split;
+        if (outside_benchmark > 0) {
+          hint += "; " + std::to_string(outside_benchmark) +
+                  " are of sequences that are not part of the benchmark: check their ids";
+        }
       }
     }
     added.push_back(SplitProblem(

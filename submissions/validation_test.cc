@@ -101,6 +101,35 @@ TEST(Validation, IgnoredAndUnknownFramesAreCountedWithExamples) {
   EXPECT_EQ(report.warnings, 2u);
 }
 
+TEST(Validation, IgnoredHintNamesTheSplitAlsoBesideUnknownSequences) {
+  // One test frame and one frame of a sequence outside the benchmark (a tie): the hint names
+  // the test split and counts the other apart, instead of calling all of them non-benchmark.
+  std::string text;
+  for (const FrameId& frame : SplitFrames()) text += Line(frame.ToString());
+  text += Line("seq01_03/frame-000000");
+  text += Line("seq99_02/frame-000000");
+  ValidationOptions options;
+  options.benchmark = &Benchmark::Official();
+  const ValidationReport report = ValidatePoseFile(ParsePoseFile(text, "PRED.txt"), Split::kVal,
+                                                   SplitFrames(), nullptr, options);
+  const PoseFileProblem* ignored = Find(report, "ignored-frames");
+  ASSERT_NE(ignored, nullptr);
+  EXPECT_THAT(ignored->hint, HasSubstr("most belong to the test split"));
+  EXPECT_THAT(ignored->hint, HasSubstr("use --split test"));
+  EXPECT_THAT(ignored->hint, HasSubstr("1 are of sequences that are not part of the benchmark"));
+
+  // Only test frames: "they belong", no word about other sequences.
+  std::string only_test;
+  for (const FrameId& frame : SplitFrames()) only_test += Line(frame.ToString());
+  only_test += Line("seq01_03/frame-000000");
+  const ValidationReport test_only = ValidatePoseFile(ParsePoseFile(only_test, "PRED.txt"),
+                                                      Split::kVal, SplitFrames(), nullptr, options);
+  const PoseFileProblem* hint = Find(test_only, "ignored-frames");
+  ASSERT_NE(hint, nullptr);
+  EXPECT_THAT(hint->hint, HasSubstr("they belong to the test split"));
+  EXPECT_THAT(hint->hint, ::testing::Not(HasSubstr("not part of the benchmark")));
+}
+
 TEST(Validation, MissingFramesAreFailuresPerSequence) {
   std::string text;
   for (int i = 0; i < 10; ++i) {

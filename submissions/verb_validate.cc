@@ -129,6 +129,19 @@ int RunValidate(int argc, char** argv) {
                    ground_truth_path.c_str(), truth->error_count());
       return 1;
     }
+    // A NaN/Inf ground-truth pose would silently drop its frame from the expected list (and
+    // turn its prediction into an "unknown" frame): the ground truth is unusable instead.
+    if (!truth->non_finite.empty()) {
+      for (std::size_t i = 0; i < truth->non_finite.size() && i < 20; ++i) {
+        const PoseRecord& record = truth->non_finite[i];
+        std::fprintf(stderr, "%s:%d: error: ground-truth pose of %s holds NaN or Inf\n",
+                     ground_truth_path.c_str(), record.line, record.frame.ToString().c_str());
+      }
+      std::fprintf(stderr,
+                   "rio10 validate: the ground-truth file %s has %zu line(s) with NaN or Inf\n",
+                   ground_truth_path.c_str(), truth->non_finite.size());
+      return 1;
+    }
     const std::vector<SequenceId> sequences = benchmark->Sequences(split);
     const std::set<SequenceId> in_split(sequences.begin(), sequences.end());
     for (PoseRecord& record : truth->records) {
