@@ -23,8 +23,7 @@ Expected<std::string> ReadWholeFile(const std::filesystem::path& path) {
 
 Expected<SequenceId> SequenceField(const nlohmann::json& value, std::string_view name,
                                    std::size_t entry) {
-  const std::string where =
-      std::string(name) + ": entry " + std::to_string(entry) + ": ";
+  const std::string where = std::string(name) + ": entry " + std::to_string(entry) + ": ";
   if (!value.is_string()) return Error{where + "sequence ids must be strings"};
   std::string why;
   const auto id = ParseSequenceId(value.get<std::string>(), &why);
@@ -36,9 +35,12 @@ Expected<SequenceId> SequenceField(const nlohmann::json& value, std::string_view
 
 std::string_view SplitName(Split split) {
   switch (split) {
-    case Split::kTrain: return "train";
-    case Split::kVal: return "val";
-    case Split::kTest: return "test";
+    case Split::kTrain:
+      return "train";
+    case Split::kVal:
+      return "val";
+    case Split::kTest:
+      return "test";
   }
   return "?";
 }
@@ -133,20 +135,38 @@ Expected<Benchmark> Benchmark::Load(const std::filesystem::path& metadata_json,
 }
 
 Expected<Benchmark> Benchmark::ForDataset(const std::filesystem::path& root) {
+  // Each file on its own: a dataset may bring only its intrinsics.txt (or only its split).
   const auto metadata = root / "metadata.json";
   const auto intrinsics = root / "intrinsics.txt";
-  if (std::filesystem::exists(metadata) && std::filesystem::exists(intrinsics)) {
-    return Load(metadata, intrinsics);
+  const bool own_metadata = std::filesystem::exists(metadata);
+  const bool own_intrinsics = std::filesystem::exists(intrinsics);
+  if (!own_metadata && !own_intrinsics) return Official();
+  std::string metadata_text(internal::kOfficialMetadataJson);
+  std::string intrinsics_text(internal::kOfficialIntrinsicsTxt);
+  if (own_metadata) {
+    auto text = ReadWholeFile(metadata);
+    if (!text) return text.error();
+    metadata_text = std::move(*text);
   }
-  return Official();
+  if (own_intrinsics) {
+    auto text = ReadWholeFile(intrinsics);
+    if (!text) return text.error();
+    intrinsics_text = std::move(*text);
+  }
+  return Parse(metadata_text, own_metadata ? metadata.string() : "official metadata.json",
+               intrinsics_text, own_intrinsics ? intrinsics.string() : "official intrinsics.txt");
 }
 
 std::vector<SequenceId> Benchmark::Sequences(Split split) const {
   std::vector<SequenceId> sequences;
   for (const SceneSplit& scene : scenes_) {
     switch (split) {
-      case Split::kTrain: sequences.push_back(scene.train); break;
-      case Split::kVal: sequences.push_back(scene.val); break;
+      case Split::kTrain:
+        sequences.push_back(scene.train);
+        break;
+      case Split::kVal:
+        sequences.push_back(scene.val);
+        break;
       case Split::kTest:
         sequences.insert(sequences.end(), scene.test.begin(), scene.test.end());
         break;

@@ -18,8 +18,8 @@ namespace rio10 {
 
 enum class Split { kTrain, kVal, kTest };
 
-std::string_view SplitName(Split split);                        // "train", "val", "test"
-std::optional<Split> ParseSplit(std::string_view name);         // accepts those three
+std::string_view SplitName(Split split);                 // "train", "val", "test"
+std::optional<Split> ParseSplit(std::string_view name);  // accepts those three
 
 struct SceneSplit {
   int scene = 0;
@@ -39,7 +39,8 @@ class Benchmark {
   static Expected<Benchmark> Parse(std::string_view metadata_json, std::string_view metadata_name,
                                    std::string_view intrinsics_txt,
                                    std::string_view intrinsics_name);
-  // ROOT/metadata.json and ROOT/intrinsics.txt if both exist, else the official definition.
+  // ROOT/metadata.json and ROOT/intrinsics.txt, each where it exists, the official file
+  // where it does not (a dataset may bring only its own intrinsics or only its own split).
   static Expected<Benchmark> ForDataset(const std::filesystem::path& root);
 
   const std::vector<SceneSplit>& scenes() const { return scenes_; }

@@ -69,6 +69,36 @@ TEST(Benchmark, LoadRejectsBadSequenceIds) {
   EXPECT_NE(loaded.message().find("seq01_1"), std::string::npos) << loaded.message();
 }
 
+TEST(Benchmark, DatasetWithOnlyItsIntrinsicsKeepsTheOfficialSplit) {
+  testing::TempDir dir;
+  testing::WriteTextFile(dir / "intrinsics.txt", "seq01_02 700 710 260 480\n");
+  const auto benchmark = Benchmark::ForDataset(dir.path());
+  ASSERT_TRUE(benchmark) << benchmark.message();
+  EXPECT_EQ(benchmark->Sequences(Split::kTest).size(), 54u);  // official split
+  const auto k = benchmark->IntrinsicsOf(SequenceId{1, 2});
+  ASSERT_TRUE(k);
+  EXPECT_EQ(k->fx, 700);  // the dataset's own intrinsics
+  EXPECT_EQ(k->cy, 480);
+  EXPECT_FALSE(benchmark->IntrinsicsOf(SequenceId{1, 3}));  // not in its file
+
+  testing::WriteTextFile(dir / "intrinsics.txt", "seq01_02 700 710 260\n");
+  const auto broken = Benchmark::ForDataset(dir.path());
+  ASSERT_FALSE(broken);
+  EXPECT_NE(broken.message().find((dir / "intrinsics.txt").string() + ":1:"), std::string::npos)
+      << broken.message();
+}
+
+TEST(Benchmark, DatasetWithOnlyItsSplitKeepsTheOfficialIntrinsics) {
+  testing::TempDir dir;
+  testing::WriteTextFile(dir / "metadata.json",
+                         R"([{"train":"seq01_01","val":"seq01_02","test":["seq01_03"]}])");
+  const auto benchmark = Benchmark::ForDataset(dir.path());
+  ASSERT_TRUE(benchmark) << benchmark.message();
+  EXPECT_EQ(benchmark->Sequences(Split::kTest).size(), 1u);
+  EXPECT_EQ(benchmark->IntrinsicsOf(SequenceId{1, 3})->fx,
+            Benchmark::Official().IntrinsicsOf(SequenceId{1, 3})->fx);
+}
+
 TEST(Benchmark, DatasetWithoutDefinitionUsesTheOfficialOne) {
   testing::TempDir dir;
   const auto benchmark = Benchmark::ForDataset(dir.path());
