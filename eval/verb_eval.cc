@@ -102,6 +102,18 @@ int RunEval(int argc, char** argv) {
     std::fprintf(stderr, "rio10 eval: %s\n", result.message().c_str());
     return 1;
   }
+  // Frames without a stats.txt row are left out of the challenge filters: say so (a stats.txt
+  // of the other split gives empty filters otherwise without a word).
+  if (const auto& s = result->summary; s.contains("stats") && s["stats"].is_object()) {
+    const auto without = s["stats"].value("frames_without_stats", std::size_t{0});
+    if (without > 0) {
+      std::fprintf(stderr,
+                   "rio10 eval: warning: %s: %zu of %zu ground-truth frames have no row; the "
+                   "challenge filters and change correlation count only the %zu with one\n",
+                   stats.c_str(), without, s["frames"].value("ground_truth", std::size_t{0}),
+                   s["stats"].value("frames_with_stats", std::size_t{0}));
+    }
+  }
   if (Status s = WriteEvaluationOutputs(*result, out); !s) {
     std::fprintf(stderr, "rio10 eval: %s\n", s.message().c_str());
     return 1;
