@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -118,6 +119,70 @@ TEST(ChallengeFilters, ChangeEdges) {
   hard.geometric_change = 31;
   hard.pose_novelty = 651;  // the common eta <= 650 applies to change rows too
   EXPECT_FALSE(Passes(ChallengeFilter::kHardChanges, hard));
+}
+
+TEST(ChallengeFilters, RemainingEdgesOfEveryRow) {
+  // texture-less: nu in [0.2, 8] inclusive, eta <= 650 inclusive.
+  ChangeStats s = Base();
+  s.vol = 20;
+  for (const double nu : {0.2, 8.0}) {
+    s.context = nu;
+    EXPECT_TRUE(Passes(ChallengeFilter::kTextureLess, s)) << nu;
+  }
+  s.context = 8.001;
+  EXPECT_FALSE(Passes(ChallengeFilter::kTextureLess, s));
+  s.context = 3;
+  s.pose_novelty = 650;
+  EXPECT_TRUE(Passes(ChallengeFilter::kTextureLess, s));
+  s.pose_novelty = 650.001;
+  EXPECT_FALSE(Passes(ChallengeFilter::kTextureLess, s));
+  // texture-less has no lower bound on sigma (sigma <= 7.2 still counts).
+  s = Base();
+  s.vol = 0;
+  EXPECT_TRUE(Passes(ChallengeFilter::kTextureLess, s));
+
+  // medium context just outside its closed range.
+  s = Base();
+  s.context = 0.899;
+  EXPECT_FALSE(Passes(ChallengeFilter::kMediumContext, s));
+  s.context = 2.401;
+  EXPECT_FALSE(Passes(ChallengeFilter::kMediumContext, s));
+  EXPECT_TRUE(Passes(ChallengeFilter::kHighContext, s));
+  s.context = 0.901;
+  EXPECT_FALSE(Passes(ChallengeFilter::kLowContext, s));
+  // high and low context ignore the [0.2, 8] range; novel/not-novel keep it.
+  s.context = 0.1;
+  EXPECT_TRUE(Passes(ChallengeFilter::kLowContext, s));
+  EXPECT_FALSE(Passes(ChallengeFilter::kNotNovelPoses, s));
+  s.context = 8.001;
+  s.pose_novelty = 600;
+  EXPECT_FALSE(Passes(ChallengeFilter::kNovelPoses, s));
+
+  // easy changes: zs <= 0.1 (0.1 in, above out), rho > 0.8; the common conditions apply.
+  ChangeStats easy = Base();
+  easy.semantic_change = 0.101;
+  EXPECT_FALSE(Passes(ChallengeFilter::kEasyChanges, easy));
+  easy = Base();
+  easy.context = 8.001;
+  EXPECT_FALSE(Passes(ChallengeFilter::kEasyChanges, easy));
+  easy = Base();
+  easy.vol = 7.2;
+  EXPECT_FALSE(Passes(ChallengeFilter::kEasyChanges, easy));
+  // hard changes: rho <= 0.7 (just above fails).
+  ChangeStats hard = Base();
+  hard.nccoeff = 0.701;
+  hard.semantic_change = 0.5;
+  hard.geometric_change = 31;
+  EXPECT_FALSE(Passes(ChallengeFilter::kHardChanges, hard));
+  hard.nccoeff = 0.7;
+  EXPECT_TRUE(Passes(ChallengeFilter::kHardChanges, hard));
+  hard.context = 0.2;  // [0.2, 8] inclusive here too
+  EXPECT_TRUE(Passes(ChallengeFilter::kHardChanges, hard));
+
+  // A NaN statistic (stats.txt may print nan) fails every row.
+  ChangeStats nan = Base();
+  nan.context = std::numeric_limits<double>::quiet_NaN();
+  for (const auto f : AllChallengeFilters()) EXPECT_FALSE(Passes(f, nan)) << static_cast<int>(f);
 }
 
 TEST(ScoreChallengeFilters, CountsAndScoresWithMissingAsFailure) {
