@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "eval/verbs.h"
+#include "server/json_schema_check.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
@@ -30,6 +31,24 @@ std::string Slurp(const std::filesystem::path& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// Problems of DIR/summary.json against schemas/retrieval_summary.schema.json ("" when valid).
+std::string SchemaProblems(const nlohmann::json& summary) {
+  testing::JsonSchemaChecker checker;
+  return testing::JsonSchemaChecker::Join(
+      checker.Check(summary, testing::SourceDir() / "schemas/retrieval_summary.schema.json"));
+}
+
+// The report document embedded in report.html.
+nlohmann::json ReportDocument(const std::filesystem::path& html_path) {
+  const std::string html = Slurp(html_path);
+  const std::string open = "id=\"rio10-report\">";
+  const std::size_t start = html.find(open);
+  if (start == std::string::npos) return nullptr;
+  const std::size_t end = html.find("</script>", start);
+  return nlohmann::json::parse(html.substr(start + open.size(), end - start - open.size()), nullptr,
+                               false);
 }
 
 // Two RIO10 scenes; each re-scan's graph is its reference's (ground truth against itself),
@@ -70,7 +89,16 @@ TEST(RetrievalVerb, RescanQueriesWriteAllOutputs) {
   const std::string ranks = Slurp(dir / "out/ranks.txt");
   EXPECT_THAT(ranks, HasSubstr("seq01_02 seq01_01 1 seq01_01 1.000000\n"));
   EXPECT_THAT(ranks, HasSubstr("seq02_03 seq02_01 1 seq02_01 "));
-  EXPECT_THAT(Slurp(dir / "out/report.html"), HasSubstr("Scene retrieval"));
+  EXPECT_EQ(SchemaProblems(summary), "");
+  const nlohmann::json report = ReportDocument(dir / "out/report.html");
+  ASSERT_TRUE(report.is_object());
+  EXPECT_EQ(report["title"], "Scene retrieval");
+  std::vector<std::string> titles;
+  for (const auto& section : report["sections"]) titles.push_back(section["title"]);
+  EXPECT_EQ(titles, (std::vector<std::string>{"Top-k accuracy", "Ranks", "Queries missing top-1",
+                                              "Inputs and skipped scans"}));
+  EXPECT_EQ(report["sections"][1]["table"]["rows"], nlohmann::json::parse("[[1, 2, 1.0]]"));
+  EXPECT_EQ(report["sections"][2]["text"], "Every query ranks its true reference first.");
 }
 
 TEST(RetrievalVerb, FrameQueriesWithAnnotations) {
@@ -95,6 +123,31 @@ TEST(RetrievalVerb, FrameQueriesWithAnnotations) {
   EXPECT_EQ(summary["top_k"]["top1"], 1.0);
   EXPECT_EQ(summary["reference_source"], "annotations");
   EXPECT_THAT(Slurp(dir / "out/ranks.txt"), HasSubstr("seq01_02/frame-000004 seq01_01 1 seq01_01"));
+  EXPECT_EQ(SchemaProblems(summary), "");
+}
+
+TEST(RetrievalVerb, ReportListsTiedQueriesWithTheirRank) {
+  // Two identical reference graphs: the re-scan scores 1 against both, so its truth (seq02_01)
+  // ties with seq01_01 and ranks 2 (pessimistic), and the best match is the first of the pool.
+  testing::TempDir dir;
+  testing::WriteTextFile(dir / "objects.json", R"({"scans": [
+    {"scan": "seq01_01", "objects": [{"id": "1", "label": "floor"}]},
+    {"scan": "seq02_01", "objects": [{"id": "1", "label": "floor"}]},
+    {"scan": "seq02_02", "objects": [{"id": "1", "label": "floor"}]}]})");
+  testing::WriteTextFile(dir / "relationships.json", R"({"scans": []})");
+  ASSERT_EQ(RunVerb({"--objects", (dir / "objects.json").string(), "--relationships",
+                     (dir / "relationships.json").string(), "--parts", "nodes", "--out",
+                     (dir / "out").string()}),
+            0);
+  const auto summary = nlohmann::json::parse(Slurp(dir / "out/summary.json"));
+  EXPECT_EQ(summary["top_k"]["top1"], 0.0);
+  EXPECT_EQ(summary["top_k"]["top3"], 1.0);
+  EXPECT_EQ(SchemaProblems(summary), "");
+  const nlohmann::json report = ReportDocument(dir / "out/report.html");
+  ASSERT_TRUE(report.is_object());
+  EXPECT_EQ(report["sections"][1]["table"]["rows"], nlohmann::json::parse("[[2, 1, 1.0]]"));
+  EXPECT_EQ(report["sections"][2]["table"]["rows"],
+            nlohmann::json::parse(R"([["seq02_02", "seq02_01", 2, "seq01_01", 1.0, 1.0]])"));
 }
 
 TEST(RetrievalVerb, ExitCodes) {
