@@ -10,6 +10,7 @@
 
 #include "eval/verbs.h"
 #include "render/mesh_io.h"
+#include "server/json_schema_check.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
@@ -31,6 +32,13 @@ std::string Slurp(const std::filesystem::path& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// Problems of DIR/summary.json against schemas/objects_summary.schema.json ("" when valid).
+std::string SchemaProblems(const nlohmann::json& summary) {
+  testing::JsonSchemaChecker checker;
+  return testing::JsonSchemaChecker::Join(
+      checker.Check(summary, testing::SourceDir() / "schemas/objects_summary.schema.json"));
 }
 
 // One scene: chair 1 moved +1 m in y, two-fold table 2 turned 180 degrees about its own axis
@@ -77,6 +85,7 @@ TEST(ObjectsVerb, ScoresATextPredictionFile) {
   EXPECT_THAT(Slurp(dir / "out/instances.txt"), HasSubstr("re1 2 table tables two-fold 1 "));
   EXPECT_THAT(Slurp(dir / "out/summary.txt"), HasSubstr("seating"));
   EXPECT_THAT(Slurp(dir / "out/report.html"), HasSubstr("Object instance re-localization"));
+  EXPECT_EQ(SchemaProblems(summary), "");
 }
 
 TEST(ObjectsVerb, JsonPredictionsAndCentresFromLabelsPly) {
@@ -108,6 +117,7 @@ TEST(ObjectsVerb, JsonPredictionsAndCentresFromLabelsPly) {
   EXPECT_TRUE(summary["overall"]["mean_rotation_deg"][0].is_null());
   EXPECT_EQ(summary["categories"][1]["name"], "tables");  // "coffee table" from instances.txt
   EXPECT_EQ(summary["options"]["prediction_form"], "json");
+  EXPECT_EQ(SchemaProblems(summary), "");  // with null mean errors
 }
 
 TEST(ObjectsVerb, ExitCodes) {
