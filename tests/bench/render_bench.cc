@@ -3,7 +3,7 @@
 // one rtcIntersect1 call per pixel on the same scene and threads, plus a plain serial
 // rtcIntersect1 loop written directly against Embree; and the encode cost of the 16-bit PNG
 // writers alone (libspng vs OpenCV at zlib level 1 vs OpenImageIO defaults).
-//   build-*/bench/render_bench --benchmark_min_time=2
+//   build/bench/render_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 #include <tbb/global_control.h>
