@@ -60,7 +60,7 @@ class DepthStore {
 
 struct PackDepthOptions {
   Split split = Split::kVal;
-  DepthCodecOptions codec;  // lz4 fast by default: the fastest to decode
+  DepthCodecOptions codec;  // LZ4HC level 4 by default: the fastest to decode
   int threads = 0;          // 0 = all cores
   bool quiet = true;
 };

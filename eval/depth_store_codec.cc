@@ -103,13 +103,14 @@ std::optional<DepthCodec> ParseDepthCodec(std::string_view name) {
 
 std::optional<std::string> CheckDepthCodecLevel(const DepthCodecOptions& options) {
   const int level = options.level;
-  const bool ok = options.codec == DepthCodec::kLz4
-                      ? level == 0 || (level >= 3 && level <= LZ4HC_CLEVEL_MAX)
-                      : level >= 0 && level <= 19;
+  const bool ok = level == -1 || (options.codec == DepthCodec::kLz4
+                                      ? level == 0 || (level >= 3 && level <= LZ4HC_CLEVEL_MAX)
+                                      : level >= 0 && level <= 19);
   if (ok) return std::nullopt;
   return "level " + std::to_string(level) + " is out of range for " +
          std::string(DepthCodecName(options.codec)) +
-         (options.codec == DepthCodec::kLz4 ? " (0 = fast, 3..12 = LZ4HC)" : " (1..19)");
+         (options.codec == DepthCodec::kLz4 ? " (0 = fast, 3..12 = LZ4HC, -1 = 4)"
+                                            : " (1..19, -1 = 1)");
 }
 
 std::uint64_t DepthPixelChecksum(const std::uint16_t* pixels, std::size_t count) {
@@ -118,6 +119,15 @@ std::uint64_t DepthPixelChecksum(const std::uint16_t* pixels, std::size_t count)
 
 namespace {
 
+constexpr int kDefaultLz4Level = 4;  // LZ4HC
+
+int EffectiveLevel(const DepthCodecOptions& options) {
+  if (options.codec == DepthCodec::kLz4) {
+    return options.level == -1 ? kDefaultLz4Level : options.level;
+  }
+  return options.level > 0 ? options.level : 1;
+}
+
 Status Compress(const std::uint8_t* planes, std::size_t bytes, const DepthCodecOptions& options,
                 DepthCodecScratch::Impl& scratch, std::string* out) {
   if (options.codec == DepthCodec::kLz4) {
@@ -125,9 +135,9 @@ Status Compress(const std::uint8_t* planes, std::size_t bytes, const DepthCodecO
     out->resize(static_cast<std::size_t>(LZ4_compressBound(source)));
     const auto* src = reinterpret_cast<const char*>(planes);
     const int capacity = static_cast<int>(out->size());
-    const int n = options.level == 0
-                      ? LZ4_compress_default(src, out->data(), source, capacity)
-                      : LZ4_compress_HC(src, out->data(), source, capacity, options.level);
+    const int level = EffectiveLevel(options);
+    const int n = level == 0 ? LZ4_compress_default(src, out->data(), source, capacity)
+                             : LZ4_compress_HC(src, out->data(), source, capacity, level);
     if (n <= 0) return Error{"lz4: compression failed"};
     out->resize(static_cast<std::size_t>(n));
     return OkStatus();
@@ -135,7 +145,7 @@ Status Compress(const std::uint8_t* planes, std::size_t bytes, const DepthCodecO
   if (!scratch.cctx) scratch.cctx.reset(ZSTD_createCCtx());
   out->resize(ZSTD_compressBound(bytes));
   const std::size_t n = ZSTD_compressCCtx(scratch.cctx.get(), out->data(), out->size(), planes,
-                                          bytes, options.level > 0 ? options.level : 1);
+                                          bytes, EffectiveLevel(options));
   if (ZSTD_isError(n)) return Error{std::string("zstd: ") + ZSTD_getErrorName(n)};
   out->resize(n);
   return OkStatus();
@@ -155,19 +165,29 @@ Status EncodeDepth(DepthView depth, const DepthCodecOptions& options, DepthCodec
   DepthCodecScratch::Impl& s = scratch->impl();
   std::uint8_t* planes = s.planes.Get(bytes);
   out->checksum = DepthPixelChecksum(depth.pixels.data(), pixels);
-  // Both transforms: row deltas win big on smooth surfaces, plain planes on noise. Row deltas
-  // are kept only when they save at least 1/16 of the bytes: a marginal gain can come from zstd
-  // Huffman-coding the low plane, which decodes ~4x slower than the raw literals of plain planes.
+  // The transform is chosen by the sizes fast lz4 gives (cheap next to LZ4HC or zstd): row
+  // deltas win big on smooth surfaces, plain planes on noise. Row deltas are kept only when they
+  // save at least 1/16 of the bytes; lz4 cannot entropy-code, so this also keeps zstd from
+  // Huffman-coding a noisy low plane for a marginal gain (decodes ~4x slower than raw literals).
+  const DepthCodecOptions fast_lz4{DepthCodec::kLz4, 0};
+  const bool final_is_fast_lz4 = options.codec == DepthCodec::kLz4 && EffectiveLevel(options) == 0;
   SplitPlanes(depth, false, planes);
-  if (auto st = Compress(planes, bytes, options, s, &out->bytes); !st) return st;
+  if (auto st = Compress(planes, bytes, fast_lz4, s, &out->bytes); !st) return st;
   out->transform = DepthTransform::kBytePlanes;
+  bool planes_hold_deltas = false;
   if (depth.height > 1) {
     SplitPlanes(depth, true, planes);
-    if (auto st = Compress(planes, bytes, options, s, &s.candidate); !st) return st;
+    planes_hold_deltas = true;
+    if (auto st = Compress(planes, bytes, fast_lz4, s, &s.candidate); !st) return st;
     if (s.candidate.size() < out->bytes.size() - out->bytes.size() / 16) {
       std::swap(s.candidate, out->bytes);
       out->transform = DepthTransform::kRowDeltaBytePlanes;
     }
+  }
+  if (!final_is_fast_lz4) {
+    const bool deltas = out->transform == DepthTransform::kRowDeltaBytePlanes;
+    if (deltas != planes_hold_deltas) SplitPlanes(depth, deltas, planes);
+    if (auto st = Compress(planes, bytes, options, s, &out->bytes); !st) return st;
   }
   return OkStatus();
 }

@@ -4,9 +4,10 @@
 // row delta (each pixel minus the pixel above it, mod 2^16), then compressed with lz4 or zstd.
 // The high-byte plane of depth in millimetres is nearly constant and compresses to almost
 // nothing, which neither codec finds in interleaved uint16; the planes make lz4 both smaller and
-// ~5x faster to decode than zstd on raw uint16 (docs/PERFORMANCE.md, "Scoring"). The encoder
-// tries both transforms and keeps row deltas when they save >= 1/16 of the bytes. Undoing the
-// planes and the delta is one SSE2 pass. The checksum is XXH3-64 of the decoded pixels.
+// ~3x faster to decode than zstd on raw uint16 (docs/PERFORMANCE.md, "Scoring"). The encoder
+// tries both transforms with fast lz4, keeps row deltas when they save >= 1/16 of the bytes,
+// then compresses with the chosen codec and level. Undoing the planes and the delta is one SSE2
+// pass. The checksum is XXH3-64 of the decoded pixels.
 #pragma once
 
 #include <cstdint>
@@ -29,9 +30,10 @@ std::optional<DepthCodec> ParseDepthCodec(std::string_view name);
 
 struct DepthCodecOptions {
   DepthCodec codec = DepthCodec::kLz4;
-  // lz4: 0 = fast (default), 3..12 = LZ4HC levels (slower packing, a few % smaller, decodes as
-  // fast); zstd: 1..19 (0 means 1).
-  int level = 0;
+  // -1 = the codec's default: LZ4HC level 4 (half the bytes of fast lz4 on rendered depth and
+  // ~25% faster to decode, packs ~2x slower) or zstd level 1. lz4: 0 = fast, 3..12 = LZ4HC;
+  // zstd: 1..19 (0 means 1).
+  int level = -1;
 };
 
 // "level L is out of range for CODEC" or nothing.

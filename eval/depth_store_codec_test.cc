@@ -47,7 +47,8 @@ TEST(DepthStoreCodec, RoundTripsEveryCodecAndSize) {
   const std::vector<std::pair<int, int>> sizes = {{1, 1},  {15, 3},  {16, 2}, {17, 5},
                                                   {33, 1}, {54, 96}, {540, 4}};
   for (const DepthCodecOptions options :
-       {DepthCodecOptions{DepthCodec::kLz4, 0}, DepthCodecOptions{DepthCodec::kLz4, 9},
+       {DepthCodecOptions{}, DepthCodecOptions{DepthCodec::kLz4, 0},
+        DepthCodecOptions{DepthCodec::kLz4, 9}, DepthCodecOptions{DepthCodec::kZstd, -1},
         DepthCodecOptions{DepthCodec::kZstd, 1}, DepthCodecOptions{DepthCodec::kZstd, 19}}) {
     for (const auto& [width, height] : sizes) {
       for (const DepthImage& depth : {NoisyDepth(width, height, 7), SmoothDepth(width, height)}) {
@@ -111,6 +112,9 @@ TEST(DepthStoreCodec, CodecNamesAndLevels) {
   EXPECT_EQ(ParseDepthCodec("zstd"), DepthCodec::kZstd);
   EXPECT_EQ(ParseDepthCodec("png"), std::nullopt);
   EXPECT_EQ(DepthCodecName(DepthCodec::kZstd), "zstd");
+  EXPECT_FALSE(CheckDepthCodecLevel({DepthCodec::kLz4, -1}));
+  EXPECT_FALSE(CheckDepthCodecLevel({DepthCodec::kZstd, -1}));
+  EXPECT_TRUE(CheckDepthCodecLevel({DepthCodec::kZstd, -2}));
   EXPECT_FALSE(CheckDepthCodecLevel({DepthCodec::kLz4, 0}));
   EXPECT_FALSE(CheckDepthCodecLevel({DepthCodec::kLz4, 12}));
   EXPECT_TRUE(CheckDepthCodecLevel({DepthCodec::kLz4, 1}));

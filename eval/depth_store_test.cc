@@ -82,12 +82,14 @@ TEST_P(DepthStoreCodecs, CorruptPixelDataFailsTheChecksum) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Codecs, DepthStoreCodecs,
-                         ::testing::Values(DepthCodecOptions{DepthCodec::kLz4, 0},
+                         ::testing::Values(DepthCodecOptions{},
+                                           DepthCodecOptions{DepthCodec::kLz4, 0},
                                            DepthCodecOptions{DepthCodec::kLz4, 9},
                                            DepthCodecOptions{DepthCodec::kZstd, 1}),
                          [](const auto& info) {
                            return std::string(DepthCodecName(info.param.codec)) +
-                                  std::to_string(info.param.level);
+                                  (info.param.level < 0 ? std::string("default")
+                                                        : std::to_string(info.param.level));
                          });
 
 TEST(DepthStore, PixelsThatDecodeButDifferFailTheChecksum) {

@@ -30,9 +30,8 @@ int RunPackDepth(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::IsMember({"lz4", "zstd"}));
   app.add_option("--level", options.codec.level,
-                 "lz4: 0 = fast, 3..12 = LZ4HC (smaller and faster to read, packs 10-100x "
-                 "slower); zstd: 1..19 (0 = 1)")
-      ->capture_default_str();
+                 "lz4: 0 = fast (packs ~2x faster, twice the bytes on rendered depth, reads ~1.4x "
+                 "slower), 3..12 = LZ4HC (default 4); zstd: 1..19 (default 1)");
   app.add_option("--jobs", options.threads, "threads (0 = all cores)")->capture_default_str();
   app.add_flag("--quiet", options.quiet, "no progress line and no summary");
   try {
