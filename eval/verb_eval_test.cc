@@ -248,6 +248,44 @@ TEST_F(VerbEvalTest, FiltersAndPackDepth) {
   EXPECT_EQ(ReadText(dir_ / "out" / "errors.txt").substr(0, 27), "seq01_02/frame-000000 0 0 0");
 }
 
+TEST_F(VerbEvalTest, FiltersScoreTheSplitOfTheErrorsFile) {
+  // stats.txt with val and test rows (as the official one): val errors must not count the
+  // test frames as failures.
+  testing::WriteTextFile(
+      dir_ / "stats.txt",
+      "frame\tNSSD\tNCCOEFF\tSemanticChange\tGeometricChange\tVoL\tContext\tPoseNovelity\n"
+      "seq01_02/frame-000000\t0.1\t0.9\t0.05\t10.0\t40.0\t3.0\t100.0\n"
+      "seq01_02/frame-000001\t0.1\t0.9\t0.05\t10.0\t20.0\t3.0\t100.0\n"
+      "seq01_03/frame-000000\t0.1\t0.9\t0.05\t10.0\t40.0\t3.0\t100.0\n");
+  testing::WriteTextFile(dir_ / "errors.txt", "seq01_02/frame-000000 0 0 0.01\n");
+  const std::vector<std::string> args = {"filters",
+                                         "--stats",
+                                         (dir_ / "stats.txt").string(),
+                                         "--errors",
+                                         (dir_ / "errors.txt").string(),
+                                         "--json"};
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(RunVerb(RunFilters, args), 0);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  const nlohmann::json out = nlohmann::json::parse(::testing::internal::GetCapturedStdout());
+  EXPECT_THAT(err, ::testing::HasSubstr("scoring the rows of the val split"));
+  ASSERT_EQ(out.size(), 9u);
+  EXPECT_EQ(out[0]["name"], "well-textured");
+  EXPECT_EQ(out[0]["frames"], 1);  // the test row is not counted
+  EXPECT_DOUBLE_EQ(out[0]["e_f_0.15"].get<double>(), 1.0);
+
+  // An explicit --split wins: the test row alone, unpredicted.
+  std::vector<std::string> test_args = args;
+  test_args.push_back("--split");
+  test_args.push_back("test");
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(RunVerb(RunFilters, test_args), 0);
+  const nlohmann::json test_out = nlohmann::json::parse(::testing::internal::GetCapturedStdout());
+  EXPECT_EQ(test_out[0]["frames"], 1);
+  EXPECT_DOUBLE_EQ(test_out[0]["e_f_0.15"].get<double>(), 0.0);
+}
+
 TEST_F(VerbEvalTest, SchemaCheckerCatchesViolations) {
   // The checker below must fail on what the schema forbids, or the next tests prove nothing.
   ASSERT_EQ(RunVerb(RunEval, EvalArgs()), 0);

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <unordered_map>
 
@@ -26,6 +27,7 @@ int RunFilters(int argc, char** argv) {
   app.add_option("--errors", errors_path, "errors.txt of `rio10 eval` or the official evaluator");
   app.add_option("--split", split_name,
                  "only frames of this split of the official benchmark (val or test); default: "
+                 "with --errors the split of its frames (when they are of one split), else "
                  "every row of stats.txt");
   app.add_flag("--json", as_json, "print a JSON array instead of a table");
   try {
@@ -53,7 +55,20 @@ int RunFilters(int argc, char** argv) {
       std::fprintf(stderr, "rio10 filters: %s\n", errors.message().c_str());
       return 1;
     }
-    for (const FrameErrors& e : *errors) dcre_of[e.frame] = e.dcre;
+    std::set<Split> splits;
+    for (const FrameErrors& e : *errors) {
+      dcre_of[e.frame] = e.dcre;
+      if (const auto s = Benchmark::Official().SplitOf(e.frame.sequence)) splits.insert(*s);
+    }
+    // The official stats.txt holds val and test rows: scoring val errors against all of them
+    // would count every test frame as a failure. Without --split, score the errors' split.
+    if (!split && splits.size() == 1) {
+      split = *splits.begin();
+      std::fprintf(stderr,
+                   "rio10 filters: scoring the rows of the %s split (the split of %s's frames; "
+                   "--split to choose)\n",
+                   std::string(SplitName(*split)).c_str(), errors_path.c_str());
+    }
   }
   std::vector<ChangeStats> stats;
   std::vector<std::optional<double>> dcre;
