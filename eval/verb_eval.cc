@@ -29,23 +29,31 @@ int RunEval(int argc, char** argv) {
       "Score camera re-localization predictions against a RIO10 split (SPEC sections 4 and 5): "
       "per-frame dt, dr and DCRE (DIR/errors.txt), the summary table of thesis Tbl. 8.1 "
       "(DIR/summary.txt, DIR/summary.json), and DIR/report.html with the cumulative curves, "
-      "per-filter bars and change-correlation curves.",
+      "per-filter bars and change-correlation curves. Exit code 0: written, 1: an input is "
+      "unusable (a data error names the file), 2: bad arguments (also a file that does not "
+      "exist).",
       "rio10 eval"};
   std::string root, split_name = "val", prediction, out, convention_name = "camera-to-world";
   std::string ground_truth, intrinsics, stats, depth_store;
   EvaluateOptions options;
-  app.add_option("--data", root, "dataset ROOT (seqXX/seqXX_YY/frame-NNNNNN.*)")->required();
+  app.add_option("--data", root, "dataset ROOT (seqXX/seqXX_YY/frame-NNNNNN.*)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   app.add_option("--split", split_name, "split to evaluate: val or test")->capture_default_str();
   app.add_option("--ground-truth", ground_truth,
                  "ground-truth pose file (e.g. the official GT_RIO10.txt); default: the "
-                 "per-frame pose.txt files of ROOT");
+                 "per-frame pose.txt files of ROOT")
+      ->check(CLI::ExistingFile);
   app.add_option("--intrinsics", intrinsics,
                  "intrinsics table `seqXX_YY fx fy cx cy` for 540 px wide images; default: "
-                 "ROOT/intrinsics.txt or the official ones");
+                 "ROOT/intrinsics.txt or the official ones")
+      ->check(CLI::ExistingFile);
   app.add_option("--stats", stats,
-                 "stats.txt (SPEC 5): adds challenge filters and change correlation");
+                 "stats.txt (SPEC 5): adds challenge filters and change correlation")
+      ->check(CLI::ExistingFile);
   app.add_option("--depth-store", depth_store,
-                 "depth store from `rio10 pack-depth` instead of the depth PNGs");
+                 "depth store from `rio10 pack-depth` instead of the depth PNGs")
+      ->check(CLI::ExistingFile);
   app.add_option("--convention", convention_name,
                  "pose convention of PRED: camera-to-world, world-to-camera or kapture")
       ->capture_default_str();
@@ -55,7 +63,9 @@ int RunEval(int argc, char** argv) {
   app.add_option("--jobs", options.threads, "threads (0 = all cores)")->capture_default_str();
   app.add_flag("--quiet", options.quiet, "no progress line and no table on stdout");
   app.add_option("--out", out, "output folder DIR (created)")->required();
-  app.add_option("predictions", prediction, "prediction file PRED.txt (gzip accepted)")->required();
+  app.add_option("predictions", prediction, "prediction file PRED.txt (gzip accepted)")
+      ->required()
+      ->check(CLI::ExistingFile);
   options.quiet = false;
   try {
     app.parse(argc, argv);

@@ -214,6 +214,24 @@ TEST_F(VerbEvalTest, BadArgumentsExitTwo) {
   ::testing::internal::CaptureStderr();
   EXPECT_EQ(RunVerb(RunEval, args), 2);
   ::testing::internal::GetCapturedStderr();
+  // Files that do not exist are bad arguments too, named in the message.
+  for (const auto& [index, value] : std::vector<std::pair<std::size_t, std::string>>{
+           {2, (dir_ / "no-root").string()}, {6, (dir_ / "no-pred.txt").string()}}) {
+    args = EvalArgs();
+    args[index] = value;
+    ::testing::internal::CaptureStderr();
+    EXPECT_EQ(RunVerb(RunEval, args), 2) << value;
+    EXPECT_THAT(::testing::internal::GetCapturedStderr(), ::testing::HasSubstr(value));
+  }
+  args = EvalArgs();
+  args.push_back("--stats");
+  args.push_back((dir_ / "no-stats.txt").string());
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(RunVerb(RunEval, args), 2);
+  EXPECT_THAT(::testing::internal::GetCapturedStderr(), ::testing::HasSubstr("no-stats.txt"));
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(RunVerb(RunFilters, {"filters", "--stats", (dir_ / "no-stats.txt").string()}), 2);
+  EXPECT_THAT(::testing::internal::GetCapturedStderr(), ::testing::HasSubstr("no-stats.txt"));
 }
 
 TEST_F(VerbEvalTest, FiltersAndPackDepth) {

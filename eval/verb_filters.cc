@@ -19,12 +19,15 @@ int RunFilters(int argc, char** argv) {
   CLI::App app{
       "List the nine challenge filters of SPEC section 5 (thesis Tbl. 8.3) with the number of "
       "frames of stats.txt in each; with --errors also each filter's e_f(0.15), the fraction "
-      "of its frames with DCRE < 0.15 (frames without an errors line count as failures).",
+      "of its frames with DCRE < 0.15 (frames without an errors line count as failures). Exit "
+      "code 0: printed, 1: a file is unusable (the message names file and line), 2: bad "
+      "arguments (also a file that does not exist).",
       "rio10 filters"};
   std::string stats_path, errors_path, split_name;
   bool as_json = false;
-  app.add_option("--stats", stats_path, "stats.txt (SPEC 5)")->required();
-  app.add_option("--errors", errors_path, "errors.txt of `rio10 eval` or the official evaluator");
+  app.add_option("--stats", stats_path, "stats.txt (SPEC 5)")->required()->check(CLI::ExistingFile);
+  app.add_option("--errors", errors_path, "errors.txt of `rio10 eval` or the official evaluator")
+      ->check(CLI::ExistingFile);
   app.add_option("--split", split_name,
                  "only frames of this split of the official benchmark (val or test); default: "
                  "with --errors the split of its frames (when they are of one split), else "
