@@ -13,8 +13,9 @@ namespace {
 
 bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 
-std::vector<std::string_view> Words(std::string_view line) {
-  std::vector<std::string_view> words;
+// Splits `line` at blanks into `words` (cleared first; reused so no line allocates).
+void SplitWords(std::string_view line, std::vector<std::string_view>& words) {
+  words.clear();
   std::size_t i = 0;
   while (i < line.size()) {
     while (i < line.size() && IsBlank(line[i])) ++i;
@@ -22,7 +23,13 @@ std::vector<std::string_view> Words(std::string_view line) {
     while (i < line.size() && !IsBlank(line[i])) ++i;
     if (i > start) words.push_back(line.substr(start, i - start));
   }
-  return words;
+}
+
+// The line as quoted in messages: up to 120 characters, trailing blanks dropped.
+std::string Shown(std::string_view line) {
+  std::string shown(line.substr(0, 120));
+  while (!shown.empty() && IsBlank(shown.back())) shown.pop_back();
+  return shown;
 }
 
 bool IsNumber(std::string_view word) {
@@ -44,7 +51,7 @@ bool ParseIndex(std::string_view word, long long& out) {
 struct MaxIndex {
   long long value = 0;
   int line = 0;
-  std::string text;
+  std::string_view text;
 };
 
 constexpr std::array<const char*, 3> kKindNames = {"vertex", "texture coordinate", "normal"};
@@ -58,6 +65,7 @@ Status CheckObjText(std::string_view text, const std::string& file) {
   long long faces = 0;
   int line_no = 0;
   std::size_t pos = 0;
+  std::vector<std::string_view> words;
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
     if (end == std::string_view::npos) end = text.size();
@@ -67,13 +75,12 @@ Status CheckObjText(std::string_view text, const std::string& file) {
     if (const std::size_t hash = line.find('#'); hash != std::string_view::npos) {
       line = line.substr(0, hash);
     }
-    const std::vector<std::string_view> words = Words(line);
+    SplitWords(line, words);
     if (words.empty()) continue;
     const std::string_view keyword = words[0];
-    std::string shown(line.substr(0, 120));
-    while (!shown.empty() && IsBlank(shown.back())) shown.pop_back();
     auto fail = [&](const std::string& what) -> Status {
-      return Error{file + ": line " + std::to_string(line_no) + ": " + what + ": '" + shown + "'"};
+      return Error{file + ": line " + std::to_string(line_no) + ": " + what + ": '" + Shown(line) +
+                   "'"};
     };
     const std::size_t values = words.size() - 1;
     if (keyword == "v" || keyword == "vt" || keyword == "vn") {
@@ -146,7 +153,7 @@ Status CheckObjText(std::string_view text, const std::string& file) {
                           " line (" + std::to_string(counts[kind]) + " so far)");
             }
           } else if (index > max_index[kind].value) {
-            max_index[kind] = {index, line_no, shown};
+            max_index[kind] = {index, line_no, line};
           }
         }
       }
@@ -158,7 +165,7 @@ Status CheckObjText(std::string_view text, const std::string& file) {
     if (m.value > counts[kind]) {
       return Error{file + ": line " + std::to_string(m.line) + ": " + kKindNames[kind] + " index " +
                    std::to_string(m.value) + " out of range (" + std::to_string(counts[kind]) +
-                   " " + kKindLines[kind] + " lines): '" + m.text + "'"};
+                   " " + kKindLines[kind] + " lines): '" + Shown(m.text) + "'"};
     }
   }
   if (counts[0] == 0) {
