@@ -82,6 +82,7 @@ std::string Gzip(std::string_view text) {
 struct Percentiles {
   std::size_t n = 0;
   double p50 = 0, p90 = 0, p99 = 0, max = 0;
+  std::size_t over_1s = 0;
 };
 Percentiles Summarise(std::vector<double> values) {
   Percentiles p;
@@ -95,6 +96,8 @@ Percentiles Summarise(std::vector<double> values) {
   p.p90 = at(0.90);
   p.p99 = at(0.99);
   p.max = values.back();
+  p.over_1s = static_cast<std::size_t>(values.end() -
+                                       std::upper_bound(values.begin(), values.end(), 1000.0));
   return p;
 }
 
@@ -305,8 +308,8 @@ void LeaderboardLatency(const fs::path& dir, const LatencyOptions& bench) {
     const Percentiles p = Summarise(latencies);
     std::printf(
         "%-28s %7zu requests (%6.0f/s), p50 %6.2f ms, p90 %6.2f ms, p99 %6.2f ms, "
-        "max %7.2f ms, %d failed\n",
-        label, p.n, p.n / secs, p.p50, p.p90, p.p99, p.max, failures);
+        "max %7.2f ms (%zu over 1 s), %d failed\n",
+        label, p.n, p.n / secs, p.p50, p.p90, p.p99, p.max, p.over_1s, failures);
   };
   const std::string path = "/api/v1/leaderboard?split=val";
   {
