@@ -45,6 +45,7 @@ SynthScan MakeSynthScan(const SynthRoom& room, int scan, std::uint64_t seed) {
     if (o.deformable) out.objects[i].deformation_seed = rng.Bits();
     if (!o.movable) continue;
     out.objects[i].present = o.in_reference ? !rng.Bernoulli(0.15) : rng.Bernoulli(0.6);
+    if (o.relocatable) out.objects[i].present = !rng.Bernoulli(0.4);
   }
   // Footprints per support (floor objects have support 1).
   auto footprints_on = [&](int support_id, std::size_t except) {
@@ -58,8 +59,43 @@ SynthScan MakeSynthScan(const SynthRoom& room, int scan, std::uint64_t seed) {
     }
     return boxes;
   };
+  // Wall items (door, windows, pictures) that a relocated wardrobe must not cover.
+  std::vector<Eigen::AlignedBox2d> wall_items;
+  for (const SynthObject& o : room.objects) {
+    if (o.support == SynthSupport::kAttachedTo || o.support == SynthSupport::kHangingOn) {
+      Eigen::AlignedBox2d box = Footprint(o, o.world_from_object);
+      box.extend(box.min() - Eigen::Vector2d::Constant(0.15));
+      box.extend(box.max() + Eigen::Vector2d::Constant(0.15));
+      wall_items.push_back(box);
+    }
+  }
   for (std::size_t i = 0; i < room.objects.size(); ++i) {
     const SynthObject& o = room.objects[i];
+    if (o.relocatable) {
+      if (!out.objects[i].present) continue;
+      // Moved far, to another place against a wall; removed when there is no room for it.
+      const Eigen::Isometry3d start = o.world_from_object;
+      const double back = -o.local_box.min().y() + 0.05;
+      const double half_x = o.local_box.max().x();
+      bool placed = false;
+      for (int attempt = 0; attempt < 200 && !placed; ++attempt) {
+        const int wall = rng.UniformInt(0, 3);
+        const double length = WallLengthM(room, wall);
+        if (length < 2 * half_x + 0.2) continue;
+        const double along = rng.Uniform(half_x + 0.1, length - half_x - 0.1);
+        const Eigen::Isometry3d pose = PlaceAgainstWall(room, wall, along, back, 0.0);
+        const Eigen::AlignedBox2d box = Footprint(o, pose);
+        if ((pose.translation() - start.translation()).norm() < 1.5 || !InsideRoom(room, box) ||
+            !ClearOfWalk(room, o, pose, 0.35) || !ClearOfViewSpots(room, box) ||
+            Overlaps(box, footprints_on(1, i)) || Overlaps(box, wall_items)) {
+          continue;
+        }
+        out.objects[i].world_from_object = pose;
+        placed = true;
+      }
+      out.objects[i].present = placed;
+      continue;
+    }
     if (!o.movable || !out.objects[i].present || !rng.Bernoulli(0.6)) continue;
     const Eigen::Isometry3d start = o.world_from_object;
     for (int attempt = 0; attempt < 40; ++attempt) {
@@ -74,7 +110,7 @@ SynthScan MakeSynthScan(const SynthRoom& room, int scan, std::uint64_t seed) {
                Eigen::Isometry3d(start.linear());
         const Eigen::AlignedBox2d box = Footprint(o, pose);
         if (!InsideRoom(room, box) || !ClearOfWalk(room, o, pose, 0.1) ||
-            Overlaps(box, footprints_on(1, i))) {
+            !ClearOfViewSpots(room, box) || Overlaps(box, footprints_on(1, i))) {
           continue;
         }
       } else {

@@ -1,6 +1,7 @@
 // Scans of a synthetic room (docs/SYNTHETIC.md): scan 1 is the reference (training) scan;
 // every later scan changes the room like a real re-scan does: movable objects move rigidly
-// (the transform is recorded), disappear, or appear; the blanket deforms; the lighting changes
+// (the transform is recorded), disappear, or appear; the wardrobe is removed or moved far to
+// another wall (a large change at its reference place); the blanket deforms; the lighting changes
 // as a global colour gain per channel on the rendered colour. All scans share one world frame.
 #pragma once
 

@@ -17,7 +17,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr int kNyuWall = 1, kNyuFloor = 2, kNyuCabinet = 3, kNyuBed = 4, kNyuChair = 5,
               kNyuSofa = 6, kNyuTable = 7, kNyuDoor = 8, kNyuWindow = 9, kNyuPicture = 11,
               kNyuShelves = 15, kNyuPillow = 18, kNyuFloorMat = 20, kNyuCeiling = 22, kNyuBox = 29,
-              kNyuLamp = 35, kNyuOtherProp = 40;
+              kNyuLamp = 35, kNyuOtherFurniture = 39, kNyuOtherProp = 40;
 
 SynthObject MakeObject(std::string label, int global_id, ObjectSymmetry symmetry,
                        SynthSurface surface) {
@@ -111,6 +111,22 @@ SynthObject Cabinet(const SynthAtlas& atlas, SynthRng& rng) {
   return MakeObject("cabinet", kNyuCabinet, ObjectSymmetry::kNone, std::move(s));
 }
 
+// A tall wardrobe with two doors (the object of the large change in re-scans).
+SynthObject Wardrobe(const SynthAtlas& atlas, SynthRng& rng) {
+  const double width = rng.Uniform(1.0, 1.2), depth = 0.55, height = rng.Uniform(1.9, 2.0);
+  const SynthMaterial wood =
+      rng.Bernoulli(0.5) ? SynthMaterial::kWoodLight : SynthMaterial::kWoodDark;
+  SynthSurface s;
+  AddBox(s, atlas, {0, 0, height / 2}, {width, depth, height}, wood, 0.5);
+  AddBox(s, atlas, {0, depth / 2 + 0.005, height / 2}, {0.015, 0.01, height - 0.1},
+         SynthMaterial::kWoodDark, 0.0);  // the gap between the doors
+  for (const double sx : {-1.0, 1.0}) {
+    AddBox(s, atlas, {sx * 0.06, depth / 2 + 0.015, height * 0.55}, {0.025, 0.03, 0.25},
+           SynthMaterial::kMetal, 0.0);
+  }
+  return MakeObject("wardrobe", kNyuOtherFurniture, ObjectSymmetry::kNone, std::move(s));
+}
+
 SynthObject Shelf(const SynthAtlas& atlas, SynthRng& rng) {
   const double width = rng.Uniform(0.8, 1.0), depth = 0.35, height = rng.Uniform(1.6, 1.9);
   const int boards = 5;
@@ -196,11 +212,13 @@ class Placer {
                    double margin_m) const {
     return rio10::ClearOfWalk(room_, object, pose, margin_m);
   }
-  bool FreeOnFloor(const Eigen::AlignedBox2d& box) const {
+  // Free of the furniture placed so far and, unless `flat` (the rug lying on the floor, a
+  // corridor), of the view spots' corridors.
+  bool FreeOnFloor(const Eigen::AlignedBox2d& box, bool flat = false) const {
     for (const Eigen::AlignedBox2d& other : floor_boxes_) {
       if (other.intersects(box)) return false;
     }
-    return true;
+    return flat || rio10::ClearOfViewSpots(room_, box);
   }
   void Reserve(const Eigen::AlignedBox2d& box) { floor_boxes_.push_back(box); }
   bool FreeOnWall(int wall, double lo, double hi) {
@@ -274,6 +292,22 @@ Eigen::Isometry3d PlaceOnFloor(double x_m, double y_m, double z_m, double yaw_ra
   pose.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   pose.translation() = Eigen::Vector3d(x_m, y_m, z_m);
   return pose;
+}
+
+bool ClearOfViewSpots(const SynthRoom& room, const Eigen::AlignedBox2d& footprint) {
+  for (const SynthViewSpot& spot : room.view_spots) {
+    if (spot.corridor.intersects(footprint)) return false;
+  }
+  return true;
+}
+
+Eigen::Isometry3d PlaceAgainstWall(const SynthRoom& room, int wall, double along_m, double off_m,
+                                   double z_m) {
+  return AgainstWall(wall, along_m, off_m, z_m, room.size_x_m, room.size_y_m);
+}
+
+double WallLengthM(const SynthRoom& room, int wall) {
+  return WallLength(wall, room.size_x_m, room.size_y_m);
 }
 
 bool InsideRoom(const SynthRoom& room, const Eigen::AlignedBox2d& box) {
@@ -395,6 +429,70 @@ SynthRoom MakeSynthRoom(int scene, std::uint64_t seed) {
     placer.ReserveWall(wall, along - 0.6, along + 0.6);
     placer.Reserve(WorldArea(AgainstWall(wall, along, 0.0, 0.0, sx, sy), -0.6, 0.0, 0.6, 1.0));
     placer.Add(std::move(door));
+  }
+  // View spots, each on its own wall near the wall's middle (so that a corridor along the
+  // wall's normal reaches the walk ellipse), placed before windows and pictures so that those
+  // keep off them: the wardrobe (removed or moved far in every re-scan) and a plain stretch
+  // of wall (not the accent wall), seen from about 1 m.
+  {
+    const Eigen::Vector2d radii = room.walk_radii_m, centre = room.walk_center_m;
+    auto inside_walk = [&](const Eigen::Vector2d& p) {
+      return (p - centre).cwiseQuotient(radii).squaredNorm() < 1.0;
+    };
+    SynthObject wardrobe = Wardrobe(atlas, rng);
+    const double wardrobe_half = wardrobe.local_box.max().x();
+    const double wardrobe_depth = wardrobe.local_box.max().y() - wardrobe.local_box.min().y();
+    int used_wall = -1;
+    for (const SynthViewSpot::Kind kind :
+         {SynthViewSpot::Kind::kChange, SynthViewSpot::Kind::kPlainWall}) {
+      const bool change = kind == SynthViewSpot::Kind::kChange;
+      const double half = change ? wardrobe_half + 0.1 : 0.6;
+      for (int attempt = 0; attempt < 100; ++attempt) {
+        const int wall = rng.UniformInt(0, 3);
+        if (wall == used_wall || (!change && wall == accent_wall)) continue;
+        const double length = WallLength(wall, sx, sy);
+        const double along_radius = wall % 2 == 0 ? radii.x() : radii.y();
+        const double along = length / 2 + rng.Uniform(-0.6, 0.6) * along_radius;
+        const double wall_half = change ? half : 0.8;
+        if (!placer.FreeOnWall(wall, along - wall_half - 0.1, along + wall_half + 0.1)) continue;
+        const Eigen::Isometry3d at_wall = AgainstWall(wall, along, 0.0, 0.0, sx, sy);
+        const Eigen::Vector2d base = at_wall.translation().head<2>();
+        const Eigen::Vector2d normal = (at_wall.linear() * Eigen::Vector3d::UnitY()).head<2>();
+        double reach = 0;  // distance from the wall to the walk ellipse along the normal
+        while (reach < 4.0 && !inside_walk(base + reach * normal)) reach += 0.02;
+        if (reach >= 4.0) continue;
+        SynthViewSpot spot;
+        spot.kind = kind;
+        spot.wall = wall;
+        spot.corridor = WorldArea(at_wall, -half, 0.0, half, reach + 0.05);
+        if (!placer.FreeOnFloor(spot.corridor, true)) continue;
+        const double camera_z = rng.Uniform(1.4, 1.55);
+        const double camera_off =
+            change ? wardrobe_depth + 0.05 + rng.Uniform(1.3, 1.5) : rng.Uniform(1.0, 1.2);
+        const Eigen::Vector2d camera = base + camera_off * normal;
+        spot.camera_m = {camera.x(), camera.y(), camera_z};
+        const Eigen::Vector2d entry = base + std::max(reach + 0.25, camera_off) * normal;
+        spot.entry_m = {entry.x(), entry.y(), camera_z};
+        if (change) {
+          spot.target_m = {base.x(), base.y(), 1.05};
+          spot.target_m.head<2>() += (0.5 * wardrobe_depth) * normal;
+          wardrobe.world_from_object =
+              AgainstWall(wall, along, -wardrobe.local_box.min().y() + 0.05, 0.0, sx, sy);
+          wardrobe.movable = true;
+          wardrobe.relocatable = true;
+          wardrobe.support_id = 1;
+          wardrobe.support = SynthSupport::kStandingOn;
+          placer.Reserve(Footprint(wardrobe, wardrobe.world_from_object));
+          placer.Add(std::move(wardrobe));
+        } else {
+          spot.target_m = {base.x(), base.y(), camera_z + rng.Uniform(-0.1, 0.05)};
+        }
+        placer.ReserveWall(wall, along - wall_half, along + wall_half);
+        room.view_spots.push_back(spot);
+        used_wall = wall;
+        break;
+      }
+    }
   }
   const int windows = rng.UniformInt(1, 2);
   for (int i = 0, tries = 0; i < windows && tries < 50; ++tries) {
@@ -524,6 +622,50 @@ SynthRoom MakeSynthRoom(int scene, std::uint64_t seed) {
       placer.Add(std::move(shelf));
     }
   }
+  // Close-ups of up to two pieces of furniture against the walls (shelves first: books are
+  // the most textured), each with a corridor from its front to the walk ellipse.
+  {
+    int close_ups = 0;
+    for (const char* label : {"shelf", "bed", "sofa", "cabinet"}) {
+      for (std::size_t i = 0; i < room.objects.size() && close_ups < 2; ++i) {
+        const SynthObject& o = room.objects[i];
+        if (o.label != label) continue;
+        const Eigen::Isometry3d& pose = o.world_from_object;
+        const double front = o.local_box.max().y();
+        const Eigen::Vector2d base = (pose * Eigen::Vector3d(0, front, 0)).head<2>();
+        const Eigen::Vector2d normal = (pose.linear() * Eigen::Vector3d::UnitY()).head<2>();
+        double reach = 0;
+        while (reach < 2.5 && (base + reach * normal - room.walk_center_m)
+                                      .cwiseQuotient(room.walk_radii_m)
+                                      .squaredNorm() >= 1.0) {
+          reach += 0.02;
+        }
+        if (reach >= 2.5) continue;
+        const bool bed = o.label == std::string("bed");
+        const double distance = bed ? rng.Uniform(0.5, 0.7) : rng.Uniform(0.6, 0.8);
+        if (distance > reach + 0.05) continue;
+        const double half = std::min(0.35, o.local_box.max().x());
+        SynthViewSpot spot;
+        spot.kind = SynthViewSpot::Kind::kCloseUp;
+        spot.corridor = WorldArea(pose, -half, front + 0.02, half, front + reach + 0.05);
+        // Corridors may overlap each other (both are free floor), not furniture.
+        if (!placer.InsideRoom(spot.corridor) || !placer.FreeOnFloor(spot.corridor, true)) {
+          continue;
+        }
+        const double camera_z = rng.Uniform(1.4, 1.55);
+        const Eigen::Vector2d camera = base + distance * normal;
+        const Eigen::Vector2d entry = base + std::max(reach + 0.25, distance) * normal;
+        spot.camera_m = {camera.x(), camera.y(), camera_z};
+        spot.entry_m = {entry.x(), entry.y(), camera_z};
+        const double top = o.local_box.max().z();
+        // The bed's middle, the books at shelf height, the top front edge of the others.
+        spot.target_m = bed ? pose * Eigen::Vector3d(0, 0, 0.5)
+                            : pose * Eigen::Vector3d(0, front, std::min(top, 1.15));
+        room.view_spots.push_back(spot);
+        ++close_ups;
+      }
+    }
+  }
   // Table with identical chairs on its long sides.
   {
     SynthObject table = Table(atlas, rng);
@@ -535,11 +677,11 @@ SynthRoom MakeSynthRoom(int scene, std::uint64_t seed) {
       const Eigen::Isometry3d pose =
           PlaceOnFloor(rng.Uniform(0.5, sx - 0.5), rng.Uniform(0.5, sy - 0.5), 0, yaw);
       // The group's footprint: table plus chairs on both long sides.
-      const Eigen::AlignedBox2d group = WorldArea(pose, -tl - 0.1, -tw - 0.55, tl + 0.1, tw + 0.55);
+      const Eigen::AlignedBox2d group = WorldArea(pose, -tl - 0.1, -tw - 0.6, tl + 0.1, tw + 0.6);
       if (!placer.InsideRoom(group) || !placer.FreeOnFloor(group)) continue;
       SynthObject probe = table;
-      probe.local_box.extend(Eigen::Vector3d(0, -tw - 0.55, 0));
-      probe.local_box.extend(Eigen::Vector3d(0, tw + 0.55, 0));
+      probe.local_box.extend(Eigen::Vector3d(0, -tw - 0.6, 0));
+      probe.local_box.extend(Eigen::Vector3d(0, tw + 0.6, 0));
       if (!placer.ClearOfWalk(probe, pose, 0.15)) continue;
       table.world_from_object = pose;
       stand_on_floor(table);
@@ -585,7 +727,9 @@ SynthRoom MakeSynthRoom(int scene, std::uint64_t seed) {
                                          kPi / 2 * rng.UniformInt(0, 1));
     rug.support_id = 1;
     rug.support = SynthSupport::kLyingOn;
-    if (placer.FreeOnFloor(Footprint(rug, rug.world_from_object))) placer.Add(std::move(rug));
+    if (placer.FreeOnFloor(Footprint(rug, rug.world_from_object), /*flat=*/true)) {
+      placer.Add(std::move(rug));
+    }
     for (const double edge : {0.35, 0.45}) {
       SynthObject box = Box(atlas, edge);
       if (auto pose = placer.AnywhereOnFloor(rng, box, 0.2, true)) {

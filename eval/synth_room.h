@@ -33,11 +33,29 @@ struct SynthObject {
   bool movable = false;      // may move rigidly or disappear in re-scans
   bool in_reference = true;  // false: only appears in some re-scans
   bool deformable = false;   // the blanket: its surface is rebuilt per scan
-  int support_id = 0;        // instance it stands / lies / hangs on (0 = none)
+  // The wardrobe: every re-scan removes it or moves it far, to another wall (a large change).
+  bool relocatable = false;
+  int support_id = 0;  // instance it stands / lies / hangs on (0 = none)
   SynthSupport support = SynthSupport::kNone;
   int look_alike_group = 0;  // > 0: geometrically identical to the others of the group
   // Movable objects on a support stay inside this rectangle of the support's top (world x, y).
   Eigen::AlignedBox2d support_area;
+};
+
+// A place the camera path visits in every scan, reached from the walk ellipse through a floor
+// corridor that furniture keeps clear of in every scan.
+struct SynthViewSpot {
+  enum class Kind {
+    kPlainWall,  // a plain stretch of wall seen from about 1 m (texture-less, low context)
+    kChange,     // the wardrobe's place in the reference scan (a large change in re-scans)
+    kCloseUp,    // about 1 m in front of a piece of furniture (low context)
+  };
+  Kind kind = Kind::kPlainWall;
+  int wall = 0;                  // the wall it faces (numbering of PlaceAgainstWall)
+  Eigen::Vector3d camera_m;      // where the camera stands
+  Eigen::Vector3d target_m;      // the point it looks at
+  Eigen::Vector3d entry_m;       // where the corridor meets the walk ellipse
+  Eigen::AlignedBox2d corridor;  // floor (world x, y) kept clear, wall to ellipse
 };
 
 struct SynthRoom {
@@ -50,6 +68,7 @@ struct SynthRoom {
   Eigen::Vector2d walk_radii_m = Eigen::Vector2d::Zero();
   // The blanket's sheet in its object frame (for rebuilding it deformed).
   Eigen::Vector2d blanket_size_m = Eigen::Vector2d::Zero();
+  std::vector<SynthViewSpot> view_spots;  // at most one of each kind
 };
 
 // Deterministic for (scene, seed).
@@ -66,6 +85,14 @@ Eigen::Isometry3d PlaceOnFloor(double x_m, double y_m, double z_m, double yaw_ra
 // walk ellipse grown by margin_m.
 bool ClearOfWalk(const SynthRoom& room, const SynthObject& object,
                  const Eigen::Isometry3d& world_from_object, double margin_m);
+// True when a footprint box overlaps none of the view spots' corridors.
+bool ClearOfViewSpots(const SynthRoom& room, const Eigen::AlignedBox2d& footprint);
+// world_from_object for an object with its back (local -y) to a wall, facing into the room.
+// Walls are numbered 0: y = 0, 1: x = size_x, 2: y = size_y, 3: x = 0; `along_m` runs along
+// the wall, `off_m` away from it.
+Eigen::Isometry3d PlaceAgainstWall(const SynthRoom& room, int wall, double along_m, double off_m,
+                                   double z_m);
+double WallLengthM(const SynthRoom& room, int wall);
 // True when a footprint box stays 3 cm inside the walls.
 bool InsideRoom(const SynthRoom& room, const Eigen::AlignedBox2d& footprint);
 

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <string>
+
 #include "eval/synth_random.h"
 #include "eval/synth_rescan.h"
 #include "eval/synth_trajectory.h"
@@ -75,6 +78,51 @@ TEST(SynthRescan, ReferenceIsTheRoomAndRescansChangeOnlyMovableObjects) {
   EXPECT_GT(changes, 3);
 }
 
+TEST(SynthRoom, ViewSpotsHaveCorridorsThatStayFreeInEveryScan) {
+  for (int scene = 1; scene <= 3; ++scene) {
+    const SynthRoom room = MakeSynthRoom(scene, 1);
+    std::map<SynthViewSpot::Kind, int> kinds;
+    for (const SynthViewSpot& spot : room.view_spots) {
+      ++kinds[spot.kind];
+      Eigen::AlignedBox2d grown = spot.corridor;
+      grown.extend(grown.min() - Eigen::Vector2d::Constant(0.01));
+      grown.extend(grown.max() + Eigen::Vector2d::Constant(0.01));
+      EXPECT_TRUE(grown.contains(spot.camera_m.head<2>())) << scene;
+      EXPECT_TRUE(Eigen::AlignedBox2d(Eigen::Vector2d(-1e-9, -1e-9),
+                                      Eigen::Vector2d(room.size_x_m + 1e-9, room.size_y_m + 1e-9))
+                      .contains(spot.corridor))
+          << scene;
+    }
+    EXPECT_EQ(kinds[SynthViewSpot::Kind::kPlainWall], 1) << scene;
+    EXPECT_EQ(kinds[SynthViewSpot::Kind::kChange], 1) << scene;
+    EXPECT_LE(kinds[SynthViewSpot::Kind::kCloseUp], 2) << scene;
+    for (int scan = 1; scan <= 4; ++scan) {
+      const SynthScan s = MakeSynthScan(room, scan, 1);
+      for (std::size_t i = 0; i < room.objects.size(); ++i) {
+        const SynthObject& o = room.objects[i];
+        if (!s.objects[i].present || o.structure || o.support_id != 1 || o.label == "rug") {
+          continue;
+        }
+        const Eigen::AlignedBox2d box = Footprint(o, s.objects[i].world_from_object);
+        for (const SynthViewSpot& spot : room.view_spots) {
+          // Only the wardrobe stands in its own corridor, and only in the reference scan.
+          const bool own = o.relocatable && spot.kind == SynthViewSpot::Kind::kChange;
+          if (own && scan == 1) continue;
+          EXPECT_FALSE(spot.corridor.intersects(box))
+              << scene << " scan " << scan << " " << o.label;
+        }
+        if (o.relocatable && scan > 1) {
+          // Moved far, or gone.
+          EXPECT_GT(
+              (s.objects[i].world_from_object.translation() - o.world_from_object.translation())
+                  .norm(),
+              1.5);
+        }
+      }
+    }
+  }
+}
+
 TEST(SynthTrajectory, CameraLooksAlongItsZAxisWithYDown) {
   const Eigen::Matrix3d r = CameraRotation(0, 0, 0).toRotationMatrix();
   EXPECT_TRUE(r.col(2).isApprox(Eigen::Vector3d::UnitX()));   // looks along +X
@@ -93,14 +141,22 @@ TEST(SynthTrajectory, WalksSmoothlyAtHandHeightInsideTheFreeArea) {
     const Eigen::Vector3d c = path[k].world_from_cam.translation;
     EXPECT_GE(c.z(), 1.2);
     EXPECT_LE(c.z(), 1.7);
+    // On the walk or in the corridor to a view spot (both free of furniture in every scan).
     const Eigen::Vector2d d = (c.head<2>() - room.walk_center_m).cwiseQuotient(room.walk_radii_m);
-    EXPECT_LE(d.norm(), 1.06);
+    bool in_corridor = false;
+    for (const SynthViewSpot& spot : room.view_spots) {
+      Eigen::AlignedBox2d grown = spot.corridor;
+      grown.extend(grown.min() - Eigen::Vector2d::Constant(0.1));
+      grown.extend(grown.max() + Eigen::Vector2d::Constant(0.1));
+      in_corridor = in_corridor || grown.contains(c.head<2>());
+    }
+    EXPECT_TRUE(d.norm() <= 1.06 || in_corridor) << k << ": " << c.transpose();
     blurred += path[k].blur_length_px > 0;
     if (k == 0) continue;
     const Pose& a = path[k - 1].world_from_cam;
     const Pose& b = path[k].world_from_cam;
-    EXPECT_LT((a.translation - b.translation).norm(), 0.25);
-    EXPECT_LT(a.rotation.angularDistance(b.rotation), 0.35);
+    EXPECT_LT((a.translation - b.translation).norm(), 0.25) << k;
+    EXPECT_LT(a.rotation.angularDistance(b.rotation), 0.35) << k;
   }
   EXPECT_GT(blurred, 0);
   EXPECT_LT(blurred, 60);

@@ -154,8 +154,12 @@ Color MaterialColor(SynthMaterial material, const Palette& pal, const TileNoise&
       const double jitter = noise.Lattice(plank, 0, 4, 11);
       return Wood(noise, pal.wood_light * (0.8 + 0.3 * jitter), s, t * 4);
     }
-    case SynthMaterial::kWallPaint:
-      return pal.wall * (0.85 + 0.15 * noise.Fbm(s, t, 4, 5));
+    case SynthMaterial::kWallPaint: {
+      // Smooth paint with a faint grain (roller texture): plain, but not perfectly flat.
+      const double grain = noise.Lattice(static_cast<int>(s * kSynthTilePx),
+                                         static_cast<int>(t * kSynthTilePx), kSynthTilePx, 13);
+      return pal.wall * (0.83 + 0.15 * noise.Fbm(s, t, 4, 5) + 0.07 * grain);
+    }
     case SynthMaterial::kWallPaintAccent: {
       const double stripes = std::fmod(s * 8, 1.0) < 0.5 ? 1.0 : 0.85;
       return pal.wall_accent * (stripes * (0.85 + 0.15 * noise.Fbm(s, t, 4, 4)));

@@ -1,8 +1,10 @@
-// Hand-held camera paths through a synthetic room (docs/SYNTHETIC.md): the camera walks one
-// loop around the room's walk ellipse (radius, height in [1.2, 1.7] m and speed varying
-// smoothly), looking across the room at the furniture and walls while turning left and right, with a
-// downward pitch and a little roll. Some frames carry motion blur (applied to the colour image
-// only; depth and poses are exact). Camera convention of metrics/camera.h.
+// Hand-held camera paths through a synthetic room (docs/SYNTHETIC.md): every scan of a scene
+// walks the same route with its own jitter and timing: a loop around the walk ellipse that
+// stops at each piece of static furniture (looking at it from 0.5-2 m), detours through
+// corridors to the view spots (close-ups of furniture, a plain wall, the wardrobe's place) and,
+// in re-scans only, a look down at the floor in the middle of the room that the training scan
+// never has. Some frames carry motion blur, a few strong (applied to the colour image only;
+// depth and poses are exact). Camera convention of metrics/camera.h.
 #pragma once
 
 #include <cstdint>
