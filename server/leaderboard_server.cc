@@ -247,6 +247,15 @@ struct LeaderboardServer::Impl {
   std::map<std::string, CachedBoard> cache;
   std::uint64_t cache_generation = 0;  // bumped by InvalidateCache
 
+  // Gzipped script bundles, keyed by file, rebuilt when the file's time or size changes.
+  struct GzippedBundle {
+    std::filesystem::file_time_type written;
+    std::uintmax_t size_bytes = 0;
+    std::string gzip;
+  };
+  std::mutex bundle_mutex;
+  std::map<std::filesystem::path, GzippedBundle> gzipped_bundles;
+
   // /metrics counters.
   std::mutex metrics_mutex;
   std::map<std::pair<std::string, int>, std::int64_t> requests;  // (method, status)
@@ -1011,7 +1020,28 @@ struct LeaderboardServer::Impl {
     const std::string bytes = ReadFileOrEmpty(file);
     res.set_header("Content-Security-Policy", kPageCsp);
     res.set_header("Cache-Control", "no-cache");
-    res.set_content(bytes, ext == "js" ? "text/javascript; charset=utf-8" : "text/css");
+    if (ext != "js") {
+      res.set_content(bytes, "text/css");
+      return;
+    }
+    // A text/javascript answer would be brotli-compressed by httplib at quality 11 on every
+    // request (~0.4 s for the 200 KB chart bundle): send a type it leaves alone, gzipped here.
+    res.set_header("Vary", "Accept-Encoding");
+    const std::string gzip = AcceptsGzip(req) ? GzippedBundleOf(file, bytes) : std::string();
+    if (!gzip.empty()) res.set_header("Content-Encoding", "gzip");
+    res.set_content(gzip.empty() ? bytes : gzip, "application/javascript; charset=utf-8");
+  }
+
+  std::string GzippedBundleOf(const std::filesystem::path& file, const std::string& bytes) {
+    std::error_code ec;
+    const std::filesystem::file_time_type written = std::filesystem::last_write_time(file, ec);
+    if (ec) return {};
+    std::lock_guard<std::mutex> lock(bundle_mutex);
+    GzippedBundle& bundle = gzipped_bundles[file];
+    if (bundle.gzip.empty() || bundle.written != written || bundle.size_bytes != bytes.size()) {
+      bundle = {written, bytes.size(), GzipText(bytes)};
+    }
+    return bundle.gzip;
   }
 
   void Routes() {
