@@ -2,6 +2,8 @@
 
 #include <lz4.h>
 #include <lz4hc.h>
+// Inlined: compiled here at -O3 the pixel checksum runs ~2x faster than through libxxhash.
+#define XXH_INLINE_ALL
 #include <xxhash.h>
 #include <zstd.h>
 
