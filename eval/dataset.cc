@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "eval/atomic_file.h"
 
@@ -18,12 +19,36 @@ std::string SceneFolder(SequenceId sequence) {
   return sequence.ToString().substr(0, 5);  // "seq02"
 }
 
-// cv::imread says nothing about why it failed; tell missing, empty and undecodable apart.
+// A JPEG whose main image is cut short: no end-of-image marker (FF D9) after its last
+// start-of-scan marker (FF DA). Entropy-coded data stuffs every FF with 00, so these bytes are
+// markers; an EXIF thumbnail's own EOI comes before the main image's SOS.
+bool IsTruncatedJpeg(const std::vector<uchar>& bytes) {
+  if (bytes.size() < 4 || bytes[0] != 0xFF || bytes[1] != 0xD8) return false;  // not a JPEG
+  std::size_t last_sos = 0, last_eoi = 0;
+  for (std::size_t i = 2; i + 1 < bytes.size(); ++i) {
+    if (bytes[i] != 0xFF) continue;
+    if (bytes[i + 1] == 0xDA) last_sos = i;
+    if (bytes[i + 1] == 0xD9) last_eoi = i;
+  }
+  return last_sos == 0 || last_eoi < last_sos;
+}
+
+// cv::imread says nothing about why it failed, and decodes a truncated JPEG without an error
+// (grey rows at the bottom): tell missing, empty, truncated and undecodable apart.
 Expected<cv::Mat> ReadImageFile(const fs::path& path, int flags) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return Error{path.string() + ": file not found"};
   if (fs::file_size(path, ec) == 0) return Error{path.string() + ": file is empty"};
-  cv::Mat image = cv::imread(path.string(), flags);
+  const auto size = fs::file_size(path, ec);
+  std::vector<uchar> bytes(ec ? 0 : size);
+  std::ifstream in(path, std::ios::binary);
+  if (ec || !in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) {
+    return Error{path.string() + ": read error"};
+  }
+  if (IsTruncatedJpeg(bytes)) {
+    return Error{path.string() + ": truncated JPEG (no end-of-image marker after the image data)"};
+  }
+  cv::Mat image = cv::imdecode(bytes, flags);
   if (image.empty()) {
     return Error{path.string() + ": cannot decode the image (truncated or not an image file)"};
   }

@@ -45,9 +45,7 @@ TEST(Dataset, MissingSequenceNamesTheFolder) {
   EXPECT_NE(frames.message().find("seq03/seq03_02"), std::string::npos) << frames.message();
 }
 
-TEST(Dataset, MissingRootIsAnError) {
-  EXPECT_FALSE(Dataset::Open("/nonexistent/rio10/root"));
-}
+TEST(Dataset, MissingRootIsAnError) { EXPECT_FALSE(Dataset::Open("/nonexistent/rio10/root")); }
 
 TEST(PoseMatrixFile, ReadsAndWritesRoundTrip) {
   TempDir dir;
@@ -68,12 +66,10 @@ TEST(PoseMatrixFile, ErrorsNameThePathAndTheProblem) {
   WriteTextFile(dir / "notrot.txt", "2 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n");
   WriteTextFile(dir / "lastrow.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 1 1\n");
   WriteTextFile(dir / "extra.txt", std::string(kIdentityPose) + "5\n");
-  const std::pair<const char*, const char*> cases[] = {{"truncated.txt", "found 11"},
-                                                       {"nan.txt", "'nan'"},
-                                                       {"notrot.txt", "not a rotation"},
-                                                       {"lastrow.txt", "0 0 0 1"},
-                                                       {"extra.txt", "more than 16"},
-                                                       {"missing.txt", "not found"}};
+  const std::pair<const char*, const char*> cases[] = {
+      {"truncated.txt", "found 11"},    {"nan.txt", "'nan'"},
+      {"notrot.txt", "not a rotation"}, {"lastrow.txt", "0 0 0 1"},
+      {"extra.txt", "more than 16"},    {"missing.txt", "not found"}};
   for (const auto& [name, expected] : cases) {
     const auto pose = ReadPoseMatrixFile(dir / name);
     ASSERT_FALSE(pose) << name;
@@ -124,6 +120,60 @@ TEST(ColorImage, ReadsRgbOrder) {
   const auto read = ReadColorImage(dir / "c.png");
   ASSERT_TRUE(read) << read.message();
   EXPECT_EQ(read->at(2, 1), (Rgb8{200, 100, 50}));
+}
+
+TEST(ColorImage, TruncatedMissingAndEmptyFilesNameThePath) {
+  TempDir dir;
+  ColorImage color(64, 48);
+  for (int row = 0; row < 48; ++row) {
+    for (int col = 0; col < 64; ++col) {
+      color.at(col, row) =
+          Rgb8{static_cast<std::uint8_t>(col * 4), static_cast<std::uint8_t>(row * 5),
+               static_cast<std::uint8_t>((col * row) % 256)};
+    }
+  }
+  testing::WriteColorFixture(dir / "full.jpg", color);
+  std::ifstream in(dir / "full.jpg", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(ReadColorImage(dir / "full.jpg"));
+  WriteTextFile(dir / "truncated.jpg", bytes.substr(0, bytes.size() * 2 / 3));
+  const auto truncated = ReadColorImage(dir / "truncated.jpg");
+  ASSERT_FALSE(truncated) << "a JPG cut to 2/3 decoded without an error";
+  EXPECT_NE(truncated.message().find("truncated.jpg"), std::string::npos) << truncated.message();
+  EXPECT_NE(truncated.message().find("truncated"), std::string::npos) << truncated.message();
+  WriteTextFile(dir / "empty.jpg", "");
+  EXPECT_NE(ReadColorImage(dir / "empty.jpg").message().find("empty.jpg: file is empty"),
+            std::string::npos);
+  EXPECT_NE(ReadColorImage(dir / "none.jpg").message().find("none.jpg: file not found"),
+            std::string::npos);
+  WriteTextFile(dir / "text.jpg", "not an image at all");
+  EXPECT_NE(ReadColorImage(dir / "text.jpg").message().find("text.jpg: cannot decode"),
+            std::string::npos);
+}
+
+TEST(InstancePng, TruncatedWrongTypeAndBadLabelFilesNameThePath) {
+  TempDir dir;
+  InstanceImage ids(64, 64);
+  for (std::size_t i = 0; i < ids.pixels.size(); ++i)
+    ids.pixels[i] = static_cast<std::uint16_t>(i % 700);
+  testing::WriteInstancePngFixture(dir / "full.png", ids);
+  std::ifstream in(dir / "full.png", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  WriteTextFile(dir / "truncated.png", bytes.substr(0, bytes.size() / 2));
+  const auto truncated = ReadInstancePng(dir / "truncated.png");
+  ASSERT_FALSE(truncated);
+  EXPECT_NE(truncated.message().find("truncated.png"), std::string::npos) << truncated.message();
+  testing::WriteColorFixture(dir / "color.png", ColorImage(4, 4, Rgb8{1, 2, 3}));
+  const auto wrong_type = ReadInstancePng(dir / "color.png");
+  ASSERT_FALSE(wrong_type);
+  EXPECT_NE(wrong_type.message().find("single-channel instance PNG, found 8-bit 3-channel"),
+            std::string::npos)
+      << wrong_type.message();
+  EXPECT_NE(ReadInstanceLabels(dir / "none.txt").message().find("none.txt: file not found"),
+            std::string::npos);
+  WriteTextFile(dir / "twice.txt", "1 floor\n1 wall\n");
+  EXPECT_NE(ReadInstanceLabels(dir / "twice.txt").message().find("twice.txt:2: instance id 1"),
+            std::string::npos);
 }
 
 TEST(InstancePng, ReadsIdsAndLabels) {
