@@ -13,10 +13,10 @@ int RunPackDepth(int argc, char** argv) {
   CLI::App app{
       "Pack the rendered depth maps (ROOT/seqXX/seqXX_YY/frame-NNNNNN.rendered.depth.png) of a "
       "split into one store (format version 2, docs/FORMATS.md): per frame the uint16 pixels as "
-      "two byte planes, row-delta coded when that saves >= 1/16, compressed with lz4 (default) "
+      "two byte planes, row-delta coded when that saves >= 1/16, compressed with LZ4HC (default) "
       "or zstd, with an XXH3-64 pixel checksum verified on every read. `rio10 eval --depth-store "
-      "FILE` reads a 540x960 frame in ~0.3 ms with lz4 (~0.45 ms with zstd; ~2.5 ms from the "
-      "PNG). Stores of format version 1 (zstd over raw uint16) must be re-packed.",
+      "FILE` reads a 540x960 frame in ~0.25 ms (~0.45 ms with zstd; ~2.5 ms from the PNG). "
+      "Stores of format version 1 (zstd over raw uint16) must be re-packed.",
       "rio10 pack-depth"};
   std::string root, split_name = "val", out, codec_name = "lz4";
   PackDepthOptions options;
@@ -25,13 +25,13 @@ int RunPackDepth(int argc, char** argv) {
   app.add_option("--split", split_name, "split: train, val or test")->capture_default_str();
   app.add_option("--out", out, "store file to write (replaced atomically)")->required();
   app.add_option("--codec", codec_name,
-                 "lz4 (fastest to decode) or zstd (half the bytes of lz4 on rendered depth, "
-                 "~10% fewer on noisy depth; reads ~1.5x slower)")
+                 "lz4 (fastest to decode) or zstd (~10% fewer bytes than the default on "
+                 "rendered depth, reads ~1.8x slower)")
       ->capture_default_str()
       ->check(CLI::IsMember({"lz4", "zstd"}));
   app.add_option("--level", options.codec.level,
-                 "lz4: 0 = fast (packs ~2x faster, twice the bytes on rendered depth, reads ~1.4x "
-                 "slower), 3..12 = LZ4HC (default 4); zstd: 1..19 (default 1)");
+                 "lz4: 0 = fast (packs ~2x faster, ~2x the bytes on rendered depth, reads "
+                 "~1.3x slower), 3..12 = LZ4HC (default 4); zstd: 1..19 (default 1)");
   app.add_option("--jobs", options.threads, "threads (0 = all cores)")->capture_default_str();
   app.add_flag("--quiet", options.quiet, "no progress line and no summary");
   try {
