@@ -57,6 +57,13 @@ Expected<std::vector<GroundTruthFrame>> LoadGroundTruth(const Dataset& dataset,
       return Error{options.ground_truth_file->string() + ": the ground-truth file has " +
                    std::to_string(file->error_count()) + " error(s):" + FirstProblems(*file, 5)};
     }
+    // A ground-truth frame without a finite pose cannot be scored: never drop it silently.
+    for (const PoseRecord& r : file->non_finite) {
+      if (dataset.benchmark().SplitOf(r.frame.sequence) != options.split) continue;
+      return Error{options.ground_truth_file->string() + ":" + std::to_string(r.line) +
+                   ": ground-truth pose of " + r.frame.ToString() +
+                   " holds NaN or Inf: fix or remove the frame"};
+    }
     for (const PoseRecord& r : file->records) {
       if (dataset.benchmark().SplitOf(r.frame.sequence) == options.split) {
         frames.push_back({r.frame, r.world_from_cam});
@@ -235,6 +242,13 @@ Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& pred
   Expected<std::vector<GroundTruthFrame>> truth = Error{""};
   arena.execute([&] { truth = LoadGroundTruth(dataset, options); });
   if (!truth) return truth.error();
+  // stats.txt is parsed before any pixel work too, so a bad file fails fast.
+  std::optional<StatsTable> stats;
+  if (options.stats_file) {
+    auto table = ReadStatsTable(*options.stats_file);
+    if (!table) return table.error();
+    stats = std::move(*table);
+  }
 
   // Intrinsics per sequence, checked before any pixel work.
   std::map<SequenceId, Intrinsics> table;
@@ -451,9 +465,7 @@ Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& pred
 
   summary["filters"] = nullptr;
   summary["change_correlation"] = nullptr;
-  if (options.stats_file) {
-    auto stats = ReadStatsTable(*options.stats_file);
-    if (!stats) return stats.error();
+  if (stats) {
     std::vector<ChangeStats> frame_stats;
     std::vector<std::optional<double>> frame_dcre;
     for (std::size_t i = 0; i < truth->size(); ++i) {

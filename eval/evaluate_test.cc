@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "eval/atomic_file.h"
 #include "eval/depth_store.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
@@ -130,6 +131,28 @@ TEST_F(EvaluateTest, GroundTruthFromPoseFileAndDepthStore) {
   const auto result = Evaluate(dataset_, Predictions(), options);
   ASSERT_TRUE(result.ok()) << result.message();
   ExpectHandValues(*result);
+}
+
+TEST_F(EvaluateTest, NonFiniteGroundTruthPoseIsAnErrorNamingTheLine) {
+  std::string text;
+  for (int i = 0; i < 3; ++i) text += Frame(i).ToString() + " 1 0 0 0 0.5 0 0\n";
+  text += Frame(3).ToString() + " 1 0 0 0 nan 0 0\n";
+  ASSERT_TRUE(WriteFileAtomically(dir_ / "gt_nan.txt", text).ok());
+  EvaluateOptions options;
+  options.ground_truth_file = dir_ / "gt_nan.txt";
+  const auto result = Evaluate(dataset_, Predictions(), options);
+  ASSERT_FALSE(result.ok());
+  EXPECT_NE(result.message().find("gt_nan.txt:4:"), std::string::npos) << result.message();
+  EXPECT_NE(result.message().find("NaN or Inf"), std::string::npos) << result.message();
+}
+
+TEST_F(EvaluateTest, BadStatsFileFailsBeforeScoring) {
+  ASSERT_TRUE(WriteFileAtomically(dir_ / "stats.txt", "not a stats header\n").ok());
+  EvaluateOptions options;
+  options.stats_file = dir_ / "stats.txt";
+  const auto result = Evaluate(dataset_, Predictions(), options);
+  ASSERT_FALSE(result.ok());
+  EXPECT_NE(result.message().find("stats.txt"), std::string::npos) << result.message();
 }
 
 TEST_F(EvaluateTest, DepthStoreOfAnotherSplitIsAnError) {
