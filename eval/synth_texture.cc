@@ -158,7 +158,7 @@ Color MaterialColor(SynthMaterial material, const Palette& pal, const TileNoise&
       // Smooth paint with a faint grain (roller texture): plain, but not perfectly flat.
       const double grain = noise.Lattice(static_cast<int>(s * kSynthTilePx),
                                          static_cast<int>(t * kSynthTilePx), kSynthTilePx, 13);
-      return pal.wall * (0.83 + 0.15 * noise.Fbm(s, t, 4, 5) + 0.07 * grain);
+      return pal.wall * (0.75 + 0.15 * noise.Fbm(s, t, 4, 5) + 0.25 * grain);
     }
     case SynthMaterial::kWallPaintAccent: {
       const double stripes = std::fmod(s * 8, 1.0) < 0.5 ? 1.0 : 0.85;
