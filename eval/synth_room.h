@@ -1,8 +1,8 @@
 // The layout of one synthetic room (docs/SYNTHETIC.md): floor, ceiling, four walls, a door and
 // windows, and furniture as textured primitive assemblies (tables, chairs, a bed with pillows
-// and a blanket, a sofa, cabinets, shelves, bins, lamps, pictures, a rug). World frame: metres,
-// +Z up, the floor is z = 0 over [0, size_x] x [0, size_y]. Every object is built in its own
-// frame (origin at the centre of its footprint, base at z = 0) and placed by a rigid
+// and a blanket, a sofa, cabinets, shelves, a wardrobe, bins, lamps, pictures, a rug). World frame:
+// metres, +Z up, the floor is z = 0 over [0, size_x] x [0, size_y]. Every object is built in its
+// own frame (origin at the centre of its footprint, base at z = 0) and placed by a rigid
 // world_from_object, so a re-scan only changes that transform (eval/synth_rescan.h).
 #pragma once
 
@@ -68,7 +68,7 @@ struct SynthRoom {
   Eigen::Vector2d walk_radii_m = Eigen::Vector2d::Zero();
   // The blanket's sheet in its object frame (for rebuilding it deformed).
   Eigen::Vector2d blanket_size_m = Eigen::Vector2d::Zero();
-  std::vector<SynthViewSpot> view_spots;  // at most one of each kind
+  std::vector<SynthViewSpot> view_spots;  // one plain wall, one change, up to two close-ups
 };
 
 // Deterministic for (scene, seed).
