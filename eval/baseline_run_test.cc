@@ -89,7 +89,9 @@ TEST_F(BaselineTest, PnpIsAccurateOnValidation) {
   options.method = BaselineMethod::kPnp;
   const auto result = LocalizeSplit(*dataset, options);
   ASSERT_TRUE(result) << result.message();
-  EXPECT_GT(result->predictions.size(), 20u) << "most validation frames localise";
+  // The synthetic route has texture-less, novel and changed views on purpose (about 40 % of
+  // the frames, docs/SYNTHETIC.md); PnP needs features there and gives no prediction.
+  EXPECT_GE(result->predictions.size(), 16u) << "the other validation frames localise";
   const std::vector<double> dt = TranslationErrors(*dataset, result->predictions);
   EXPECT_LT(Median(dt), 0.1);
 }
