@@ -206,6 +206,8 @@ Expected<std::vector<FrameErrors>> ReadErrorsFile(const fs::path& path) {
       if (i > start) fields.push_back(line.substr(start, i - start));
     }
     if (fields.empty() || fields[0].front() == '#') continue;
+    // A column-name header line (`frame dt dr dcre`) before the first row is accepted.
+    if (errors.empty() && fields.size() == 4 && fields[0] == "frame" && fields[1] == "dt") continue;
     const std::string where = path.string() + ":" + std::to_string(line_number) + ": ";
     if (fields.size() != 4) {
       return Error{where + "expected `frame_id dt dr dcre`, found " +

@@ -234,6 +234,12 @@ TEST_F(EvaluateTest, StatsAddFiltersAndOutputsAreWritten) {
   ASSERT_TRUE(read_back.ok()) << read_back.message();
   ASSERT_EQ(read_back->size(), 2u);
   EXPECT_DOUBLE_EQ((*read_back)[1].dcre, result->errors[1].dcre);
+  ASSERT_TRUE(WriteFileAtomically(dir_ / "headed.txt", "frame dt dr dcre\n" + errors).ok());
+  const auto headed = ReadErrorsFile(dir_ / "headed.txt");
+  ASSERT_TRUE(headed.ok()) << headed.message();
+  EXPECT_EQ(headed->size(), 2u);
+  ASSERT_TRUE(WriteFileAtomically(dir_ / "late_header.txt", errors + "frame dt dr dcre\n").ok());
+  EXPECT_FALSE(ReadErrorsFile(dir_ / "late_header.txt").ok());
   EXPECT_EQ(nlohmann::json::parse(ReadText(out / "summary.json")), result->summary);
   EXPECT_NE(ReadText(out / "summary.txt").find("e_f(.15)"), std::string::npos);
   EXPECT_NE(ReadText(out / "report.html").find("<html"), std::string::npos);
