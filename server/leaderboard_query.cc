@@ -17,6 +17,19 @@ constexpr const char* kSubmissionSelect =
     "FROM submissions s JOIN users u ON u.id = s.user_id "
     "LEFT JOIN results r ON r.submission_id = s.id ";
 
+// The same columns for the leaderboard, which needs only each summary's metrics and filters:
+// SQLite cuts them out, so a rebuild neither copies nor parses the curves, tables and
+// validation reports of every entry.
+constexpr const char* kBoardSelect =
+    "SELECT s.id, s.user_id, u.name, s.split, s.method, s.description, s.paper_url, s.code_url, "
+    "s.public, s.status, s.reason, s.attempts, s.file_name, s.content_sha256, s.created_at, "
+    "s.started_at, s.finished_at, s.deleted_at IS NOT NULL, '', "
+    "json_object('metrics', json(json_extract(r.summary_json, '$.metrics')), "
+    "'filters', json(json_extract(r.summary_json, '$.filters'))), "
+    "NULL, r.errors_text IS NOT NULL "
+    "FROM submissions s JOIN users u ON u.id = s.user_id "
+    "LEFT JOIN results r ON r.submission_id = s.id ";
+
 SubmissionRow ReadRow(const Query& q) {
   SubmissionRow row;
   row.id = q.GetInt64(0);
@@ -172,7 +185,7 @@ const LeaderboardMetric* FindLeaderboardMetric(std::string_view key) {
 
 Expected<nlohmann::json> BuildLeaderboard(sqlite::Database& db, std::string_view split,
                                           const LeaderboardMetric& sort) {
-  Query q(db.Prepare(std::string(kSubmissionSelect) +
+  Query q(db.Prepare(std::string(kBoardSelect) +
                      "WHERE s.split = ?1 AND s.public = 1 AND s.status = 'finished' "
                      "AND s.deleted_at IS NULL AND r.summary_json IS NOT NULL ORDER BY s.id"));
   q.Bind(1, split);
