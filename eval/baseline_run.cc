@@ -47,6 +47,7 @@ Expected<BaselineResult> LocalizeSplit(const Dataset& dataset, const BaselineOpt
   }
 
   std::vector<std::optional<Pose>> poses(queries->size());
+  std::vector<std::optional<double>> confidences(queries->size());  // retrieval only
   std::vector<std::string> errors(queries->size());
   Progress progress(
       std::string(options.method == BaselineMethod::kPnp ? "pnp" : "retrieval") + " queries",
@@ -75,6 +76,8 @@ Expected<BaselineResult> LocalizeSplit(const Dataset& dataset, const BaselineOpt
         weights.push_back(std::max(m.similarity, 0.0) + 1e-6);
       }
       poses[q] = nearest.size() == 1 ? candidates.front() : AveragePoses(candidates, weights);
+      // The best match's cosine similarity ranks the predictions (precision/recall curve).
+      confidences[q] = std::max(nearest.front().similarity, 0.0);
     } else {
       auto intrinsics = dataset.IntrinsicsOf(frame.sequence);
       if (!intrinsics) {
@@ -98,6 +101,7 @@ Expected<BaselineResult> LocalizeSplit(const Dataset& dataset, const BaselineOpt
     PoseRecord r;
     r.frame = (*queries)[q];
     r.world_from_cam = *poses[q];
+    r.confidence = confidences[q];
     result.predictions.push_back(r);
   }
   return result;

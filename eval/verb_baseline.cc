@@ -15,7 +15,8 @@ int RunBaseline(int argc, char** argv) {
   CLI::App app{
       "Baseline camera re-localizers on a RIO10-layout dataset (e.g. from `rio10 synth`): "
       "'retrieval' takes the pose of the most similar training image (tiny-image descriptor), "
-      "or the weighted average of the --top-k most similar; 'pnp' matches ORB features to 3D "
+      "or the weighted average of the --top-k most similar, with the best cosine similarity as "
+      "the confidence column; 'pnp' matches ORB features to 3D "
       "points of the top retrieved training frames (their depth and pose) and solves PnP with "
       "RANSAC, leaving out frames where it fails. Writes a SPEC 3 pose file.",
       "rio10 baseline"};

@@ -65,6 +65,10 @@ test('the challenge breakdown is computed from the regenerated stats', () => {
   const summary = JSON.parse(readFileSync(join(work, 'demo', 'eval', 'pnp_val', 'summary.json'), 'utf8'));
   const text = JSON.stringify(summary);
   for (const name of ['well-textured', 'high context', 'easy changes']) assert.ok(text.includes(name), name);
+  const retrieval = JSON.parse(readFileSync(join(work, 'demo', 'eval', 'retrieval_val', 'summary.json'), 'utf8'));
+  assert.ok(retrieval.confidence && retrieval.confidence.auc >= 0 && retrieval.confidence.auc <= 1,
+    'the retrieval baseline writes a confidence column: precision/recall and its area');
+  assert.equal(summary.confidence ?? null, null, 'pnp writes no confidence column');
   const stats = readFileSync(join(work, 'demo', 'stats.txt'), 'utf8').trim().split('\n');
   assert.equal(stats[0], 'frame\tNSSD\tNCCOEFF\tSemanticChange\tGeometricChange\tVoL\tContext\tPoseNovelity');
   assert.equal(stats.length - 1, 40 + 2 * 40, 'one row per val and test frame of the one scene');
@@ -84,7 +88,8 @@ test('every camera re-localization report draws in headless Chromium without err
       assert.deepEqual(seen.consoleErrors, [], method);
       assert.deepEqual(seen.foreignRequests, [], method);
       assert.deepEqual(found.problems, [], method);
-      assert.ok(found.charts.length >= 4, `${method}: ${found.charts.length} charts`);
+      // Cumulative dt, dr, DCRE, filter bars, 4 change correlations; retrieval adds precision/recall.
+      assert.ok(found.charts.length >= (method === 'retrieval' ? 9 : 8), `${method}: ${found.charts.length} charts`);
       for (const chart of found.charts) assert.ok(chart.drawnFraction > 0.01, `${method}: blank chart`);
       await page.close();
     }
