@@ -96,6 +96,8 @@ bool IsGzip(std::string_view bytes);
 // Inflates gzip data (concatenated members allowed); `name` labels the error.
 Expected<std::string> GunzipBytes(std::string_view bytes, std::string_view name,
                                   std::size_t max_bytes = std::size_t{1} << 30);
+// One gzip member holding `bytes` at zlib `level` (1-9); empty only if zlib fails.
+std::string GzipBytes(std::string_view bytes, int level = 6);
 
 // Writes records (camera-to-world poses) in the given convention: a '#' header line, then
 // one line per record, numbers in shortest round-trip form (full double precision); the

@@ -1,7 +1,5 @@
 #include "server/leaderboard_server.h"
 
-#include <zlib.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -71,22 +69,6 @@ constexpr const char* kJsonType = "application/json; charset=utf-8";
 void SendJson(httplib::Response& res, int status, const Json& body) {
   res.status = status;
   res.set_content(body.dump(), kJsonType);
-}
-
-std::string GzipText(std::string_view text) {
-  z_stream stream{};
-  if (deflateInit2(&stream, 6, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
-    return {};
-  }
-  std::string out(deflateBound(&stream, text.size()), '\0');
-  stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
-  stream.avail_in = static_cast<uInt>(text.size());
-  stream.next_out = reinterpret_cast<Bytef*>(out.data());
-  stream.avail_out = static_cast<uInt>(out.size());
-  const int result = deflate(&stream, Z_FINISH);
-  out.resize(stream.total_out);
-  deflateEnd(&stream);
-  return result == Z_STREAM_END ? out : std::string();
 }
 
 bool AcceptsGzip(const httplib::Request& req) {
@@ -692,7 +674,7 @@ struct LeaderboardServer::Impl {
     Expected<Json> board =
         db ? BuildLeaderboard(**db, split, *sort) : Expected<Json>(Error{"no database"});
     std::string body = board.ok() ? board->dump() : std::string();
-    const std::string gzip_body = board.ok() ? GzipText(body) : std::string();
+    const std::string gzip_body = board.ok() ? GzipBytes(body) : std::string();
     if (owner) {
       std::lock_guard<std::mutex> lock(cache_mutex);
       if (generation == cache_generation) {
@@ -1039,7 +1021,7 @@ struct LeaderboardServer::Impl {
     std::lock_guard<std::mutex> lock(bundle_mutex);
     GzippedBundle& bundle = gzipped_bundles[file];
     if (bundle.gzip.empty() || bundle.written != written || bundle.size_bytes != bytes.size()) {
-      bundle = {written, bytes.size(), GzipText(bytes)};
+      bundle = {written, bytes.size(), GzipBytes(bytes)};
     }
     return bundle.gzip;
   }

@@ -8,12 +8,12 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
-#include <zlib.h>
 
 #include <nlohmann/json.hpp>
 #include <set>
 #include <thread>
 
+#include "eval/pose_file.h"
 #include "server/accounts.h"
 #include "server/test_world.h"
 #include "submissions/leaderboard_db.h"
@@ -51,19 +51,7 @@ Expected<JobResult> FakeScorer(const ClaimedJob& job, const std::string& content
   return result;
 }
 
-std::string Gzip(std::string_view text) {
-  z_stream stream{};
-  deflateInit2(&stream, 9, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY);
-  std::string out(deflateBound(&stream, text.size()) + 64, '\0');
-  stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
-  stream.avail_in = static_cast<uInt>(text.size());
-  stream.next_out = reinterpret_cast<Bytef*>(out.data());
-  stream.avail_out = static_cast<uInt>(out.size());
-  deflate(&stream, Z_FINISH);
-  out.resize(stream.total_out);
-  deflateEnd(&stream);
-  return out;
-}
+std::string Gzip(std::string_view text) { return GzipBytes(text, 9); }
 
 // Sends raw bytes and returns the whole answer (for framings httplib's client will not make).
 std::string RawRequest(int port, const std::string& bytes) {

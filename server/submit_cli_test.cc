@@ -4,8 +4,8 @@
 // reset and disabled tokens (issue 8, items 2 and 7).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <zlib.h>
 
+#include "eval/pose_file.h"
 #include "server/process_test_util.h"
 #include "server/test_world.h"
 #include "tests/testing/fixture_files.h"
@@ -84,18 +84,7 @@ TEST_F(SubmitCliTest, ABrokenFileShowsTheLineLevelReportAndFails) {
 
 TEST_F(SubmitCliTest, GzipTestUploadsAndTheDailyQuota) {
   const std::string text = testing::TestPrediction(world_);
-  std::string gz(compressBound(text.size()) + 64, '\0');
-  {
-    z_stream stream{};
-    deflateInit2(&stream, 6, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY);
-    stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
-    stream.avail_in = static_cast<uInt>(text.size());
-    stream.next_out = reinterpret_cast<Bytef*>(gz.data());
-    stream.avail_out = static_cast<uInt>(gz.size());
-    deflate(&stream, Z_FINISH);
-    gz.resize(stream.total_out);
-    deflateEnd(&stream);
-  }
+  const std::string gz = GzipBytes(text);
   const std::string file = WriteFile("test.txt.gz", gz);
   for (int i = 0; i < 3; ++i) {
     const CliRun run = Submit(token_, file, {"--split", "test", "--method", "T"});

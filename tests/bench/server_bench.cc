@@ -10,7 +10,6 @@
 //     wall time to the 202, and the validation alone in-process.
 // Usage: server_bench [--connections 64] [--seconds 10] [--http-threads 128]
 //                     [--keep-alive-max 100] [--world DIR (reused)] [--only upload|leaderboard]
-#include <zlib.h>
 
 #include <algorithm>
 #include <atomic>
@@ -65,19 +64,7 @@ void Check(bool ok, const std::string& what) {
   }
 }
 
-std::string Gzip(std::string_view text) {
-  z_stream stream{};
-  deflateInit2(&stream, 6, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY);
-  std::string out(deflateBound(&stream, text.size()) + 64, '\0');
-  stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(text.data()));
-  stream.avail_in = static_cast<uInt>(text.size());
-  stream.next_out = reinterpret_cast<Bytef*>(out.data());
-  stream.avail_out = static_cast<uInt>(out.size());
-  deflate(&stream, Z_FINISH);
-  out.resize(stream.total_out);
-  deflateEnd(&stream);
-  return out;
-}
+std::string Gzip(std::string_view text) { return GzipBytes(text, 6); }
 
 struct Percentiles {
   std::size_t n = 0;
