@@ -23,11 +23,8 @@ endif()
 # Layers, lowest first: a folder links only the ones listed before it.
 add_subdirectory(metrics)
 add_subdirectory(render)
+add_subdirectory(web)
 add_subdirectory(eval)
 add_subdirectory(submissions)
 add_subdirectory(server)
 add_subdirectory(tests)
-
-add_executable(rio10 eval/rio10_main.cc)
-target_link_libraries(rio10 PRIVATE rio10_server rio10_submissions rio10_eval)
-set_target_properties(rio10 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

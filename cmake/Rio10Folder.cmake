@@ -1,7 +1,9 @@
-# rio10_folder(NAME DEPS ...): one static library `rio10_NAME` from the folder's *.cc files
-# (minus *_test.cc and *_main.cc) and one test executable per *_test.cc, registered in CTest
-# as `NAME/foo_test`. Adding a file to a folder needs no CMake edit.
-function(rio10_folder name)
+# rio10_library(NAME DEPS ... [TEST_DEPS ...]): one static library `rio10_NAME` from the *.cc
+# files of the current folder (minus *_test.cc and *_main.cc), and one test executable per
+# *_test.cc, registered in CTest as `<folder>/<file>` (e.g. `eval/formats/pose_file_test`).
+# DEPS are the only libraries the folder may use: a call into any other layer fails to link.
+# Adding a file to a folder needs no CMake edit.
+function(rio10_library name)
   cmake_parse_arguments(ARG "" "" "DEPS;TEST_DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
   list(FILTER sources EXCLUDE REGEX "_(test|main)\\.cc$")
@@ -18,6 +20,7 @@ function(rio10_folder name)
   if(NOT RIO10_BUILD_TESTS)
     return()
   endif()
+  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
   foreach(test_source ${tests})
     get_filename_component(test_name ${test_source} NAME_WE)
@@ -26,8 +29,8 @@ function(rio10_folder name)
     target_link_libraries(${exe} PRIVATE ${lib} rio10_testing ${ARG_TEST_DEPS} GTest::gmock
                                          GTest::gtest_main)
     set_target_properties(${exe} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
-    add_test(NAME ${name}/${test_name} COMMAND ${exe})
-    set_tests_properties(${name}/${test_name} PROPERTIES
+    add_test(NAME ${folder}/${test_name} COMMAND ${exe})
+    set_tests_properties(${folder}/${test_name} PROPERTIES
       ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR};RIO10_BINARY_DIR=${PROJECT_BINARY_DIR}"
       TIMEOUT 600)
   endforeach()

@@ -1,9 +1,9 @@
 // Per-frame scene-change measures of stats.txt (SPEC section 5): the renders of the scan's own
 // mesh (I, D, S) against the renders of the reference mesh (I', D', S'), same pose and camera.
-// Pure functions over equal-size images; the callers render (eval/stats_pipeline.h).
+// Pure functions over equal-size images; the callers render (eval/stats/stats_pipeline.h).
 #pragma once
 
-#include "metrics/image.h"
+#include "metrics/base/image.h"
 
 namespace rio10 {
 

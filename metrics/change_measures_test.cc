@@ -5,7 +5,6 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
-#include "eval/dataset.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
@@ -32,7 +31,7 @@ ColorImage PhotoLike(int w, int h, unsigned seed, const testing::TempDir& dir) {
   }
   const auto path = dir / ("photo" + std::to_string(seed) + ".jpg");
   testing::WriteColorFixture(path, image);
-  return ReadColorImage(path).value();
+  return testing::ReadColorFixture(path);
 }
 
 cv::Mat ToMat(const ColorImage& image) {

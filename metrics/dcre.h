@@ -14,8 +14,8 @@
 #include <Eigen/Geometry>
 
 #include "metrics/camera.h"
-#include "metrics/expected.h"
-#include "metrics/image.h"
+#include "metrics/base/expected.h"
+#include "metrics/base/image.h"
 
 namespace rio10 {
 

@@ -31,8 +31,8 @@
 
 #include "metrics/camera.h"
 #include "metrics/dcre.h"
-#include "metrics/expected.h"
-#include "metrics/image.h"
+#include "metrics/base/expected.h"
+#include "metrics/base/image.h"
 
 namespace rio10 {
 

@@ -24,7 +24,7 @@
 #include <Eigen/Geometry>
 
 #include "metrics/camera.h"
-#include "metrics/image.h"
+#include "metrics/base/image.h"
 
 namespace rio10 {
 

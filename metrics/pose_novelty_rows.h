@@ -11,7 +11,7 @@
 
 #include "metrics/camera.h"
 #include "metrics/dcre.h"
-#include "metrics/image.h"
+#include "metrics/base/image.h"
 
 namespace rio10 {
 

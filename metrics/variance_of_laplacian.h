@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "metrics/image.h"
+#include "metrics/base/image.h"
 
 namespace rio10 {
 

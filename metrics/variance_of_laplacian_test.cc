@@ -6,7 +6,6 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
-#include "eval/dataset.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
@@ -42,7 +41,7 @@ TEST(VarianceOfLaplacian, MatchesOpenCvBitForBitOnRealJpgs) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
     const auto path = dir / ("img" + std::to_string(seed) + ".jpg");
     testing::WriteColorFixture(path, Noisy(137 + seed, 211, seed));
-    const ColorImage color = ReadColorImage(path).value();
+    const ColorImage color = testing::ReadColorFixture(path);
     EXPECT_EQ(VarianceOfLaplacianOfColor(color), OpenCvVol(path)) << seed;
   }
 }

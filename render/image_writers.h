@@ -9,8 +9,8 @@
 #include <string>
 #include <string_view>
 
-#include "metrics/expected.h"
-#include "metrics/image.h"
+#include "metrics/base/expected.h"
+#include "metrics/base/image.h"
 
 namespace rio10 {
 

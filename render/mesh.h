@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "metrics/image.h"
+#include "metrics/base/image.h"
 
 namespace rio10 {
 

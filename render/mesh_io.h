@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "metrics/expected.h"
+#include "metrics/base/expected.h"
 #include "render/mesh.h"
 
 namespace rio10 {

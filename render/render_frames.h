@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "metrics/camera.h"
-#include "metrics/expected.h"
+#include "metrics/base/expected.h"
 #include "render/render_scene.h"
 
 namespace rio10 {

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "metrics/camera.h"
-#include "metrics/expected.h"
-#include "metrics/image.h"
+#include "metrics/base/expected.h"
+#include "metrics/base/image.h"
 #include "render/mesh.h"
 
 namespace rio10 {

@@ -1,2 +1,5 @@
 # HTTP API, accounts, leaderboard, workers.
-rio10_folder(server DEPS rio10_submissions PkgConfig::HTTPLIB PkgConfig::SODIUM SQLite::SQLite3)
+rio10_library(server DEPS rio10_submissions rio10_scoring PkgConfig::HTTPLIB PkgConfig::SODIUM
+              SQLite::SQLite3 TEST_DEPS rio10_dataset)
+# The service's verbs and the executable's dispatch table (the top layer).
+add_subdirectory(cli)

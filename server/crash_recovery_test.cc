@@ -8,8 +8,8 @@
 #include <random>
 #include <thread>
 
-#include "server/process_test_util.h"
-#include "server/test_world.h"
+#include "tests/testing/process_test_util.h"
+#include "tests/testing/test_world.h"
 #include "submissions/leaderboard_db.h"
 #include "submissions/sqlite_db.h"
 #include "tests/testing/temp_dir.h"

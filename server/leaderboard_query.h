@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "metrics/expected.h"
+#include "metrics/base/expected.h"
 #include "submissions/sqlite_db.h"
 
 namespace rio10 {

@@ -14,8 +14,8 @@
 #include <sstream>
 #include <unordered_map>
 
-#include "eval/dataset.h"
-#include "eval/pose_file.h"
+#include "eval/dataset/dataset.h"
+#include "eval/formats/pose_file.h"
 #include "server/accounts.h"
 #include "server/leaderboard_query.h"
 #include "submissions/leaderboard_db.h"

@@ -11,7 +11,7 @@
 #include <optional>
 #include <string>
 
-#include "metrics/expected.h"
+#include "metrics/base/expected.h"
 #include "server/worker_pool.h"
 #include "submissions/job_queue.h"
 

@@ -13,9 +13,9 @@
 #include <set>
 #include <thread>
 
-#include "eval/pose_file.h"
+#include "eval/formats/pose_file.h"
 #include "server/accounts.h"
-#include "server/test_world.h"
+#include "tests/testing/test_world.h"
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/temp_dir.h"
 

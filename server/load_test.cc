@@ -13,7 +13,7 @@
 #include "server/accounts.h"
 #include "server/leaderboard_server.h"
 #include "server/scoring.h"
-#include "server/test_world.h"
+#include "tests/testing/test_world.h"
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/temp_dir.h"
 

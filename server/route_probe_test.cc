@@ -12,15 +12,15 @@
 #include <set>
 #include <thread>
 
-#include "eval/dataset.h"
-#include "eval/evaluate.h"
-#include "eval/pose_file.h"
+#include "eval/dataset/dataset.h"
+#include "eval/scoring/evaluate.h"
+#include "eval/formats/pose_file.h"
 #include "server/accounts.h"
-#include "server/json_schema_check.h"
+#include "tests/testing/json_schema_check.h"
 #include "server/leaderboard_query.h"
 #include "server/leaderboard_server.h"
 #include "server/scoring.h"
-#include "server/test_world.h"
+#include "tests/testing/test_world.h"
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"

@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <memory>
 
-#include "eval/dataset.h"
-#include "eval/pose_file.h"
+#include "eval/dataset/dataset.h"
+#include "eval/formats/pose_file.h"
 
 namespace rio10 {
 

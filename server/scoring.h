@@ -1,4 +1,4 @@
-// The Scorer of the leaderboard: parses a stored upload and runs eval/evaluate.h against the
+// The Scorer of the leaderboard: parses a stored upload and runs eval/scoring/evaluate.h against the
 // dataset and the hidden ground truth (SPEC sections 3, 4). Test per-frame errors are dropped
 // here and never stored; failure messages of test jobs never quote the hidden files.
 #pragma once
@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <optional>
 
-#include "eval/evaluate.h"
-#include "metrics/expected.h"
+#include "eval/scoring/evaluate.h"
+#include "metrics/base/expected.h"
 #include "server/worker_pool.h"
 
 namespace rio10 {

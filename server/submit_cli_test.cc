@@ -5,9 +5,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "eval/pose_file.h"
-#include "server/process_test_util.h"
-#include "server/test_world.h"
+#include "eval/formats/pose_file.h"
+#include "tests/testing/process_test_util.h"
+#include "tests/testing/test_world.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 

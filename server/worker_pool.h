@@ -11,7 +11,7 @@
 #include <string>
 #include <string_view>
 
-#include "metrics/expected.h"
+#include "metrics/base/expected.h"
 #include "submissions/job_queue.h"
 #include "submissions/sqlite_db.h"
 

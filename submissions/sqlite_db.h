@@ -14,7 +14,7 @@
 #include <string>
 #include <string_view>
 
-#include "metrics/expected.h"
+#include "metrics/base/expected.h"
 
 namespace rio10::sqlite {
 

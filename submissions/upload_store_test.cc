@@ -4,7 +4,7 @@
 
 #include <fstream>
 
-#include "eval/pose_file.h"
+#include "eval/formats/pose_file.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "eval/benchmark.h"
-#include "eval/pose_file.h"
+#include "eval/dataset/benchmark.h"
+#include "eval/formats/pose_file.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 

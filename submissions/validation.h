@@ -2,7 +2,7 @@
 // `rio10 validate` prints, and the body of the server's HTTP 422 answers (the JSON form,
 // schemas/validation_report.schema.json, is self-contained and stable).
 //
-// On top of the parser's line-level problems (eval/pose_file.h) it checks the file against
+// On top of the parser's line-level problems (eval/formats/pose_file.h) it checks the file against
 // the frames of the evaluated split:
 //   - frames not in the split: ignored, reported as a count with the first examples; split
 //     into `ignored` (sequence not in the split, e.g. test frames when validating val) and
@@ -21,9 +21,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "eval/benchmark.h"
-#include "eval/frame_id.h"
-#include "eval/pose_file.h"
+#include "eval/dataset/benchmark.h"
+#include "eval/formats/frame_id.h"
+#include "eval/formats/pose_file.h"
 
 namespace rio10 {
 

@@ -7,8 +7,8 @@
 #include <set>
 #include <string>
 
-#include "eval/dataset.h"
-#include "eval/pose_file.h"
+#include "eval/dataset/dataset.h"
+#include "eval/formats/pose_file.h"
 #include "submissions/validation.h"
 #include "submissions/verbs.h"
 

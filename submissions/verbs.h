@@ -1,4 +1,4 @@
-// The `rio10` verbs implemented in submissions/ (see eval/verbs.h for the conventions).
+// The `rio10` verbs implemented in submissions/ (see eval/cli/verbs.h for the conventions).
 #pragma once
 
 namespace rio10 {

@@ -3,7 +3,7 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc
 foreach(bench_source ${bench_sources})
   get_filename_component(bench_name ${bench_source} NAME_WE)
   add_executable(${bench_name} ${bench_source})
-  target_link_libraries(${bench_name} PRIVATE rio10_server rio10_submissions rio10_eval
+  target_link_libraries(${bench_name} PRIVATE rio10_server_cli
                                               rio10_testing benchmark::benchmark)
   set_target_properties(${bench_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()

@@ -13,8 +13,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
-#include "eval/depth_store.h"
-#include "eval/evaluate.h"
+#include "eval/dataset/depth_store.h"
+#include "eval/scoring/evaluate.h"
 #include "metrics/dcre.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"

@@ -22,11 +22,11 @@
 #include <random>
 #include <thread>
 
-#include "eval/benchmark.h"
-#include "eval/dataset.h"
-#include "eval/evaluate.h"
-#include "eval/pose_file.h"
-#include "eval/synth_dataset.h"
+#include "eval/dataset/benchmark.h"
+#include "eval/dataset/dataset.h"
+#include "eval/scoring/evaluate.h"
+#include "eval/formats/pose_file.h"
+#include "eval/synth/synth_dataset.h"
 #include "server/accounts.h"
 #include "server/leaderboard_server.h"
 #include "server/scoring.h"

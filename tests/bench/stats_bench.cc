@@ -11,8 +11,8 @@
 #include <random>
 #include <vector>
 
-#include "eval/stats_pipeline.h"
-#include "eval/view_context.h"
+#include "eval/stats/stats_pipeline.h"
+#include "eval/stats/view_context.h"
 #include "metrics/pose_novelty.h"
 #include "render/render_scene.h"
 

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "eval/report_html.h"
+#include "eval/scoring/report_html.h"
 
 int main(int argc, char** argv) {
   if (argc != 3) {

@@ -52,4 +52,17 @@ void WriteColorFixture(const std::filesystem::path& path, const ColorImage& colo
   WriteMat(path, bgr);
 }
 
+ColorImage ReadColorFixture(const std::filesystem::path& path) {
+  const cv::Mat bgr = cv::imread(path.string(), cv::IMREAD_COLOR);
+  if (bgr.empty()) throw std::runtime_error("fixture: cannot read " + path.string());
+  ColorImage color(bgr.cols, bgr.rows);
+  for (int row = 0; row < bgr.rows; ++row) {
+    for (int col = 0; col < bgr.cols; ++col) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(row, col);
+      color.at(col, row) = Rgb8{p[2], p[1], p[0]};
+    }
+  }
+  return color;
+}
+
 }  // namespace rio10::testing

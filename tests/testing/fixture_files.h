@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string_view>
 
-#include "metrics/image.h"
+#include "metrics/base/image.h"
 
 namespace rio10::testing {
 
@@ -14,5 +14,7 @@ void WriteDepthPngFixture(const std::filesystem::path& path, const DepthImage& d
 void WriteInstancePngFixture(const std::filesystem::path& path, const InstanceImage& ids);
 // Format from the extension (.jpg or .png).
 void WriteColorFixture(const std::filesystem::path& path, const ColorImage& color);
+// Decodes a colour image with OpenCV (RGB order), for tests below the dataset layer.
+ColorImage ReadColorFixture(const std::filesystem::path& path);
 
 }  // namespace rio10::testing

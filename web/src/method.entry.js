@@ -17,7 +17,7 @@ import {
 } from './site.js';
 import './site.css';
 
-// Same axes as the offline report (eval/evaluation_report.cc).
+// Same axes as the offline report (eval/scoring/evaluation_report.cc).
 const CURVES = [
   { key: 'dcre', title: 'DCRE', x_label: 'DCRE', x_max: 0.25 },
   { key: 'dt_m', title: 'Translation error', x_label: 'dt (m)', x_max: 0.5 },

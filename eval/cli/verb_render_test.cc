@@ -1,0 +1,204 @@
+// End-to-end `rio10 render` on files written by our own writers.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "eval/dataset/dataset.h"
+#include "eval/cli/verbs.h"
+#include "render/mesh_io.h"
+#include "render/render_scene.h"
+#include "tests/testing/temp_dir.h"
+
+namespace rio10 {
+namespace {
+
+using ::testing::HasSubstr;
+
+int RunVerb(std::vector<std::string> args) {
+  args.insert(args.begin(), "render");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  return RunRender(static_cast<int>(argv.size()), argv.data());
+}
+
+// Exit code and stderr of one run.
+std::pair<int, std::string> RunVerbCapturing(std::vector<std::string> args) {
+  ::testing::internal::CaptureStderr();
+  const int code = RunVerb(std::move(args));
+  return {code, ::testing::internal::GetCapturedStderr()};
+}
+
+std::string Slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// A textured back wall at y = 4 (world, +Z up) with instance 3 on its left half.
+Mesh Wall() {
+  Mesh mesh;
+  mesh.vertices = {{-4, 4, -3}, {0, 4, -3}, {0, 4, 5}, {-4, 4, 5}, {4, 4, -3}, {4, 4, 5}};
+  mesh.triangles = {{0, 1, 2}, {0, 2, 3}, {1, 4, 5}, {1, 5, 2}};
+  mesh.corner_uvs.assign(12, Eigen::Vector2f(0.5f, 0.5f));
+  mesh.texture = ColorImage(2, 2, Rgb8{10, 200, 30});
+  return mesh;
+}
+
+// Camera at (0, 0, 1) looking along world +y (camera y down = world -z).
+Pose LookAlongY() {
+  Eigen::Matrix3d r;
+  r << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+  Pose pose;
+  pose.rotation = Eigen::Quaterniond(r);
+  pose.translation = {0, 0, 1};
+  return pose;
+}
+
+TEST(VerbRender, PoseFileWithLabelsAndIntrinsics) {
+  testing::TempDir dir;
+  Mesh wall = Wall();
+  ASSERT_TRUE(WriteObj(wall, dir / "model", "mesh").ok());
+  Mesh labelled = wall;
+  labelled.vertex_instance_ids = {3, 0, 0, 3, 0, 0};
+  labelled.vertex_class_ids = {8, 0, 0, 8, 0, 0};
+  ASSERT_TRUE(WritePly(labelled, dir / "model" / "labels.ply", true).ok());
+  const Pose pose = LookAlongY();
+  std::ofstream(dir / "poses.txt")
+      << "# test\nseq01_02/frame-000007 " << pose.rotation.w() << " " << pose.rotation.x() << " "
+      << pose.rotation.y() << " " << pose.rotation.z() << " 0 0 1\n";
+  const std::string out = (dir / "out").string();
+  ASSERT_EQ(
+      RunVerb({"--mesh", (dir / "model" / "mesh.obj").string(), "--labels",
+               (dir / "model" / "labels.ply").string(), "--poses", (dir / "poses.txt").string(),
+               "--intrinsics", "100,100,50,60", "--width", "100", "--height", "120", "--out", out,
+               "--what", "depth,color,instances,visibility", "--quiet"}),
+      0);
+  Expected<DepthImage> depth =
+      ReadDepthPng(dir / "out" / "seq01_02" / "frame-000007.rendered.depth.png");
+  ASSERT_TRUE(depth.ok()) << depth.message();
+  ASSERT_EQ(depth->width, 100);
+  EXPECT_EQ(depth->at(50, 60), 4000);
+  Expected<ColorImage> color =
+      ReadColorImage(dir / "out" / "seq01_02" / "frame-000007.rendered.color.jpg");
+  ASSERT_TRUE(color.ok()) << color.message();
+  EXPECT_NEAR(color->at(50, 60).g, 200, 4);
+  Expected<InstanceImage> ids =
+      ReadInstancePng(dir / "out" / "seq01_02" / "frame-000007.rendered.instances.png");
+  ASSERT_TRUE(ids.ok()) << ids.message();
+  EXPECT_EQ(ids->at(5, 110), 3);  // low left: nearest vertex is (-4, 4, -3), id 3
+  EXPECT_EQ(ids->at(95, 60), 0);  // right half: no instance
+  EXPECT_TRUE(
+      std::filesystem::exists(dir / "out" / "seq01_02" / "frame-000007.rendered.visibility.txt"));
+}
+
+TEST(VerbRender, SequenceFolderWithOfficialIntrinsics) {
+  testing::TempDir dir;
+  ASSERT_TRUE(WritePly(Wall(), dir / "wall.ply", false).ok());
+  const auto seq = dir / "seq01_01";
+  ASSERT_TRUE(WritePoseMatrixFile(seq / "frame-000000.pose.txt", LookAlongY()).ok());
+  ASSERT_TRUE(WritePoseMatrixFile(seq / "frame-000003.pose.txt", LookAlongY()).ok());
+  ASSERT_EQ(RunVerb({"--mesh", (dir / "wall.ply").string(), "--sequence", seq.string(), "--width",
+                     "54", "--height", "96", "--out", (dir / "out").string(), "--quiet"}),
+            0);
+  Expected<DepthImage> depth =
+      ReadDepthPng(dir / "out" / "seq01_01" / "frame-000003.rendered.depth.png");
+  ASSERT_TRUE(depth.ok()) << depth.message();
+  EXPECT_EQ(depth->width, 54);
+  EXPECT_EQ(depth->at(27, 48), 4000);
+  EXPECT_TRUE(
+      std::filesystem::exists(dir / "out" / "seq01_01" / "frame-000000.rendered.depth.png"));
+}
+
+TEST(VerbRender, BadArgumentsAndInputs) {
+  testing::TempDir dir;
+  ASSERT_TRUE(WritePly(Wall(), dir / "wall.ply", true).ok());
+  std::ofstream(dir / "poses.txt") << "seq01_02/frame-000007 1 0 0 0 0 0 1\n";
+  const std::string mesh = (dir / "wall.ply").string(), poses = (dir / "poses.txt").string();
+  const std::string out = (dir / "out").string();
+  EXPECT_EQ(RunVerb({"--mesh", mesh, "--out", out}), 2);  // neither --poses nor --sequence
+  EXPECT_EQ(RunVerb({"--mesh", mesh, "--poses", poses, "--intrinsics", "1,2,3", "--out", out}), 2);
+  EXPECT_EQ(RunVerb({"--mesh", mesh, "--poses", poses, "--what", "depth,x", "--out", out}), 2);
+  EXPECT_EQ(
+      RunVerb({"--mesh", (dir / "none.obj").string(), "--poses", poses, "--out", out, "--quiet"}),
+      1);
+  std::ofstream(dir / "bad.txt") << "seq01_02/frame-000007 1 0 0\n";
+  EXPECT_EQ(
+      RunVerb({"--mesh", mesh, "--poses", (dir / "bad.txt").string(), "--out", out, "--quiet"}), 1);
+  EXPECT_EQ(RunVerb({"--mesh", mesh, "--poses", poses, "--out", out, "--quiet"}), 0);
+  EXPECT_TRUE(
+      std::filesystem::exists(dir / "out" / "seq01_02" / "frame-000007.rendered.depth.png"));
+}
+
+TEST(VerbRender, BrokenInputsNameFileLineAndValue) {
+  testing::TempDir dir;
+  ASSERT_TRUE(WriteObj(Wall(), dir / "model", "mesh").ok());
+  Mesh labelled = Wall();
+  labelled.vertex_instance_ids = {3, 0, 0, 3, 0, 0};
+  labelled.vertex_class_ids = {8, 0, 0, 8, 0, 0};
+  ASSERT_TRUE(WritePly(labelled, dir / "model" / "labels.ply", true).ok());
+  std::ofstream(dir / "poses.txt") << "seq01_02/frame-000007 1 0 0 0 0 0 1\n";
+  const std::string obj = (dir / "model" / "mesh.obj").string();
+  const std::string poses = (dir / "poses.txt").string();
+  const std::string out = (dir / "out").string();
+  const std::vector<std::string> common = {"--poses", poses, "--intrinsics", "100,100,50,60",
+                                           "--out",   out,   "--quiet"};
+  auto run = [&](std::vector<std::string> args) {
+    args.insert(args.end(), common.begin(), common.end());
+    return RunVerbCapturing(std::move(args));
+  };
+
+  // OBJ cut inside its last face line.
+  const std::string text = Slurp(obj);
+  std::ofstream(dir / "model" / "cut.obj", std::ios::binary)
+      << text.substr(0, text.rfind("\nf ") + 6);
+  auto [cut_code, cut_err] = run({"--mesh", (dir / "model" / "cut.obj").string()});
+  EXPECT_EQ(cut_code, 1);
+  EXPECT_THAT(cut_err, HasSubstr("cut.obj: line "));
+  EXPECT_THAT(cut_err, HasSubstr("a face needs at least 3 corners, found 1 (truncated file?)"));
+
+  // A face index past the last vertex.
+  std::string bad_index = text;
+  bad_index.replace(bad_index.rfind("\nf ") + 3, 1, "99");
+  std::ofstream(dir / "model" / "index.obj", std::ios::binary) << bad_index;
+  auto [index_code, index_err] = run({"--mesh", (dir / "model" / "index.obj").string()});
+  EXPECT_EQ(index_code, 1);
+  EXPECT_THAT(index_err, HasSubstr("index.obj: line "));
+  EXPECT_THAT(index_err, HasSubstr("vertex index 99"));
+  EXPECT_THAT(index_err, HasSubstr("out of range (6 v lines)"));
+
+  // labels.ply cut short, and one without the instance property asked for.
+  const std::string ply = Slurp(dir / "model" / "labels.ply");
+  std::ofstream(dir / "model" / "cut.ply", std::ios::binary) << ply.substr(0, ply.size() - 3);
+  auto [ply_code, ply_err] =
+      run({"--mesh", obj, "--labels", (dir / "model" / "cut.ply").string(), "--what", "instances"});
+  EXPECT_EQ(ply_code, 1);
+  EXPECT_THAT(ply_err, HasSubstr("cut.ply: truncated binary body: face 3 of 4"));
+  auto [prop_code, prop_err] =
+      run({"--mesh", obj, "--labels", (dir / "model" / "labels.ply").string(),
+           "--instance-property", "instanceId"});
+  EXPECT_EQ(prop_code, 1);
+  EXPECT_THAT(prop_err, HasSubstr("labels.ply: element vertex has no property 'instanceId'"));
+
+  // Missing texture.
+  std::filesystem::remove(dir / "model" / "mesh.refined_0.png");
+  auto [tex_code, tex_err] = run({"--mesh", obj});
+  EXPECT_EQ(tex_code, 1);
+  EXPECT_THAT(tex_err, HasSubstr("mesh.obj: missing texture"));
+  EXPECT_THAT(tex_err, HasSubstr("mesh.refined_0.png"));
+
+  // A bad pose line: file, line, column and value.
+  std::ofstream(dir / "bad.txt") << "seq01_02/frame-000007 1 0 0 0 0 x 1\n";
+  auto [pose_code, pose_err] = RunVerbCapturing(
+      {"--mesh", (dir / "model" / "labels.ply").string(), "--poses", (dir / "bad.txt").string(),
+       "--intrinsics", "100,100,50,60", "--out", out, "--quiet"});
+  EXPECT_EQ(pose_code, 1);
+  EXPECT_THAT(pose_err, HasSubstr("bad.txt:1: error: column 7 (ty) \"x\" is not a number"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+}  // namespace
+}  // namespace rio10

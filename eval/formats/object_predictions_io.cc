@@ -1,0 +1,415 @@
+#include "eval/formats/object_predictions_io.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "metrics/base/file_io.h"
+#include "eval/formats/object_annotations_io.h"
+
+namespace rio10 {
+namespace {
+
+using nlohmann::json;
+using Severity = ObjectPredictionProblem::Severity;
+
+constexpr std::size_t kMaxTextChars = 120;
+constexpr const char* kColumnsHint =
+    "write `rescan_id instance_id qw qx qy qz tx ty tz` (9 columns) or `rescan_id instance_id` "
+    "followed by the 16 numbers of a column-major 4x4 matrix (18 columns)";
+constexpr const char* kMatrixHint =
+    "16 numbers in column-major order like 3RScan.json: the translation is at indices 12-14 "
+    "and the last row (indices 3, 7, 11, 15) is 0 0 0 1";
+
+std::string Truncate(std::string_view text) {
+  if (text.size() <= kMaxTextChars) return std::string(text);
+  return std::string(text.substr(0, kMaxTextChars)) + "...";
+}
+
+class Collector {
+ public:
+  Collector(ObjectPredictionFile* file, std::size_t max_problems)
+      : file_(file), max_problems_(max_problems) {}
+  void Add(Severity severity, int line, std::string where, std::string_view text,
+           std::string message, std::string hint) {
+    if (file_->problems.size() >= max_problems_) {
+      ++file_->problems_dropped;
+      if (severity == Severity::kError) ++file_->errors_dropped;
+      return;
+    }
+    file_->problems.push_back(
+        {severity, line, std::move(where), Truncate(text), std::move(message), std::move(hint)});
+  }
+
+ private:
+  ObjectPredictionFile* file_;
+  std::size_t max_problems_;
+};
+
+// The same (rescan, instance) twice: error naming both places.
+class DuplicateCheck {
+ public:
+  // Returns the first place if `key` was seen before.
+  std::optional<std::string> Seen(const std::string& rescan, int instance,
+                                  const std::string& where) {
+    const auto [it, inserted] = first_.emplace(std::make_pair(rescan, instance), where);
+    if (inserted) return std::nullopt;
+    return it->second;
+  }
+
+ private:
+  std::map<std::pair<std::string, int>, std::string> first_;
+};
+
+std::optional<double> ParseNumber(std::string_view token) {
+  double value = 0;
+  const char* begin = token.data();
+  const char* end = token.data() + token.size();
+  if (begin != end && *begin == '+') ++begin;
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (ec != std::errc() || ptr != end) return std::nullopt;
+  return value;
+}
+
+bool ParseInstanceId(std::string_view token, int* id) {
+  if (token.empty() || token.size() > 9) return false;
+  for (const char c : token) {
+    if (c < '0' || c > '9') return false;
+  }
+  *id = std::stoi(std::string(token));
+  return true;
+}
+
+std::string Quote(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.9g", value);
+  return buffer;
+}
+
+// Builds the transform from 7 (quaternion + translation) or 16 (column-major) finite numbers;
+// problems go to `add` (severity, message, hint). nullopt on error.
+template <typename Add>
+std::optional<Eigen::Matrix4d> TransformOf(const std::vector<double>& numbers, bool quaternion,
+                                           std::size_t* normalised, Add&& add) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  if (quaternion) {
+    Eigen::Quaterniond q(numbers[0], numbers[1], numbers[2], numbers[3]);
+    const double norm = q.norm();
+    if (norm < 0.5 || norm > 2.0) {
+      add(Severity::kError, "quaternion norm " + Quote(norm) + " is far from 1",
+          "the quaternion order is qw qx qy qz (scalar first); check the column order");
+      return std::nullopt;
+    }
+    if (std::abs(norm - 1.0) > 1e-3) {
+      add(Severity::kWarning, "quaternion norm " + Quote(norm) + " is not 1: normalised",
+          "write unit quaternions with enough digits");
+      ++*normalised;
+    }
+    q.normalize();
+    m.topLeftCorner<3, 3>() = q.toRotationMatrix();
+    m.topRightCorner<3, 1>() = Eigen::Vector3d(numbers[4], numbers[5], numbers[6]);
+    return m;
+  }
+  std::array<double, 16> values{};
+  for (int i = 0; i < 16; ++i) values[i] = numbers[i];
+  m = MatrixFromColumnMajor(values);
+  const bool last_row_ok = std::abs(m(3, 0)) < 1e-6 && std::abs(m(3, 1)) < 1e-6 &&
+                           std::abs(m(3, 2)) < 1e-6 && std::abs(m(3, 3) - 1) < 1e-6;
+  if (!last_row_ok) {
+    const bool row_major = std::abs(values[12]) < 1e-9 && std::abs(values[13]) < 1e-9 &&
+                           std::abs(values[14]) < 1e-9 && std::abs(values[15] - 1) < 1e-6;
+    add(Severity::kError,
+        "the last matrix row (numbers 4, 8, 12, 16) is " + Quote(values[3]) + " " +
+            Quote(values[7]) + " " + Quote(values[11]) + " " + Quote(values[15]) + ", not 0 0 0 1" +
+            (row_major ? " (the matrix looks row-major)" : ""),
+        kMatrixHint);
+    return std::nullopt;
+  }
+  const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+  const double deviation = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (deviation > 1e-3 || r.determinant() <= 0) {
+    add(Severity::kError,
+        "the rotation part is not a rotation: |R^T R - I| = " + Quote(deviation) +
+            ", det = " + Quote(r.determinant()),
+        kMatrixHint);
+    return std::nullopt;
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  m.topLeftCorner<3, 3>() = svd.matrixU() * svd.matrixV().transpose();
+  return m;
+}
+
+std::vector<std::string_view> Tokens(std::string_view line) {
+  std::vector<std::string_view> tokens;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    const std::size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+    if (i > start) tokens.push_back(line.substr(start, i - start));
+  }
+  return tokens;
+}
+
+void ParseText(std::string_view contents, ObjectPredictionFile* file, Collector* problems) {
+  DuplicateCheck duplicates;
+  int line_number = 0;
+  std::size_t pos = 0;
+  while (pos < contents.size()) {
+    std::size_t end = contents.find('\n', pos);
+    if (end == std::string_view::npos) end = contents.size();
+    std::string_view line = contents.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_number;
+    ++file->lines;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const auto tokens = Tokens(line);
+    if (tokens.empty() || tokens[0].front() == '#') {
+      ++file->comment_lines;
+      continue;
+    }
+    const std::string where = "line " + std::to_string(line_number);
+    auto add = [&](Severity severity, std::string message, std::string hint) {
+      problems->Add(severity, line_number, where, line, std::move(message), std::move(hint));
+    };
+    if (tokens.size() != 9 && tokens.size() != 18) {
+      add(Severity::kError, std::to_string(tokens.size()) + " columns, expected 9 or 18",
+          kColumnsHint);
+      continue;
+    }
+    ObjectPrediction record;
+    record.rescan = std::string(tokens[0]);
+    record.line = line_number;
+    record.where = where;
+    if (!ParseInstanceId(tokens[1], &record.instance)) {
+      add(Severity::kError,
+          "instance id \"" + std::string(tokens[1]) + "\" is not a non-negative integer",
+          "the second column is the integer instance id of the reference scan "
+          "(3RScan.json's instance_reference)");
+      continue;
+    }
+    std::vector<double> numbers;
+    bool bad_number = false;
+    for (std::size_t i = 2; i < tokens.size(); ++i) {
+      const auto value = ParseNumber(tokens[i]);
+      if (!value) {
+        add(Severity::kError,
+            "column " + std::to_string(i + 1) + ": \"" + Truncate(tokens[i]) + "\" is not a number",
+            "numbers use a dot as the decimal separator, e.g. 0.25 or -1.5e-3");
+        bad_number = true;
+        break;
+      }
+      numbers.push_back(*value);
+    }
+    if (bad_number) continue;
+    if (const auto first = duplicates.Seen(record.rescan, record.instance, where)) {
+      add(Severity::kError,
+          "the prediction for re-scan \"" + record.rescan + "\" instance " +
+              std::to_string(record.instance) + " appears twice: " + *first + " and " + where,
+          "keep one line per (rescan, instance)");
+      continue;
+    }
+    bool finite = true;
+    for (const double v : numbers) finite = finite && std::isfinite(v);
+    if (!finite) {
+      file->non_finite.push_back(record);
+      continue;
+    }
+    const auto transform = TransformOf(numbers, tokens.size() == 9, &file->normalised, add);
+    if (!transform) continue;
+    record.rescan_from_reference = *transform;
+    file->records.push_back(std::move(record));
+  }
+}
+
+std::string DumpTruncated(const json& value) { return Truncate(value.dump()); }
+
+void ParseJson(std::string_view contents, ObjectPredictionFile* file, Collector* problems) {
+  json document;
+  try {
+    document = json::parse(contents);
+  } catch (const json::parse_error& e) {
+    problems->Add(Severity::kError, 0, "", "", std::string("not valid JSON: ") + e.what(),
+                  "see docs/FORMATS.md, \"Object predictions\"");
+    return;
+  }
+  auto add_at = [&](const std::string& where, const json& value, std::string message,
+                    std::string hint = "see docs/FORMATS.md, \"Object predictions\"") {
+    problems->Add(Severity::kError, 0, where, DumpTruncated(value), std::move(message),
+                  std::move(hint));
+  };
+  const auto scans = document.find("scans");
+  if (scans == document.end() || !scans->is_array()) {
+    add_at("/scans", document, "expected an array \"scans\" at the top level");
+    return;
+  }
+  DuplicateCheck duplicates;
+  for (std::size_t s = 0; s < scans->size(); ++s) {
+    const json& scan = (*scans)[s];
+    const std::string scan_path = "/scans/" + std::to_string(s);
+    if (!scan.is_object()) {
+      add_at(scan_path, scan, "expected an object");
+      continue;
+    }
+    const auto rescan = scan.find("rescan");
+    if (rescan == scan.end() || !rescan->is_string() || rescan->get<std::string>().empty()) {
+      add_at(scan_path + "/rescan", scan, "expected the re-scan id as a non-empty string");
+      continue;
+    }
+    const auto instances = scan.find("instances");
+    if (instances == scan.end() || !instances->is_array()) {
+      add_at(scan_path + "/instances", scan, "expected an array \"instances\"");
+      continue;
+    }
+    for (std::size_t i = 0; i < instances->size(); ++i) {
+      const json& entry = (*instances)[i];
+      const std::string where = scan_path + "/instances/" + std::to_string(i);
+      if (!entry.is_object()) {
+        add_at(where, entry, "expected an object");
+        continue;
+      }
+      ObjectPrediction record;
+      record.rescan = rescan->get<std::string>();
+      record.where = where;
+      const auto instance = entry.find("instance");
+      if (instance == entry.end() || !instance->is_number_integer() ||
+          instance->get<long long>() < 0 || instance->get<long long>() > 999999999) {
+        add_at(where + "/instance", entry, "expected \"instance\", a non-negative integer id",
+               "the integer instance id of the reference scan (3RScan.json's instance_reference)");
+        continue;
+      }
+      record.instance = instance->get<int>();
+      const bool has_matrix = entry.contains("transform");
+      const bool has_quaternion = entry.contains("quaternion") || entry.contains("translation");
+      if (has_matrix == has_quaternion) {
+        add_at(where, entry,
+               "expected either \"transform\" (16 numbers) or \"quaternion\" and \"translation\"");
+        continue;
+      }
+      if (const auto first = duplicates.Seen(record.rescan, record.instance, where)) {
+        add_at(where, entry,
+               "the prediction for re-scan \"" + record.rescan + "\" instance " +
+                   std::to_string(record.instance) + " appears twice: " + *first + " and " + where,
+               "keep one entry per (rescan, instance)");
+        continue;
+      }
+      if (has_matrix && entry["transform"].is_null()) {
+        file->non_finite.push_back(record);
+        continue;
+      }
+      std::vector<double> numbers;
+      bool ok = true;
+      auto collect = [&](const char* key, std::size_t count) {
+        const auto it = entry.find(key);
+        if (it == entry.end() || !it->is_array() || it->size() != count) {
+          add_at(
+              where + "/" + key, entry,
+              std::string("expected \"") + key + "\" with " + std::to_string(count) + " numbers");
+          ok = false;
+          return;
+        }
+        for (std::size_t k = 0; k < count; ++k) {
+          if (!(*it)[k].is_number()) {
+            add_at(where + "/" + key + "/" + std::to_string(k), (*it)[k],
+                   "\"" + DumpTruncated((*it)[k]) + "\" is not a number");
+            ok = false;
+            return;
+          }
+          numbers.push_back((*it)[k].get<double>());
+        }
+      };
+      if (has_matrix) {
+        collect("transform", 16);
+      } else {
+        collect("quaternion", 4);
+        if (ok) collect("translation", 3);
+      }
+      if (!ok) continue;
+      auto add = [&](Severity severity, std::string message, std::string hint) {
+        problems->Add(severity, 0, where, DumpTruncated(entry), std::move(message),
+                      std::move(hint));
+      };
+      const auto transform = TransformOf(numbers, !has_matrix, &file->normalised, add);
+      if (!transform) continue;
+      record.rescan_from_reference = *transform;
+      file->records.push_back(std::move(record));
+    }
+  }
+}
+
+}  // namespace
+
+std::size_t ObjectPredictionFile::error_count() const {
+  std::size_t count = 0;
+  for (const auto& problem : problems) count += problem.severity == Severity::kError ? 1 : 0;
+  return count + errors_dropped;
+}
+
+std::size_t ObjectPredictionFile::warning_count() const {
+  std::size_t count = 0;
+  for (const auto& problem : problems) count += problem.severity == Severity::kWarning ? 1 : 0;
+  return count + problems_dropped - errors_dropped;
+}
+
+ObjectPredictionFile ParseObjectPredictions(std::string_view contents, std::string_view name,
+                                            std::size_t max_problems) {
+  ObjectPredictionFile file;
+  file.name = std::string(name);
+  if (contents.starts_with("\xEF\xBB\xBF")) contents.remove_prefix(3);
+  Collector problems(&file, max_problems);
+  const std::size_t first = contents.find_first_not_of(" \t\r\n");
+  file.json = first != std::string_view::npos && contents[first] == '{';
+  if (file.json) {
+    ParseJson(contents, &file, &problems);
+  } else {
+    ParseText(contents, &file, &problems);
+  }
+  return file;
+}
+
+Expected<ObjectPredictionFile> ReadObjectPredictions(const std::filesystem::path& path,
+                                                     std::size_t max_problems) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{path.string() + ": cannot open the file"};
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return ParseObjectPredictions(buffer.str(), path.string(), max_problems);
+}
+
+std::string FormatObjectPredictions(const std::vector<ObjectPrediction>& predictions) {
+  std::string out = "# rescan_id instance_id m0..m15 (4x4 rescan_from_reference, column-major)\n";
+  char buffer[32];
+  for (const ObjectPrediction& p : predictions) {
+    out += p.rescan + " " + std::to_string(p.instance);
+    for (const double v : ColumnMajorValues(p.rescan_from_reference)) {
+      std::snprintf(buffer, sizeof buffer, " %.17g", v);
+      out += buffer;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+Status WriteObjectPredictions(const std::filesystem::path& path,
+                              const std::vector<ObjectPrediction>& predictions) {
+  return WriteFileAtomically(path, FormatObjectPredictions(predictions));
+}
+
+std::string DescribeProblem(const ObjectPredictionProblem& problem) {
+  std::string out = problem.where.empty() ? "" : problem.where + ": ";
+  out += problem.severity == Severity::kWarning ? "warning: " : "";
+  out += problem.message;
+  if (!problem.text.empty()) out += " [" + problem.text + "]";
+  if (!problem.hint.empty()) out += " (" + problem.hint + ")";
+  return out;
+}
+
+}  // namespace rio10

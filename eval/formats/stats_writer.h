@@ -1,0 +1,56 @@
+// Writer of stats.txt (SPEC section 5), resumable: the reader is eval/formats/stats_table.h.
+//   frame	NSSD	NCCOEFF	SemanticChange	GeometricChange	VoL	Context	PoseNovelity
+//   seq02_02/frame-000000	0.123	0.81	0.05	11.319	40.5	3.2	120.0
+// Values as Python's str(round(x, 3)) (eval/formats/python_round.h), tab separated, '\n' line ends.
+//
+// Crash safety: OUT itself is only ever written whole (temporary file + rename), with the rows
+// sorted by frame. Work in progress goes to OUT.partial: whole lines appended with one write()
+// and an fsync per batch. A run that dies leaves OUT untouched and OUT.partial with complete
+// rows plus at most one torn last line (no '\n'); the next Open() drops that line, keeps the
+// rest, and the finished frames are skipped. Finish() writes OUT and removes OUT.partial.
+// One process per OUT at a time (not locked).
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "eval/formats/frame_id.h"
+#include "metrics/challenge_filters.h"
+#include "metrics/base/expected.h"
+
+namespace rio10 {
+
+// "frame\tNSSD\t...\tPoseNovelity\n".
+std::string StatsHeaderLine();
+// One row with its '\n'.
+std::string FormatStatsRow(const FrameId& frame, const ChangeStats& stats);
+
+class StatsWriter {
+ public:
+  // Resumes from OUT.partial if it exists (dropping a torn last line, reported in
+  // repaired_torn_line()), else starts from the rows of OUT if it exists, else from nothing.
+  // Fails when an existing file does not parse as stats.txt (message names file and line) or
+  // cannot be read or written.
+  static Expected<StatsWriter> Open(const std::filesystem::path& out_path);
+
+  bool HasFrame(const FrameId& frame) const { return rows_.count(frame) != 0; }
+  std::size_t size() const { return rows_.size(); }
+  bool repaired_torn_line() const { return repaired_torn_line_; }
+  const std::filesystem::path& partial_path() const { return partial_path_; }
+
+  // Appends whole rows to OUT.partial (one write, then fsync). A frame already present is an
+  // error (the caller skips finished frames).
+  Status Append(const std::vector<std::pair<FrameId, ChangeStats>>& rows);
+  // Writes OUT atomically (header + every row sorted by frame) and removes OUT.partial.
+  Status Finish();
+
+ private:
+  std::filesystem::path out_path_;
+  std::filesystem::path partial_path_;
+  std::map<FrameId, std::string> rows_;  // frame -> its line with '\n'
+  bool repaired_torn_line_ = false;
+};
+
+}  // namespace rio10

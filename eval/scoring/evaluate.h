@@ -1,0 +1,69 @@
+// Camera re-localization scoring of one prediction file against a split (SPEC sections 4, 5):
+// per-frame dt, dr, DCRE; the summary table; curves; per-scene/sequence tables; confidence
+// curves; challenge filters and change correlation when stats are given.
+// The same function serves `rio10 eval` and the leaderboard workers.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eval/dataset/benchmark.h"
+#include "eval/dataset/dataset.h"
+#include "eval/formats/pose_file.h"
+#include "metrics/base/expected.h"
+
+namespace rio10 {
+
+struct EvaluateOptions {
+  Split split = Split::kVal;
+  // Ground truth from a pose file (e.g. the official GT_RIO10.txt, or the hidden test poses);
+  // without it from the per-frame pose.txt files of the dataset.
+  std::optional<std::filesystem::path> ground_truth_file;
+  std::optional<std::filesystem::path> intrinsics_file;  // default: the dataset's / official
+  std::optional<std::filesystem::path> stats_file;       // stats.txt: enables filters
+  std::optional<std::filesystem::path> depth_store;      // from `rio10 pack-depth`
+  bool behind_camera_counts_as_failure = false;          // SPEC 4: off = official arithmetic
+  int threads = 0;                                       // 0 = all cores
+  bool quiet = true;                                     // no progress line
+  int curve_samples = 251;  // points of each cumulative curve (x = 0 .. max, inclusive)
+};
+
+struct FrameErrors {
+  FrameId frame;
+  double dt_m = 0;
+  double dr_deg = 0;
+  double dcre = 0;
+  std::optional<double> confidence;
+};
+
+struct EvaluationResult {
+  std::vector<FrameErrors> errors;  // one per predicted ground-truth frame, ground-truth order
+  nlohmann::json summary;           // the content of summary.json (schemas/summary.schema.json)
+  std::string summary_text;         // the content of summary.txt
+};
+
+// Ground truth: the split's frames (per-frame pose.txt, or the records of
+// options.ground_truth_file whose sequence belongs to the split), in benchmark order.
+// Predictions must be usable (PoseFile::usable()); records of frames outside the split are
+// ignored and counted, non-finite ones count as not predicted. Errors (each naming the file):
+// ground truth unreadable, no prediction matching the split, a predicted frame whose depth map
+// is missing, unreadable or has no valid pixel (never scored), a depth store of another split or
+// lacking the frame. Depth maps are read only for predicted frames.
+Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& predictions,
+                                    const EvaluateOptions& options);
+
+// errors.txt contents: `frame_id dt dr dcre` per predicted frame, ground-truth order, numbers
+// in shortest round-trip form.
+std::string FormatErrorsFile(const std::vector<FrameErrors>& errors);
+// Reads an errors file (ours or the official evaluator's): `frame_id dt dr dcre` per line,
+// '#' comments; errors name the line. A frame twice is an error.
+Expected<std::vector<FrameErrors>> ReadErrorsFile(const std::filesystem::path& path);
+
+// Writes DIR/errors.txt, DIR/summary.json, DIR/summary.txt and DIR/report.html atomically
+// (creating DIR).
+Status WriteEvaluationOutputs(const EvaluationResult& result, const std::filesystem::path& out_dir);
+
+}  // namespace rio10

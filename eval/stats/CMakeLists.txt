@@ -1,0 +1,3 @@
+# The stats.txt pipeline: renders, change measures, VoL, context, pose novelty per frame.
+rio10_library(stats DEPS rio10_dataset rio10_formats rio10_render rio10_metrics TBB::tbb
+              Qhull::qhull_r opencv_imgproc TEST_DEPS rio10_synth)

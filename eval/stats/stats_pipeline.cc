@@ -1,0 +1,255 @@
+#include "eval/stats/stats_pipeline.h"
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <unordered_map>
+
+#include "eval/formats/pose_file.h"
+#include "metrics/base/progress.h"
+#include "eval/formats/stats_writer.h"
+#include "eval/stats/view_context.h"
+#include "metrics/change_measures.h"
+#include "metrics/dcre.h"
+#include "metrics/variance_of_laplacian.h"
+#include "render/mesh_io.h"
+
+namespace rio10 {
+namespace fs = std::filesystem;
+
+Expected<ChangeStats> ComputeFrameStats(const StatsSceneInputs& scene,
+                                        const StatsFrameInputs& frame,
+                                        PoseNoveltyStats* novelty_stats) {
+  if (scene.scan == nullptr || scene.reference == nullptr) {
+    throw std::invalid_argument("ComputeFrameStats: render scenes missing");
+  }
+  const DepthImage& depth = frame.depth_mm;
+  if (depth.empty()) return Error{"the rendered depth map is empty"};
+  const Intrinsics k = IntrinsicsForDepth(scene.intrinsics, depth.width, depth.height);
+  RenderOptions render;
+  render.depth = true;
+  render.color = true;
+  render.instances = true;
+  const RenderedFrame own = scene.scan->Render(k, frame.world_from_cam, render);
+  const RenderedFrame ref = scene.reference->Render(k, frame.world_from_cam, render);
+
+  ChangeStats stats;
+  stats.nssd = Nssd(own.color, ref.color);
+  stats.nccoeff = Nccoeff(own.color, ref.color);
+  stats.semantic_change = SemanticChange(own.instance_ids, ref.instance_ids);
+  stats.geometric_change = GeometricChangeMm(own.depth_mm, ref.depth_mm);
+  stats.vol = VarianceOfLaplacianOfColor(frame.color);
+  const auto context = ViewContext(depth, scene.intrinsics);
+  if (!context) return context.error();
+  stats.context = context->volume_m3;
+  const auto novelty = PoseNoveltyPx(depth, scene.intrinsics, frame.world_from_cam,
+                                     scene.training_world_from_cam, {}, novelty_stats);
+  if (!novelty) return novelty.error();
+  stats.pose_novelty = *novelty;
+  return stats;
+}
+
+Expected<Mesh> LoadSequenceMesh(const Dataset& dataset, SequenceId sequence) {
+  const fs::path dir = dataset.ModelDir(sequence);
+  auto mesh = ReadObjMesh(dir / "mesh.obj");
+  if (!mesh) return mesh.error();
+  const auto labels = ReadPlyLabels(dir / "labels.ply");
+  if (!labels) return labels.error();
+  auto unmatched = AttachLabels(*mesh, *labels);
+  if (!unmatched) return unmatched.error();
+  return mesh;
+}
+
+Expected<std::vector<SequenceId>> ResolveStatsSelection(const Dataset& dataset,
+                                                        const std::vector<std::string>& selection) {
+  std::vector<SequenceId> sequences;
+  auto add = [&](SequenceId s) {
+    if (std::find(sequences.begin(), sequences.end(), s) == sequences.end()) {
+      sequences.push_back(s);
+    }
+  };
+  if (selection.empty()) return Error{"no split or sequence selected"};
+  for (const std::string& entry : selection) {
+    if (const auto split = ParseSplit(entry)) {
+      for (const SequenceId s : dataset.benchmark().Sequences(*split)) add(s);
+      continue;
+    }
+    std::string why;
+    const auto sequence = ParseSequenceId(entry, &why);
+    if (!sequence) {
+      return Error{"'" + entry + "' is neither a split (val, test, train) nor a sequence id (" +
+                   why + ")"};
+    }
+    if (!dataset.benchmark().TrainOf(*sequence)) {
+      return Error{entry + ": the benchmark definition does not list this sequence"};
+    }
+    add(*sequence);
+  }
+  return sequences;
+}
+
+namespace {
+
+// One sequence's loaded context (render scenes shared by the threads).
+struct LoadedSequence {
+  SequenceId sequence;
+  std::vector<FrameId> frames;  // not yet in the output
+  std::unique_ptr<RenderScene> scan, reference;
+  StatsSceneInputs inputs;
+};
+
+Expected<std::vector<Pose>> TrainingPoses(const Dataset& dataset, SequenceId train) {
+  auto frames = dataset.ListFrames(train);
+  if (!frames) return frames.error();
+  std::vector<Pose> poses;
+  poses.reserve(frames->size());
+  for (const FrameId& frame : *frames) {
+    auto pose = ReadPoseMatrixFile(dataset.PosePath(frame));
+    if (!pose) return Error{"training pose of " + frame.ToString() + ": " + pose.message()};
+    poses.push_back(*pose);
+  }
+  return poses;
+}
+
+Expected<std::unique_ptr<RenderScene>> BuildScene(const Dataset& dataset, SequenceId sequence) {
+  auto mesh = LoadSequenceMesh(dataset, sequence);
+  if (!mesh) return mesh.error();
+  auto scene = RenderScene::Create(*mesh);
+  if (!scene) return Error{dataset.ModelDir(sequence).string() + ": " + scene.message()};
+  return std::make_unique<RenderScene>(std::move(*scene));
+}
+
+}  // namespace
+
+Expected<StatsSummary> RunStats(const StatsOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  auto dataset = Dataset::Open(options.data_root);
+  if (!dataset) return dataset.error();
+  auto sequences = ResolveStatsSelection(*dataset, options.selection);
+  if (!sequences) return sequences.error();
+
+  std::unordered_map<FrameId, Pose> given_poses;
+  if (options.ground_truth) {
+    auto file = ReadPoseFile(*options.ground_truth);
+    if (!file) return file.error();
+    for (const PoseFileProblem& problem : file->problems) {
+      if (problem.severity == PoseFileProblem::Severity::kError) {
+        return Error{options.ground_truth->string() + ":" + std::to_string(problem.line) + ": " +
+                     problem.message};
+      }
+    }
+    for (const PoseRecord& record : file->records)
+      given_poses[record.frame] = record.world_from_cam;
+  }
+
+  auto writer = StatsWriter::Open(options.out_path);
+  if (!writer) return writer.error();
+  StatsSummary summary;
+  summary.repaired_torn_line = writer->repaired_torn_line();
+
+  // Frames to do, per sequence.
+  std::vector<std::pair<SequenceId, std::vector<FrameId>>> todo;
+  std::size_t total_todo = 0;
+  for (const SequenceId sequence : *sequences) {
+    auto frames = dataset->ListFrames(sequence);
+    if (!frames) return frames.error();
+    summary.frames += frames->size();
+    std::vector<FrameId> remaining;
+    for (const FrameId& frame : *frames) {
+      if (writer->HasFrame(frame)) {
+        ++summary.skipped;
+      } else {
+        remaining.push_back(frame);
+      }
+    }
+    total_todo += remaining.size();
+    if (!remaining.empty()) todo.emplace_back(sequence, std::move(remaining));
+  }
+
+  const int threads = options.jobs > 0 ? options.jobs : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  Progress progress("stats", total_todo, options.quiet);
+  for (auto& [sequence, frames] : todo) {
+    const SequenceId train = *dataset->benchmark().TrainOf(sequence);
+    auto intrinsics = dataset->IntrinsicsOf(sequence);
+    if (!intrinsics) return intrinsics.error();
+    auto training = TrainingPoses(*dataset, train);
+    if (!training) return training.error();
+    if (training->empty()) return Error{train.ToString() + ": no training pose"};
+    auto scan = BuildScene(*dataset, sequence);
+    if (!scan) return scan.error();
+    std::unique_ptr<RenderScene> reference_storage;
+    const RenderScene* reference = scan->get();
+    if (train != sequence) {
+      auto built = BuildScene(*dataset, train);
+      if (!built) return built.error();
+      reference_storage = std::move(*built);
+      reference = reference_storage.get();
+    }
+    StatsSceneInputs inputs{scan->get(), reference, *intrinsics, std::move(*training)};
+
+    const std::size_t batch = std::max<std::size_t>(options.batch_frames, 1);
+    for (std::size_t begin = 0; begin < frames.size(); begin += batch) {
+      const std::size_t end = std::min(frames.size(), begin + batch);
+      std::vector<std::optional<Expected<ChangeStats>>> results(end - begin);
+      arena.execute([&] {
+        tbb::parallel_for(begin, end, [&](std::size_t i) {
+          const FrameId& frame = frames[i];
+          auto fail = [&](const std::string& message) {
+            results[i - begin] = Expected<ChangeStats>(Error{frame.ToString() + ": " + message});
+          };
+          StatsFrameInputs in;
+          if (const auto it = given_poses.find(frame); it != given_poses.end()) {
+            in.world_from_cam = it->second;
+          } else {
+            auto pose = ReadPoseMatrixFile(dataset->PosePath(frame));
+            if (!pose) {
+              return fail(pose.message() +
+                          (options.ground_truth
+                               ? " (and not in " + options.ground_truth->string() + ")"
+                               : " (hidden poses: pass --ground-truth FILE)"));
+            }
+            in.world_from_cam = *pose;
+          }
+          auto depth = ReadDepthPng(dataset->DepthPath(frame));
+          if (!depth) return fail(depth.message());
+          in.depth_mm = std::move(*depth);
+          auto color = ReadColorImage(dataset->ColorPath(frame));
+          if (!color) return fail(color.message());
+          in.color = std::move(*color);
+          auto stats = ComputeFrameStats(inputs, in);
+          if (!stats) return fail(stats.message());
+          results[i - begin] = std::move(stats);
+          progress.Advance();
+        });
+      });
+      std::vector<std::pair<FrameId, ChangeStats>> rows;
+      const Error* first_error = nullptr;
+      for (std::size_t i = begin; i < end; ++i) {
+        const auto& result = results[i - begin];
+        if (result->ok()) {
+          rows.emplace_back(frames[i], **result);
+        } else if (first_error == nullptr) {
+          first_error = &result->error();
+        }
+      }
+      if (auto s = writer->Append(rows); !s) return s.error();
+      summary.computed += rows.size();
+      if (first_error != nullptr) {
+        return Error{first_error->message + " (" + std::to_string(writer->size()) +
+                     " rows kept in " + writer->partial_path().string() + "; rerun to resume)"};
+      }
+    }
+  }
+  progress.Finish();
+  if (auto s = writer->Finish(); !s) return s.error();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace rio10

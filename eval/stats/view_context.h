@@ -1,0 +1,42 @@
+// Context of stats.txt (SPEC section 5): the volume in m^3 of the convex hull of the frame's
+// rendered depth back-projected to 3D plus the camera centre (how much of the scene the view
+// covers). The hull is Qhull's (libqhull_r).
+#pragma once
+
+#include <cstddef>
+
+#include "metrics/camera.h"
+#include "metrics/base/expected.h"
+#include "metrics/base/image.h"
+
+namespace rio10 {
+
+struct ViewContextOptions {
+  // Discard, before Qhull, points proven not to be hull vertices (below). Off: every valid
+  // pixel goes to Qhull (the reference; same volume to rounding, slower).
+  bool prefilter = true;
+};
+
+struct ViewContextResult {
+  double volume_m3 = 0;
+  std::size_t points = 0;      // valid pixels + the camera centre
+  std::size_t hull_input = 0;  // points passed to Qhull after the prefilter
+};
+
+// `depth_mm` W x H (0 = none); `intrinsics` the sequence's, scaled to the depth map's width as
+// DCRE does (metrics/dcre.h IntrinsicsForDepth). Pixel (col, row) back-projects with integer
+// coordinates (metrics/camera.h). Volume 0 when the points are degenerate (fewer than 4, or
+// all coplanar with the camera centre, e.g. a single row of valid pixels): Qhull's "singular
+// input" answer. Error for a depth map whose size does not match its pixels, degenerate
+// intrinsics, or another Qhull failure (its message quoted).
+//
+// Prefilter (exact): the rays of one image row all lie in one plane through the camera centre,
+// and so do the rays of one column. Walking a row in column order, a point that lies inside the
+// triangle (centre, previous kept point, next point) is a convex combination of other points,
+// so it is not a hull vertex and dropping it leaves the hull unchanged (a Graham-style pass
+// from the centre; points on the segment to 1e-12 relative count as inside). The same
+// pass then runs over the columns of what is left. Qhull computes the hull of the rest.
+Expected<ViewContextResult> ViewContext(DepthView depth_mm, const Intrinsics& intrinsics,
+                                        const ViewContextOptions& options = {});
+
+}  // namespace rio10

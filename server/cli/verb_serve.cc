@@ -1,0 +1,141 @@
+// `rio10 serve`: the leaderboard web service with in-process scoring workers.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+
+#include "server/leaderboard_server.h"
+#include "server/scoring.h"
+#include "server/signal_wait.h"
+#include "server/cli/verbs.h"
+
+namespace rio10 {
+namespace {
+
+// <dir of the executable>/web when it holds the built pages (build/rio10 -> build/web).
+std::optional<std::filesystem::path> DefaultWebDir() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return std::nullopt;
+  const std::filesystem::path web = exe.parent_path() / "web";
+  if (!std::filesystem::is_regular_file(web / "pages" / "leaderboard.html", ec))
+    return std::nullopt;
+  return web;
+}
+
+}  // namespace
+
+int RunServe(int argc, char** argv) {
+  CLI::App app{
+      "Run the leaderboard web service: JSON API under /api/v1, pages, /healthz, "
+      "/metrics, and scoring workers (docs/API.md)",
+      "rio10 serve"};
+  ServerOptions options;
+  std::string web_dir;
+  int score_threads = 1;
+  app.add_option("--data", options.data_root, "dataset root (frames of val and test)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--hidden-gt", options.hidden_gt_dir,
+                 "folder with test_gt.txt (and optional val_gt.txt, stats.txt); never served")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--db", options.db_path, "leaderboard SQLite database (created if missing)")
+      ->required();
+  app.add_option("--store", options.store_dir, "folder for uploaded files (by content hash)")
+      ->required();
+  app.add_option("--web", web_dir,
+                 "folder of the built pages (pages/*.html, *.js, *.css: `node web/build.mjs "
+                 "--outdir DIR`); default: web/ next to the rio10 executable (the CMake build "
+                 "writes build/web/) if it holds pages/, else only the API is served");
+  bool no_web = false;
+  app.add_flag("--no-web", no_web, "serve only the API, no pages");
+  app.add_option("--host", options.host, "address to listen on")->capture_default_str();
+  app.add_option("--port", options.port, "port (0: any free port, printed)")->capture_default_str();
+  app.add_option("--workers", options.scoring_workers,
+                 "scoring threads inside the server (0: only `rio10 worker` processes score)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 64));
+  app.add_option("--score-threads", score_threads, "threads per scoring job")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  app.add_option("--http-threads", options.http_threads, "HTTP thread pool size")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
+  std::size_t max_upload_mb = options.max_upload_bytes >> 20;
+  std::size_t max_text_mb = options.max_decompressed_bytes >> 20;
+  app.add_option("--max-upload-mb", max_upload_mb, "maximum request body (MiB)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
+  app.add_option("--max-text-mb", max_text_mb, "maximum size of a decompressed upload (MiB)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
+  app.add_option("--test-per-day", options.limits.test_per_day,
+                 "test submissions per user per UTC day")
+      ->capture_default_str();
+  app.add_option("--jobs-per-user", options.limits.concurrent_per_user,
+                 "queued + running submissions per user")
+      ->capture_default_str();
+  app.add_option("--lease-s", options.queue.lease_s, "scoring lease; renewed while scoring")
+      ->capture_default_str();
+  app.add_option("--max-attempts", options.queue.max_attempts,
+                 "claims before a job that keeps crashing its worker is failed")
+      ->capture_default_str();
+  app.add_flag("--secure-cookies", options.secure_cookies, "mark cookies Secure (behind HTTPS)");
+  app.add_option("--debug-score-delay-ms", options.debug_score_delay_ms,
+                 "testing only: hold every job this long before scoring");
+  app.add_flag("--quiet", options.quiet, "no log lines");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (!web_dir.empty() && no_web) {
+    std::fprintf(stderr, "rio10 serve: --web and --no-web exclude each other\n");
+    return 2;
+  }
+  if (!web_dir.empty()) {
+    if (!std::filesystem::is_regular_file(std::filesystem::path(web_dir) / "pages" /
+                                          "leaderboard.html")) {
+      std::fprintf(stderr,
+                   "rio10 serve: --web %s: no pages/leaderboard.html (build the pages with "
+                   "`node web/build.mjs --outdir %s`)\n",
+                   web_dir.c_str(), web_dir.c_str());
+      return 2;
+    }
+    options.web_dir = web_dir;
+  } else if (!no_web) {
+    options.web_dir = DefaultWebDir();
+  }
+  options.max_upload_bytes = max_upload_mb << 20;
+  options.max_decompressed_bytes = max_text_mb << 20;
+  ScoringConfig scoring;
+  scoring.data_root = options.data_root;
+  scoring.hidden_gt_dir = options.hidden_gt_dir;
+  scoring.threads_per_job = score_threads;
+  scoring.quiet = options.quiet;
+  Expected<Scorer> scorer = MakeEvaluationScorer(scoring);
+  if (!scorer.ok()) {
+    std::fprintf(stderr, "rio10 serve: %s\n", scorer.message().c_str());
+    return 1;
+  }
+  SignalWaiter signals;
+  Expected<std::unique_ptr<LeaderboardServer>> server = LeaderboardServer::Start(options, *scorer);
+  if (!server.ok()) {
+    std::fprintf(stderr, "rio10 serve: %s\n", server.message().c_str());
+    return 1;
+  }
+  LeaderboardServer* running = server->get();
+  signals.Start([running] { running->Stop(); });
+  std::printf("rio10 serve: listening on http://%s:%d/\n", options.host.c_str(), running->port());
+  if (!options.quiet) {
+    std::fprintf(stderr, "rio10 serve: %s%s\n",
+                 options.web_dir ? "pages from " : "no pages (API only)",
+                 options.web_dir ? options.web_dir->c_str() : "");
+  }
+  std::fflush(stdout);
+  running->Run();
+  return 0;
+}
+
+}  // namespace rio10

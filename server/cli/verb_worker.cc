@@ -1,0 +1,77 @@
+// `rio10 worker`: a scoring process next to `rio10 serve` (same database and store).
+#include <CLI/CLI.hpp>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+
+#include "server/scoring.h"
+#include "server/signal_wait.h"
+#include "server/cli/verbs.h"
+#include "server/worker_pool.h"
+
+namespace rio10 {
+
+int RunWorker(int argc, char** argv) {
+  CLI::App app{
+      "Claim and score queued leaderboard submissions (any number of these may run "
+      "beside `rio10 serve`)",
+      "rio10 worker"};
+  WorkerPoolOptions options;
+  ScoringConfig scoring;
+  app.add_option("--db", options.db_path, "leaderboard SQLite database")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--data", scoring.data_root, "dataset root")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--hidden-gt", scoring.hidden_gt_dir, "folder with test_gt.txt")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--store", options.store_dir, "folder of uploaded files")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--threads", options.threads, "jobs scored at once")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  app.add_option("--score-threads", scoring.threads_per_job, "threads per job")
+      ->capture_default_str();
+  app.add_option("--lease-s", options.queue.lease_s, "scoring lease; renewed while scoring")
+      ->capture_default_str();
+  app.add_option("--max-attempts", options.queue.max_attempts, "claims before a job is failed")
+      ->capture_default_str();
+  app.add_option("--debug-score-delay-ms", options.debug_score_delay_ms,
+                 "testing only: hold every job this long before scoring");
+  app.add_flag("--quiet", options.quiet, "no log lines");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  scoring.quiet = options.quiet;
+  Expected<Scorer> scorer = MakeEvaluationScorer(scoring);
+  if (!scorer.ok()) {
+    std::fprintf(stderr, "rio10 worker: %s\n", scorer.message().c_str());
+    return 1;
+  }
+  SignalWaiter signals;
+  Expected<std::unique_ptr<WorkerPool>> pool = WorkerPool::Start(options, *scorer);
+  if (!pool.ok()) {
+    std::fprintf(stderr, "rio10 worker: %s\n", pool.message().c_str());
+    return 1;
+  }
+  std::mutex mutex;
+  std::condition_variable stopped;
+  bool stop = false;
+  signals.Start([&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    stop = true;
+    stopped.notify_all();
+  });
+  if (!options.quiet) std::fprintf(stderr, "rio10 worker: waiting for jobs\n");
+  std::unique_lock<std::mutex> lock(mutex);
+  stopped.wait(lock, [&] { return stop; });
+  (*pool)->Stop();
+  return 0;
+}
+
+}  // namespace rio10
