@@ -8,18 +8,6 @@
 
 namespace rio10 {
 
-std::string FormatFrameErrors(const EvaluationResult& result) {
-  std::string out;
-  out.reserve(result.errors.size() * 48);
-  char line[160];
-  for (const FrameErrors& e : result.errors) {
-    const int n = std::snprintf(line, sizeof(line), "%s %.9g %.9g %.9g\n",
-                                e.frame.ToString().c_str(), e.dt_m, e.dr_deg, e.dcre);
-    out.append(line, static_cast<std::size_t>(n));
-  }
-  return out;
-}
-
 Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config) {
   Expected<Dataset> dataset = Dataset::Open(config.data_root);
   if (!dataset.ok()) return dataset.error();
@@ -67,7 +55,7 @@ Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config) {
         JobResult out;
         out.summary_json = result->summary.dump();
         out.summary_text = result->summary_text;
-        if (!test) out.errors_text = FormatFrameErrors(*result);
+        if (!test) out.errors_text = FormatErrorsFile(result->errors);
         return out;
       });
 }

@@ -1,6 +1,7 @@
-// The Scorer of the leaderboard: parses a stored upload and runs eval/scoring/evaluate.h against the
-// dataset and the hidden ground truth (SPEC sections 3, 4). Test per-frame errors are dropped
-// here and never stored; failure messages of test jobs never quote the hidden files.
+// The Scorer of the leaderboard: parses a stored upload and runs eval/scoring/evaluate.h against
+// the dataset and the hidden ground truth (docs/FORMATS.md). The stored errors text is errors.txt
+// byte for byte (eval/formats/errors_file.h); test per-frame errors are dropped here and never
+// stored; failure messages of test jobs never quote the hidden files.
 #pragma once
 
 #include <filesystem>
@@ -21,8 +22,5 @@ struct ScoringConfig {
 
 // Opens the dataset once; the returned Scorer is thread-safe.
 Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config);
-
-// `frame_id dt dr dcre` lines (SPEC section 4, the official errors file).
-std::string FormatFrameErrors(const EvaluationResult& result);
 
 }  // namespace rio10

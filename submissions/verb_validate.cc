@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <set>
 #include <string>
 
 #include "eval/dataset/dataset.h"
+#include "eval/dataset/ground_truth.h"
 #include "eval/formats/pose_file.h"
 #include "submissions/validation.h"
 #include "submissions/verbs.h"
@@ -29,27 +29,13 @@ bool FileExists(const std::string& path, const char* what) {
 // Ground-truth poses of up to kMaxGroundTruthSamples predicted frames, from the dataset's
 // per-frame pose.txt files (val has them, test does not): enough for the inverted-poses hint.
 std::vector<PoseRecord> SampleGroundTruth(const Dataset& dataset, const PoseFile& predictions) {
-  std::vector<PoseRecord> truth;
+  std::vector<FrameId> sample;
   const std::size_t count = predictions.records.size();
   const std::size_t step = std::max<std::size_t>(1, count / kMaxGroundTruthSamples);
-  for (std::size_t i = 0; i < count; i += step) {
-    const FrameId& frame = predictions.records[i].frame;
-    std::error_code ec;
-    if (!fs::exists(dataset.PosePath(frame), ec)) continue;
-    const auto pose = ReadPoseMatrixFile(dataset.PosePath(frame));
-    if (!pose) continue;
-    truth.push_back(PoseRecord{frame, *pose, std::nullopt, 0});
-  }
-  return truth;
-}
-
-void PrintGroundTruthProblems(const PoseFile& file) {
-  std::size_t shown = 0;
-  for (const PoseFileProblem& p : file.problems) {
-    if (!p.is_error() || ++shown > 20) continue;
-    std::fprintf(stderr, "%s:%d: error: %s\n  hint: %s\n", file.name.c_str(), p.line,
-                 p.message.c_str(), p.hint.c_str());
-  }
+  for (std::size_t i = 0; i < count; i += step) sample.push_back(predictions.records[i].frame);
+  Expected<std::vector<PoseRecord>> truth =
+      ReadGroundTruthPoses(dataset, sample, MissingPose::kSkip);
+  return truth ? std::move(*truth) : std::vector<PoseRecord>{};
 }
 
 }  // namespace
@@ -117,44 +103,14 @@ int RunValidate(int argc, char** argv) {
   const Benchmark* benchmark = &Benchmark::Official();
   if (!ground_truth_path.empty()) {
     if (!FileExists(ground_truth_path, "--ground-truth")) return 2;
-    auto truth = ReadPoseFile(ground_truth_path);
+    Expected<std::vector<PoseRecord>> truth = ReadGroundTruthFile(
+        ground_truth_path, benchmark->Sequences(split), "the " + split_name + " split");
     if (!truth) {
       std::fprintf(stderr, "rio10 validate: %s\n", truth.message().c_str());
       return 1;
     }
-    truth->name = ground_truth_path;
-    if (truth->error_count() > 0) {
-      PrintGroundTruthProblems(*truth);
-      std::fprintf(stderr, "rio10 validate: the ground-truth file %s has %zu error(s)\n",
-                   ground_truth_path.c_str(), truth->error_count());
-      return 1;
-    }
-    // A NaN/Inf ground-truth pose would silently drop its frame from the expected list (and
-    // turn its prediction into an "unknown" frame): the ground truth is unusable instead.
-    if (!truth->non_finite.empty()) {
-      for (std::size_t i = 0; i < truth->non_finite.size() && i < 20; ++i) {
-        const PoseRecord& record = truth->non_finite[i];
-        std::fprintf(stderr, "%s:%d: error: ground-truth pose of %s holds NaN or Inf\n",
-                     ground_truth_path.c_str(), record.line, record.frame.ToString().c_str());
-      }
-      std::fprintf(stderr,
-                   "rio10 validate: the ground-truth file %s has %zu line(s) with NaN or Inf\n",
-                   ground_truth_path.c_str(), truth->non_finite.size());
-      return 1;
-    }
-    const std::vector<SequenceId> sequences = benchmark->Sequences(split);
-    const std::set<SequenceId> in_split(sequences.begin(), sequences.end());
-    for (PoseRecord& record : truth->records) {
-      if (!in_split.contains(record.frame.sequence)) continue;
-      split_frames.push_back(record.frame);
-      ground_truth.push_back(std::move(record));
-    }
-    if (split_frames.empty()) {
-      std::fprintf(stderr,
-                   "rio10 validate: the ground-truth file %s holds no frame of the %s split\n",
-                   ground_truth_path.c_str(), split_name.c_str());
-      return 1;
-    }
+    ground_truth = std::move(*truth);
+    for (const PoseRecord& record : ground_truth) split_frames.push_back(record.frame);
   } else {
     auto opened = Dataset::Open(data_root);
     if (!opened) {

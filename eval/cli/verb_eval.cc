@@ -1,28 +1,14 @@
-// `rio10 eval`: scores a prediction file against a split (eval/scoring/evaluate.h, SPEC sections 4-5).
+// `rio10 eval`: scores a prediction file against a split (eval/scoring/evaluate.h, SPEC sections
+// 4-5).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
 
-#include "eval/scoring/evaluate.h"
 #include "eval/cli/verbs.h"
+#include "eval/formats/pose_file_problems.h"
+#include "eval/scoring/evaluate.h"
 
 namespace rio10 {
-namespace {
-
-void PrintProblems(const PoseFile& file) {
-  for (const PoseFileProblem& p : file.problems) {
-    const bool error = p.severity == PoseFileProblem::Severity::kError;
-    std::fprintf(stderr, "%s:%d: %s: %s\n", file.name.c_str(), p.line, error ? "error" : "warning",
-                 p.message.c_str());
-    if (!p.hint.empty()) std::fprintf(stderr, "  hint: %s\n", p.hint.c_str());
-  }
-  if (file.problems_dropped > 0) {
-    std::fprintf(stderr, "%s: %zu more problems not shown\n", file.name.c_str(),
-                 file.problems_dropped);
-  }
-}
-
-}  // namespace
 
 int RunEval(int argc, char** argv) {
   CLI::App app{
@@ -100,7 +86,7 @@ int RunEval(int argc, char** argv) {
     std::fprintf(stderr, "rio10 eval: %s\n", predictions.message().c_str());
     return 1;
   }
-  PrintProblems(*predictions);
+  std::fputs(FormatPoseFileProblems(*predictions).c_str(), stderr);
   if (!predictions->usable()) {
     std::fprintf(stderr, "rio10 eval: %s is unusable (%zu errors, %zu usable lines)\n",
                  prediction.c_str(), predictions->error_count(), predictions->records.size());

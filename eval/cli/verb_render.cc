@@ -9,12 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "eval/cli/verbs.h"
 #include "eval/dataset/benchmark.h"
 #include "eval/dataset/dataset.h"
 #include "eval/formats/frame_id.h"
 #include "eval/formats/pose_file.h"
+#include "eval/formats/pose_file_problems.h"
 #include "metrics/base/progress.h"
-#include "eval/cli/verbs.h"
 #include "render/mesh_io.h"
 #include "render/render_frames.h"
 #include "render/render_scene.h"
@@ -151,11 +152,8 @@ int RunRender(int argc, char** argv) {
   if (!poses_path.empty()) {
     Expected<PoseFile> file = ReadPoseFile(poses_path);
     if (!file.ok()) return input_error(file.message());
-    for (const PoseFileProblem& p : file->problems) {
-      std::fprintf(stderr, "%s:%d: %s: %s%s%s\n", poses_path.c_str(), p.line,
-                   p.severity == PoseFileProblem::Severity::kError ? "error" : "warning",
-                   p.message.c_str(), p.hint.empty() ? "" : " -- ", p.hint.c_str());
-    }
+    file->name = poses_path;
+    std::fputs(FormatPoseFileProblems(*file).c_str(), stderr);
     if (!file->usable()) {
       return input_error(poses_path + ": " + std::to_string(file->error_count()) + " error(s), " +
                          std::to_string(file->records.size()) + " usable poses: nothing rendered");

@@ -13,13 +13,15 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "metrics/base/file_io.h"
 #include "eval/dataset/depth_png.h"
 #include "eval/dataset/depth_store.h"
-#include "eval/scoring/evaluation_report.h"
-#include "metrics/base/progress.h"
-#include "eval/scoring/report_html.h"
+#include "eval/dataset/ground_truth.h"
+#include "eval/formats/pose_file_problems.h"
 #include "eval/formats/stats_table.h"
+#include "eval/scoring/evaluation_report.h"
+#include "eval/scoring/report_html.h"
+#include "metrics/base/file_io.h"
+#include "metrics/base/progress.h"
 #include "metrics/change_correlation.h"
 #include "metrics/dcre.h"
 #include "metrics/pose_error.h"
@@ -30,82 +32,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-struct GroundTruthFrame {
-  FrameId frame;
-  Pose world_from_cam;
-};
-
-std::string FirstProblems(const PoseFile& file, std::size_t max_count) {
-  std::string text;
-  std::size_t shown = 0;
-  for (const PoseFileProblem& p : file.problems) {
-    if (p.severity != PoseFileProblem::Severity::kError) continue;
-    if (shown++ == max_count) break;
-    text += "\n  " + file.name + ":" + std::to_string(p.line) + ": error: " + p.message;
-  }
-  return text;
-}
-
-Expected<std::vector<GroundTruthFrame>> LoadGroundTruth(const Dataset& dataset,
-                                                        const EvaluateOptions& options) {
-  std::vector<GroundTruthFrame> frames;
-  if (options.ground_truth_file) {
-    auto file = ReadPoseFile(*options.ground_truth_file);
-    if (!file) return file.error();
-    if (file->error_count() > 0) {
-      return Error{options.ground_truth_file->string() + ": the ground-truth file has " +
-                   std::to_string(file->error_count()) + " error(s):" + FirstProblems(*file, 5)};
-    }
-    // A ground-truth frame without a finite pose cannot be scored: never drop it silently.
-    for (const PoseRecord& r : file->non_finite) {
-      if (dataset.benchmark().SplitOf(r.frame.sequence) != options.split) continue;
-      return Error{options.ground_truth_file->string() + ":" + std::to_string(r.line) +
-                   ": ground-truth pose of " + r.frame.ToString() +
-                   " holds NaN or Inf: fix or remove the frame"};
-    }
-    for (const PoseRecord& r : file->records) {
-      if (dataset.benchmark().SplitOf(r.frame.sequence) == options.split) {
-        frames.push_back({r.frame, r.world_from_cam});
-      }
-    }
-    if (frames.empty()) {
-      return Error{options.ground_truth_file->string() + ": no frame of the " +
-                   std::string(SplitName(options.split)) + " split"};
-    }
-    std::sort(frames.begin(), frames.end(),
-              [](const auto& a, const auto& b) { return a.frame < b.frame; });
-    return frames;
-  }
-  auto ids = dataset.ListFrames(options.split);
-  if (!ids) return ids.error();
-  frames.resize(ids->size());
-  std::vector<std::optional<Error>> errors(ids->size());
-  tbb::parallel_for(std::size_t{0}, ids->size(), [&](std::size_t i) {
-    frames[i].frame = (*ids)[i];
-    auto pose = ReadPoseMatrixFile(dataset.PosePath((*ids)[i]));
-    if (pose) {
-      frames[i].world_from_cam = *pose;
-    } else {
-      errors[i] = pose.error();
-    }
-  });
-  for (std::size_t i = 0; i < errors.size(); ++i) {
-    if (errors[i]) {
-      return Error{errors[i]->message +
-                   (options.split == Split::kTest
-                        ? " (test ground truth is hidden: pass it with --ground-truth)"
-                        : "")};
-    }
-  }
-  return frames;
-}
-
-std::string ShortestNumber(double value) {
-  char buffer[64];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return ec == std::errc() ? std::string(buffer, end) : "nan";
-}
 
 json Number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 json OptionalNumber(const std::optional<double>& value) {
@@ -164,85 +90,28 @@ std::string TableHeader() {
 }
 
 struct Scored {
-  std::vector<GroundTruthFrame> truth;
+  std::vector<PoseRecord> truth;
   std::vector<FrameScore> scores;  // parallel to truth
 };
 
 }  // namespace
 
-std::string FormatErrorsFile(const std::vector<FrameErrors>& errors) {
-  std::string text;
-  text.reserve(errors.size() * 64);
-  for (const FrameErrors& e : errors) {
-    text += e.frame.ToString() + " " + ShortestNumber(e.dt_m) + " " + ShortestNumber(e.dr_deg) +
-            " " + ShortestNumber(e.dcre) + "\n";
-  }
-  return text;
-}
-
-Expected<std::vector<FrameErrors>> ReadErrorsFile(const fs::path& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return Error{path.string() + ": cannot open the errors file"};
-  std::string text;
-  char chunk[65536];
-  for (std::size_t n; (n = std::fread(chunk, 1, sizeof(chunk), f)) > 0;) text.append(chunk, n);
-  std::fclose(f);
-  std::vector<FrameErrors> errors;
-  std::unordered_map<FrameId, int> seen;
-  std::size_t pos = 0;
-  int line_number = 0;
-  while (pos < text.size()) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::string_view line(text.data() + pos, end - pos);
-    pos = end + 1;
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    std::vector<std::string_view> fields;
-    for (std::size_t i = 0; i < line.size();) {
-      while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-      const std::size_t start = i;
-      while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-      if (i > start) fields.push_back(line.substr(start, i - start));
-    }
-    if (fields.empty() || fields[0].front() == '#') continue;
-    // A column-name header line (`frame dt dr dcre`) before the first row is accepted.
-    if (errors.empty() && fields.size() == 4 && fields[0] == "frame" && fields[1] == "dt") continue;
-    const std::string where = path.string() + ":" + std::to_string(line_number) + ": ";
-    if (fields.size() != 4) {
-      return Error{where + "expected `frame_id dt dr dcre`, found " +
-                   std::to_string(fields.size()) + " columns"};
-    }
-    std::string why;
-    const auto frame = ParseFrameId(fields[0], &why);
-    if (!frame) return Error{where + "bad frame id '" + std::string(fields[0]) + "': " + why};
-    double values[3];
-    for (int c = 0; c < 3; ++c) {
-      const auto [p, ec] = std::from_chars(fields[c + 1].data(),
-                                           fields[c + 1].data() + fields[c + 1].size(), values[c]);
-      if (ec != std::errc() || p != fields[c + 1].data() + fields[c + 1].size()) {
-        return Error{where + "not a number: '" + std::string(fields[c + 1]) + "'"};
-      }
-    }
-    if (const auto [it, inserted] = seen.emplace(*frame, line_number); !inserted) {
-      return Error{where + "frame " + frame->ToString() + " listed twice (first on line " +
-                   std::to_string(it->second) + ")"};
-    }
-    errors.push_back({*frame, values[0], values[1], values[2], std::nullopt});
-  }
-  return errors;
-}
-
 Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& predictions,
                                     const EvaluateOptions& options) {
   if (predictions.error_count() > 0) {
+    ProblemListing listing;
+    listing.errors_only = true;
+    listing.max_shown = 5;
+    listing.indent = "  ";
+    std::string listed = FormatPoseFileProblems(predictions, listing);
+    if (!listed.empty() && listed.back() == '\n') listed.pop_back();
     return Error{predictions.name + ": the prediction file has " +
-                 std::to_string(predictions.error_count()) +
-                 " error(s):" + FirstProblems(predictions, 5)};
+                 std::to_string(predictions.error_count()) + " error(s):\n" + listed};
   }
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
-  Expected<std::vector<GroundTruthFrame>> truth = Error{""};
-  arena.execute([&] { truth = LoadGroundTruth(dataset, options); });
+  Expected<std::vector<PoseRecord>> truth = Error{""};
+  arena.execute(
+      [&] { truth = LoadGroundTruth(dataset, options.split, options.ground_truth_file); });
   if (!truth) return truth.error();
   // stats.txt is parsed before any pixel work too, so a bad file fails fast.
   std::optional<StatsTable> stats;
@@ -266,7 +135,7 @@ Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& pred
     table = std::move(*parsed);
   }
   std::map<SequenceId, Intrinsics> intrinsics;
-  for (const GroundTruthFrame& g : *truth) {
+  for (const PoseRecord& g : *truth) {
     if (intrinsics.contains(g.frame.sequence)) continue;
     if (options.intrinsics_file) {
       const auto it = table.find(g.frame.sequence);
@@ -341,7 +210,7 @@ Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& pred
     tbb::parallel_for(std::size_t{0}, predicted_indices.size(), [&](std::size_t k) {
       if (failed.load(std::memory_order_relaxed)) return;
       const std::size_t i = predicted_indices[k];
-      const GroundTruthFrame& g = (*truth)[i];
+      const PoseRecord& g = (*truth)[i];
       const PoseRecord& p = *prediction_of[i];
       // Per-thread depth buffer (and, in the store, per-thread read and codec buffers): no
       // allocation per frame once warm; messages are built only on failure. Each thread decodes

@@ -12,6 +12,7 @@
 
 #include "eval/dataset/benchmark.h"
 #include "eval/dataset/dataset.h"
+#include "eval/formats/errors_file.h"
 #include "eval/formats/pose_file.h"
 #include "metrics/base/expected.h"
 
@@ -31,14 +32,6 @@ struct EvaluateOptions {
   int curve_samples = 251;  // points of each cumulative curve (x = 0 .. max, inclusive)
 };
 
-struct FrameErrors {
-  FrameId frame;
-  double dt_m = 0;
-  double dr_deg = 0;
-  double dcre = 0;
-  std::optional<double> confidence;
-};
-
 struct EvaluationResult {
   std::vector<FrameErrors> errors;  // one per predicted ground-truth frame, ground-truth order
   nlohmann::json summary;           // the content of summary.json (schemas/summary.schema.json)
@@ -54,13 +47,6 @@ struct EvaluationResult {
 // lacking the frame. Depth maps are read only for predicted frames.
 Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& predictions,
                                     const EvaluateOptions& options);
-
-// errors.txt contents: `frame_id dt dr dcre` per predicted frame, ground-truth order, numbers
-// in shortest round-trip form.
-std::string FormatErrorsFile(const std::vector<FrameErrors>& errors);
-// Reads an errors file (ours or the official evaluator's): `frame_id dt dr dcre` per line,
-// '#' comments; errors name the line. A frame twice is an error.
-Expected<std::vector<FrameErrors>> ReadErrorsFile(const std::filesystem::path& path);
 
 // Writes DIR/errors.txt, DIR/summary.json, DIR/summary.txt and DIR/report.html atomically
 // (creating DIR).

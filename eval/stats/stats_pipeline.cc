@@ -10,10 +10,11 @@
 #include <mutex>
 #include <unordered_map>
 
+#include "eval/dataset/ground_truth.h"
 #include "eval/formats/pose_file.h"
-#include "metrics/base/progress.h"
 #include "eval/formats/stats_writer.h"
 #include "eval/stats/view_context.h"
+#include "metrics/base/progress.h"
 #include "metrics/change_measures.h"
 #include "metrics/dcre.h"
 #include "metrics/variance_of_laplacian.h"
@@ -135,16 +136,9 @@ Expected<StatsSummary> RunStats(const StatsOptions& options) {
 
   std::unordered_map<FrameId, Pose> given_poses;
   if (options.ground_truth) {
-    auto file = ReadPoseFile(*options.ground_truth);
-    if (!file) return file.error();
-    for (const PoseFileProblem& problem : file->problems) {
-      if (problem.severity == PoseFileProblem::Severity::kError) {
-        return Error{options.ground_truth->string() + ":" + std::to_string(problem.line) + ": " +
-                     problem.message};
-      }
-    }
-    for (const PoseRecord& record : file->records)
-      given_poses[record.frame] = record.world_from_cam;
+    auto truth = ReadGroundTruthFile(*options.ground_truth, *sequences, "the selected sequences");
+    if (!truth) return truth.error();
+    for (const PoseRecord& record : *truth) given_poses[record.frame] = record.world_from_cam;
   }
 
   auto writer = StatsWriter::Open(options.out_path);

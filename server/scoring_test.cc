@@ -1,0 +1,64 @@
+// The leaderboard's scorer against the offline evaluator on the same world and file: the
+// stored errors text is `rio10 eval`'s errors.txt byte for byte.
+#include "server/scoring.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "tests/testing/temp_dir.h"
+#include "tests/testing/test_world.h"
+
+namespace rio10 {
+namespace {
+
+std::string ReadAll(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(Scoring, ErrorsTextIsTheErrorsFileOfRio10Eval) {
+  testing::TempDir dir;
+  const testing::TestWorld world = testing::WriteTestWorld(dir.path());
+  const std::string contents = testing::ValPrediction(world, 0.0123456789012345);
+
+  ScoringConfig config;
+  config.data_root = world.data;
+  config.hidden_gt_dir = world.hidden;
+  config.quiet = true;
+  const Expected<Scorer> scorer = MakeEvaluationScorer(config);
+  ASSERT_TRUE(scorer.ok()) << scorer.message();
+  ClaimedJob job;
+  job.submission_id = 1;
+  job.split = "val";
+  job.file_name = "PRED.txt";
+  const Expected<JobResult> served = (*scorer)(job, contents);
+  ASSERT_TRUE(served.ok()) << served.message();
+
+  const Dataset dataset = Dataset::Open(world.data).value();
+  EvaluateOptions options;
+  options.split = Split::kVal;
+  const Expected<EvaluationResult> offline =
+      Evaluate(dataset, ParsePoseFile(contents, "PRED.txt"), options);
+  ASSERT_TRUE(offline.ok()) << offline.message();
+  ASSERT_TRUE(WriteEvaluationOutputs(*offline, dir / "out").ok());
+  const std::string errors_txt = ReadAll(dir / "out" / "errors.txt");
+  ASSERT_FALSE(errors_txt.empty());
+  EXPECT_EQ(served->errors_text.value_or(""), errors_txt);
+  // The world can tell the two: nine significant digits give other bytes here.
+  std::string nine_digits;
+  for (const FrameErrors& e : offline->errors) {
+    char line[160];
+    std::snprintf(line, sizeof(line), "%s %.9g %.9g %.9g\n", e.frame.ToString().c_str(), e.dt_m,
+                  e.dr_deg, e.dcre);
+    nine_digits += line;
+  }
+  EXPECT_NE(nine_digits, errors_txt);
+}
+
+}  // namespace
+}  // namespace rio10
