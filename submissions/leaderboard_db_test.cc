@@ -37,7 +37,7 @@ TEST(LeaderboardDb, CompiledMigrationsMatchTheSqlFiles) {
     EXPECT_EQ(migration.version, expected_version++);
     EXPECT_EQ(migration.sql,
               ReadAll(testing::SourceDir() / "schemas/migrations" / std::string(migration.file)))
-        << migration.file << " differs from its compiled copy in leaderboard_db.cc";
+        << migration.file << " differs from its compiled copy";
   }
   EXPECT_EQ(LatestLeaderboardSchemaVersion(), 1);
 }
@@ -48,8 +48,9 @@ TEST(LeaderboardDb, MigratesAnEmptyVersion0Fixture) {
   Expected<sqlite::Database> db = OpenLeaderboardDatabase(path);
   ASSERT_TRUE(db.ok()) << db.message();
   EXPECT_EQ(*ReadSchemaVersion(*db), 1);
-  EXPECT_EQ(Count(*db, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name IN "
-                       "('users', 'api_tokens', 'sessions', 'submissions', 'results')"),
+  EXPECT_EQ(Count(*db,
+                  "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name IN "
+                  "('users', 'api_tokens', 'sessions', 'submissions', 'results')"),
             5);
   sqlite::Query mode(db->Prepare("PRAGMA journal_mode"));
   ASSERT_TRUE(*mode.Step());
