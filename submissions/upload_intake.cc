@@ -1,0 +1,177 @@
+#include "submissions/upload_intake.h"
+
+#include <utility>
+
+#include "submissions/validation.h"
+
+namespace rio10 {
+namespace {
+
+bool HasControlCharacters(std::string_view text, bool allow_newlines) {
+  for (const unsigned char c : text) {
+    if (c == 0x7f) return true;
+    if (c < 0x20 && !(allow_newlines && (c == '\n' || c == '\r' || c == '\t'))) return true;
+  }
+  return false;
+}
+
+std::string FieldOf(const std::map<std::string, std::string>& fields, const std::string& name) {
+  const auto found = fields.find(name);
+  return found == fields.end() ? std::string() : found->second;
+}
+
+IntakeOutcome Refusal(IntakeVerdict verdict, std::string message) {
+  IntakeOutcome outcome;
+  outcome.verdict = verdict;
+  outcome.message = std::move(message);
+  return outcome;
+}
+
+// The metadata of a submission from the request fields, or the first broken rule.
+Expected<NewSubmission> MetadataOf(const UploadRequest& request) {
+  NewSubmission submission;
+  submission.user_id = request.user_id;
+  submission.method = FieldOf(request.fields, "method");
+  submission.description = FieldOf(request.fields, "description");
+  submission.paper_url = FieldOf(request.fields, "paper_url");
+  submission.code_url = FieldOf(request.fields, "code_url");
+  submission.file_name = request.file_name;
+  for (const Status& rule :
+       {CheckMethodName(submission.method), CheckDescription(submission.description),
+        CheckUrl("paper_url", submission.paper_url), CheckUrl("code_url", submission.code_url)}) {
+    if (!rule.ok()) return rule.error();
+  }
+  const std::optional<bool> is_public = ParseBoolField(FieldOf(request.fields, "public"));
+  if (!is_public) return Error{"`public` must be true or false"};
+  submission.is_public = *is_public;
+  return submission;
+}
+
+ValidationReport Validate(const std::string& text, const std::string& file_name, Split split,
+                          const IntakeContext& context) {
+  const PoseFile parsed = ParsePoseFile(text, file_name);
+  ValidationOptions options;
+  options.benchmark = context.benchmark;
+  // The hint compares against ground truth: only the public val poses, never test.
+  const std::vector<PoseRecord>* ground_truth = split == Split::kVal &&
+                                                        context.val_ground_truth != nullptr &&
+                                                        !context.val_ground_truth->empty()
+                                                    ? context.val_ground_truth
+                                                    : nullptr;
+  return ValidatePoseFile(parsed, split,
+                          split == Split::kTest ? *context.test_frames : *context.val_frames,
+                          ground_truth, options);
+}
+
+IntakeOutcome Enqueue(sqlite::Database& db, const NewSubmission& submission,
+                      const IntakeContext& context, std::int64_t now_s, IntakeOutcome validated) {
+  Expected<EnqueueOutcome> queued = EnqueueSubmission(db, submission, now_s, context.limits);
+  if (!queued.ok()) {
+    validated.verdict = IntakeVerdict::kDatabaseUnavailable;
+    validated.message = queued.message();
+    return validated;
+  }
+  if (!queued->id) {
+    validated.verdict = queued->refusal == EnqueueOutcome::Refusal::kDailyQuota
+                            ? IntakeVerdict::kDailyQuotaExceeded
+                            : IntakeVerdict::kTooManyActiveJobs;
+    validated.message = queued->message;
+    validated.retry_after_s = queued->retry_after_s;
+    return validated;
+  }
+  validated.verdict = IntakeVerdict::kAccepted;
+  validated.id = *queued->id;
+  return validated;
+}
+
+}  // namespace
+
+Status CheckMethodName(std::string_view method) {
+  if (method.empty()) {
+    return Error{"`method` is required: the name of your method (1-100 characters)"};
+  }
+  if (method.size() > 100) return Error{"`method` has more than 100 characters"};
+  if (HasControlCharacters(method, false)) return Error{"`method` contains control characters"};
+  return OkStatus();
+}
+
+Status CheckUrl(std::string_view field, std::string_view url) {
+  if (url.empty()) return OkStatus();
+  std::string prefix = "`";  // appended: GCC 12 -Wrestrict misfires on "`" + string
+  prefix.append(field).append("` ");
+  if (url.size() > 500) return Error{prefix + "has more than 500 characters"};
+  if (HasControlCharacters(url, false) || url.find(' ') != std::string_view::npos) {
+    return Error{prefix + "contains spaces or control characters"};
+  }
+  if (url.rfind("https://", 0) != 0 && url.rfind("http://", 0) != 0) {
+    return Error{prefix + "must start with https:// or http://"};
+  }
+  return OkStatus();
+}
+
+Status CheckDescription(std::string_view description) {
+  if (description.size() > 2000) return Error{"`description` has more than 2000 characters"};
+  if (HasControlCharacters(description, true)) {
+    return Error{"`description` contains control characters"};
+  }
+  return OkStatus();
+}
+
+std::optional<bool> ParseBoolField(std::string_view text) {
+  if (text == "1" || text == "true" || text == "yes" || text == "on") return true;
+  if (text == "0" || text == "false" || text == "no" || text == "off" || text.empty()) {
+    return false;
+  }
+  return std::nullopt;
+}
+
+IntakeOutcome TakeUpload(sqlite::Database& db, UploadRequest request, const IntakeContext& context,
+                         std::int64_t now_s) {
+  if (!request.file) {
+    return Refusal(IntakeVerdict::kMissingFile,
+                   "no file: send the pose file as multipart field `file` or as the raw body");
+  }
+  const std::string split = FieldOf(request.fields, "split").empty()
+                                ? std::string("val")
+                                : FieldOf(request.fields, "split");
+  if (split != "val" && split != "test") {
+    return Refusal(IntakeVerdict::kBadSplit,
+                   "`split` must be `val` or `test`, not '" + split + "'");
+  }
+  Expected<NewSubmission> submission = MetadataOf(request);
+  if (!submission.ok()) return Refusal(IntakeVerdict::kBadField, submission.message());
+  submission->split = split;
+
+  const auto started = std::chrono::steady_clock::now();
+  const DecodedUpload decoded = DecodeUpload(*request.file, context.max_decompressed_bytes);
+  request.file.reset();  // the compressed bytes are no longer needed
+  if (decoded.failure == DecodeFailure::kTooLarge) {
+    return Refusal(IntakeVerdict::kDecompressedTooLarge, decoded.message);
+  }
+  if (decoded.failure == DecodeFailure::kCorrupt) {
+    return Refusal(IntakeVerdict::kBadGzip, request.file_name + ": " + decoded.message);
+  }
+  const ValidationReport report = Validate(decoded.text, request.file_name,
+                                           split == "test" ? Split::kTest : Split::kVal, context);
+  IntakeOutcome validated;
+  validated.validate_time = std::chrono::duration_cast<std::chrono::microseconds>(
+      std::chrono::steady_clock::now() - started);
+  validated.validation = ValidationReportToJson(report);
+  validated.validation_text = FormatValidationText(report);
+  if (!report.usable) {
+    validated.verdict = IntakeVerdict::kValidationFailed;
+    validated.message = request.file_name + " cannot be scored: " + std::to_string(report.errors) +
+                        " error(s); see `validation` (nothing was stored, your quota is unchanged)";
+    return validated;
+  }
+  Expected<std::string> digest = context.store->Put(decoded.text);
+  if (!digest.ok()) {
+    return Refusal(IntakeVerdict::kStoreUnavailable,
+                   "cannot store the upload: " + digest.message());
+  }
+  submission->content_sha256 = *digest;
+  submission->validation_json = validated.validation.dump();
+  return Enqueue(db, *submission, context, now_s, std::move(validated));
+}
+
+}  // namespace rio10

@@ -1,0 +1,208 @@
+// TakeUpload on real inputs without HTTP: a real SQLite file and store in a temp dir, the
+// split frames of a tiny dataset on disk, real pose files (plain and gzip).
+#include "submissions/upload_intake.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "eval/dataset/dataset.h"
+#include "submissions/leaderboard_db.h"
+#include "tests/testing/temp_dir.h"
+#include "tests/testing/test_world.h"
+
+namespace rio10 {
+namespace {
+
+constexpr std::int64_t kNoon = 1'700'000'000 - 1'700'000'000 % 86400 + 43200;  // 12:00 UTC
+
+class UploadIntakeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    world_ = testing::WriteTestWorld(dir_.path());
+    Expected<Dataset> dataset = Dataset::Open(world_.data);
+    ASSERT_TRUE(dataset.ok()) << dataset.message();
+    dataset_.emplace(std::move(*dataset));
+    Expected<std::vector<FrameId>> val = dataset_->ListFrames(Split::kVal);
+    Expected<std::vector<FrameId>> test = dataset_->ListFrames(Split::kTest);
+    ASSERT_TRUE(val.ok() && test.ok());
+    val_frames_ = *val;
+    test_frames_ = *test;
+    Expected<UploadStore> store = UploadStore::Open(dir_ / "store");
+    ASSERT_TRUE(store.ok()) << store.message();
+    store_.emplace(std::move(*store));
+    Expected<sqlite::Database> db = OpenLeaderboardDatabase(dir_ / "lb.sqlite");
+    ASSERT_TRUE(db.ok()) << db.message();
+    db_.emplace(std::move(*db));
+    ASSERT_TRUE(db_->Exec("INSERT INTO users (id, name, created_at) VALUES (1, 'ann', 0)").ok());
+    context_.benchmark = &dataset_->benchmark();
+    context_.val_frames = &val_frames_;
+    context_.test_frames = &test_frames_;
+    context_.val_ground_truth = &val_ground_truth_;
+    context_.store = &*store_;
+  }
+
+  IntakeOutcome Take(std::optional<std::string> file,
+                     std::map<std::string, std::string> fields = {{"method", "Mine"}},
+                     std::int64_t user_id = 1) {
+    UploadRequest request;
+    request.user_id = user_id;
+    request.file_name = "pred.txt";
+    request.file = std::move(file);
+    request.fields = std::move(fields);
+    return TakeUpload(*db_, std::move(request), context_, kNoon);
+  }
+
+  std::int64_t Count(const std::string& sql) {
+    sqlite::Query q(db_->Prepare(sql));
+    EXPECT_TRUE(*q.Step());
+    return q.GetInt64(0);
+  }
+
+  std::size_t StoredObjects() const {
+    std::size_t files = 0;
+    for (const auto& entry :
+         std::filesystem::recursive_directory_iterator(store_->root() / "objects")) {
+      files += entry.is_regular_file() ? 1 : 0;
+    }
+    return files;
+  }
+
+  testing::TempDir dir_;
+  testing::TestWorld world_;
+  std::optional<Dataset> dataset_;
+  std::vector<FrameId> val_frames_;
+  std::vector<FrameId> test_frames_;
+  std::vector<PoseRecord> val_ground_truth_;
+  std::optional<UploadStore> store_;
+  std::optional<sqlite::Database> db_;
+  IntakeContext context_;
+};
+
+TEST_F(UploadIntakeTest, AcceptsAUsableFileStoresItAndQueuesOneSubmission) {
+  const std::string text = testing::ValPrediction(world_, 0.01);
+  const IntakeOutcome outcome =
+      Take(text, {{"method", "Mine"}, {"public", "true"}, {"paper_url", "https://a.org/p"}});
+  ASSERT_EQ(outcome.verdict, IntakeVerdict::kAccepted) << outcome.message;
+  EXPECT_GT(outcome.id, 0);
+  EXPECT_TRUE(outcome.validation["usable"].get<bool>());
+  EXPECT_NE(outcome.validation_text.find("pred.txt"), std::string::npos);
+  EXPECT_TRUE(store_->Contains(Sha256Hex(text)));
+  sqlite::Query q(db_->Prepare(
+      "SELECT split, method, public, status, content_sha256, paper_url FROM submissions "
+      "WHERE id = ?1"));
+  q.Bind(1, outcome.id);
+  ASSERT_TRUE(*q.Step());
+  EXPECT_EQ(q.GetString(0), "val");  // the default split
+  EXPECT_EQ(q.GetString(1), "Mine");
+  EXPECT_EQ(q.GetInt64(2), 1);
+  EXPECT_EQ(q.GetString(3), "queued");
+  EXPECT_EQ(q.GetString(4), Sha256Hex(text));
+  EXPECT_EQ(q.GetString(5), "https://a.org/p");
+}
+
+TEST_F(UploadIntakeTest, GzipIsDecodedAndTheDecompressedBytesAreStored) {
+  const std::string text = testing::TestPrediction(world_);
+  const IntakeOutcome outcome = Take(GzipBytes(text), {{"method", "Mine"}, {"split", "test"}});
+  ASSERT_EQ(outcome.verdict, IntakeVerdict::kAccepted) << outcome.message;
+  EXPECT_TRUE(store_->Contains(Sha256Hex(text)));
+  EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions WHERE split = 'test'"), 1);
+}
+
+TEST_F(UploadIntakeTest, RefusesBrokenRequestsBeforeLookingAtTheFile) {
+  EXPECT_EQ(Take(std::nullopt).verdict, IntakeVerdict::kMissingFile);
+  const IntakeOutcome split = Take("x", {{"method", "Mine"}, {"split", "train"}});
+  EXPECT_EQ(split.verdict, IntakeVerdict::kBadSplit);
+  EXPECT_NE(split.message.find("'train'"), std::string::npos);
+  EXPECT_EQ(Take("x", {}).verdict, IntakeVerdict::kBadField);  // no method
+  const IntakeOutcome url = Take("x", {{"method", "Mine"}, {"code_url", "ftp://x"}});
+  EXPECT_EQ(url.verdict, IntakeVerdict::kBadField);
+  EXPECT_NE(url.message.find("`code_url`"), std::string::npos);
+  EXPECT_EQ(Take("x", {{"method", "Mine"}, {"public", "maybe"}}).verdict, IntakeVerdict::kBadField);
+  EXPECT_EQ(Take("x", {{"method", std::string(101, 'm')}}).verdict, IntakeVerdict::kBadField);
+  EXPECT_EQ(StoredObjects(), 0u);
+  EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions"), 0);
+}
+
+TEST_F(UploadIntakeTest, CorruptOrOversizedGzipIsRefused) {
+  std::string truncated = GzipBytes(testing::ValPrediction(world_, 0.0));
+  truncated.resize(truncated.size() / 2);
+  const IntakeOutcome corrupt = Take(truncated);
+  EXPECT_EQ(corrupt.verdict, IntakeVerdict::kBadGzip);
+  EXPECT_EQ(corrupt.message.rfind("pred.txt: ", 0), 0u);
+  context_.max_decompressed_bytes = 64;
+  EXPECT_EQ(Take(GzipBytes(testing::ValPrediction(world_, 0.0))).verdict,
+            IntakeVerdict::kDecompressedTooLarge);
+  EXPECT_EQ(StoredObjects(), 0u);
+}
+
+TEST_F(UploadIntakeTest, AnUnusableFileGetsTheReportAndNothingIsStored) {
+  const IntakeOutcome outcome = Take("seq01_02/frame-000000 1 0 0\n");
+  ASSERT_EQ(outcome.verdict, IntakeVerdict::kValidationFailed);
+  EXPECT_FALSE(outcome.validation["usable"].get<bool>());
+  EXPECT_GE(outcome.validation["errors"].get<int>(), 1);
+  EXPECT_NE(outcome.message.find("cannot be scored"), std::string::npos);
+  EXPECT_NE(outcome.validation_text.find("error"), std::string::npos);
+  EXPECT_EQ(StoredObjects(), 0u);
+  EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions"), 0);
+}
+
+TEST_F(UploadIntakeTest, QuotasRefuseWithWhenToRetry) {
+  context_.limits = {1, 5};
+  const std::map<std::string, std::string> test = {{"method", "Mine"}, {"split", "test"}};
+  ASSERT_EQ(Take(testing::TestPrediction(world_), test).verdict, IntakeVerdict::kAccepted);
+  const IntakeOutcome second = Take(testing::TestPrediction(world_), test);
+  EXPECT_EQ(second.verdict, IntakeVerdict::kDailyQuotaExceeded);
+  EXPECT_GT(second.retry_after_s, 0);
+  EXPECT_LE(second.retry_after_s, 86400);
+  EXPECT_TRUE(second.validation["usable"].get<bool>());  // validated before the quota check
+
+  context_.limits = {5, 1};
+  const IntakeOutcome busy = Take(testing::ValPrediction(world_, 0.0));
+  EXPECT_EQ(busy.verdict, IntakeVerdict::kTooManyActiveJobs);
+  EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions"), 1);
+}
+
+TEST_F(UploadIntakeTest, AFailingDatabaseIsReportedAsSuch) {
+  // No user 99: the foreign key makes the insert fail.
+  const IntakeOutcome outcome = Take(testing::ValPrediction(world_, 0.0), {{"method", "M"}}, 99);
+  EXPECT_EQ(outcome.verdict, IntakeVerdict::kDatabaseUnavailable);
+  EXPECT_FALSE(outcome.message.empty());
+}
+
+TEST_F(UploadIntakeTest, OnlyValUploadsGetTheInvertedPosesHint) {
+  for (const FrameId& frame : val_frames_) {
+    Expected<Pose> pose = ReadPoseMatrixFile(dataset_->PosePath(frame));
+    ASSERT_TRUE(pose.ok());
+    PoseRecord record;
+    record.frame = frame;
+    record.world_from_cam = *pose;
+    val_ground_truth_.push_back(record);
+  }
+  context_.limits = {5, 5};
+  const IntakeOutcome val = Take(testing::ValPrediction(world_, 0.0));
+  ASSERT_EQ(val.verdict, IntakeVerdict::kAccepted) << val.message;
+  EXPECT_TRUE(!val.validation["inversion_check"].is_null());
+  const IntakeOutcome test =
+      Take(testing::TestPrediction(world_), {{"method", "Mine"}, {"split", "test"}});
+  ASSERT_EQ(test.verdict, IntakeVerdict::kAccepted) << test.message;
+  EXPECT_TRUE(test.validation["inversion_check"].is_null());
+}
+
+TEST(MetadataRules, NameTheFieldAndTheRule) {
+  EXPECT_TRUE(CheckMethodName("My method").ok());
+  EXPECT_FALSE(CheckMethodName("").ok());
+  EXPECT_FALSE(CheckMethodName("a\tb").ok());
+  EXPECT_TRUE(CheckDescription("two\nlines").ok());
+  EXPECT_FALSE(CheckDescription(std::string(2001, 'd')).ok());
+  EXPECT_TRUE(CheckUrl("paper_url", "").ok());
+  EXPECT_TRUE(CheckUrl("paper_url", "http://x.org").ok());
+  EXPECT_EQ(CheckUrl("paper_url", "x.org").message(),
+            "`paper_url` must start with https:// or http://");
+  EXPECT_EQ(ParseBoolField(""), false);
+  EXPECT_EQ(ParseBoolField("on"), true);
+  EXPECT_EQ(ParseBoolField("nope"), std::nullopt);
+}
+
+}  // namespace
+}  // namespace rio10
