@@ -79,14 +79,6 @@ std::optional<double> MetricOf(const nlohmann::json& summary, std::string_view k
   return value;
 }
 
-bool HasControlCharacters(std::string_view text, bool allow_newlines) {
-  for (unsigned char c : text) {
-    if (c == 0x7f) return true;
-    if (c < 0x20 && !(allow_newlines && (c == '\n' || c == '\r' || c == '\t'))) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 Expected<std::optional<SubmissionRow>> LoadSubmission(sqlite::Database& db, std::int64_t id) {
@@ -289,33 +281,6 @@ Expected<std::vector<std::pair<std::string, std::int64_t>>> CountSubmissionsBySt
     }
   }
   return counts;
-}
-
-std::optional<std::string> CheckMethodName(std::string_view method) {
-  if (method.empty()) return "`method` is required: the name of your method (1-100 characters)";
-  if (method.size() > 100) return "`method` has more than 100 characters";
-  if (HasControlCharacters(method, false)) return "`method` contains control characters";
-  return std::nullopt;
-}
-
-std::optional<std::string> CheckUrl(std::string_view field, std::string_view url) {
-  if (url.empty()) return std::nullopt;
-  std::string prefix = "`";
-  prefix.append(field).append("` ");
-  if (url.size() > 500) return prefix + "has more than 500 characters";
-  if (HasControlCharacters(url, false) || url.find(' ') != std::string_view::npos) {
-    return prefix + "contains spaces or control characters";
-  }
-  if (url.rfind("https://", 0) != 0 && url.rfind("http://", 0) != 0) {
-    return prefix + "must start with https:// or http://";
-  }
-  return std::nullopt;
-}
-
-std::optional<std::string> CheckDescription(std::string_view description) {
-  if (description.size() > 2000) return "`description` has more than 2000 characters";
-  if (HasControlCharacters(description, true)) return "`description` contains control characters";
-  return std::nullopt;
 }
 
 }  // namespace rio10

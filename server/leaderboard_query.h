@@ -81,9 +81,4 @@ Status DeleteSubmission(sqlite::Database& db, std::int64_t id, std::int64_t now_
 Expected<std::vector<std::pair<std::string, std::int64_t>>> CountSubmissionsByStatus(
     sqlite::Database& db);
 
-// Checks of user-supplied metadata; the message names the field and the rule.
-std::optional<std::string> CheckMethodName(std::string_view method);
-std::optional<std::string> CheckUrl(std::string_view field, std::string_view url);
-std::optional<std::string> CheckDescription(std::string_view description);
-
 }  // namespace rio10

@@ -24,11 +24,8 @@ struct ServerOptions {
   std::filesystem::path store_dir;
   std::optional<std::filesystem::path> web_dir;  // web/ (pages/ and dist/); none: no pages
   std::string host = "127.0.0.1";
-  int port = 8010;          // 0: an ephemeral port (see LeaderboardServer::port)
-  // httplib serves each connection on one pool thread for its whole keep-alive life, so a
-  // connection beyond the pool waits until another closes (after keep_alive_max_count
-  // requests or 5 s idle): 64 keep-alive clients had a p99 of 280 ms on 16 threads and
-  // stalls of seconds on 64. Idle threads cost only address space.
+  int port = 8010;  // 0: an ephemeral port (see LeaderboardServer::port)
+  // One pool thread per open keep-alive connection (docs/PERFORMANCE.md, Leaderboard).
   int http_threads = 128;   // httplib task queue size
   int scoring_workers = 1;  // in-process scoring threads (0: only external workers)
   std::size_t max_upload_bytes = 64u << 20;         // request body, compressed or not

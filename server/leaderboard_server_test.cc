@@ -15,9 +15,9 @@
 
 #include "eval/formats/pose_file.h"
 #include "server/accounts.h"
-#include "tests/testing/test_world.h"
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/test_world.h"
 
 // After Eigen: <resolv.h> (from httplib) defines `_res`.
 #include <httplib.h>
@@ -416,6 +416,26 @@ TEST_F(ServerTest, HealthAndPrometheusMetrics) {
   EXPECT_NE(metrics->body.find("rio10_submissions{status=\"queued\"} 1"), std::string::npos)
       << metrics->body;
   EXPECT_NE(metrics->body.find("rio10_uploads_total{outcome=\"accepted\"} 1"), std::string::npos);
+}
+
+// docs/API.md: an Authorization header that is not a valid token gets 401 `invalid_token`,
+// never anonymous treatment, on every route (the session route answered anonymously before)
+// and with the same message.
+TEST_F(ServerTest, ABadTokenIsRefusedAlikeOnEveryRoute) {
+  StartServer(0);
+  const httplib::Headers bad = Bearer("rio10_" + std::string(64, '0'));
+  std::set<std::string> messages;
+  for (const char* path : {"/api/v1/session", "/api/v1/submissions", "/api/v1/submissions/1",
+                           "/api/v1/submissions/1/errors"}) {
+    auto res = client_->Get(path, bad);
+    ExpectError(res, 401, "invalid_token");
+    messages.insert(Json::parse(res->body)["error"]["message"].get<std::string>());
+  }
+  ExpectError(client_->Post("/api/v1/logout", bad, "", "text/plain"), 401, "invalid_token");
+  EXPECT_EQ(messages.size(), 1u) << "one message for one refusal";
+  auto anonymous = client_->Get("/api/v1/session");
+  ASSERT_TRUE(anonymous);
+  EXPECT_EQ(anonymous->status, 200);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "server/accounts.h"
+#include "server/unix_time.h"
 #include "submissions/leaderboard_db.h"
 #include "submissions/upload_store.h"
 
@@ -20,12 +21,6 @@ namespace rio10 {
 namespace {
 
 constexpr int kScoringNice = 10;
-
-std::int64_t NowSeconds() {
-  return std::chrono::duration_cast<std::chrono::seconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 std::string HostName() {
   char name[256] = {};

@@ -1,0 +1,114 @@
+#include "server/body_limits.h"
+
+#include <string>
+
+#include "server/http_answers.h"
+#include "server/http_request.h"
+
+// After Eigen: <resolv.h>, which httplib includes, defines a macro `_res`.
+#include <httplib.h>
+
+namespace rio10 {
+namespace {
+
+bool Refuse(httplib::Response& res, int status, std::string_view code, std::string_view message) {
+  SendError(res, status, code, message);
+  res.set_header("Connection", "close");  // the unread body must not be parsed as a request
+  return true;
+}
+
+}  // namespace
+
+bool IsUploadRoute(const httplib::Request& req) {
+  return req.method == "POST" && req.path == "/api/v1/submissions";
+}
+
+bool RefuseBody(const httplib::Request& req, httplib::Response& res, const BodyLimits& limits) {
+  const bool body_method = req.method == "POST" || req.method == "PUT" || req.method == "PATCH" ||
+                           req.method == "DELETE";
+  if (!body_method) return false;
+  const bool upload = IsUploadRoute(req);
+  const std::size_t cap = upload ? limits.upload_bytes : limits.small_bytes;
+  const std::string length = req.get_header_value("Content-Length");
+  if (!length.empty()) {
+    const std::optional<std::int64_t> bytes = ParseId(length);
+    if (!bytes) return Refuse(res, 400, "bad_content_length", "Content-Length is not a number");
+    if (static_cast<std::uint64_t>(*bytes) <= cap) return false;
+    return Refuse(res, 413, "payload_too_large",
+                  "the request body has " + length + " bytes; the limit is " + std::to_string(cap) +
+                      (upload ? " (gzip the file: it is accepted)" : ""));
+  }
+  if (req.get_header_value("Transfer-Encoding").find("chunked") != std::string::npos) {
+    if (upload) return false;  // counted while reading (ReadUploadBody)
+    return Refuse(res, 411, "length_required",
+                  "send a Content-Length header (chunked bodies are accepted only for uploads)");
+  }
+  if (req.method == "DELETE") return false;  // no body expected (RFC 9110)
+  return Refuse(res, 411, "length_required", "send a Content-Length header (0 for an empty body)");
+}
+
+std::optional<UploadRequest> ReadUploadBody(const httplib::Request& req, httplib::Response& res,
+                                            const httplib::ContentReader& reader,
+                                            const BodyLimits& limits) {
+  UploadRequest upload;
+  std::string file;
+  bool saw_file = false;
+  std::size_t total = 0;
+  bool too_large = false;
+  const auto count = [&](std::size_t n) {
+    total += n;
+    too_large = too_large || total > limits.upload_bytes;
+    return !too_large;
+  };
+  bool ok = true;
+  if (req.is_multipart_form_data()) {
+    std::string current;
+    ok = reader(
+        [&](const httplib::MultipartFormData& part) {
+          current = part.name;
+          if (current == "file") {
+            saw_file = true;
+            if (!part.filename.empty()) upload.file_name = part.filename;
+          }
+          return true;
+        },
+        [&](const char* data, std::size_t n) {
+          if (!count(n)) return false;
+          if (current == "file") {
+            file.append(data, n);
+            return true;
+          }
+          std::string& field = upload.fields[current];
+          if (field.size() + n > limits.small_bytes) {
+            too_large = true;
+            return false;
+          }
+          field.append(data, n);
+          return true;
+        });
+    saw_file = saw_file && !file.empty();  // an empty file part is no file
+  } else {
+    saw_file = true;
+    ok = reader([&](const char* data, std::size_t n) {
+      if (!count(n)) return false;
+      file.append(data, n);
+      return true;
+    });
+    for (const auto& [key, value] : req.params) upload.fields[key] = value;
+    if (req.has_param("file_name")) upload.file_name = req.get_param_value("file_name");
+  }
+  if (too_large) {
+    Refuse(res, 413, "payload_too_large",
+           "the upload exceeds " + std::to_string(limits.upload_bytes) +
+               " bytes (gzip the file: it is accepted)");
+    return std::nullopt;
+  }
+  if (!ok) {
+    Refuse(res, 400, "bad_body", "the request body could not be read (truncated?)");
+    return std::nullopt;
+  }
+  if (saw_file) upload.file = std::move(file);
+  return upload;
+}
+
+}  // namespace rio10

@@ -1,0 +1,27 @@
+#include "server/http_answers.h"
+
+#include <utility>
+
+// After Eigen: <resolv.h>, which httplib includes, defines a macro `_res`.
+#include <httplib.h>
+
+namespace rio10 {
+
+void SendJson(httplib::Response& res, int status, const nlohmann::json& body) {
+  res.status = status;
+  res.set_content(body.dump(), kJsonType);
+}
+
+void SendError(httplib::Response& res, int status, std::string_view code, std::string_view message,
+               nlohmann::json extra) {
+  nlohmann::json body = std::move(extra);
+  body["error"] = {{"code", code}, {"message", message}};
+  res.status = status;
+  res.set_content(body.dump(), "application/json");
+}
+
+void SendDatabaseUnavailable(httplib::Response& res, std::string_view message) {
+  SendError(res, 503, "database_unavailable", message);
+}
+
+}  // namespace rio10

@@ -1,0 +1,41 @@
+#include "server/http_request.h"
+
+// After Eigen: <resolv.h>, which httplib includes, defines a macro `_res`.
+#include <httplib.h>
+
+namespace rio10 {
+
+std::map<std::string, std::string> ParseCookies(const httplib::Request& req) {
+  std::map<std::string, std::string> cookies;
+  const std::string header = req.get_header_value("Cookie");
+  std::size_t start = 0;
+  while (start < header.size()) {
+    std::size_t end = header.find(';', start);
+    if (end == std::string::npos) end = header.size();
+    const std::string item = header.substr(start, end - start);
+    const std::size_t eq = item.find('=');
+    if (eq != std::string::npos) {
+      std::string name = item.substr(0, eq);
+      name.erase(0, name.find_first_not_of(' '));
+      cookies[name] = item.substr(eq + 1);
+    }
+    start = end + 1;
+  }
+  return cookies;
+}
+
+std::optional<std::int64_t> ParseId(const std::string& text) {
+  if (text.empty() || text.size() > 18) return std::nullopt;
+  std::int64_t value = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    value = value * 10 + (c - '0');
+  }
+  return value;
+}
+
+bool AcceptsGzip(const httplib::Request& req) {
+  return req.get_header_value("Accept-Encoding").find("gzip") != std::string::npos;
+}
+
+}  // namespace rio10

@@ -1,0 +1,78 @@
+#include "server/request_auth.h"
+
+#include "server/http_answers.h"
+#include "server/http_request.h"
+#include "server/unix_time.h"
+
+// After Eigen: <resolv.h>, which httplib includes, defines a macro `_res`.
+#include <httplib.h>
+
+namespace rio10 {
+namespace {
+
+// The caller from the Authorization header or the session cookie; nullopt when anonymous.
+// `bad_token`: an Authorization header that names no enabled user's unrevoked token.
+struct Identity {
+  std::optional<Caller> caller;
+  bool bad_token = false;
+};
+
+Expected<Identity> Identify(const httplib::Request& req, sqlite::Database& db) {
+  const std::string authorization = req.get_header_value("Authorization");
+  if (!authorization.empty()) {
+    if (authorization.rfind("Bearer ", 0) != 0) return Identity{std::nullopt, true};
+    Expected<std::optional<User>> user = AuthenticateToken(db, authorization.substr(7));
+    if (!user.ok()) return user.error();
+    if (!user->has_value()) return Identity{std::nullopt, true};
+    return Identity{Caller{**user, false, ""}, false};
+  }
+  const auto cookies = ParseCookies(req);
+  const auto session_cookie = cookies.find(kSessionCookie);
+  if (session_cookie == cookies.end()) return Identity{};
+  Expected<std::optional<Session>> session =
+      LookupSession(db, session_cookie->second, NowSeconds());
+  if (!session.ok()) return session.error();
+  if (!session->has_value()) return Identity{};
+  return Identity{Caller{(*session)->user, true, (*session)->csrf_token}, false};
+}
+
+AuthOutcome Refuse(httplib::Response& res, int status, std::string_view code,
+                   std::string_view message) {
+  SendError(res, status, code, message);
+  return AuthOutcome{std::nullopt, true};
+}
+
+}  // namespace
+
+AuthOutcome Authenticate(const httplib::Request& req, httplib::Response& res, sqlite::Database& db,
+                         Access access, std::string_view form_csrf) {
+  Expected<Identity> identity = Identify(req, db);
+  if (DatabaseFailed(res, identity)) return AuthOutcome{std::nullopt, true};
+  if (identity->bad_token) {
+    return Refuse(res, 401, "invalid_token",
+                  "the API token is not valid (revoked, mistyped or the account is disabled); "
+                  "send `Authorization: Bearer rio10_...` with the token `rio10 admin` printed");
+  }
+  std::optional<Caller>& caller = identity->caller;
+  if (access == Access::kAnyone) return AuthOutcome{std::move(caller), false};
+  if (!caller) {
+    return Refuse(res, 401, "unauthorized",
+                  "sign in at /login or send `Authorization: Bearer TOKEN`");
+  }
+  if (access == Access::kUserWrite && caller->via_session) {
+    std::string sent = req.get_header_value("X-CSRF-Token");
+    if (sent.empty()) sent = form_csrf;
+    if (!SecretsEqual(sent, caller->csrf_token)) {
+      return Refuse(res, 403, "csrf_failed",
+                    "missing or wrong CSRF token: reload the page and submit the form again");
+    }
+  }
+  return AuthOutcome{std::move(caller), false};
+}
+
+std::string CookieFlags(std::int64_t max_age_s, bool secure) {
+  return "; Path=/; HttpOnly; SameSite=Strict; Max-Age=" + std::to_string(max_age_s) +
+         (secure ? "; Secure" : "");
+}
+
+}  // namespace rio10

@@ -1,0 +1,48 @@
+// Who is calling (docs/API.md, "Authentication"): a Bearer token or the session cookie, with
+// the CSRF token for cookie writes. Every route authenticates through Authenticate, so a bad
+// token gets the same 401 `invalid_token` everywhere and is never treated as anonymous.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "server/accounts.h"
+#include "submissions/sqlite_db.h"
+
+namespace httplib {
+struct Request;
+struct Response;
+}  // namespace httplib
+
+namespace rio10 {
+
+inline constexpr const char* kSessionCookie = "rio10_session";
+inline constexpr const char* kAnonCsrfCookie = "rio10_csrf";  // the pre-login CSRF token
+
+struct Caller {
+  User user;
+  bool via_session = false;
+  std::string csrf_token;  // of the session
+};
+
+enum class Access {
+  kAnyone,     // anonymous callers allowed
+  kUser,       // a signed-in user
+  kUserWrite,  // a signed-in user; cookie callers must send the session's CSRF token
+};
+
+struct AuthOutcome {
+  std::optional<Caller> caller;  // none: anonymous (only with Access::kAnyone)
+  bool refused = false;          // the answer (401, 403 or 503) is set in the response
+};
+
+// `form_csrf`: the csrf_token form field, used when there is no X-CSRF-Token header.
+AuthOutcome Authenticate(const httplib::Request& req, httplib::Response& res, sqlite::Database& db,
+                         Access access, std::string_view form_csrf = {});
+
+// "; Path=/; HttpOnly; SameSite=Strict; Max-Age=N" (+ "; Secure").
+std::string CookieFlags(std::int64_t max_age_s, bool secure);
+
+}  // namespace rio10

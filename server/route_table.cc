@@ -1,0 +1,76 @@
+// Every route of the server, plus what applies to all of them: the body limits before
+// routing, the security headers after, JSON error bodies for httplib's own errors, the
+// exception handler (500) and the request counter of /metrics.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "server/body_limits.h"
+#include "server/http_answers.h"
+#include "server/routes.h"
+#include "server/server_state.h"
+
+// After Eigen: <resolv.h>, which httplib includes, defines a macro `_res`.
+#include <httplib.h>
+
+namespace rio10 {
+namespace {
+
+httplib::Server::HandlerResponse AnswerHttpError(const httplib::Request& req,
+                                                 httplib::Response& res) {
+  if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+  if (res.status == 404) {
+    SendError(res, 404, "not_found", "no route " + req.method + " " + req.path);
+  } else if (res.status == 413) {
+    SendError(res, 413, "payload_too_large", "the request body is too large");
+  } else {
+    SendError(res, res.status, "http_error", "HTTP " + std::to_string(res.status));
+  }
+  return httplib::Server::HandlerResponse::Handled;
+}
+
+std::string WhatOf(const std::exception_ptr& ep) {
+  try {
+    if (ep) std::rethrow_exception(ep);
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+  }
+  return "unknown";
+}
+
+void AddSharedHandlers(httplib::Server& http, ServerState& state) {
+  http.set_pre_routing_handler([&state](const httplib::Request& req, httplib::Response& res) {
+    const BodyLimits limits{state.options.max_upload_bytes, state.options.max_small_body_bytes};
+    return RefuseBody(req, res, limits) ? httplib::Server::HandlerResponse::Handled
+                                        : httplib::Server::HandlerResponse::Unhandled;
+  });
+  http.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
+    res.set_header("X-Content-Type-Options", "nosniff");
+    res.set_header("Referrer-Policy", "no-referrer");
+  });
+  http.set_error_handler(httplib::Server::HandlerWithResponse(AnswerHttpError));
+  http.set_exception_handler([&state](const httplib::Request& req, httplib::Response& res,
+                                      std::exception_ptr ep) {
+    if (!state.options.quiet) {
+      std::fprintf(stderr, "%s %s: %s\n", req.method.c_str(), req.path.c_str(), WhatOf(ep).c_str());
+    }
+    SendError(res, 500, "internal_error", "the server failed on this request");
+  });
+  http.set_logger([&state](const httplib::Request& req, const httplib::Response& res) {
+    state.counters.CountRequest(req.method, res.status);
+  });
+}
+
+}  // namespace
+
+void AddRoutes(httplib::Server& http, ServerState& state) {
+  AddSharedHandlers(http, state);
+  AddUploadRoute(http, state);
+  AddSubmissionRoutes(http, state);
+  AddBoardRoutes(http, state);
+  AddSessionRoutes(http, state);
+  AddPageRoutes(http, state);
+}
+
+}  // namespace rio10
