@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "submissions/job_queue.h"
-#include "submissions/leaderboard_db.h"
+#include "tests/testing/leaderboard_fixture.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
@@ -18,12 +18,9 @@ constexpr std::int64_t kNow = 1'700'000'000;
 class LeaderboardQueryTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(dir_ / "lb.sqlite");
+    Expected<sqlite::Database> db = testing::OpenLeaderboardWithUsers(dir_ / "lb.sqlite");
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
-    ASSERT_TRUE(db_->Exec("INSERT INTO users (id, name, created_at) VALUES (1, 'ann', 0), "
-                          "(2, 'ben', 0)")
-                    .ok());
   }
 
   std::int64_t Queue(std::int64_t user, const std::string& split, const std::string& method,

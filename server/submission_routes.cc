@@ -45,7 +45,7 @@ std::optional<Readable> FindReadable(const httplib::Request& req, httplib::Respo
   return Readable{std::move(**row), is_owner};
 }
 
-// PATCH and DELETE: the owner only.
+// The submission of the path if it is the caller's; 404 for anyone else's.
 std::optional<SubmissionRow> FindOwned(const httplib::Request& req, httplib::Response& res,
                                        sqlite::Database& db, const Caller& caller) {
   const std::optional<std::int64_t> id = ParseId(req.matches[1]);
@@ -151,13 +151,29 @@ Status ApplyPatchField(const std::string& key, const Json& value, MetadataPatch*
   return CheckUrl(key, text);
 }
 
-void PatchSubmission(ServerState& state, const httplib::Request& req, httplib::Response& res) {
+struct OwnedWrite {
+  DbPool::Lease db;
+  SubmissionRow row;
+};
+
+// PATCH and DELETE: a connection and the caller's own submission, or nullopt with the
+// answer (401, 403, 404 or 503) set.
+std::optional<OwnedWrite> OpenOwnedForWrite(ServerState& state, const httplib::Request& req,
+                                            httplib::Response& res) {
   std::optional<DbPool::Lease> db = state.Db(res);
-  if (!db) return;
+  if (!db) return std::nullopt;
   const AuthOutcome auth = Authenticate(req, res, **db, Access::kUserWrite);
-  if (auth.refused) return;
-  const std::optional<SubmissionRow> row = FindOwned(req, res, **db, *auth.caller);
-  if (!row) return;
+  if (auth.refused) return std::nullopt;
+  std::optional<SubmissionRow> row = FindOwned(req, res, **db, *auth.caller);
+  if (!row) return std::nullopt;
+  return OwnedWrite{std::move(*db), std::move(*row)};
+}
+
+void PatchSubmission(ServerState& state, const httplib::Request& req, httplib::Response& res) {
+  std::optional<OwnedWrite> owned = OpenOwnedForWrite(state, req, res);
+  if (!owned) return;
+  sqlite::Database& db = *owned->db;
+  const SubmissionRow& row = owned->row;
   if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0) {
     SendError(res, 415, "unsupported_media_type", "send the changes as application/json");
     return;
@@ -175,9 +191,9 @@ void PatchSubmission(ServerState& state, const httplib::Request& req, httplib::R
       return;
     }
   }
-  if (DatabaseFailed(res, UpdateSubmissionMetadata(**db, row->id, patch))) return;
+  if (DatabaseFailed(res, UpdateSubmissionMetadata(db, row.id, patch))) return;
   state.board_cache.Invalidate();
-  const Expected<std::optional<SubmissionRow>> fresh = LoadSubmission(**db, row->id);
+  const Expected<std::optional<SubmissionRow>> fresh = LoadSubmission(db, row.id);
   if (!fresh.ok() || !fresh->has_value()) {
     SendDatabaseUnavailable(res, "cannot reload the submission");
     return;
@@ -186,13 +202,9 @@ void PatchSubmission(ServerState& state, const httplib::Request& req, httplib::R
 }
 
 void DeleteOwn(ServerState& state, const httplib::Request& req, httplib::Response& res) {
-  std::optional<DbPool::Lease> db = state.Db(res);
-  if (!db) return;
-  const AuthOutcome auth = Authenticate(req, res, **db, Access::kUserWrite);
-  if (auth.refused) return;
-  const std::optional<SubmissionRow> row = FindOwned(req, res, **db, *auth.caller);
-  if (!row) return;
-  if (DatabaseFailed(res, DeleteSubmission(**db, row->id, NowSeconds()))) return;
+  std::optional<OwnedWrite> owned = OpenOwnedForWrite(state, req, res);
+  if (!owned) return;
+  if (DatabaseFailed(res, DeleteSubmission(*owned->db, owned->row.id, NowSeconds()))) return;
   state.board_cache.Invalidate();
   res.status = 204;
 }

@@ -12,8 +12,8 @@
 #include <thread>
 
 #include "server/unix_time.h"
-#include "submissions/leaderboard_db.h"
 #include "submissions/upload_store.h"
+#include "tests/testing/leaderboard_fixture.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
@@ -26,10 +26,9 @@ class WorkerPoolTest : public ::testing::Test {
     options_.store_dir = dir_ / "store";
     options_.poll_interval_ms = 10;
     options_.quiet = true;
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(options_.db_path);
+    Expected<sqlite::Database> db = testing::OpenLeaderboardWithUsers(options_.db_path);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
-    ASSERT_TRUE(db_->Exec("INSERT INTO users (id, name, created_at) VALUES (1, 'ann', 0)").ok());
     Expected<UploadStore> store = UploadStore::Open(options_.store_dir);
     ASSERT_TRUE(store.ok()) << store.message();
     store_.emplace(std::move(*store));

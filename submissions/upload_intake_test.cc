@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "eval/dataset/dataset.h"
-#include "submissions/leaderboard_db.h"
+#include "tests/testing/leaderboard_fixture.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
 
@@ -31,10 +31,9 @@ class UploadIntakeTest : public ::testing::Test {
     Expected<UploadStore> store = UploadStore::Open(dir_ / "store");
     ASSERT_TRUE(store.ok()) << store.message();
     store_.emplace(std::move(*store));
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(dir_ / "lb.sqlite");
+    Expected<sqlite::Database> db = testing::OpenLeaderboardWithUsers(dir_ / "lb.sqlite");
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
-    ASSERT_TRUE(db_->Exec("INSERT INTO users (id, name, created_at) VALUES (1, 'ann', 0)").ok());
     context_.benchmark = &dataset_->benchmark();
     context_.val_frames = &val_frames_;
     context_.test_frames = &test_frames_;
