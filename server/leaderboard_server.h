@@ -1,7 +1,9 @@
 // The leaderboard web service: the JSON API under /api/v1 (docs/API.md), the pages (web/),
 // /healthz and /metrics, over cpp-httplib with an explicit thread pool, timeouts and upload
 // limits, plus optional in-process scoring workers (worker_pool.h). The test ground truth is
-// only read by the scorer; no route serves files from the hidden folder.
+// only read by the scorer; no route serves files from the hidden folder. Start-up is in
+// leaderboard_server.cc, the routes in route_table.cc and the *_route(s).cc files (routes.h),
+// uploads in submissions/upload_intake.h.
 #pragma once
 
 #include <cstddef>

@@ -1,0 +1,76 @@
+// BoardCache: an answer is built once per key and max age, failures are not kept,
+// Invalidate drops everything, and concurrent readers of a missing key share one build.
+#include "server/board_cache.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+#include <vector>
+
+#include "eval/formats/pose_file.h"
+
+namespace rio10 {
+namespace {
+
+TEST(BoardCache, BuildsOncePerKeyUntilItExpires) {
+  BoardCache cache(std::chrono::milliseconds(200));
+  int builds = 0;
+  const auto build = [&]() -> Expected<std::string> {
+    ++builds;
+    return "board " + std::to_string(builds);
+  };
+  Expected<BoardCache::Answer> first = cache.Get("test|e_a", build);
+  ASSERT_TRUE(first.ok());
+  EXPECT_EQ(first->body, "board 1");
+  EXPECT_EQ(GunzipBytes(first->gzip_body, "board").value(), "board 1");
+  EXPECT_EQ(cache.Get("test|e_a", build)->body, "board 1");
+  EXPECT_EQ(cache.Get("val|e_a", build)->body, "board 2");  // another key
+  std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  EXPECT_EQ(cache.Get("test|e_a", build)->body, "board 3");
+  EXPECT_EQ(builds, 3);
+}
+
+TEST(BoardCache, FailuresAreNotKeptAndInvalidateDropsAnswers) {
+  BoardCache cache(std::chrono::hours(1));
+  bool fail = true;
+  int builds = 0;
+  const auto build = [&]() -> Expected<std::string> {
+    ++builds;
+    if (fail) return Error{"database is locked"};
+    return std::string("board");
+  };
+  const Expected<BoardCache::Answer> failed = cache.Get("k", build);
+  ASSERT_FALSE(failed.ok());
+  EXPECT_EQ(failed.message(), "database is locked");
+  fail = false;
+  EXPECT_EQ(cache.Get("k", build)->body, "board");
+  EXPECT_EQ(cache.Get("k", build)->body, "board");
+  EXPECT_EQ(builds, 2);
+  cache.Invalidate();
+  EXPECT_EQ(cache.Get("k", build)->body, "board");
+  EXPECT_EQ(builds, 3);
+}
+
+TEST(BoardCache, ConcurrentReadersOfAMissingAnswerShareOneBuild) {
+  BoardCache cache;
+  std::atomic<int> builds{0};
+  const auto build = [&]() -> Expected<std::string> {
+    builds.fetch_add(1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    return std::string("board");
+  };
+  std::vector<std::thread> readers;
+  std::atomic<int> answers{0};
+  for (int i = 0; i < 8; ++i) {
+    readers.emplace_back([&] {
+      if (cache.Get("k", build).ok()) answers.fetch_add(1);
+    });
+  }
+  for (std::thread& reader : readers) reader.join();
+  EXPECT_EQ(answers.load(), 8);
+  EXPECT_EQ(builds.load(), 1);
+}
+
+}  // namespace
+}  // namespace rio10
