@@ -1,6 +1,6 @@
 // The JSON answers of the API (docs/API.md): successes, and every error as
-// {"error": {"code", "message"}} plus optional members. HTTP status codes live here and in
-// the route files only.
+// {"error": {"code", "message"}} plus optional members. HTTP status codes appear only in
+// server/ (never in submissions/ or below).
 #pragma once
 
 #include <nlohmann/json.hpp>
