@@ -1,7 +1,9 @@
 // The leaderboard web service: the JSON API under /api/v1 (docs/API.md), the pages (web/),
 // /healthz and /metrics, over cpp-httplib with an explicit thread pool, timeouts and upload
 // limits, plus optional in-process scoring workers (worker_pool.h). The test ground truth is
-// only read by the scorer; no route serves files from the hidden folder.
+// only read by the scorer; no route serves files from the hidden folder. Start-up is in
+// leaderboard_server.cc, the routes in route_table.cc and the *_route(s).cc files (routes.h),
+// uploads in submissions/upload_intake.h.
 #pragma once
 
 #include <cstddef>
@@ -24,11 +26,8 @@ struct ServerOptions {
   std::filesystem::path store_dir;
   std::optional<std::filesystem::path> web_dir;  // web/ (pages/ and dist/); none: no pages
   std::string host = "127.0.0.1";
-  int port = 8010;          // 0: an ephemeral port (see LeaderboardServer::port)
-  // httplib serves each connection on one pool thread for its whole keep-alive life, so a
-  // connection beyond the pool waits until another closes (after keep_alive_max_count
-  // requests or 5 s idle): 64 keep-alive clients had a p99 of 280 ms on 16 threads and
-  // stalls of seconds on 64. Idle threads cost only address space.
+  int port = 8010;  // 0: an ephemeral port (see LeaderboardServer::port)
+  // One pool thread per open keep-alive connection (docs/PERFORMANCE.md, Leaderboard).
   int http_threads = 128;   // httplib task queue size
   int scoring_workers = 1;  // in-process scoring threads (0: only external workers)
   std::size_t max_upload_bytes = 64u << 20;         // request body, compressed or not
