@@ -3,6 +3,7 @@
 // route_table.cc and the *_routes.cc files.
 #include "server/leaderboard_server.h"
 
+#include "eval/dataset/ground_truth.h"
 #include "eval/formats/pose_file.h"
 #include "server/routes.h"
 #include "server/server_state.h"
@@ -14,26 +15,26 @@
 namespace rio10 {
 namespace {
 
-// Val ground truth for the inverted-poses hint: val_gt.txt (a parse error leaves it empty),
-// else the public pose.txt files.
-std::vector<PoseRecord> LoadValGroundTruth(const std::filesystem::path& hidden_gt_dir,
-                                           const Dataset& dataset,
-                                           const std::vector<FrameId>& val_frames) {
-  std::vector<PoseRecord> ground_truth;
-  if (std::filesystem::is_regular_file(hidden_gt_dir / "val_gt.txt")) {
-    Expected<PoseFile> gt = ReadPoseFile(hidden_gt_dir / "val_gt.txt");
-    if (gt.ok()) ground_truth = gt->records;
-    return ground_truth;
+// The hidden ground truth, read at start with the rules of `rio10 eval` so a broken file
+// refuses the start instead of failing every job: test_gt.txt (required), val_gt.txt or the
+// public pose.txt files (kept for the inverted-poses hint of val uploads).
+Status LoadHiddenGroundTruth(const ServerOptions& options, ServerState& state) {
+  const std::filesystem::path test_gt = options.hidden_gt_dir / "test_gt.txt";
+  if (!std::filesystem::is_regular_file(test_gt)) {
+    return Error{"--hidden-gt " + options.hidden_gt_dir.string() +
+                 ": no test_gt.txt (the hidden test ground truth, pose-file format)"};
   }
-  for (const FrameId& frame : val_frames) {
-    const Expected<Pose> pose = ReadPoseMatrixFile(dataset.PosePath(frame));
-    if (!pose.ok()) continue;
-    PoseRecord record;
-    record.frame = frame;
-    record.world_from_cam = *pose;
-    ground_truth.push_back(record);
+  if (Expected<std::vector<PoseRecord>> test =
+          LoadGroundTruth(*state.dataset, Split::kTest, test_gt);
+      !test.ok()) {
+    return Error{"--hidden-gt: " + test.message()};
   }
-  return ground_truth;
+  std::optional<std::filesystem::path> val_gt = options.hidden_gt_dir / "val_gt.txt";
+  if (!std::filesystem::is_regular_file(*val_gt)) val_gt.reset();
+  Expected<std::vector<PoseRecord>> val = LoadGroundTruth(*state.dataset, Split::kVal, val_gt);
+  if (!val.ok()) return Error{"val ground truth: " + val.message()};
+  state.val_ground_truth = std::move(*val);
+  return OkStatus();
 }
 
 // The database (migrated), the store, the dataset, its split frames and the val ground truth.
@@ -54,13 +55,7 @@ Status OpenData(const ServerOptions& options, ServerState& state) {
   Expected<std::vector<FrameId>> test = state.dataset->ListFrames(Split::kTest);
   if (!test.ok()) return Error{"--data " + options.data_root.string() + ": " + test.message()};
   state.test_frames = std::move(*test);
-  if (!std::filesystem::is_regular_file(options.hidden_gt_dir / "test_gt.txt")) {
-    return Error{"--hidden-gt " + options.hidden_gt_dir.string() +
-                 ": no test_gt.txt (the hidden test ground truth, pose-file format)"};
-  }
-  state.val_ground_truth =
-      LoadValGroundTruth(options.hidden_gt_dir, *state.dataset, state.val_frames);
-  return OkStatus();
+  return LoadHiddenGroundTruth(options, state);
 }
 
 void ConfigureHttp(const ServerOptions& options, httplib::Server& http) {

@@ -4,6 +4,7 @@
 #include "server/leaderboard_server.h"
 
 #include <arpa/inet.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -26,6 +27,7 @@ namespace rio10 {
 namespace {
 
 using Json = nlohmann::json;
+using ::testing::HasSubstr;
 
 // Scores a file by its first line `# score X`: e_a = X, median_dt_m = 1 - X.
 Expected<JobResult> FakeScorer(const ClaimedJob& job, const std::string& contents) {
@@ -436,6 +438,35 @@ TEST_F(ServerTest, ABadTokenIsRefusedAlikeOnEveryRoute) {
   auto anonymous = client_->Get("/api/v1/session");
   ASSERT_TRUE(anonymous);
   EXPECT_EQ(anonymous->status, 200);
+}
+
+// The hidden ground truth is read at start with the rules of `rio10 eval`: a broken val_gt.txt
+// or test_gt.txt refuses the start (a parse error of val_gt.txt used to leave the hint silent).
+TEST(ServerStart, RefusesBrokenHiddenGroundTruth) {
+  testing::TempDir dir;
+  const testing::TestWorld world = testing::WriteTestWorld(dir.path());
+  ServerOptions options;
+  options.data_root = world.data;
+  options.hidden_gt_dir = world.hidden;
+  options.db_path = dir / "lb.sqlite";
+  options.store_dir = dir / "store";
+  options.port = 0;
+  options.quiet = true;
+  testing::WriteTextFile(world.hidden / "val_gt.txt", world.val_frames[0] + " 1 0 0\n");
+  Expected<std::unique_ptr<LeaderboardServer>> server =
+      LeaderboardServer::Start(options, FakeScorer);
+  ASSERT_FALSE(server.ok());
+  EXPECT_THAT(server.message(), HasSubstr("val_gt.txt:1: error:"));
+
+  testing::WriteTextFile(world.hidden / "val_gt.txt", testing::ValPrediction(world, 0));
+  testing::WriteTextFile(world.hidden / "test_gt.txt", world.test_frames[0] + " 1 0 0 0 nan 0 0\n");
+  server = LeaderboardServer::Start(options, FakeScorer);
+  ASSERT_FALSE(server.ok());
+  EXPECT_THAT(server.message(), HasSubstr("test_gt.txt:1: error: ground-truth pose"));
+
+  testing::WriteTextFile(world.hidden / "test_gt.txt", testing::TestPrediction(world));
+  server = LeaderboardServer::Start(options, FakeScorer);
+  EXPECT_TRUE(server.ok()) << server.message();
 }
 
 }  // namespace
