@@ -8,6 +8,8 @@
 #include <limits>
 #include <string>
 
+#include "metrics/base/simd.h"
+
 namespace rio10 {
 namespace {
 
@@ -150,30 +152,17 @@ __attribute__((target("avx512f"))) std::int64_t SumRowAvx512(const RowSetup& s,
 
 #pragma GCC diagnostic pop
 
-enum class SimdLevel { kScalar, kAvx2, kAvx512 };
-
-SimdLevel DetectSimd() {
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f")) return SimdLevel::kAvx512;
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return SimdLevel::kAvx2;
-  return SimdLevel::kScalar;
-}
-
 // Adds the e of one row's pixels to acc[8] (independent lanes: a vectorisable reduction
 // without fast-math) and returns the number of valid pixels.
 std::atomic<int> forced_simd_level{-1};
 
 std::int64_t SumRow(const RowSetup& s, const std::uint16_t* depth_mm, int count, double* acc) {
-  static const SimdLevel detected = DetectSimd();
-  const int forced = forced_simd_level.load(std::memory_order_relaxed);
-  const SimdLevel level =
-      forced >= 0 ? std::min(static_cast<SimdLevel>(forced), detected) : detected;
-  switch (level) {
-    case SimdLevel::kAvx512:
+  switch (SimdWidthCappedAt(forced_simd_level.load(std::memory_order_relaxed))) {
+    case SimdWidth::kAvx512:
       return SumRowAvx512(s, depth_mm, count, acc);
-    case SimdLevel::kAvx2:
+    case SimdWidth::kAvx2:
       return SumRowAvx2(s, depth_mm, count, acc);
-    case SimdLevel::kScalar:
+    case SimdWidth::kScalar:
       break;
   }
   return SumRowScalar(s, depth_mm, 0, count, acc);

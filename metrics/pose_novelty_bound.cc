@@ -314,7 +314,8 @@ void MakeNoveltyTiles(DepthView depth_mm, int fine_px, int factor, NoveltyTiles*
   const int tiles_x = (depth_mm.width + fine_px - 1) / fine_px;
   const int tiles_y = (depth_mm.height + fine_px - 1) / fine_px;
   std::vector<TileBox> boxes(static_cast<std::size_t>(tiles_x) * tiles_y);
-  const bool fast_chunks = pose_novelty_internal::SimdLevel() >= 1;  // AVX2 implies SSE4.1
+  const bool fast_chunks =  // AVX2 implies SSE4.1
+      pose_novelty_internal::ActiveSimdWidth() != SimdWidth::kScalar;
   for (int row = 0; row < depth_mm.height; ++row) {
     TileBox* box_row = &boxes[static_cast<std::size_t>(row / fine_px) * tiles_x];
     const std::uint16_t* pixels = &depth_mm.pixels[static_cast<std::size_t>(row) * depth_mm.width];
@@ -372,14 +373,15 @@ NoveltyBoundSetup MakeNoveltyBoundSetup(const Eigen::Isometry3d& cam_hat_from_ca
 
 NoveltyBound BoundTiles(const NoveltyTiles& tiles, std::size_t begin, std::size_t end,
                         const NoveltyBoundSetup& setup) {
-  switch (pose_novelty_internal::SimdLevel()) {
-    case 2:
+  switch (pose_novelty_internal::ActiveSimdWidth()) {
+    case SimdWidth::kAvx512:
       return BoundAvx512(tiles, begin, end, setup);
-    case 1:
+    case SimdWidth::kAvx2:
       return BoundAvx2(tiles, begin, end, setup);
-    default:
-      return BoundScalar(tiles, begin, end, setup);
+    case SimdWidth::kScalar:
+      break;
   }
+  return BoundScalar(tiles, begin, end, setup);
 }
 
 }  // namespace rio10

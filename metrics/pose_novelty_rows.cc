@@ -128,28 +128,15 @@ __attribute__((target("avx512f"))) double SumRowAvx512(const Row& s, const std::
 }
 #pragma GCC diagnostic pop
 
-enum class SimdLevel { kScalar, kAvx2, kAvx512 };
-
-SimdLevel DetectSimd() {
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f")) return SimdLevel::kAvx512;
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return SimdLevel::kAvx2;
-  return SimdLevel::kScalar;
-}
-
 std::atomic<int> forced_simd_level{-1};
-
-SimdLevel CurrentSimd() {
-  static const SimdLevel detected = DetectSimd();
-  const int forced = forced_simd_level.load(std::memory_order_relaxed);
-  return forced >= 0 ? std::min(static_cast<SimdLevel>(forced), detected) : detected;
-}
 
 }  // namespace
 
 namespace pose_novelty_internal {
 void LimitSimdForTesting(int level) { forced_simd_level.store(level); }
-int SimdLevel() { return static_cast<int>(CurrentSimd()); }
+SimdWidth ActiveSimdWidth() {
+  return SimdWidthCappedAt(forced_simd_level.load(std::memory_order_relaxed));
+}
 }  // namespace pose_novelty_internal
 
 DisplacementRows::DisplacementRows(DepthView depth_mm, const Intrinsics& intrinsics,
@@ -182,7 +169,7 @@ double DisplacementRows::SumNormalized(int row_begin, int row_end) const {
   s.cx = cx_;
   s.inv_diagonal_px = inv_diagonal_px_;
   s.behind_limit = behind_counts_as_failure_ ? 0.0 : -std::numeric_limits<double>::infinity();
-  const SimdLevel level = CurrentSimd();
+  const SimdWidth level = pose_novelty_internal::ActiveSimdWidth();
   double sum = 0;
   for (int row = row_begin; row < row_end; ++row) {
     const double ry = (row - cy_) / fy_;
@@ -193,13 +180,13 @@ double DisplacementRows::SumNormalized(int row_begin, int row_end) const {
     const std::uint16_t* pixels =
         depth_mm_.pixels.data() + static_cast<std::size_t>(row) * depth_mm_.width;
     switch (level) {
-      case SimdLevel::kAvx512:
+      case SimdWidth::kAvx512:
         sum += SumRowAvx512(s, pixels, depth_mm_.width);
         break;
-      case SimdLevel::kAvx2:
+      case SimdWidth::kAvx2:
         sum += SumRowAvx2(s, pixels, depth_mm_.width);
         break;
-      case SimdLevel::kScalar:
+      case SimdWidth::kScalar:
         sum += SumRowScalar(s, pixels, 0, depth_mm_.width);
         break;
     }

@@ -9,9 +9,10 @@
 
 #include <Eigen/Geometry>
 
+#include "metrics/base/image.h"
+#include "metrics/base/simd.h"
 #include "metrics/camera.h"
 #include "metrics/dcre.h"
-#include "metrics/base/image.h"
 
 namespace rio10 {
 
@@ -39,7 +40,7 @@ namespace pose_novelty_internal {
 // 2 AVX-512, -1 = detect).
 void LimitSimdForTesting(int level);
 // The width in use: the CPU's, capped by LimitSimdForTesting.
-int SimdLevel();
+SimdWidth ActiveSimdWidth();
 }  // namespace pose_novelty_internal
 
 }  // namespace rio10

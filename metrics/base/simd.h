@@ -1,0 +1,16 @@
+// The one CPU feature check of the SIMD kernels (metrics/dcre, metrics/pose_novelty_*): which
+// width a kernel may use, detected once, optionally capped (tests run every width).
+#pragma once
+
+namespace rio10 {
+
+// Ordered: a wider level implies the narrower ones (AVX2 here also means FMA and SSE4.1).
+enum class SimdWidth { kScalar = 0, kAvx2 = 1, kAvx512 = 2 };
+
+// The widest level this CPU runs: AVX-512F, else AVX2 with FMA, else scalar (detected once).
+SimdWidth DetectSimdWidth();
+
+// DetectSimdWidth capped at `limit` (0 scalar, 1 AVX2, 2 AVX-512; negative = no cap).
+SimdWidth SimdWidthCappedAt(int limit);
+
+}  // namespace rio10
