@@ -23,20 +23,20 @@ Image<std::uint16_t> Ramp16() {
   return image;
 }
 
-TEST(ImageWriters, EveryPngEncoderRoundTripsThroughOpenCv) {
+TEST(ImageWriters, PngRoundTripsThroughOpenCvAtEveryLevel) {
   const Image<std::uint16_t> image = Ramp16();
-  for (PngEncoder encoder : {PngEncoder::kSpng, PngEncoder::kOpenCv, PngEncoder::kOiio}) {
-    Expected<std::string> bytes = EncodePng16(image, encoder, 1);
+  for (int level : {1, 6, 9}) {
+    Expected<std::string> bytes = EncodePng16(image, level);
     ASSERT_TRUE(bytes.ok()) << bytes.message();
     const cv::Mat raw(1, static_cast<int>(bytes->size()), CV_8UC1, bytes->data());
     const cv::Mat decoded = cv::imdecode(raw, cv::IMREAD_UNCHANGED);
-    ASSERT_EQ(decoded.type(), CV_16UC1) << static_cast<int>(encoder);
+    ASSERT_EQ(decoded.type(), CV_16UC1) << level;
     ASSERT_EQ(decoded.cols, 37);
     ASSERT_EQ(decoded.rows, 23);
     for (int row = 0; row < 23; ++row) {
       for (int col = 0; col < 37; ++col) {
         ASSERT_EQ(decoded.at<std::uint16_t>(row, col), image.at(col, row))
-            << static_cast<int>(encoder) << " " << col << "," << row;
+            << level << " " << col << "," << row;
       }
     }
   }

@@ -23,6 +23,7 @@
 #include <system_error>
 #include <utility>
 
+#include "metrics/base/file_io.h"
 #include "render/image_writers.h"
 #include "render/obj_check.h"
 
@@ -30,21 +31,6 @@ namespace rio10 {
 namespace {
 
 namespace fs = std::filesystem;
-
-Expected<std::string> ReadWholeFile(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return Error{path.string() + ": no such file"};
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path.string() + ": cannot open for reading"};
-  std::string bytes;
-  bytes.resize(static_cast<std::size_t>(fs::file_size(path, ec)));
-  if (ec) return Error{path.string() + ": cannot read the size: " + ec.message()};
-  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (in.gcount() != static_cast<std::streamsize>(bytes.size())) {
-    return Error{path.string() + ": read failed"};
-  }
-  return bytes;
-}
 
 Expected<ColorImage> ReadTexture(const fs::path& path) {
   auto in = OIIO::ImageInput::open(path.string());
@@ -315,143 +301,198 @@ struct PlyData {
   std::vector<Eigen::Vector3i> triangles;
 };
 
+// Which part of PlyData each property of an element fills.
+struct PropertySlots {
+  std::vector<int> slot;  // 0-2 xyz, 3-5 rgb, 6 instance, 7 class, 8 face indices, -1 skip
+  double color_scale = 1.0;
+};
+constexpr int kFaceSlot = 8;
+
+bool HasSlot(const PropertySlots& slots, int s) {
+  return std::find(slots.slot.begin(), slots.slot.end(), s) != slots.slot.end();
+}
+
+// The vertex properties wanted (xyz, colour, labels); sizes the arrays of `data`.
+Expected<PropertySlots> VertexSlots(const PlyElement& element, const PlyWanted& wanted,
+                                    const std::string& file, PlyData& data) {
+  PropertySlots slots{std::vector<int>(element.properties.size(), -1), 1.0};
+  const char* axes[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    const int i = element.Find(axes[a]);
+    if (i < 0 || element.properties[i].is_list) {
+      return Error{file + ": element vertex has no property '" + axes[a] +
+                   "' (properties: " + element.PropertyList() + ")"};
+    }
+    slots.slot[i] = a;
+  }
+  const std::array<std::array<const char*, 3>, 2> color_names = {
+      {{"red", "green", "blue"}, {"diffuse_red", "diffuse_green", "diffuse_blue"}}};
+  for (const auto& names : color_names) {
+    const int r = element.Find(names[0]), g = element.Find(names[1]), b = element.Find(names[2]);
+    if (r >= 0 && g >= 0 && b >= 0) {
+      slots.slot[r] = 3;
+      slots.slot[g] = 4;
+      slots.slot[b] = 5;
+      const PlyType t = element.properties[r].type;
+      if (t == PlyType::kFloat32 || t == PlyType::kFloat64) slots.color_scale = 255.0;
+      break;
+    }
+  }
+  const std::pair<const std::string*, int> labels[2] = {{&wanted.instance_name, 6},
+                                                        {&wanted.class_name, 7}};
+  for (const auto& [name, s] : labels) {
+    if (name->empty()) continue;
+    const int i = element.Find(*name);
+    if (i < 0 || element.properties[i].is_list) {
+      if (wanted.require_labels) {
+        return Error{file + ": element vertex has no property '" + *name +
+                     "' (properties: " + element.PropertyList() + ")"};
+      }
+      continue;
+    }
+    slots.slot[i] = s;
+  }
+  data.positions.resize(element.count);
+  if (HasSlot(slots, 3)) data.colors.resize(element.count);
+  if (HasSlot(slots, 6)) data.instance_ids.resize(element.count);
+  if (HasSlot(slots, 7)) data.class_ids.resize(element.count);
+  return slots;
+}
+
+Expected<PropertySlots> FaceSlots(const PlyElement& element, const std::string& file,
+                                  PlyData& data) {
+  PropertySlots slots{std::vector<int>(element.properties.size(), -1), 1.0};
+  int i = element.Find("vertex_indices");
+  if (i < 0) i = element.Find("vertex_index");
+  if (i < 0 || !element.properties[i].is_list) {
+    return Error{file + ": element face has no list property 'vertex_indices' (properties: " +
+                 element.PropertyList() + ")"};
+  }
+  slots.slot[i] = kFaceSlot;
+  data.triangles.reserve(element.count);
+  return slots;
+}
+
+template <typename Reader>
+Error MissingValue(Reader& reader, const std::string& file, const PlyElement& element,
+                   std::size_t record, const PlyProperty& property) {
+  if constexpr (std::is_same_v<Reader, PlyAsciiReader>) {
+    if (!reader.bad_token().empty()) {
+      return Error{file + ": " + reader.Where() + "expected a number for property '" +
+                   property.name + "' of " + element.name + " " + std::to_string(record) +
+                   ", found '" + reader.bad_token() + "'"};
+    }
+  }
+  return Error{
+      file + ": " + reader.Where() +
+      (std::is_same_v<Reader, PlyBinaryReader> ? "truncated binary body" : "file ends early") +
+      ": " + element.name + " " + std::to_string(record) + " of " + std::to_string(element.count) +
+      " (property '" + property.name + "') is missing"};
+}
+
+// A list property; for the face indices, its fan of triangles into `data`.
+template <typename Reader>
+Status ReadListProperty(Reader& reader, const std::string& file, const PlyElement& element,
+                        std::size_t record, const PlyProperty& property, bool is_face,
+                        std::vector<int>& polygon, PlyData& data) {
+  double value = 0;
+  if (!reader.Next(property.count_type, value)) {
+    return MissingValue(reader, file, element, record, property);
+  }
+  if (!(value >= 0) || value > 1e6) {
+    return Error{file + ": " + reader.Where() + element.name + " " + std::to_string(record) +
+                 ": bad list length " + std::to_string(value)};
+  }
+  const int n = static_cast<int>(value);
+  polygon.clear();
+  for (int k = 0; k < n; ++k) {
+    if (!reader.Next(property.type, value)) {
+      return MissingValue(reader, file, element, record, property);
+    }
+    if (is_face) polygon.push_back(static_cast<int>(value));
+  }
+  if (!is_face) return OkStatus();
+  if (n < 3) {
+    return Error{file + ": " + reader.Where() + "face " + std::to_string(record) + " has " +
+                 std::to_string(n) + " vertices (need at least 3)"};
+  }
+  for (int k = 0; k < n; ++k) {
+    if (polygon[k] < 0 || static_cast<std::size_t>(polygon[k]) >= data.positions.size()) {
+      return Error{file + ": " + reader.Where() + "face " + std::to_string(record) +
+                   " has vertex index " + std::to_string(polygon[k]) + " out of range (" +
+                   std::to_string(data.positions.size()) + " vertices)"};
+    }
+  }
+  for (int k = 1; k + 1 < n; ++k) {
+    data.triangles.emplace_back(polygon[0], polygon[k], polygon[k + 1]);
+  }
+  return OkStatus();
+}
+
+// One scalar value into its slot (position, colour or label id).
+template <typename Reader>
+Status StoreScalar(Reader& reader, const std::string& file, const PropertySlots& slots, int s,
+                   std::size_t record, const PlyProperty& property, double value, PlyData& data) {
+  if (s < 3) {
+    data.positions[record][s] = static_cast<float>(value);
+    return OkStatus();
+  }
+  if (s < 6) {
+    const double c = std::clamp(std::round(value * slots.color_scale), 0.0, 255.0);
+    std::uint8_t* rgb = &data.colors[record].r;
+    rgb[s - 3] = static_cast<std::uint8_t>(c);
+    return OkStatus();
+  }
+  if (!(value >= 0) || value > 65535 || value != std::floor(value)) {
+    return Error{file + ": " + reader.Where() + "vertex " + std::to_string(record) +
+                 ": property '" + property.name + "' value " + std::to_string(value) +
+                 " is not an id in 0..65535"};
+  }
+  (s == 6 ? data.instance_ids : data.class_ids)[record] = static_cast<std::uint16_t>(value);
+  return OkStatus();
+}
+
+template <typename Reader>
+Status ReadElement(Reader& reader, const std::string& file, const PlyElement& element,
+                   const PropertySlots& slots, PlyData& data) {
+  std::vector<int> polygon;
+  for (std::size_t record = 0; record < element.count; ++record) {
+    for (std::size_t pi = 0; pi < element.properties.size(); ++pi) {
+      const PlyProperty& property = element.properties[pi];
+      const int s = slots.slot[pi];
+      if (property.is_list) {
+        Status list = ReadListProperty(reader, file, element, record, property, s == kFaceSlot,
+                                       polygon, data);
+        if (!list.ok()) return list;
+        continue;
+      }
+      double value = 0;
+      if (!reader.Next(property.type, value)) {
+        return MissingValue(reader, file, element, record, property);
+      }
+      if (s < 0) continue;
+      Status stored = StoreScalar(reader, file, slots, s, record, property, value, data);
+      if (!stored.ok()) return stored;
+    }
+  }
+  return OkStatus();
+}
+
 template <typename Reader>
 Status ReadPlyBody(Reader& reader, const PlyHeader& header, const PlyWanted& wanted,
                    const std::string& file, PlyData& data) {
-  const bool binary = header.binary;
-  auto fail_value = [&](const PlyElement& element, std::size_t record,
-                        const PlyProperty& property) -> Status {
-    std::string what;
-    if constexpr (std::is_same_v<Reader, PlyAsciiReader>) {
-      if (!reader.bad_token().empty()) {
-        return Error{file + ": " + reader.Where() + "expected a number for property '" +
-                     property.name + "' of " + element.name + " " + std::to_string(record) +
-                     ", found '" + reader.bad_token() + "'"};
-      }
-    }
-    return Error{file + ": " + reader.Where() +
-                 (binary ? "truncated binary body" : "file ends early") + ": " + element.name +
-                 " " + std::to_string(record) + " of " + std::to_string(element.count) +
-                 " (property '" + property.name + "') is missing"};
-  };
   bool saw_vertex = false;
   for (const PlyElement& element : header.elements) {
-    const bool is_vertex = element.name == "vertex";
-    const bool is_face = element.name == "face";
-    // Slot per property: 0-2 xyz, 3-5 rgb, 6 instance, 7 class, 8 face indices, -1 skip.
-    std::vector<int> slot(element.properties.size(), -1);
-    double color_scale = 1.0;
-    if (is_vertex) {
+    Expected<PropertySlots> slots =
+        PropertySlots{std::vector<int>(element.properties.size(), -1), 1.0};
+    if (element.name == "vertex") {
       saw_vertex = true;
-      const char* axes[3] = {"x", "y", "z"};
-      for (int a = 0; a < 3; ++a) {
-        const int i = element.Find(axes[a]);
-        if (i < 0 || element.properties[i].is_list) {
-          return Error{file + ": element vertex has no property '" + axes[a] +
-                       "' (properties: " + element.PropertyList() + ")"};
-        }
-        slot[i] = a;
-      }
-      const std::array<std::array<const char*, 3>, 2> color_names = {
-          {{"red", "green", "blue"}, {"diffuse_red", "diffuse_green", "diffuse_blue"}}};
-      for (const auto& names : color_names) {
-        const int r = element.Find(names[0]), g = element.Find(names[1]),
-                  b = element.Find(names[2]);
-        if (r >= 0 && g >= 0 && b >= 0) {
-          slot[r] = 3;
-          slot[g] = 4;
-          slot[b] = 5;
-          const PlyType t = element.properties[r].type;
-          if (t == PlyType::kFloat32 || t == PlyType::kFloat64) color_scale = 255.0;
-          break;
-        }
-      }
-      const std::pair<const std::string*, int> labels[2] = {{&wanted.instance_name, 6},
-                                                            {&wanted.class_name, 7}};
-      for (const auto& [name, s] : labels) {
-        if (name->empty()) continue;
-        const int i = element.Find(*name);
-        if (i < 0 || element.properties[i].is_list) {
-          if (wanted.require_labels) {
-            return Error{file + ": element vertex has no property '" + *name +
-                         "' (properties: " + element.PropertyList() + ")"};
-          }
-          continue;
-        }
-        slot[i] = s;
-      }
-      data.positions.resize(element.count);
-      if (std::find(slot.begin(), slot.end(), 3) != slot.end()) data.colors.resize(element.count);
-      if (std::find(slot.begin(), slot.end(), 6) != slot.end()) {
-        data.instance_ids.resize(element.count);
-      }
-      if (std::find(slot.begin(), slot.end(), 7) != slot.end())
-        data.class_ids.resize(element.count);
-    } else if (is_face && wanted.faces) {
-      int i = element.Find("vertex_indices");
-      if (i < 0) i = element.Find("vertex_index");
-      if (i < 0 || !element.properties[i].is_list) {
-        return Error{file + ": element face has no list property 'vertex_indices' (properties: " +
-                     element.PropertyList() + ")"};
-      }
-      slot[i] = 8;
-      data.triangles.reserve(element.count);
+      slots = VertexSlots(element, wanted, file, data);
+    } else if (element.name == "face" && wanted.faces) {
+      slots = FaceSlots(element, file, data);
     }
-    std::vector<int> polygon;
-    for (std::size_t record = 0; record < element.count; ++record) {
-      for (std::size_t pi = 0; pi < element.properties.size(); ++pi) {
-        const PlyProperty& property = element.properties[pi];
-        double value = 0;
-        if (property.is_list) {
-          if (!reader.Next(property.count_type, value))
-            return fail_value(element, record, property);
-          if (!(value >= 0) || value > 1e6) {
-            return Error{file + ": " + reader.Where() + element.name + " " +
-                         std::to_string(record) + ": bad list length " + std::to_string(value)};
-          }
-          const int n = static_cast<int>(value);
-          polygon.clear();
-          for (int k = 0; k < n; ++k) {
-            if (!reader.Next(property.type, value)) return fail_value(element, record, property);
-            if (slot[pi] == 8) polygon.push_back(static_cast<int>(value));
-          }
-          if (slot[pi] == 8) {
-            if (n < 3) {
-              return Error{file + ": " + reader.Where() + "face " + std::to_string(record) +
-                           " has " + std::to_string(n) + " vertices (need at least 3)"};
-            }
-            for (int k = 0; k < n; ++k) {
-              if (polygon[k] < 0 || static_cast<std::size_t>(polygon[k]) >= data.positions.size()) {
-                return Error{file + ": " + reader.Where() + "face " + std::to_string(record) +
-                             " has vertex index " + std::to_string(polygon[k]) + " out of range (" +
-                             std::to_string(data.positions.size()) + " vertices)"};
-              }
-            }
-            for (int k = 1; k + 1 < n; ++k) {
-              data.triangles.emplace_back(polygon[0], polygon[k], polygon[k + 1]);
-            }
-          }
-          continue;
-        }
-        if (!reader.Next(property.type, value)) return fail_value(element, record, property);
-        const int s = slot[pi];
-        if (s < 0) continue;
-        if (s < 3) {
-          data.positions[record][s] = static_cast<float>(value);
-        } else if (s < 6) {
-          const double c = std::clamp(std::round(value * color_scale), 0.0, 255.0);
-          std::uint8_t* rgb = &data.colors[record].r;
-          rgb[s - 3] = static_cast<std::uint8_t>(c);
-        } else {
-          if (!(value >= 0) || value > 65535 || value != std::floor(value)) {
-            return Error{file + ": " + reader.Where() + "vertex " + std::to_string(record) +
-                         ": property '" + property.name + "' value " + std::to_string(value) +
-                         " is not an id in 0..65535"};
-          }
-          (s == 6 ? data.instance_ids : data.class_ids)[record] = static_cast<std::uint16_t>(value);
-        }
-      }
-    }
+    if (!slots.ok()) return slots.error();
+    if (Status read = ReadElement(reader, file, element, *slots, data); !read.ok()) return read;
   }
   if (!saw_vertex) return Error{file + ": PLY has no 'vertex' element"};
   return OkStatus();
@@ -459,7 +500,9 @@ Status ReadPlyBody(Reader& reader, const PlyHeader& header, const PlyWanted& wan
 
 Expected<PlyData> ReadPly(const fs::path& path, const PlyWanted& wanted) {
   const std::string file = path.string();
-  Expected<std::string> bytes = ReadWholeFile(path);
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return Error{file + ": no such file"};
+  Expected<std::string> bytes = ReadFile(path);
   if (!bytes.ok()) return bytes.error();
   Expected<PlyHeader> header = ParsePlyHeader(*bytes, file);
   if (!header.ok()) return header.error();
@@ -506,7 +549,7 @@ Expected<Mesh> ReadObjMesh(const fs::path& obj_path) {
   std::error_code ec;
   if (!fs::is_regular_file(obj_path, ec)) return Error{file + ": no such file"};
   {
-    Expected<std::string> text = ReadWholeFile(obj_path);
+    Expected<std::string> text = ReadFile(obj_path);
     if (!text.ok()) return text.error();
     if (Status checked = CheckObjText(*text, file); !checked.ok()) return checked.error();
   }
@@ -747,8 +790,8 @@ Status WriteObj(const Mesh& mesh, const fs::path& dir, const std::string& stem) 
     Status s = WriteColorImage(dir / texture_name, mesh.texture);
     if (!s.ok()) return s;
   }
-  if (Status s = WriteBytesReplacing(dir / mtl_name, mtl); !s.ok()) return s;
-  return WriteBytesReplacing(dir / (stem + ".obj"), obj);
+  if (Status s = WriteFileAtomically(dir / mtl_name, mtl); !s.ok()) return s;
+  return WriteFileAtomically(dir / (stem + ".obj"), obj);
 }
 
 Status WritePly(const Mesh& mesh, const fs::path& path, bool binary) {
@@ -869,7 +912,7 @@ Status WritePly(const Mesh& mesh, const fs::path& path, const PlyWriteOptions& o
       out += '\n';
     }
   }
-  return WriteBytesReplacing(path, out);
+  return WriteFileAtomically(path, out);
 }
 
 }  // namespace rio10

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "render/render_scene.h"
+#include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
@@ -17,11 +18,6 @@ using testing::TempDir;
 
 void WriteText(const std::filesystem::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
-}
-
-std::string ReadText(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 // Two triangles (a unit quad at z = 1), colours, ids, UVs and a 2x2 texture.
@@ -47,7 +43,7 @@ TEST(MeshIo, PlyRoundTripBinaryAndAscii) {
   for (bool binary : {true, false}) {
     const auto path = dir / (binary ? "b.ply" : "a.ply");
     ASSERT_TRUE(WritePly(mesh, path, binary).ok());
-    const std::string text = ReadText(path);
+    const std::string text = testing::ReadTextFile(path);
     EXPECT_THAT(text, HasSubstr(binary ? "format binary_little_endian 1.0" : "format ascii 1.0"));
     EXPECT_THAT(text, HasSubstr("property ushort objectId\nproperty ushort globalId\n"
                                 "property uchar NYU40\nproperty uchar Eigen13\n"
@@ -107,7 +103,7 @@ TEST(MeshIo, PlyErrorsNameTheFileAndTheProblem) {
   TempDir dir;
   const Mesh mesh = SmallMesh();
   ASSERT_TRUE(WritePly(mesh, dir / "good.ply", true).ok());
-  const std::string good = ReadText(dir / "good.ply");
+  const std::string good = testing::ReadTextFile(dir / "good.ply");
 
   WriteText(dir / "truncated.ply", good.substr(0, good.size() - 7));
   Expected<Mesh> truncated = ReadPlyMesh(dir / "truncated.ply");
@@ -158,7 +154,8 @@ TEST(MeshIo, ObjRoundTripWithMtlAndTexture) {
   ASSERT_TRUE(WriteObj(mesh, dir.path(), "mesh").ok());
   EXPECT_TRUE(std::filesystem::exists(dir / "mesh.refined.mtl"));
   EXPECT_TRUE(std::filesystem::exists(dir / "mesh.refined_0.png"));
-  EXPECT_THAT(ReadText(dir / "mesh.refined.mtl"), HasSubstr("map_Kd mesh.refined_0.png"));
+  EXPECT_THAT(testing::ReadTextFile(dir / "mesh.refined.mtl"),
+              HasSubstr("map_Kd mesh.refined_0.png"));
   Expected<Mesh> back = ReadMesh(dir / "mesh.obj");
   ASSERT_TRUE(back.ok()) << back.message();
   EXPECT_EQ(back->vertices, mesh.vertices);
@@ -205,7 +202,7 @@ TEST(MeshIo, TruncatedObjAndLabelsPlyAreErrors) {
   // accepted by tinyobjloader alone (the second as a mesh without triangles).
   TempDir dir;
   ASSERT_TRUE(WriteObj(SmallMesh(), dir.path(), "mesh").ok());
-  const std::string obj = ReadText(dir / "mesh.obj");
+  const std::string obj = testing::ReadTextFile(dir / "mesh.obj");
   const std::size_t last_face = obj.rfind("\nf ");
   ASSERT_NE(last_face, std::string::npos);
   WriteText(dir / "mesh.obj", obj.substr(0, last_face + 6));  // "\nf 1/1 " and a bit
@@ -221,13 +218,13 @@ TEST(MeshIo, TruncatedObjAndLabelsPlyAreErrors) {
   // labels.ply cut inside its faces: the vertices (all the labels need) are complete, but the
   // file is broken and says so.
   ASSERT_TRUE(WritePly(SmallMesh(), dir / "labels.ply", true).ok());
-  const std::string ply = ReadText(dir / "labels.ply");
+  const std::string ply = testing::ReadTextFile(dir / "labels.ply");
   WriteText(dir / "cut.ply", ply.substr(0, ply.size() - 5));
   Expected<VertexLabels> labels = ReadPlyLabels(dir / "cut.ply");
   ASSERT_FALSE(labels.ok());
   EXPECT_THAT(labels.message(), HasSubstr("cut.ply: truncated binary body: face 1 of 2"));
   ASSERT_TRUE(WritePly(SmallMesh(), dir / "labels.ply", false).ok());
-  const std::string ascii = ReadText(dir / "labels.ply");
+  const std::string ascii = testing::ReadTextFile(dir / "labels.ply");
   WriteText(dir / "cut.ply", ascii.substr(0, ascii.rfind("3 ")));
   Expected<VertexLabels> ascii_labels = ReadPlyLabels(dir / "cut.ply");
   ASSERT_FALSE(ascii_labels.ok());

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <optional>
 
+#include "metrics/base/file_io.h"
 #include "render/image_writers.h"
 
 namespace rio10 {
@@ -109,7 +110,7 @@ Expected<RenderJobSummary> RenderFramesToFolder(const RenderScene& scene,
     if (outputs.visibility) {
       const std::vector<InstanceVisibility> table =
           scene.Visibility(job.intrinsics, job.world_from_cam, render_options, &frame);
-      if (!write(WriteBytesReplacing(RenderedPath(out_dir, job.name, "visibility.txt"),
+      if (!write(WriteFileAtomically(RenderedPath(out_dir, job.name, "visibility.txt"),
                                      FormatVisibilityTable(table)))) {
         return;
       }

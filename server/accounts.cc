@@ -2,22 +2,12 @@
 
 #include <sodium.h>
 
-#include <stdexcept>
-
-#include "submissions/upload_store.h"
+#include "submissions/crypto.h"
 
 namespace rio10 {
 namespace {
 
 using sqlite::Query;
-
-void EnsureSodium() {
-  static const bool ready = [] {
-    if (sodium_init() < 0) throw std::runtime_error("libsodium failed to initialise");
-    return true;
-  }();
-  (void)ready;
-}
 
 constexpr const char* kUserColumns =
     "SELECT id, name, disabled, password_hash IS NOT NULL, created_at FROM users ";
@@ -70,22 +60,6 @@ bool IsValidUserName(std::string_view name) {
     if (!alnum(c) && c != '_' && c != '.' && c != '-') return false;
   }
   return true;
-}
-
-std::string RandomHexToken(std::size_t bytes) {
-  EnsureSodium();
-  std::string raw(bytes, '\0');
-  randombytes_buf(raw.data(), raw.size());
-  std::string hex(bytes * 2 + 1, '\0');
-  sodium_bin2hex(hex.data(), hex.size(), reinterpret_cast<const unsigned char*>(raw.data()),
-                 raw.size());
-  hex.pop_back();
-  return hex;
-}
-
-bool SecretsEqual(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  return sodium_memcmp(a.data(), b.data(), a.size()) == 0;
 }
 
 Expected<NewToken> AddUser(sqlite::Database& db, std::string_view name, std::int64_t now_s) {

@@ -62,9 +62,4 @@ Expected<std::optional<Session>> LookupSession(sqlite::Database& db, std::string
                                                std::int64_t now_s);
 Status DeleteSession(sqlite::Database& db, std::string_view cookie_value);
 
-// Constant-time comparison of two secrets.
-bool SecretsEqual(std::string_view a, std::string_view b);
-// `bytes` random bytes as lower-case hex.
-std::string RandomHexToken(std::size_t bytes);
-
 }  // namespace rio10

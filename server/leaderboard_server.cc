@@ -16,8 +16,10 @@
 
 #include "eval/dataset/dataset.h"
 #include "eval/formats/pose_file.h"
+#include "metrics/base/gzip.h"
 #include "server/accounts.h"
 #include "server/leaderboard_query.h"
+#include "submissions/crypto.h"
 #include "submissions/leaderboard_db.h"
 #include "submissions/upload_store.h"
 #include "submissions/validation.h"
@@ -674,7 +676,7 @@ struct LeaderboardServer::Impl {
     Expected<Json> board =
         db ? BuildLeaderboard(**db, split, *sort) : Expected<Json>(Error{"no database"});
     std::string body = board.ok() ? board->dump() : std::string();
-    const std::string gzip_body = board.ok() ? GzipBytes(body) : std::string();
+    const std::string gzip_body = board.ok() ? Gzip(body) : std::string();
     if (owner) {
       std::lock_guard<std::mutex> lock(cache_mutex);
       if (generation == cache_generation) {
@@ -1021,7 +1023,7 @@ struct LeaderboardServer::Impl {
     std::lock_guard<std::mutex> lock(bundle_mutex);
     GzippedBundle& bundle = gzipped_bundles[file];
     if (bundle.gzip.empty() || bundle.written != written || bundle.size_bytes != bytes.size()) {
-      bundle = {written, bytes.size(), GzipBytes(bytes)};
+      bundle = {written, bytes.size(), Gzip(bytes)};
     }
     return bundle.gzip;
   }

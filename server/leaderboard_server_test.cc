@@ -14,10 +14,11 @@
 #include <thread>
 
 #include "eval/formats/pose_file.h"
+#include "metrics/base/gzip.h"
 #include "server/accounts.h"
-#include "tests/testing/test_world.h"
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/test_world.h"
 
 // After Eigen: <resolv.h> (from httplib) defines `_res`.
 #include <httplib.h>
@@ -50,8 +51,6 @@ Expected<JobResult> FakeScorer(const ClaimedJob& job, const std::string& content
   if (job.split == "val") result.errors_text = "seq01_02/frame-000000 0.01 0.5 0.02\n";
   return result;
 }
-
-std::string Gzip(std::string_view text) { return GzipBytes(text, 9); }
 
 // Sends raw bytes and returns the whole answer (for framings httplib's client will not make).
 std::string RawRequest(int port, const std::string& bytes) {
@@ -255,8 +254,8 @@ TEST_F(ServerTest, EveryClientErrorHasAJsonBody) {
                             httplib::MultipartFormDataItems{{"method", "M", "", ""}}),
               400, "missing_file");
   // Gzip: corrupt and bomb.
-  ExpectError(Upload(ann_, Gzip(file).substr(0, 20), "val", "M"), 422, "bad_gzip");
-  ExpectError(Upload(ann_, Gzip(std::string(5'000'000, '#')), "val", "M"), 413,
+  ExpectError(Upload(ann_, Gzip(file, 9).substr(0, 20), "val", "M"), 422, "bad_gzip");
+  ExpectError(Upload(ann_, Gzip(std::string(5'000'000, '#'), 9), "val", "M"), 413,
               "decompressed_too_large");
   // Body size with a Content-Length and chunked without one.
   ExpectError(Upload(ann_, std::string(300'000, '#'), "val", "M"), 413, "payload_too_large");
@@ -356,7 +355,7 @@ TEST_F(ServerTest, ConcurrentJobsPerUserAreLimited) {
 TEST_F(ServerTest, RawBodyWithQueryParametersAndGzipIsAccepted) {
   StartServer(1);
   auto res = client_->Post("/api/v1/submissions?method=Raw&split=val&public=1", Bearer(ann_),
-                           Gzip(ValFile(0.3)), "application/gzip");
+                           Gzip(ValFile(0.3), 9), "application/gzip");
   ASSERT_TRUE(res);
   ASSERT_EQ(res->status, 202) << res->body;
   EXPECT_EQ(WaitFinished(Json::parse(res->body)["id"], ann_)["status"], "finished");

@@ -6,10 +6,11 @@
 #include <gtest/gtest.h>
 
 #include "eval/formats/pose_file.h"
-#include "tests/testing/process_test_util.h"
-#include "tests/testing/test_world.h"
+#include "metrics/base/gzip.h"
 #include "tests/testing/fixture_files.h"
+#include "tests/testing/process_test_util.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/test_world.h"
 
 namespace rio10 {
 namespace {
@@ -84,7 +85,7 @@ TEST_F(SubmitCliTest, ABrokenFileShowsTheLineLevelReportAndFails) {
 
 TEST_F(SubmitCliTest, GzipTestUploadsAndTheDailyQuota) {
   const std::string text = testing::TestPrediction(world_);
-  const std::string gz = GzipBytes(text);
+  const std::string gz = Gzip(text);
   const std::string file = WriteFile("test.txt.gz", gz);
   for (int i = 0; i < 3; ++i) {
     const CliRun run = Submit(token_, file, {"--split", "test", "--method", "T"});

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "server/accounts.h"
+#include "submissions/crypto.h"
 #include "submissions/leaderboard_db.h"
 #include "submissions/upload_store.h"
 

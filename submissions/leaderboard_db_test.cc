@@ -5,17 +5,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
 namespace {
-
-std::string ReadAll(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
 
 std::filesystem::path CopyFixture(const testing::TempDir& dir, const std::string& name) {
   const std::filesystem::path source =
@@ -35,8 +29,8 @@ TEST(LeaderboardDb, CompiledMigrationsMatchTheSqlFiles) {
   int expected_version = 1;
   for (const Migration& migration : LeaderboardMigrations()) {
     EXPECT_EQ(migration.version, expected_version++);
-    EXPECT_EQ(migration.sql,
-              ReadAll(testing::SourceDir() / "schemas/migrations" / std::string(migration.file)))
+    EXPECT_EQ(migration.sql, testing::ReadTextFile(testing::SourceDir() / "schemas/migrations" /
+                                                   std::string(migration.file)))
         << migration.file << " differs from its compiled copy in leaderboard_db.cc";
   }
   EXPECT_EQ(LatestLeaderboardSchemaVersion(), 1);
@@ -48,8 +42,9 @@ TEST(LeaderboardDb, MigratesAnEmptyVersion0Fixture) {
   Expected<sqlite::Database> db = OpenLeaderboardDatabase(path);
   ASSERT_TRUE(db.ok()) << db.message();
   EXPECT_EQ(*ReadSchemaVersion(*db), 1);
-  EXPECT_EQ(Count(*db, "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name IN "
-                       "('users', 'api_tokens', 'sessions', 'submissions', 'results')"),
+  EXPECT_EQ(Count(*db,
+                  "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name IN "
+                  "('users', 'api_tokens', 'sessions', 'submissions', 'results')"),
             5);
   sqlite::Query mode(db->Prepare("PRAGMA journal_mode"));
   ASSERT_TRUE(*mode.Step());
@@ -74,13 +69,13 @@ TEST(LeaderboardDb, OpensAVersion1FixtureKeepingItsRows) {
 TEST(LeaderboardDb, RefusesANewerVersionAndLeavesTheFileUntouched) {
   testing::TempDir dir;
   const auto path = CopyFixture(dir, "v99_future.sqlite");
-  const std::string before = ReadAll(path);
+  const std::string before = testing::ReadTextFile(path);
   Expected<sqlite::Database> db = OpenLeaderboardDatabase(path);
   ASSERT_FALSE(db.ok());
   EXPECT_NE(db.message().find("schema version 99"), std::string::npos) << db.message();
   EXPECT_NE(db.message().find("up to 1"), std::string::npos) << db.message();
   EXPECT_NE(db.message().find("Refusing to start"), std::string::npos) << db.message();
-  EXPECT_EQ(ReadAll(path), before);
+  EXPECT_EQ(testing::ReadTextFile(path), before);
   EXPECT_TRUE(std::filesystem::exists(path));
 }
 

@@ -13,9 +13,6 @@
 
 namespace rio10 {
 
-// Lower-case hex SHA-256 (libsodium crypto_hash_sha256).
-std::string Sha256Hex(std::string_view bytes);
-
 class UploadStore {
  public:
   // Creates ROOT/objects and ROOT/tmp when missing.

@@ -4,18 +4,12 @@
 
 #include <fstream>
 
-#include "eval/formats/pose_file.h"
+#include "metrics/base/gzip.h"
+#include "submissions/crypto.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
 namespace {
-
-std::string Gzip(std::string_view text) { return GzipBytes(text, 9); }
-
-TEST(UploadStore, Sha256OfKnownStrings) {
-  EXPECT_EQ(Sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-}
 
 TEST(UploadStore, StoresByContentHashAndReadsBack) {
   testing::TempDir dir;
@@ -54,14 +48,14 @@ TEST(DecodeUpload, PassesPlainTextAndInflatesGzipIncludingMultipleMembers) {
   EXPECT_EQ(plain.failure, DecodeFailure::kNone);
   EXPECT_FALSE(plain.was_gzip);
   EXPECT_EQ(plain.text, "a b c\n");
-  const DecodedUpload gz = DecodeUpload(Gzip("line 1\n") + Gzip("line 2\n"), 100);
+  const DecodedUpload gz = DecodeUpload(Gzip("line 1\n", 9) + Gzip("line 2\n", 9), 100);
   EXPECT_EQ(gz.failure, DecodeFailure::kNone) << gz.message;
   EXPECT_TRUE(gz.was_gzip);
   EXPECT_EQ(gz.text, "line 1\nline 2\n");
 }
 
 TEST(DecodeUpload, StopsAtTheDecompressedCap) {
-  const std::string bomb = Gzip(std::string(10'000'000, '0'));
+  const std::string bomb = Gzip(std::string(10'000'000, '0'), 9);
   ASSERT_LT(bomb.size(), 20'000u);
   const DecodedUpload decoded = DecodeUpload(bomb, 1'000'000);
   EXPECT_EQ(decoded.failure, DecodeFailure::kTooLarge);
@@ -71,13 +65,19 @@ TEST(DecodeUpload, StopsAtTheDecompressedCap) {
 }
 
 TEST(DecodeUpload, TruncatedOrCorruptGzipIsReported) {
-  const std::string gz = Gzip("seq01_02/frame-000000 1 0 0 0 0 0 0\n");
+  const std::string gz = Gzip("seq01_02/frame-000000 1 0 0 0 0 0 0\n", 9);
   const DecodedUpload truncated = DecodeUpload(gz.substr(0, gz.size() / 2), 1000);
   EXPECT_EQ(truncated.failure, DecodeFailure::kCorrupt);
   EXPECT_NE(truncated.message.find("truncated"), std::string::npos) << truncated.message;
   std::string garbage = gz;
   for (std::size_t i = 10; i < garbage.size(); ++i) garbage[i] = static_cast<char>(0xff);
   EXPECT_EQ(DecodeUpload(garbage, 1000).failure, DecodeFailure::kCorrupt);
+  // A wrong length in the last byte is corrupt data, not a truncated file (was "truncated").
+  std::string bad_length = gz;
+  bad_length.back() = static_cast<char>(bad_length.back() ^ 1);
+  const DecodedUpload corrupt = DecodeUpload(bad_length, 1000);
+  EXPECT_EQ(corrupt.failure, DecodeFailure::kCorrupt);
+  EXPECT_EQ(corrupt.message, "the gzip data is corrupt: incorrect length check");
 }
 
 }  // namespace

@@ -49,17 +49,6 @@ std::string ShellQuote(const std::string& text) {
   return out + "'";
 }
 
-std::string ReadText(const fs::path& path) {
-  std::FILE* in = std::fopen(path.c_str(), "rb");
-  if (in == nullptr) return "";
-  std::string text;
-  std::array<char, 65536> buffer;
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), in)) > 0) text.append(buffer.data(), n);
-  std::fclose(in);
-  return text;
-}
-
 // Runs `rio10 ARGS` in `dir` (so messages name files as given).
 CliRun RunRio10(const fs::path& dir, const std::string& args) {
   const std::string command = "cd " + ShellQuote(dir.string()) + " && " +
@@ -68,8 +57,8 @@ CliRun RunRio10(const fs::path& dir, const std::string& args) {
   const int status = std::system(command.c_str());
   CliRun run;
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.output = ReadText(dir / "stdout.txt");
-  run.errors = ReadText(dir / "stderr.txt");
+  run.output = testing::ReadTextFile(dir / "stdout.txt");
+  run.errors = testing::ReadTextFile(dir / "stderr.txt");
   return run;
 }
 

@@ -26,13 +26,6 @@ int RunVerb(int (*verb)(int, char**), std::vector<std::string> args) {
   return verb(static_cast<int>(argv.size()), argv.data());
 }
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // The JSON Schema keywords schemas/summary.schema.json uses (draft 2020-12 subset: $ref to
 // #/$defs, type, const, enum, oneOf, required, properties, items, minimum, maximum,
 // exclusiveMinimum, minItems, maxItems, pattern); appends one message per violation.
@@ -175,7 +168,7 @@ class VerbEvalTest : public ::testing::Test {
 
 TEST_F(VerbEvalTest, WritesOutputs) {
   EXPECT_EQ(RunVerb(RunEval, EvalArgs()), 0);
-  const std::string errors = ReadText(dir_ / "out" / "errors.txt");
+  const std::string errors = testing::ReadTextFile(dir_ / "out" / "errors.txt");
   EXPECT_EQ(errors.substr(0, errors.find('\n')), "seq01_02/frame-000000 0 0 0");
   EXPECT_TRUE(fs::exists(dir_ / "out" / "summary.json"));
   EXPECT_TRUE(fs::exists(dir_ / "out" / "report.html"));
@@ -263,7 +256,7 @@ TEST_F(VerbEvalTest, FiltersAndPackDepth) {
   args.push_back("--depth-store");
   args.push_back((dir_ / "val.depth").string());
   EXPECT_EQ(RunVerb(RunEval, args), 0);
-  EXPECT_EQ(ReadText(dir_ / "out" / "errors.txt").substr(0, 27), "seq01_02/frame-000000 0 0 0");
+  EXPECT_EQ(testing::ReadTextFile(dir_ / "out" / "errors.txt").substr(0, 27), "seq01_02/frame-000000 0 0 0");
 }
 
 TEST_F(VerbEvalTest, FiltersScoreTheSplitOfTheErrorsFile) {
@@ -307,7 +300,7 @@ TEST_F(VerbEvalTest, FiltersScoreTheSplitOfTheErrorsFile) {
 TEST_F(VerbEvalTest, SchemaCheckerCatchesViolations) {
   // The checker below must fail on what the schema forbids, or the next tests prove nothing.
   ASSERT_EQ(RunVerb(RunEval, EvalArgs()), 0);
-  nlohmann::json summary = nlohmann::json::parse(ReadText(dir_ / "out" / "summary.json"));
+  nlohmann::json summary = nlohmann::json::parse(testing::ReadTextFile(dir_ / "out" / "summary.json"));
   EXPECT_THAT(SummarySchemaErrors(summary), ::testing::IsEmpty());
   nlohmann::json broken = summary;
   broken["metrics"]["e_f_0.15"] = 1.5;
@@ -338,7 +331,7 @@ TEST_F(VerbEvalTest, ConfidenceAndStatsGiveSchemaValidOutputs) {
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_THAT(err, ::testing::HasSubstr("stats.txt: 1 of 2 ground-truth frames have no row"));
 
-  const nlohmann::json summary = nlohmann::json::parse(ReadText(dir_ / "out" / "summary.json"));
+  const nlohmann::json summary = nlohmann::json::parse(testing::ReadTextFile(dir_ / "out" / "summary.json"));
   EXPECT_THAT(SummarySchemaErrors(summary), ::testing::IsEmpty());
   ASSERT_TRUE(summary["confidence"].is_object()) << summary.dump();
   EXPECT_DOUBLE_EQ(summary["confidence"]["auc"].get<double>(), 0.75);
@@ -351,11 +344,11 @@ TEST_F(VerbEvalTest, ConfidenceAndStatsGiveSchemaValidOutputs) {
   EXPECT_EQ(summary["filters"][0]["frames"], 1);
   EXPECT_DOUBLE_EQ(summary["filters"][0]["e_f_0.15"].get<double>(), 1.0);
 
-  const std::string text = ReadText(dir_ / "out" / "summary.txt");
+  const std::string text = testing::ReadTextFile(dir_ / "out" / "summary.txt");
   EXPECT_THAT(text, ::testing::HasSubstr("AUC 0.7500"));
   EXPECT_THAT(text, ::testing::HasSubstr("Challenge filters"));  // thesis Tbl. 8.4
   EXPECT_THAT(text, ::testing::ContainsRegex("\nwell-textured +1 +1\\.000\n"));
-  const std::string html = ReadText(dir_ / "out" / "report.html");
+  const std::string html = testing::ReadTextFile(dir_ / "out" / "report.html");
   EXPECT_THAT(html, ::testing::HasSubstr("Precision / recall by confidence"));
   EXPECT_THAT(html, ::testing::HasSubstr("Area under the curve: 0.75"));
   EXPECT_THAT(html, ::testing::HasSubstr("Challenge filters"));
@@ -363,12 +356,12 @@ TEST_F(VerbEvalTest, ConfidenceAndStatsGiveSchemaValidOutputs) {
 
 TEST_F(VerbEvalTest, WithoutConfidenceOrStatsTheirEntriesAreNull) {
   ASSERT_EQ(RunVerb(RunEval, EvalArgs()), 0);
-  const nlohmann::json summary = nlohmann::json::parse(ReadText(dir_ / "out" / "summary.json"));
+  const nlohmann::json summary = nlohmann::json::parse(testing::ReadTextFile(dir_ / "out" / "summary.json"));
   EXPECT_THAT(SummarySchemaErrors(summary), ::testing::IsEmpty());
   EXPECT_TRUE(summary["confidence"].is_null());
   EXPECT_TRUE(summary["filters"].is_null());
   EXPECT_TRUE(summary["change_correlation"].is_null());
-  EXPECT_THAT(ReadText(dir_ / "out" / "report.html"),
+  EXPECT_THAT(testing::ReadTextFile(dir_ / "out" / "report.html"),
               ::testing::Not(::testing::HasSubstr("Precision / recall by confidence")));
 }
 

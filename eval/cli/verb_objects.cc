@@ -10,6 +10,7 @@
 #include "eval/dataset/dataset.h"
 #include "eval/scoring/object_report.h"
 #include "eval/scoring/report_html.h"
+#include "eval/formats/json_file.h"
 #include "eval/formats/scene_graph_io.h"
 #include "eval/cli/verbs.h"
 

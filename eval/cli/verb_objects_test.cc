@@ -27,13 +27,6 @@ int RunVerb(std::vector<std::string> args) {
   return RunObjects(static_cast<int>(argv.size()), argv.data());
 }
 
-std::string Slurp(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Problems of DIR/summary.json against schemas/objects_summary.schema.json ("" when valid).
 std::string SchemaProblems(const nlohmann::json& summary) {
   testing::JsonSchemaChecker checker;
@@ -72,7 +65,7 @@ TEST(ObjectsVerb, ScoresATextPredictionFile) {
   for (const char* name : {"summary.json", "summary.txt", "report.html", "instances.txt"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / name)) << name;
   }
-  const auto summary = nlohmann::json::parse(Slurp(dir / "out/summary.json"));
+  const auto summary = nlohmann::json::parse(testing::ReadTextFile(dir / "out/summary.json"));
   EXPECT_EQ(summary["counts"]["instances"], 2);
   EXPECT_EQ(summary["counts"]["predicted"], 2);
   EXPECT_EQ(summary["counts"]["unknown_predictions"], 1);
@@ -82,9 +75,9 @@ TEST(ObjectsVerb, ScoresATextPredictionFile) {
   ASSERT_EQ(summary["categories"].size(), 2u);
   EXPECT_EQ(summary["categories"][0]["name"], "seating");
   EXPECT_EQ(summary["categories"][1]["name"], "tables");
-  EXPECT_THAT(Slurp(dir / "out/instances.txt"), HasSubstr("re1 2 table tables two-fold 1 "));
-  EXPECT_THAT(Slurp(dir / "out/summary.txt"), HasSubstr("seating"));
-  EXPECT_THAT(Slurp(dir / "out/report.html"), HasSubstr("Object instance re-localization"));
+  EXPECT_THAT(testing::ReadTextFile(dir / "out/instances.txt"), HasSubstr("re1 2 table tables two-fold 1 "));
+  EXPECT_THAT(testing::ReadTextFile(dir / "out/summary.txt"), HasSubstr("seating"));
+  EXPECT_THAT(testing::ReadTextFile(dir / "out/report.html"), HasSubstr("Object instance re-localization"));
   EXPECT_EQ(SchemaProblems(summary), "");
 }
 
@@ -109,7 +102,7 @@ TEST(ObjectsVerb, JsonPredictionsAndCentresFromLabelsPly) {
                      (dir / "pred.json").string(), "--data", (dir / "data").string(), "--out",
                      (dir / "out").string()}),
             0);
-  const auto summary = nlohmann::json::parse(Slurp(dir / "out/summary.json"));
+  const auto summary = nlohmann::json::parse(testing::ReadTextFile(dir / "out/summary.json"));
   EXPECT_EQ(summary["counts"]["predicted"], 1);
   EXPECT_EQ(summary["counts"]["not_predicted_non_finite"], 1);
   EXPECT_EQ(summary["overall"]["recall"][0], 0.0);

@@ -12,6 +12,7 @@
 #include "eval/cli/verbs.h"
 #include "render/mesh_io.h"
 #include "render/render_scene.h"
+#include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
@@ -31,11 +32,6 @@ std::pair<int, std::string> RunVerbCapturing(std::vector<std::string> args) {
   ::testing::internal::CaptureStderr();
   const int code = RunVerb(std::move(args));
   return {code, ::testing::internal::GetCapturedStderr()};
-}
-
-std::string Slurp(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 // A textured back wall at y = 4 (world, +Z up) with instance 3 on its left half.
@@ -152,7 +148,7 @@ TEST(VerbRender, BrokenInputsNameFileLineAndValue) {
   };
 
   // OBJ cut inside its last face line.
-  const std::string text = Slurp(obj);
+  const std::string text = testing::ReadTextFile(obj);
   std::ofstream(dir / "model" / "cut.obj", std::ios::binary)
       << text.substr(0, text.rfind("\nf ") + 6);
   auto [cut_code, cut_err] = run({"--mesh", (dir / "model" / "cut.obj").string()});
@@ -171,7 +167,7 @@ TEST(VerbRender, BrokenInputsNameFileLineAndValue) {
   EXPECT_THAT(index_err, HasSubstr("out of range (6 v lines)"));
 
   // labels.ply cut short, and one without the instance property asked for.
-  const std::string ply = Slurp(dir / "model" / "labels.ply");
+  const std::string ply = testing::ReadTextFile(dir / "model" / "labels.ply");
   std::ofstream(dir / "model" / "cut.ply", std::ios::binary) << ply.substr(0, ply.size() - 3);
   auto [ply_code, ply_err] =
       run({"--mesh", obj, "--labels", (dir / "model" / "cut.ply").string(), "--what", "instances"});

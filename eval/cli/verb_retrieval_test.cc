@@ -26,13 +26,6 @@ int RunVerb(std::vector<std::string> args) {
   return RunRetrieval(static_cast<int>(argv.size()), argv.data());
 }
 
-std::string Slurp(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Problems of DIR/summary.json against schemas/retrieval_summary.schema.json ("" when valid).
 std::string SchemaProblems(const nlohmann::json& summary) {
   testing::JsonSchemaChecker checker;
@@ -42,7 +35,7 @@ std::string SchemaProblems(const nlohmann::json& summary) {
 
 // The report document embedded in report.html.
 nlohmann::json ReportDocument(const std::filesystem::path& html_path) {
-  const std::string html = Slurp(html_path);
+  const std::string html = testing::ReadTextFile(html_path);
   const std::string open = "id=\"rio10-report\">";
   const std::size_t start = html.find(open);
   if (start == std::string::npos) return nullptr;
@@ -80,13 +73,13 @@ TEST(RetrievalVerb, RescanQueriesWriteAllOutputs) {
   for (const char* name : {"summary.json", "summary.txt", "ranks.txt", "report.html"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / name)) << name;
   }
-  const auto summary = nlohmann::json::parse(Slurp(dir / "out/summary.json"));
+  const auto summary = nlohmann::json::parse(testing::ReadTextFile(dir / "out/summary.json"));
   EXPECT_EQ(summary["top_k"]["top1"], 1.0);
   EXPECT_EQ(summary["counts"]["queries"], 2);
   EXPECT_EQ(summary["counts"]["pool"], 2);
   EXPECT_EQ(summary["reference_source"], "rio10-ids");
   EXPECT_EQ(summary["options"]["similarity"], "jaccard");
-  const std::string ranks = Slurp(dir / "out/ranks.txt");
+  const std::string ranks = testing::ReadTextFile(dir / "out/ranks.txt");
   EXPECT_THAT(ranks, HasSubstr("seq01_02 seq01_01 1 seq01_01 1.000000\n"));
   EXPECT_THAT(ranks, HasSubstr("seq02_03 seq02_01 1 seq02_01 "));
   EXPECT_EQ(SchemaProblems(summary), "");
@@ -117,12 +110,12 @@ TEST(RetrievalVerb, FrameQueriesWithAnnotations) {
                (dir / "3RScan.json").string(), "--frames", (dir / "data").string(), "--queries",
                "frames", "--similarity", "simpson", "--out", (dir / "out").string()}),
       0);
-  const auto summary = nlohmann::json::parse(Slurp(dir / "out/summary.json"));
+  const auto summary = nlohmann::json::parse(testing::ReadTextFile(dir / "out/summary.json"));
   EXPECT_EQ(summary["counts"]["queries"], 1);
   EXPECT_EQ(summary["counts"]["rescans_without_frames"], 1);
   EXPECT_EQ(summary["top_k"]["top1"], 1.0);
   EXPECT_EQ(summary["reference_source"], "annotations");
-  EXPECT_THAT(Slurp(dir / "out/ranks.txt"), HasSubstr("seq01_02/frame-000004 seq01_01 1 seq01_01"));
+  EXPECT_THAT(testing::ReadTextFile(dir / "out/ranks.txt"), HasSubstr("seq01_02/frame-000004 seq01_01 1 seq01_01"));
   EXPECT_EQ(SchemaProblems(summary), "");
 }
 
@@ -139,7 +132,7 @@ TEST(RetrievalVerb, ReportListsTiedQueriesWithTheirRank) {
                      (dir / "relationships.json").string(), "--parts", "nodes", "--out",
                      (dir / "out").string()}),
             0);
-  const auto summary = nlohmann::json::parse(Slurp(dir / "out/summary.json"));
+  const auto summary = nlohmann::json::parse(testing::ReadTextFile(dir / "out/summary.json"));
   EXPECT_EQ(summary["top_k"]["top1"], 0.0);
   EXPECT_EQ(summary["top_k"]["top3"], 1.0);
   EXPECT_EQ(SchemaProblems(summary), "");

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "metrics/base/file_io.h"
+
 namespace rio10 {
 namespace internal {
 extern const std::string_view kOfficialMetadataJson;
@@ -12,14 +14,6 @@ extern const std::string_view kOfficialIntrinsicsTxt;
 }  // namespace internal
 
 namespace {
-
-Expected<std::string> ReadWholeFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path.string() + ": cannot open file"};
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
 
 Expected<SequenceId> SequenceField(const nlohmann::json& value, std::string_view name,
                                    std::size_t entry) {
@@ -127,9 +121,9 @@ const Benchmark& Benchmark::Official() {
 
 Expected<Benchmark> Benchmark::Load(const std::filesystem::path& metadata_json,
                                     const std::filesystem::path& intrinsics_txt) {
-  auto metadata = ReadWholeFile(metadata_json);
+  auto metadata = ReadFile(metadata_json);
   if (!metadata) return metadata.error();
-  auto intrinsics = ReadWholeFile(intrinsics_txt);
+  auto intrinsics = ReadFile(intrinsics_txt);
   if (!intrinsics) return intrinsics.error();
   return Parse(*metadata, metadata_json.string(), *intrinsics, intrinsics_txt.string());
 }
@@ -144,12 +138,12 @@ Expected<Benchmark> Benchmark::ForDataset(const std::filesystem::path& root) {
   std::string metadata_text(internal::kOfficialMetadataJson);
   std::string intrinsics_text(internal::kOfficialIntrinsicsTxt);
   if (own_metadata) {
-    auto text = ReadWholeFile(metadata);
+    auto text = ReadFile(metadata);
     if (!text) return text.error();
     metadata_text = std::move(*text);
   }
   if (own_intrinsics) {
-    auto text = ReadWholeFile(intrinsics);
+    auto text = ReadFile(intrinsics);
     if (!text) return text.error();
     intrinsics_text = std::move(*text);
   }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "metrics/base/file_io.h"
+#include "metrics/base/text_parse.h"
 
 namespace rio10 {
 namespace fs = std::filesystem;
@@ -22,10 +23,12 @@ std::string SceneFolder(SequenceId sequence) {
 // A JPEG whose main image is cut short: no end-of-image marker (FF D9) after its last
 // start-of-scan marker (FF DA). Entropy-coded data stuffs every FF with 00, so these bytes are
 // markers; an EXIF thumbnail's own EOI comes before the main image's SOS.
-bool IsTruncatedJpeg(const std::vector<uchar>& bytes) {
-  if (bytes.size() < 4 || bytes[0] != 0xFF || bytes[1] != 0xD8) return false;  // not a JPEG
+bool IsTruncatedJpeg(std::string_view text) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t size = text.size();
+  if (size < 4 || bytes[0] != 0xFF || bytes[1] != 0xD8) return false;  // not a JPEG
   std::size_t last_sos = 0, last_eoi = 0;
-  for (std::size_t i = 2; i + 1 < bytes.size(); ++i) {
+  for (std::size_t i = 2; i + 1 < size; ++i) {
     if (bytes[i] != 0xFF) continue;
     if (bytes[i + 1] == 0xDA) last_sos = i;
     if (bytes[i + 1] == 0xD9) last_eoi = i;
@@ -38,17 +41,14 @@ bool IsTruncatedJpeg(const std::vector<uchar>& bytes) {
 Expected<cv::Mat> ReadImageFile(const fs::path& path, int flags) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return Error{path.string() + ": file not found"};
-  if (fs::file_size(path, ec) == 0) return Error{path.string() + ": file is empty"};
-  const auto size = fs::file_size(path, ec);
-  std::vector<uchar> bytes(ec ? 0 : size);
-  std::ifstream in(path, std::ios::binary);
-  if (ec || !in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) {
-    return Error{path.string() + ": read error"};
-  }
-  if (IsTruncatedJpeg(bytes)) {
+  Expected<std::string> bytes = ReadFile(path);
+  if (!bytes) return bytes.error();
+  if (bytes->empty()) return Error{path.string() + ": file is empty"};
+  if (IsTruncatedJpeg(*bytes)) {
     return Error{path.string() + ": truncated JPEG (no end-of-image marker after the image data)"};
   }
-  cv::Mat image = cv::imdecode(bytes, flags);
+  const cv::Mat encoded(1, static_cast<int>(bytes->size()), CV_8UC1, bytes->data());
+  cv::Mat image = cv::imdecode(encoded, flags);
   if (image.empty()) {
     return Error{path.string() + ": cannot decode the image (truncated or not an image file)"};
   }
@@ -132,24 +132,34 @@ Expected<std::vector<FrameId>> Dataset::ListFrames(Split split) const {
 }
 
 Expected<Pose> ReadPoseMatrixFile(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return Error{path.string() + ": file not found"};
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return Error{path.string() + ": file not found"};
+  Expected<std::string> text = ReadFile(path);
+  if (!text) return text.error();
   Eigen::Matrix4d matrix;
-  std::string token;
-  for (int i = 0; i < 16; ++i) {
-    if (!(in >> token)) {
-      return Error{path.string() + ": expected 16 numbers (4 rows of 4), found " +
-                   std::to_string(i) + " (truncated file?)"};
+  std::vector<std::string_view> tokens;
+  int count = 0;
+  LineCursor lines(*text);
+  std::string_view line;
+  while (lines.Next(line)) {
+    SplitBlanks(line, tokens);
+    for (const std::string_view token : tokens) {
+      if (count == 16) {
+        return Error{path.string() + ": more than 16 numbers ('" + std::string(token) + "')"};
+      }
+      const std::optional<double> value = ParseDouble(token);
+      if (!value || !std::isfinite(*value)) {
+        return Error{path.string() + ": number " + std::to_string(count + 1) + " '" +
+                     std::string(token) + "' is not a finite number"};
+      }
+      matrix(count / 4, count % 4) = *value;
+      ++count;
     }
-    char* end = nullptr;
-    const double value = std::strtod(token.c_str(), &end);
-    if (end == token.c_str() || *end != '\0' || !std::isfinite(value)) {
-      return Error{path.string() + ": number " + std::to_string(i + 1) + " '" + token +
-                   "' is not a finite number"};
-    }
-    matrix(i / 4, i % 4) = value;
   }
-  if (in >> token) return Error{path.string() + ": more than 16 numbers ('" + token + "')"};
+  if (count < 16) {
+    return Error{path.string() + ": expected 16 numbers (4 rows of 4), found " +
+                 std::to_string(count) + " (truncated file?)"};
+  }
   if ((matrix.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6) {
     return Error{path.string() + ": the last row must be 0 0 0 1"};
   }

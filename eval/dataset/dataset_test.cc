@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <clocale>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -76,6 +78,32 @@ TEST(PoseMatrixFile, ErrorsNameThePathAndTheProblem) {
     EXPECT_NE(pose.message().find(name), std::string::npos) << pose.message();
     EXPECT_NE(pose.message().find(expected), std::string::npos) << pose.message();
   }
+}
+
+// The numbers are read with std::from_chars: the same bits as strtod in the "C" locale,
+// whatever the process locale; strtod-only spellings (hex floats) are not numbers.
+TEST(PoseMatrixFile, NumbersAreLocaleFreeAndBitIdentical) {
+  TempDir dir;
+  const char* text =
+      "0.36 -0.48 0.8 1.0000000000000002\r\n0.8 0.6 0 -2.5e-3\r\n-0.48 0.64 0.6 +3.25\r\n"
+      "0 0 0 1\r\n";
+  WriteTextFile(dir / "p.txt", text);
+  const char* previous = std::setlocale(LC_NUMERIC, nullptr);
+  const std::string saved = previous != nullptr ? previous : "C";
+  for (const char* name : {"de_DE.UTF-8", "de_DE.utf8", "de_DE"}) {
+    if (std::setlocale(LC_NUMERIC, name) != nullptr) break;
+  }
+  const auto pose = ReadPoseMatrixFile(dir / "p.txt");
+  std::setlocale(LC_NUMERIC, saved.c_str());
+  ASSERT_TRUE(pose) << pose.message();
+  EXPECT_EQ(pose->translation.x(), std::strtod("1.0000000000000002", nullptr));
+  EXPECT_EQ(pose->translation.y(), std::strtod("-2.5e-3", nullptr));
+  EXPECT_EQ(pose->translation.z(), 3.25);
+  WriteTextFile(dir / "hex.txt", "1 0 0 0x0p0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n");
+  const auto hex = ReadPoseMatrixFile(dir / "hex.txt");
+  ASSERT_FALSE(hex);
+  EXPECT_NE(hex.message().find("'0x0p0' is not a finite number"), std::string::npos)
+      << hex.message();
 }
 
 TEST(DepthPng, ReadsSixteenBitMillimetres) {

@@ -1,9 +1,6 @@
 #include "eval/dataset/depth_png.h"
 
-#include <fcntl.h>
 #include <libdeflate.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <cstdint>
 #include <cstdlib>
@@ -13,6 +10,7 @@
 #include <vector>
 
 #include "eval/dataset/dataset.h"
+#include "metrics/base/file_io.h"
 
 namespace rio10 {
 namespace {
@@ -24,24 +22,6 @@ struct DecompressorDeleter {
 std::uint32_t BigEndian32(const unsigned char* p) {
   return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
          std::uint32_t{p[3]};
-}
-
-bool ReadWholeFile(const std::filesystem::path& path, std::vector<unsigned char>* bytes) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return false;
-  struct stat st {};
-  bool ok = ::fstat(fd, &st) == 0;
-  if (ok) {
-    bytes->resize(static_cast<std::size_t>(st.st_size));
-    std::size_t done = 0;
-    while (ok && done < bytes->size()) {
-      const ssize_t n = ::read(fd, bytes->data() + done, bytes->size() - done);
-      ok = n > 0;
-      if (ok) done += static_cast<std::size_t>(n);
-    }
-  }
-  ::close(fd);
-  return ok;
 }
 
 inline int Paeth(int a, int b, int c) {
@@ -89,7 +69,7 @@ bool Unfilter(unsigned char filter, unsigned char* row, const unsigned char* pri
   }
 }
 
-thread_local std::vector<unsigned char> file_bytes;
+thread_local std::string file_bytes;
 thread_local std::vector<unsigned char> zlib_stream;
 thread_local std::vector<unsigned char> raw;
 thread_local std::unique_ptr<libdeflate_decompressor, DecompressorDeleter> decompressor;
@@ -98,10 +78,10 @@ thread_local std::unique_ptr<libdeflate_decompressor, DecompressorDeleter> decom
 
 Status ReadDepthPngFast(const std::filesystem::path& path, DepthImage* depth_mm) {
   const std::string name = path.string();
-  if (!ReadWholeFile(path, &file_bytes)) {
+  if (Status read = ReadFileInto(path, file_bytes); !read.ok()) {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) return Error{name + ": file not found"};
-    return Error{name + ": cannot read the file"};
+    return read;
   }
   const auto fallback = [&]() -> Status {
     auto depth = ReadDepthPng(path);
@@ -110,7 +90,7 @@ Status ReadDepthPngFast(const std::filesystem::path& path, DepthImage* depth_mm)
     return OkStatus();
   };
   static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  const unsigned char* p = file_bytes.data();
+  const auto* p = reinterpret_cast<const unsigned char*>(file_bytes.data());
   const std::size_t size = file_bytes.size();
   if (size < 8 + 25 || std::memcmp(p, kSignature, 8) != 0) return fallback();
   std::size_t pos = 8;

@@ -18,6 +18,7 @@
 #include <tbb/task_arena.h>
 
 #include "eval/dataset/depth_png.h"
+#include "metrics/base/file_io.h"
 #include "metrics/base/progress.h"
 
 namespace rio10 {
@@ -89,14 +90,19 @@ class StoreWriter {
   static Expected<StoreWriter> Create(const fs::path& out, Split split, DepthCodec codec) {
     StoreWriter w;
     w.out_ = out;
-    w.tmp_ = out;
-    w.tmp_ += ".tmp-" + std::to_string(::getpid());
     if (out.has_parent_path()) {
       std::error_code ec;
       fs::create_directories(out.parent_path(), ec);
     }
-    w.file_ = std::fopen(w.tmp_.c_str(), "wb");
-    if (!w.file_) return Error{out.string() + ": cannot create the depth store"};
+    Expected<TempFile> temp = CreateTempFile(out.parent_path(), out.filename().string());
+    if (!temp) return Error{out.string() + ": cannot create the depth store: " + temp.message()};
+    w.tmp_ = temp->path;
+    w.file_ = ::fdopen(temp->fd, "wb");
+    if (!w.file_) {
+      ::close(temp->fd);
+      fs::remove(w.tmp_);
+      return Error{out.string() + ": cannot create the depth store"};
+    }
     w.split_ = split;
     w.codec_ = codec;
     const Header blank{};
@@ -161,11 +167,9 @@ class StoreWriter {
     }
     std::fclose(file_);
     file_ = nullptr;
-    std::error_code ec;
-    fs::rename(tmp_, out_, ec);
-    if (ec) {
-      fs::remove(tmp_, ec);
-      return Error{out_.string() + ": cannot rename the finished store into place"};
+    if (Status placed = RenameIntoPlace(tmp_, out_, /*durable=*/true); !placed.ok()) {
+      return Error{out_.string() +
+                   ": cannot rename the finished store into place: " + placed.message()};
     }
     return header.file_bytes;
   }

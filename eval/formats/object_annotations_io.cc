@@ -6,8 +6,8 @@
 #include <deque>
 #include <set>
 
+#include "eval/formats/json_file.h"
 #include "metrics/base/file_io.h"
-#include "eval/formats/scene_graph_io.h"
 
 namespace rio10 {
 namespace {
@@ -171,144 +171,187 @@ Expected<Eigen::Matrix4d> ParseColumnMajorTransform(const json& value, std::stri
   return rigid;
 }
 
+namespace {
+
+// Every scan id (reference or re-scan) once in the whole file.
+class ScanIds {
+ public:
+  explicit ScanIds(std::string_view name) : name_(name) {}
+  Status Claim(const std::string& id, const std::string& path) {
+    const auto [it, inserted] = paths_.emplace(id, path);
+    if (!inserted) {
+      return PathError(name_, path,
+                       "scan \"" + id + "\" appears twice (first at " + it->second + ")");
+    }
+    return OkStatus();
+  }
+
+ private:
+  std::string_view name_;
+  std::map<std::string, std::string> paths_;
+};
+
+Expected<AmbiguityLink> ParseAmbiguityLink(const json& link, std::string_view name,
+                                           const std::string& link_path) {
+  if (!link.is_object())
+    return PathError(name, link_path, "expected an object, got " + Describe(link));
+  AmbiguityLink out;
+  auto source = RequiredInstance(link, "instance_source", name, link_path);
+  if (!source.ok()) return source.error();
+  auto target = RequiredInstance(link, "instance_target", name, link_path);
+  if (!target.ok()) return target.error();
+  const auto transform = link.find("transform");
+  if (transform == link.end()) return PathError(name, link_path, "missing key \"transform\"");
+  auto matrix = ParseColumnMajorTransform(*transform, name, link_path + "/transform");
+  if (!matrix.ok()) return matrix.error();
+  out.instance_source = *source;
+  out.instance_target = *target;
+  out.target_from_source = *matrix;
+  return out;
+}
+
+Status ParseAmbiguity(const json& entry, std::string_view name, const std::string& path,
+                      SceneAnnotation& scene) {
+  const auto ambiguity = entry.find("ambiguity");
+  if (ambiguity == entry.end() || ambiguity->is_null()) return OkStatus();
+  if (!ambiguity->is_array()) {
+    return PathError(name, path + "/ambiguity",
+                     "expected an array of groups, got " + Describe(*ambiguity));
+  }
+  for (std::size_t g = 0; g < ambiguity->size(); ++g) {
+    const json& group = (*ambiguity)[g];
+    const std::string group_path = path + "/ambiguity/" + std::to_string(g);
+    // A group may also be a single link object (seen in hand-made files).
+    const json links = group.is_object() ? json::array({group}) : group;
+    if (!links.is_array())
+      return PathError(name, group_path, "expected an array of links, got " + Describe(group));
+    std::vector<AmbiguityLink> parsed;
+    for (std::size_t l = 0; l < links.size(); ++l) {
+      const std::string link_path =
+          group.is_object() ? group_path : group_path + "/" + std::to_string(l);
+      auto link = ParseAmbiguityLink(links[l], name, link_path);
+      if (!link.ok()) return link.error();
+      parsed.push_back(*link);
+    }
+    scene.ambiguity.push_back(std::move(parsed));
+  }
+  return OkStatus();
+}
+
+Expected<RigidChange> ParseRigidChange(const json& change, std::string_view name,
+                                       const std::string& change_path) {
+  if (!change.is_object())
+    return PathError(name, change_path, "expected an object, got " + Describe(change));
+  RigidChange out;
+  auto ref_instance = RequiredInstance(change, "instance_reference", name, change_path);
+  if (!ref_instance.ok()) return ref_instance.error();
+  out.instance_reference = *ref_instance;
+  out.instance_rescan = out.instance_reference;
+  if (change.contains("instance_rescan")) {
+    auto rescan_instance = RequiredInstance(change, "instance_rescan", name, change_path);
+    if (!rescan_instance.ok()) return rescan_instance.error();
+    out.instance_rescan = *rescan_instance;
+  }
+  if (const auto symmetry = change.find("symmetry"); symmetry != change.end()) {
+    const auto code =
+        symmetry->is_number_integer() ? ObjectSymmetryFromCode(symmetry->get<int>()) : std::nullopt;
+    if (!code) {
+      return PathError(name, change_path + "/symmetry",
+                       "expected 0 (none), 1 (two-fold), 2 (four-fold) or 3 "
+                       "(rotational), got " +
+                           Describe(*symmetry));
+    }
+    out.symmetry = *code;
+  }
+  const auto transform = change.find("transform");
+  if (transform == change.end()) return PathError(name, change_path, "missing key \"transform\"");
+  auto matrix = ParseColumnMajorTransform(*transform, name, change_path + "/transform");
+  if (!matrix.ok()) return matrix.error();
+  out.rescan_from_reference = *matrix;
+  return out;
+}
+
+Status ParseRigidChanges(const json& scan, std::string_view name, const std::string& scan_path,
+                         RescanAnnotation& rescan) {
+  const auto rigid = scan.find("rigid");
+  if (rigid == scan.end() || rigid->is_null()) return OkStatus();
+  if (!rigid->is_array())
+    return PathError(name, scan_path + "/rigid", "expected an array, got " + Describe(*rigid));
+  std::set<int> seen;
+  for (std::size_t c = 0; c < rigid->size(); ++c) {
+    const std::string change_path = scan_path + "/rigid/" + std::to_string(c);
+    auto change = ParseRigidChange((*rigid)[c], name, change_path);
+    if (!change.ok()) return change.error();
+    if (!seen.insert(change->instance_reference).second) {
+      return PathError(name, change_path + "/instance_reference",
+                       "instance " + std::to_string(change->instance_reference) +
+                           " has two rigid changes in re-scan \"" + rescan.id + "\"");
+    }
+    rescan.rigid.push_back(*change);
+  }
+  return OkStatus();
+}
+
+Expected<RescanAnnotation> ParseRescan(const json& scan, std::string_view name,
+                                       const std::string& scan_path, ScanIds& ids) {
+  if (!scan.is_object())
+    return PathError(name, scan_path, "expected an object, got " + Describe(scan));
+  RescanAnnotation rescan;
+  auto id = RequiredString(scan, "reference", name, scan_path);
+  if (!id.ok()) return id.error();
+  rescan.id = *id;
+  if (Status st = ids.Claim(rescan.id, scan_path + "/reference"); !st.ok()) return st.error();
+  if (const auto transform = scan.find("transform");
+      transform != scan.end() && !transform->is_null()) {
+    auto matrix = ParseColumnMajorTransform(*transform, name, scan_path + "/transform");
+    if (!matrix.ok()) return matrix.error();
+    rescan.scan_transform = *matrix;
+  }
+  auto removed = OptionalIdList(scan, "removed", name, scan_path);
+  if (!removed.ok()) return removed.error();
+  rescan.removed = *removed;
+  auto nonrigid = OptionalIdList(scan, "nonrigid", name, scan_path);
+  if (!nonrigid.ok()) return nonrigid.error();
+  rescan.nonrigid = *nonrigid;
+  if (Status st = ParseRigidChanges(scan, name, scan_path, rescan); !st.ok()) return st.error();
+  return rescan;
+}
+
+Expected<SceneAnnotation> ParseScene(const json& entry, std::string_view name,
+                                     const std::string& path, ScanIds& ids) {
+  if (!entry.is_object())
+    return PathError(name, path, "expected an object, got " + Describe(entry));
+  SceneAnnotation scene;
+  auto reference = RequiredString(entry, "reference", name, path);
+  if (!reference.ok()) return reference.error();
+  scene.reference = *reference;
+  if (Status st = ids.Claim(scene.reference, path + "/reference"); !st.ok()) return st.error();
+  if (const auto type = entry.find("type"); type != entry.end() && type->is_string()) {
+    scene.type = type->get<std::string>();
+  }
+  if (Status st = ParseAmbiguity(entry, name, path, scene); !st.ok()) return st.error();
+  auto scans = RequiredArray(entry, "scans", name, path);
+  if (!scans.ok()) return scans.error();
+  for (std::size_t r = 0; r < (*scans)->size(); ++r) {
+    auto rescan = ParseRescan((**scans)[r], name, path + "/scans/" + std::to_string(r), ids);
+    if (!rescan.ok()) return rescan.error();
+    scene.rescans.push_back(std::move(*rescan));
+  }
+  return scene;
+}
+
+}  // namespace
+
 Expected<ObjectAnnotations> ParseObjectAnnotations(const json& document, std::string_view name) {
   if (!document.is_array()) {
     return PathError(name, "", "expected an array of scenes, got " + Describe(document));
   }
   ObjectAnnotations annotations;
-  std::map<std::string, std::string> scan_paths;
-  auto claim = [&](const std::string& id, const std::string& path) -> Status {
-    const auto [it, inserted] = scan_paths.emplace(id, path);
-    if (!inserted)
-      return PathError(name, path,
-                       "scan \"" + id + "\" appears twice (first at " + it->second + ")");
-    return OkStatus();
-  };
+  ScanIds ids(name);
   for (std::size_t s = 0; s < document.size(); ++s) {
-    const json& entry = document[s];
-    const std::string path = "/" + std::to_string(s);
-    if (!entry.is_object())
-      return PathError(name, path, "expected an object, got " + Describe(entry));
-    SceneAnnotation scene;
-    auto reference = RequiredString(entry, "reference", name, path);
-    if (!reference.ok()) return reference.error();
-    scene.reference = *reference;
-    if (Status st = claim(scene.reference, path + "/reference"); !st.ok()) return st.error();
-    if (const auto type = entry.find("type"); type != entry.end() && type->is_string()) {
-      scene.type = type->get<std::string>();
-    }
-    if (const auto ambiguity = entry.find("ambiguity");
-        ambiguity != entry.end() && !ambiguity->is_null()) {
-      if (!ambiguity->is_array()) {
-        return PathError(name, path + "/ambiguity",
-                         "expected an array of groups, got " + Describe(*ambiguity));
-      }
-      for (std::size_t g = 0; g < ambiguity->size(); ++g) {
-        const json& group = (*ambiguity)[g];
-        const std::string group_path = path + "/ambiguity/" + std::to_string(g);
-        // A group may also be a single link object (seen in hand-made files).
-        const json links = group.is_object() ? json::array({group}) : group;
-        if (!links.is_array())
-          return PathError(name, group_path, "expected an array of links, got " + Describe(group));
-        std::vector<AmbiguityLink> parsed;
-        for (std::size_t l = 0; l < links.size(); ++l) {
-          const json& link = links[l];
-          const std::string link_path =
-              group.is_object() ? group_path : group_path + "/" + std::to_string(l);
-          if (!link.is_object())
-            return PathError(name, link_path, "expected an object, got " + Describe(link));
-          AmbiguityLink out;
-          auto source = RequiredInstance(link, "instance_source", name, link_path);
-          if (!source.ok()) return source.error();
-          auto target = RequiredInstance(link, "instance_target", name, link_path);
-          if (!target.ok()) return target.error();
-          const auto transform = link.find("transform");
-          if (transform == link.end())
-            return PathError(name, link_path, "missing key \"transform\"");
-          auto matrix = ParseColumnMajorTransform(*transform, name, link_path + "/transform");
-          if (!matrix.ok()) return matrix.error();
-          out.instance_source = *source;
-          out.instance_target = *target;
-          out.target_from_source = *matrix;
-          parsed.push_back(out);
-        }
-        scene.ambiguity.push_back(std::move(parsed));
-      }
-    }
-    auto scans = RequiredArray(entry, "scans", name, path);
-    if (!scans.ok()) return scans.error();
-    for (std::size_t r = 0; r < (*scans)->size(); ++r) {
-      const json& scan = (**scans)[r];
-      const std::string scan_path = path + "/scans/" + std::to_string(r);
-      if (!scan.is_object())
-        return PathError(name, scan_path, "expected an object, got " + Describe(scan));
-      RescanAnnotation rescan;
-      auto id = RequiredString(scan, "reference", name, scan_path);
-      if (!id.ok()) return id.error();
-      rescan.id = *id;
-      if (Status st = claim(rescan.id, scan_path + "/reference"); !st.ok()) return st.error();
-      if (const auto transform = scan.find("transform");
-          transform != scan.end() && !transform->is_null()) {
-        auto matrix = ParseColumnMajorTransform(*transform, name, scan_path + "/transform");
-        if (!matrix.ok()) return matrix.error();
-        rescan.scan_transform = *matrix;
-      }
-      auto removed = OptionalIdList(scan, "removed", name, scan_path);
-      if (!removed.ok()) return removed.error();
-      rescan.removed = *removed;
-      auto nonrigid = OptionalIdList(scan, "nonrigid", name, scan_path);
-      if (!nonrigid.ok()) return nonrigid.error();
-      rescan.nonrigid = *nonrigid;
-      const auto rigid = scan.find("rigid");
-      if (rigid != scan.end() && !rigid->is_null()) {
-        if (!rigid->is_array())
-          return PathError(name, scan_path + "/rigid",
-                           "expected an array, got " + Describe(*rigid));
-        std::set<int> seen;
-        for (std::size_t c = 0; c < rigid->size(); ++c) {
-          const json& change = (*rigid)[c];
-          const std::string change_path = scan_path + "/rigid/" + std::to_string(c);
-          if (!change.is_object())
-            return PathError(name, change_path, "expected an object, got " + Describe(change));
-          RigidChange out;
-          auto ref_instance = RequiredInstance(change, "instance_reference", name, change_path);
-          if (!ref_instance.ok()) return ref_instance.error();
-          out.instance_reference = *ref_instance;
-          out.instance_rescan = out.instance_reference;
-          if (change.contains("instance_rescan")) {
-            auto rescan_instance = RequiredInstance(change, "instance_rescan", name, change_path);
-            if (!rescan_instance.ok()) return rescan_instance.error();
-            out.instance_rescan = *rescan_instance;
-          }
-          if (const auto symmetry = change.find("symmetry"); symmetry != change.end()) {
-            const auto code = symmetry->is_number_integer()
-                                  ? ObjectSymmetryFromCode(symmetry->get<int>())
-                                  : std::nullopt;
-            if (!code) {
-              return PathError(name, change_path + "/symmetry",
-                               "expected 0 (none), 1 (two-fold), 2 (four-fold) or 3 "
-                               "(rotational), got " +
-                                   Describe(*symmetry));
-            }
-            out.symmetry = *code;
-          }
-          const auto transform = change.find("transform");
-          if (transform == change.end())
-            return PathError(name, change_path, "missing key \"transform\"");
-          auto matrix = ParseColumnMajorTransform(*transform, name, change_path + "/transform");
-          if (!matrix.ok()) return matrix.error();
-          out.rescan_from_reference = *matrix;
-          if (!seen.insert(out.instance_reference).second) {
-            return PathError(name, change_path + "/instance_reference",
-                             "instance " + std::to_string(out.instance_reference) +
-                                 " has two rigid changes in re-scan \"" + rescan.id + "\"");
-          }
-          rescan.rigid.push_back(out);
-        }
-      }
-      scene.rescans.push_back(std::move(rescan));
-    }
-    annotations.scenes.push_back(std::move(scene));
+    auto scene = ParseScene(document[s], name, "/" + std::to_string(s), ids);
+    if (!scene.ok()) return scene.error();
+    annotations.scenes.push_back(std::move(*scene));
   }
   return annotations;
 }

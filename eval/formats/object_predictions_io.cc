@@ -12,8 +12,10 @@
 #include <optional>
 #include <sstream>
 
-#include "metrics/base/file_io.h"
 #include "eval/formats/object_annotations_io.h"
+#include "metrics/base/file_io.h"
+#include "metrics/base/problem_list.h"
+#include "metrics/base/text_parse.h"
 
 namespace rio10 {
 namespace {
@@ -29,29 +31,21 @@ constexpr const char* kMatrixHint =
     "16 numbers in column-major order like 3RScan.json: the translation is at indices 12-14 "
     "and the last row (indices 3, 7, 11, 15) is 0 0 0 1";
 
-std::string Truncate(std::string_view text) {
-  if (text.size() <= kMaxTextChars) return std::string(text);
-  return std::string(text.substr(0, kMaxTextChars)) + "...";
-}
-
 class Collector {
  public:
   Collector(ObjectPredictionFile* file, std::size_t max_problems)
-      : file_(file), max_problems_(max_problems) {}
+      : problems_(file->problems, file->problems_dropped, file->errors_dropped, max_problems) {}
   void Add(Severity severity, int line, std::string where, std::string_view text,
            std::string message, std::string hint) {
-    if (file_->problems.size() >= max_problems_) {
-      ++file_->problems_dropped;
-      if (severity == Severity::kError) ++file_->errors_dropped;
-      return;
-    }
-    file_->problems.push_back(
-        {severity, line, std::move(where), Truncate(text), std::move(message), std::move(hint)});
+    const bool is_error = severity == Severity::kError;
+    if (!problems_.Admit(is_error)) return;
+    problems_.Add({severity, line, std::move(where), SanitizedUtf8(text, kMaxTextChars),
+                   std::move(message), std::move(hint)},
+                  is_error);
   }
 
  private:
-  ObjectPredictionFile* file_;
-  std::size_t max_problems_;
+  CappedProblems<ObjectPredictionProblem> problems_;
 };
 
 // The same (rescan, instance) twice: error naming both places.
@@ -68,25 +62,6 @@ class DuplicateCheck {
  private:
   std::map<std::pair<std::string, int>, std::string> first_;
 };
-
-std::optional<double> ParseNumber(std::string_view token) {
-  double value = 0;
-  const char* begin = token.data();
-  const char* end = token.data() + token.size();
-  if (begin != end && *begin == '+') ++begin;
-  const auto [ptr, ec] = std::from_chars(begin, end, value);
-  if (ec != std::errc() || ptr != end) return std::nullopt;
-  return value;
-}
-
-bool ParseInstanceId(std::string_view token, int* id) {
-  if (token.empty() || token.size() > 9) return false;
-  for (const char c : token) {
-    if (c < '0' || c > '9') return false;
-  }
-  *id = std::stoi(std::string(token));
-  return true;
-}
 
 std::string Quote(double value) {
   char buffer[64];
@@ -147,31 +122,15 @@ std::optional<Eigen::Matrix4d> TransformOf(const std::vector<double>& numbers, b
   return m;
 }
 
-std::vector<std::string_view> Tokens(std::string_view line) {
-  std::vector<std::string_view> tokens;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-    if (i > start) tokens.push_back(line.substr(start, i - start));
-  }
-  return tokens;
-}
-
 void ParseText(std::string_view contents, ObjectPredictionFile* file, Collector* problems) {
   DuplicateCheck duplicates;
-  int line_number = 0;
-  std::size_t pos = 0;
-  while (pos < contents.size()) {
-    std::size_t end = contents.find('\n', pos);
-    if (end == std::string_view::npos) end = contents.size();
-    std::string_view line = contents.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_number;
+  LineCursor lines(contents);
+  std::string_view line;
+  std::vector<std::string_view> tokens;
+  while (lines.Next(line)) {
+    const int line_number = lines.line_number();
     ++file->lines;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    const auto tokens = Tokens(line);
+    SplitBlanks(line, tokens);
     if (tokens.empty() || tokens[0].front() == '#') {
       ++file->comment_lines;
       continue;
@@ -189,7 +148,9 @@ void ParseText(std::string_view contents, ObjectPredictionFile* file, Collector*
     record.rescan = std::string(tokens[0]);
     record.line = line_number;
     record.where = where;
-    if (!ParseInstanceId(tokens[1], &record.instance)) {
+    if (const std::optional<int> id = ParseNonNegativeInt(tokens[1])) {
+      record.instance = *id;
+    } else {
       add(Severity::kError,
           "instance id \"" + std::string(tokens[1]) + "\" is not a non-negative integer",
           "the second column is the integer instance id of the reference scan "
@@ -199,10 +160,11 @@ void ParseText(std::string_view contents, ObjectPredictionFile* file, Collector*
     std::vector<double> numbers;
     bool bad_number = false;
     for (std::size_t i = 2; i < tokens.size(); ++i) {
-      const auto value = ParseNumber(tokens[i]);
+      const auto value = ParseDouble(tokens[i]);
       if (!value) {
         add(Severity::kError,
-            "column " + std::to_string(i + 1) + ": \"" + Truncate(tokens[i]) + "\" is not a number",
+            "column " + std::to_string(i + 1) + ": \"" + SanitizedUtf8(tokens[i], kMaxTextChars) +
+                "\" is not a number",
             "numbers use a dot as the decimal separator, e.g. 0.25 or -1.5e-3");
         bad_number = true;
         break;
@@ -230,7 +192,7 @@ void ParseText(std::string_view contents, ObjectPredictionFile* file, Collector*
   }
 }
 
-std::string DumpTruncated(const json& value) { return Truncate(value.dump()); }
+std::string DumpTruncated(const json& value) { return SanitizedUtf8(value.dump(), kMaxTextChars); }
 
 void ParseJson(std::string_view contents, ObjectPredictionFile* file, Collector* problems) {
   json document;
@@ -377,11 +339,9 @@ ObjectPredictionFile ParseObjectPredictions(std::string_view contents, std::stri
 
 Expected<ObjectPredictionFile> ReadObjectPredictions(const std::filesystem::path& path,
                                                      std::size_t max_problems) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path.string() + ": cannot open the file"};
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return ParseObjectPredictions(buffer.str(), path.string(), max_problems);
+  Expected<std::string> contents = ReadFile(path);
+  if (!contents) return contents.error();
+  return ParseObjectPredictions(*contents, path.string(), max_problems);
 }
 
 std::string FormatObjectPredictions(const std::vector<ObjectPrediction>& predictions) {

@@ -101,6 +101,15 @@ TEST(ParseObjectPredictions, LongLinesAreTruncatedInProblems) {
   EXPECT_EQ(OnlyProblem(file).text.size(), 123u);  // 120 + "..."
 }
 
+// The cut counts characters and never splits one (it cut bytes, leaving half an "é").
+TEST(ParseObjectPredictions, TruncationKeepsMultiByteCharactersWhole) {
+  const std::string start = "re1 4 " + std::string(113, 'x');  // 119 characters
+  const auto file = ParseObjectPredictions(start + "\xC3\xA9tail 1 2\n", "p.txt");
+  EXPECT_EQ(OnlyProblem(file).text, start + "\xC3\xA9...");
+  const auto invalid = ParseObjectPredictions("re1 4 \xFF 1 2\n", "p.txt");
+  EXPECT_EQ(OnlyProblem(invalid).text, "re1 4 ? 1 2");
+}
+
 TEST(ParseObjectPredictions, JsonForm) {
   const std::string text = R"({"scans": [{"rescan": "re1", "instances": [
       {"instance": 4, "transform": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0.5,0.25,-1,1]},

@@ -1,7 +1,5 @@
 #include "eval/formats/pose_file.h"
 
-#include <zlib.h>
-
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -13,6 +11,9 @@
 #include <utility>
 
 #include "metrics/base/file_io.h"
+#include "metrics/base/gzip.h"
+#include "metrics/base/problem_list.h"
+#include "metrics/base/text_parse.h"
 
 namespace rio10 {
 namespace {
@@ -36,55 +37,7 @@ constexpr std::string_view kColumnOrderHint =
     "the columns must be `frame_id qw qx qy qz tx ty tz [confidence]` with the scalar part qw "
     "first; a file written as x y z w, or with the translation first, gives this";
 
-bool IsBlank(char c) { return c == ' ' || c == '\t'; }
-
-// Copies `text` as valid UTF-8 of at most `max_chars` code points: invalid bytes and control
-// characters become '?', so every message can go into JSON as is.
-std::string SanitizedUtf8(std::string_view text, std::size_t max_chars) {
-  std::string out;
-  out.reserve(std::min(text.size(), max_chars) + 3);
-  std::size_t chars = 0;
-  std::size_t i = 0;
-  while (i < text.size()) {
-    if (chars == max_chars) {
-      out += "...";
-      return out;
-    }
-    const auto c = static_cast<unsigned char>(text[i]);
-    std::size_t length = 0;
-    if (c < 0x80) {
-      length = 1;
-    } else if ((c & 0xE0) == 0xC0 && c >= 0xC2) {
-      length = 2;
-    } else if ((c & 0xF0) == 0xE0) {
-      length = 3;
-    } else if ((c & 0xF8) == 0xF0 && c <= 0xF4) {
-      length = 4;
-    }
-    bool valid = length > 0 && i + length <= text.size();
-    for (std::size_t k = 1; valid && k < length; ++k) {
-      valid = (static_cast<unsigned char>(text[i + k]) & 0xC0) == 0x80;
-    }
-    if (valid && length == 1 && (c < 0x20 || c == 0x7F) && c != '\t') valid = false;
-    if (valid) {
-      out.append(text.substr(i, length));
-      i += length;
-    } else {
-      out += '?';
-      i += 1;
-    }
-    ++chars;
-  }
-  return out;
-}
-
-std::string Quote(std::string_view value) {
-  // Appends instead of `"\"" + ...`: GCC 12 -O3 reports a false -Wrestrict on the latter.
-  std::string out(1, '"');
-  out += SanitizedUtf8(value, kMaxQuoteChars);
-  out += '"';
-  return out;
-}
+std::string Quote(std::string_view value) { return Quoted(SanitizedUtf8(value, kMaxQuoteChars)); }
 
 struct Columns {
   std::array<std::string_view, kMaxColumns> tokens;
@@ -95,16 +48,9 @@ struct Columns {
   }
 };
 
-Columns SplitBlanks(std::string_view line) {
+Columns BlankColumns(std::string_view line) {
   Columns columns;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && IsBlank(line[i])) ++i;
-    if (i == line.size()) break;
-    const std::size_t start = i;
-    while (i < line.size() && !IsBlank(line[i])) ++i;
-    columns.Add(line.substr(start, i - start));
-  }
+  ForEachToken(line, [&](std::string_view token) { columns.Add(token); });
   return columns;
 }
 
@@ -125,31 +71,6 @@ Columns SplitCommas(std::string_view line) {
   return columns;
 }
 
-enum class NumberStatus { kOk, kNotANumber, kOutOfRange };
-
-// std::from_chars: locale-independent and allocation-free (the parser's hot loop). It does not
-// take a leading '+', which some writers emit, so that is skipped here.
-NumberStatus ParseDouble(std::string_view token, double* value) {
-  if (token.size() > 1 && token[0] == '+' && token[1] != '-' && token[1] != '+') {
-    token.remove_prefix(1);
-  }
-  const char* first = token.data();
-  const char* last = token.data() + token.size();
-  const auto [end, ec] = std::from_chars(first, last, *value, std::chars_format::general);
-  if (end != last || token.empty()) return NumberStatus::kNotANumber;
-  if (ec == std::errc::result_out_of_range) {
-    // Underflow to a tiny value is harmless; overflow is not a coordinate.
-    char buffer[128];
-    if (token.size() >= sizeof buffer) return NumberStatus::kOutOfRange;
-    std::memcpy(buffer, token.data(), token.size());
-    buffer[token.size()] = '\0';
-    *value = std::strtod(buffer, nullptr);
-    return std::isinf(*value) ? NumberStatus::kOutOfRange : NumberStatus::kOk;
-  }
-  if (ec != std::errc()) return NumberStatus::kNotANumber;
-  return NumberStatus::kOk;
-}
-
 bool AllDigits(std::string_view text) {
   return !text.empty() &&
          std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
@@ -158,7 +79,7 @@ bool AllDigits(std::string_view text) {
 // A hint for a frame id that does not parse, from the most common mistakes.
 std::string FrameIdHint(std::string_view token) {
   double number = 0;
-  if (ParseDouble(token, &number) == NumberStatus::kOk) {
+  if (ParseDouble(token, number) == NumberStatus::kOk) {
     return "the first column must be the frame id (seqXX_YY/frame-NNNNNN), then qw qx qy qz tx "
            "ty tz";
   }
@@ -177,7 +98,11 @@ std::string FrameIdHint(std::string_view token) {
 
 class Parser {
  public:
-  Parser(const PoseFileOptions& options, PoseFile* out) : options_(options), out_(out) {}
+  Parser(const PoseFileOptions& options, PoseFile* out)
+      : options_(options),
+        out_(out),
+        problems_(out->problems, out->problems_dropped, out->errors_dropped, options.max_problems) {
+  }
 
   void Parse(std::string_view text) {
     const std::size_t newlines =
@@ -200,22 +125,14 @@ class Parser {
   }
 
   void AddProblem(PoseFileProblem problem) {
-    if (out_->problems.size() >= options_.max_problems) {
-      ++out_->problems_dropped;
-      if (problem.is_error()) ++out_->errors_dropped;
-      return;
-    }
-    out_->problems.push_back(std::move(problem));
+    const bool is_error = problem.is_error();
+    problems_.Add(std::move(problem), is_error);
   }
 
  private:
   void Problem(Severity severity, std::string code, int line, std::string_view text,
                std::string message, std::string hint) {
-    if (out_->problems.size() >= options_.max_problems) {  // skip building the strings
-      ++out_->problems_dropped;
-      if (severity == Severity::kError) ++out_->errors_dropped;
-      return;
-    }
+    if (!problems_.Admit(severity == Severity::kError)) return;  // skip building the strings
     PoseFileProblem problem;
     problem.severity = severity;
     problem.code = std::move(code);
@@ -228,16 +145,8 @@ class Parser {
 
   // A whole-file summary inserted at its line position after the pass.
   void InsertSummary(PoseFileProblem problem) {
-    auto& problems = out_->problems;
-    const auto at =
-        std::upper_bound(problems.begin(), problems.end(), problem.line,
-                         [](int line, const PoseFileProblem& p) { return line < p.line; });
-    problems.insert(at, std::move(problem));
-    if (problems.size() > options_.max_problems) {
-      ++out_->problems_dropped;
-      if (problems.back().is_error()) ++out_->errors_dropped;
-      problems.pop_back();
-    }
+    problems_.InsertByLine(std::move(problem),
+                           [](const PoseFileProblem& p) { return p.is_error(); });
   }
 
   void ColumnCountError(std::string_view line, int line_number, const Columns& columns) {
@@ -246,7 +155,7 @@ class Parser {
                           std::string(kapture ? "9 comma-separated columns" : "8 or 9 columns") +
                           ", found " + std::to_string(columns.count);
     std::string hint;
-    const Columns blank_columns = kapture ? SplitBlanks(line) : columns;
+    const Columns blank_columns = kapture ? BlankColumns(line) : columns;
     if (kapture && line.find(',') == std::string_view::npos &&
         (blank_columns.count == 8 || blank_columns.count == 9)) {
       hint =
@@ -291,56 +200,79 @@ class Parser {
               "columns by spaces");
       return;
     }
-    const Columns columns = kapture ? SplitCommas(line) : SplitBlanks(line);
+    const Columns columns = kapture ? SplitCommas(line) : BlankColumns(line);
     const bool count_ok = kapture ? columns.count == 9 : (columns.count == 8 || columns.count == 9);
     if (!count_ok) {
       ColumnCountError(line, line_number, columns);
       return;
     }
-    const auto& names = kapture ? kKaptureColumns : kRio10Columns;
     bool line_ok = true;
-
-    // Frame id.
-    std::optional<FrameId> frame;
-    std::string why;
-    if (kapture) {
-      const std::string_view timestamp = columns.tokens[0];
-      const auto sequence = ParseSequenceId(columns.tokens[1], &why);
-      if (!sequence) {
-        Problem(Severity::kError, "bad-frame-id", line_number, line,
-                "device_id " + Quote(columns.tokens[1]) + " is not a sequence id: " + why,
-                "kapture mapping: device_id is the RIO10 sequence id (seq02_03), timestamp the "
-                "frame index");
-        line_ok = false;
-      }
-      if (!AllDigits(timestamp) || timestamp.size() > 6) {
-        Problem(Severity::kError, "bad-frame-id", line_number, line,
-                "timestamp " + Quote(timestamp) + " is not a frame index (an integer 0..999999)",
-                "kapture mapping: timestamp is the frame index (42 for frame-000042), not a "
-                "time");
-        line_ok = false;
-      } else if (sequence) {
-        int index = 0;
-        std::from_chars(timestamp.data(), timestamp.data() + timestamp.size(), index);
-        frame = FrameId{*sequence, index};
-      }
-    } else {
-      frame = ParseFrameId(columns.tokens[0], &why);
-      if (!frame) {
-        Problem(Severity::kError, "bad-frame-id", line_number, line,
-                "frame id " + Quote(columns.tokens[0]) + ": " + why,
-                FrameIdHint(columns.tokens[0]));
-        line_ok = false;
-      }
-    }
-
-    // Numbers: 7 pose values, then the optional confidence.
-    const std::size_t first_number = kapture ? 2 : 1;
+    const std::optional<FrameId> frame = kapture ? KaptureFrame(line, line_number, columns, line_ok)
+                                                 : Rio10Frame(line, line_number, columns, line_ok);
     std::array<double, 8> values{};
     bool finite = true;
+    ParseNumbers(line, line_number, columns, values, line_ok, finite);
+    const bool has_confidence = !kapture && columns.count == 9;
+    if (line_ok && finite && has_confidence && values[7] < 0) {
+      Problem(Severity::kError, "bad-confidence", line_number, line,
+              "confidence " + Quote(columns.tokens[8]) + " is negative",
+              "confidence (9th column) must be a finite number >= 0 (higher = more confident)");
+      line_ok = false;
+    }
+    const double norm = line_ok && finite ? QuaternionNorm(line, line_number, values, line_ok) : 1;
+    // Duplicates, also among lines with other problems, so both lines are always named.
+    if (frame && IsDuplicate(*frame, line, line_number)) return;
+    if (!line_ok) return;
+    AddRecord(*frame, line, line_number, values, finite, norm, has_confidence);
+  }
+
+  std::optional<FrameId> KaptureFrame(std::string_view line, int line_number,
+                                      const Columns& columns, bool& line_ok) {
+    const std::string_view timestamp = columns.tokens[0];
+    std::string why;
+    const auto sequence = ParseSequenceId(columns.tokens[1], &why);
+    if (!sequence) {
+      Problem(Severity::kError, "bad-frame-id", line_number, line,
+              "device_id " + Quote(columns.tokens[1]) + " is not a sequence id: " + why,
+              "kapture mapping: device_id is the RIO10 sequence id (seq02_03), timestamp the "
+              "frame index");
+      line_ok = false;
+    }
+    if (!AllDigits(timestamp) || timestamp.size() > 6) {
+      Problem(Severity::kError, "bad-frame-id", line_number, line,
+              "timestamp " + Quote(timestamp) + " is not a frame index (an integer 0..999999)",
+              "kapture mapping: timestamp is the frame index (42 for frame-000042), not a "
+              "time");
+      line_ok = false;
+      return std::nullopt;
+    }
+    if (!sequence) return std::nullopt;
+    int index = 0;
+    std::from_chars(timestamp.data(), timestamp.data() + timestamp.size(), index);
+    return FrameId{*sequence, index};
+  }
+
+  std::optional<FrameId> Rio10Frame(std::string_view line, int line_number, const Columns& columns,
+                                    bool& line_ok) {
+    std::string why;
+    std::optional<FrameId> frame = ParseFrameId(columns.tokens[0], &why);
+    if (!frame) {
+      Problem(Severity::kError, "bad-frame-id", line_number, line,
+              "frame id " + Quote(columns.tokens[0]) + ": " + why, FrameIdHint(columns.tokens[0]));
+      line_ok = false;
+    }
+    return frame;
+  }
+
+  // The 7 pose values, then the optional confidence, into `values`.
+  void ParseNumbers(std::string_view line, int line_number, const Columns& columns,
+                    std::array<double, 8>& values, bool& line_ok, bool& finite) {
+    const bool kapture = options_.convention == PoseConvention::kKapture;
+    const auto& names = kapture ? kKaptureColumns : kRio10Columns;
+    const std::size_t first_number = kapture ? 2 : 1;
     for (std::size_t c = first_number; c < columns.count; ++c) {
       double& value = values[c - first_number];
-      const NumberStatus status = ParseDouble(columns.tokens[c], &value);
+      const NumberStatus status = ParseDouble(columns.tokens[c], value);
       if (status != NumberStatus::kOk) {
         const std::string column =
             "column " + std::to_string(c + 1) + " (" + std::string(names[c]) + ")";
@@ -355,58 +287,53 @@ class Parser {
         finite = false;
       }
     }
-    const bool has_confidence = !kapture && columns.count == 9;
-    if (line_ok && finite && has_confidence && values[7] < 0) {
-      Problem(Severity::kError, "bad-confidence", line_number, line,
-              "confidence " + Quote(columns.tokens[8]) + " is negative",
-              "confidence (9th column) must be a finite number >= 0 (higher = more confident)");
-      line_ok = false;
-    }
+  }
 
-    // Quaternion norm (only meaningful for finite values).
-    double norm = 1;
-    if (line_ok && finite) {
-      norm = std::sqrt(values[0] * values[0] + values[1] * values[1] + values[2] * values[2] +
-                       values[3] * values[3]);
-      if (norm < kMinNorm || norm > kMaxNorm) {
-        std::string hint(kColumnOrderHint);
-        const double shifted = std::sqrt(values[3] * values[3] + values[4] * values[4] +
-                                         values[5] * values[5] + values[6] * values[6]);
-        if (std::abs(shifted - 1) < 0.01) {
-          hint =
-              "columns 5-8 form a unit quaternion: the translation seems to come first; "
-              "write `frame_id qw qx qy qz tx ty tz`";
-        }
-        Problem(Severity::kError, "quaternion-norm", line_number, line,
-                "quaternion (qw qx qy qz) has norm " + FormatNorm(norm) +
-                    ", not 1 (allowed for normalising: 0.5 to 2)",
-                std::move(hint));
-        line_ok = false;
-      }
+  // The norm of the finite quaternion values[0..3]; an error outside 0.5..2.
+  double QuaternionNorm(std::string_view line, int line_number, const std::array<double, 8>& values,
+                        bool& line_ok) {
+    const double norm = std::sqrt(values[0] * values[0] + values[1] * values[1] +
+                                  values[2] * values[2] + values[3] * values[3]);
+    if (norm >= kMinNorm && norm <= kMaxNorm) return norm;
+    std::string hint(kColumnOrderHint);
+    const double shifted = std::sqrt(values[3] * values[3] + values[4] * values[4] +
+                                     values[5] * values[5] + values[6] * values[6]);
+    if (std::abs(shifted - 1) < 0.01) {
+      hint =
+          "columns 5-8 form a unit quaternion: the translation seems to come first; "
+          "write `frame_id qw qx qy qz tx ty tz`";
     }
+    Problem(Severity::kError, "quaternion-norm", line_number, line,
+            "quaternion (qw qx qy qz) has norm " + FormatNorm(norm) +
+                ", not 1 (allowed for normalising: 0.5 to 2)",
+            std::move(hint));
+    line_ok = false;
+    return norm;
+  }
 
-    // Duplicates, also among lines with other problems, so both lines are always named.
-    if (frame) {
-      const auto [it, inserted] = first_line_of_.try_emplace(frame->Key(), line_number);
-      if (!inserted) {
-        PoseFileProblem problem;
-        problem.severity = Severity::kError;
-        problem.code = "duplicate-frame";
-        problem.line = line_number;
-        problem.other_line = it->second;
-        problem.text = SanitizedUtf8(line, kMaxTextChars);
-        problem.message = "frame " + frame->ToString() + " appears twice: on line " +
-                          std::to_string(it->second) + " and line " + std::to_string(line_number);
-        problem.hint = "keep one pose per frame: remove line " + std::to_string(it->second) +
-                       " or line " + std::to_string(line_number);
-        AddProblem(std::move(problem));
-        return;
-      }
-    }
-    if (!line_ok) return;
+  // Records the first line of `frame`; a later one is a duplicate-frame error naming both.
+  bool IsDuplicate(const FrameId& frame, std::string_view line, int line_number) {
+    const auto [it, inserted] = first_line_of_.try_emplace(frame.Key(), line_number);
+    if (inserted) return false;
+    PoseFileProblem problem;
+    problem.severity = Severity::kError;
+    problem.code = "duplicate-frame";
+    problem.line = line_number;
+    problem.other_line = it->second;
+    problem.text = SanitizedUtf8(line, kMaxTextChars);
+    problem.message = "frame " + frame.ToString() + " appears twice: on line " +
+                      std::to_string(it->second) + " and line " + std::to_string(line_number);
+    problem.hint = "keep one pose per frame: remove line " + std::to_string(it->second) +
+                   " or line " + std::to_string(line_number);
+    AddProblem(std::move(problem));
+    return true;
+  }
 
+  void AddRecord(const FrameId& frame, std::string_view line, int line_number,
+                 const std::array<double, 8>& values, bool finite, double norm,
+                 bool has_confidence) {
     PoseRecord record;
-    record.frame = *frame;
+    record.frame = frame;
     record.line = line_number;
     if (!finite) {
       if (out_->non_finite.empty()) first_non_finite_text_ = SanitizedUtf8(line, kMaxTextChars);
@@ -483,6 +410,7 @@ class Parser {
 
   const PoseFileOptions& options_;
   PoseFile* out_;
+  CappedProblems<PoseFileProblem> problems_;
   std::unordered_map<std::uint64_t, int> first_line_of_;
   std::string first_non_finite_text_;
 };
@@ -555,75 +483,6 @@ std::size_t PoseFile::warning_count() const {
                            [](const PoseFileProblem& p) { return !p.is_error(); }));
 }
 
-bool IsGzip(std::string_view bytes) { return bytes.starts_with("\x1f\x8b"); }
-
-std::string GzipBytes(std::string_view bytes, int level) {
-  z_stream stream{};
-  if (deflateInit2(&stream, level, Z_DEFLATED, 16 + MAX_WBITS, 8, Z_DEFAULT_STRATEGY) != Z_OK) {
-    return {};
-  }
-  std::string out(deflateBound(&stream, bytes.size()), '\0');
-  stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
-  stream.avail_in = static_cast<uInt>(bytes.size());
-  stream.next_out = reinterpret_cast<Bytef*>(out.data());
-  stream.avail_out = static_cast<uInt>(out.size());
-  const int result = deflate(&stream, Z_FINISH);
-  out.resize(stream.total_out);
-  deflateEnd(&stream);
-  return result == Z_STREAM_END ? out : std::string();
-}
-
-Expected<std::string> GunzipBytes(std::string_view bytes, std::string_view name,
-                                  std::size_t max_bytes) {
-  const std::string label(name);
-  z_stream stream{};
-  if (inflateInit2(&stream, 16 + MAX_WBITS) != Z_OK) {
-    return Error{label + ": cannot initialise zlib"};
-  }
-  std::string out;
-  if (bytes.size() >= 4) {  // ISIZE, the size of the last member mod 2^32: a reserve hint
-    const auto* tail = reinterpret_cast<const unsigned char*>(bytes.data() + bytes.size() - 4);
-    const std::size_t isize =
-        tail[0] | (tail[1] << 8) | (tail[2] << 16) | (static_cast<std::size_t>(tail[3]) << 24);
-    out.reserve(std::min(isize, max_bytes));
-  }
-  stream.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
-  stream.avail_in = static_cast<uInt>(bytes.size());
-  std::array<char, 1 << 16> chunk;
-  int status = Z_OK;
-  while (true) {
-    stream.next_out = reinterpret_cast<Bytef*>(chunk.data());
-    stream.avail_out = static_cast<uInt>(chunk.size());
-    status = inflate(&stream, Z_NO_FLUSH);
-    if (status != Z_OK && status != Z_STREAM_END) break;
-    out.append(chunk.data(), chunk.size() - stream.avail_out);
-    if (out.size() > max_bytes) {
-      inflateEnd(&stream);
-      return Error{label + ": decompresses to more than " + std::to_string(max_bytes) +
-                   " bytes; refused"};
-    }
-    if (status == Z_STREAM_END) {
-      if (stream.avail_in == 0) break;
-      if (inflateReset(&stream) != Z_OK) break;  // the next gzip member
-      continue;
-    }
-    if (stream.avail_in == 0 && stream.avail_out != 0) {
-      status = Z_BUF_ERROR;
-      break;
-    }
-  }
-  const std::string zlib_message = stream.msg != nullptr ? stream.msg : "";
-  inflateEnd(&stream);
-  if (status != Z_STREAM_END) {
-    return Error{label + ": not a valid gzip file (" +
-                 (status == Z_BUF_ERROR  ? std::string("truncated")
-                  : zlib_message.empty() ? "zlib error " + std::to_string(status)
-                                         : zlib_message) +
-                 ")"};
-  }
-  return out;
-}
-
 PoseFile ParsePoseFile(std::string_view contents, std::string_view name,
                        const PoseFileOptions& options) {
   PoseFile file;
@@ -631,7 +490,7 @@ PoseFile ParsePoseFile(std::string_view contents, std::string_view name,
   file.convention = options.convention;
   std::string inflated;
   if (IsGzip(contents)) {
-    auto text = GunzipBytes(contents, name, options.max_decompressed_bytes);
+    auto text = GunzipNamed(contents, name, options.max_decompressed_bytes);
     if (!text) {
       file.problems.push_back(WholeFileError("bad-compression", text.message(),
                                              "re-create the file with gzip, or upload it "
@@ -651,26 +510,13 @@ PoseFile ParsePoseFile(std::string_view contents, std::string_view name,
 Expected<PoseFile> ReadPoseFile(const fs::path& path, const PoseFileOptions& options) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) return Error{path.string() + ": is a folder, not a pose file"};
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path.string() + ": file not found or not readable"};
-  // One read into a buffer of the file's size (istreambuf_iterator is 4x slower than parsing).
-  std::string bytes;
-  constexpr std::size_t kChunk = std::size_t{1} << 20;
-  const auto size = fs::file_size(path, ec);
-  std::size_t capacity = ec ? kChunk : static_cast<std::size_t>(size) + 1;
-  std::size_t used = 0;
-  while (true) {
-    bytes.resize(capacity);
-    in.read(bytes.data() + used, static_cast<std::streamsize>(capacity - used));
-    used += static_cast<std::size_t>(in.gcount());
-    if (!in) break;
-    capacity += kChunk;  // the file grew, or its size is unknown
-  }
-  if (in.bad()) return Error{path.string() + ": read error"};
-  bytes.resize(used);
+  if (!fs::exists(path, ec)) return Error{path.string() + ": file not found"};
+  Expected<std::string> read = ReadFile(path);
+  if (!read) return read.error();
+  const std::string& bytes = *read;
   const std::string name = path.filename().string();
   if (IsGzip(bytes)) {
-    auto text = GunzipBytes(bytes, path.string(), options.max_decompressed_bytes);
+    auto text = GunzipNamed(bytes, path.string(), options.max_decompressed_bytes);
     if (!text) return text.error();
     return ParsePoseFile(*text, name, options);
   }

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "eval/formats/frame_id.h"
-#include "metrics/camera.h"
 #include "metrics/base/expected.h"
+#include "metrics/camera.h"
 
 namespace rio10 {
 
@@ -90,14 +90,6 @@ PoseFile ParsePoseFile(std::string_view contents, std::string_view name,
 // `name` is the file name without its folder).
 Expected<PoseFile> ReadPoseFile(const std::filesystem::path& path,
                                 const PoseFileOptions& options = {});
-
-// True when `bytes` starts with the gzip magic bytes 1f 8b.
-bool IsGzip(std::string_view bytes);
-// Inflates gzip data (concatenated members allowed); `name` labels the error.
-Expected<std::string> GunzipBytes(std::string_view bytes, std::string_view name,
-                                  std::size_t max_bytes = std::size_t{1} << 30);
-// One gzip member holding `bytes` at zlib `level` (1-9); empty only if zlib fails.
-std::string GzipBytes(std::string_view bytes, int level = 6);
 
 // Writes records (camera-to-world poses) in the given convention: a '#' header line, then
 // one line per record, numbers in shortest round-trip form (full double precision); the

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "metrics/base/gzip.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
@@ -28,11 +29,6 @@ void WriteGzipFixture(const std::filesystem::path& path, const std::string& cont
   ASSERT_EQ(gzwrite(out, contents.data(), static_cast<unsigned>(contents.size())),
             static_cast<int>(contents.size()));
   ASSERT_EQ(gzclose(out), Z_OK);
-}
-
-std::string ReadBytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 Pose SomePose(int i) {
@@ -460,13 +456,13 @@ TEST(PoseFile, ReadsGzipByMagicBytes) {
   TempDir dir;
   const std::string text = std::string(kLine0) + kLine1;
   WriteGzipFixture(dir / "pred.txt", text);  // no .gz suffix: detected by content
-  ASSERT_TRUE(IsGzip(ReadBytes(dir / "pred.txt")));
+  ASSERT_TRUE(IsGzip(testing::ReadTextFile(dir / "pred.txt")));
   const auto file = ReadPoseFile(dir / "pred.txt");
   ASSERT_TRUE(file) << file.message();
   EXPECT_EQ(file->records.size(), 2u);
   EXPECT_TRUE(file->problems.empty());
   // The upload path: ParsePoseFile on the raw bytes inflates as well.
-  const PoseFile parsed = ParsePoseFile(ReadBytes(dir / "pred.txt"), "upload");
+  const PoseFile parsed = ParsePoseFile(testing::ReadTextFile(dir / "pred.txt"), "upload");
   EXPECT_EQ(parsed.records.size(), 2u);
 }
 
@@ -474,7 +470,8 @@ TEST(PoseFile, ConcatenatedGzipMembersAreRead) {
   TempDir dir;
   WriteGzipFixture(dir / "a.gz", kLine0);
   WriteGzipFixture(dir / "b.gz", kLine1);
-  WriteTextFile(dir / "ab.gz", ReadBytes(dir / "a.gz") + ReadBytes(dir / "b.gz"));
+  WriteTextFile(dir / "ab.gz",
+                testing::ReadTextFile(dir / "a.gz") + testing::ReadTextFile(dir / "b.gz"));
   const auto file = ReadPoseFile(dir / "ab.gz");
   ASSERT_TRUE(file) << file.message();
   EXPECT_EQ(file->records.size(), 2u);
@@ -485,7 +482,7 @@ TEST(PoseFile, TruncatedGzipIsAnError) {
   std::string text;
   for (int i = 0; i < 200; ++i) text += kLine0;
   WriteGzipFixture(dir / "p.gz", text);
-  const std::string bytes = ReadBytes(dir / "p.gz");
+  const std::string bytes = testing::ReadTextFile(dir / "p.gz");
   WriteTextFile(dir / "cut.gz", bytes.substr(0, bytes.size() / 2));
   const auto file = ReadPoseFile(dir / "cut.gz");
   ASSERT_FALSE(file);

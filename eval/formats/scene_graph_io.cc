@@ -1,10 +1,9 @@
 #include "eval/formats/scene_graph_io.h"
 
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <unordered_map>
 
+#include "eval/formats/json_file.h"
 #include "metrics/base/file_io.h"
 
 namespace rio10 {
@@ -62,12 +61,53 @@ const SceneGraph* SceneGraphs::Find(std::string_view scan) const {
   return nullptr;
 }
 
-Expected<SceneGraphs> ParseSceneGraphs(const json& objects, std::string_view objects_name,
-                                       const json& relationships,
-                                       std::string_view relationships_name) {
+namespace {
+
+// The object list of one scan: its nodes and the set of their ids.
+Status ParseObjects(const json& entry, std::string_view objects_name, const std::string& path,
+                    ScanGraph& scan_graph, std::set<std::string>& ids) {
+  const auto list = entry.find("objects");
+  if (list == entry.end()) return PathError(objects_name, path, "missing key \"objects\"");
+  if (!list->is_array())
+    return PathError(objects_name, path + "/objects", "expected an array, got " + Describe(*list));
+  for (std::size_t o = 0; o < list->size(); ++o) {
+    const json& object = (*list)[o];
+    const std::string object_path = path + "/objects/" + std::to_string(o);
+    if (!object.is_object())
+      return PathError(objects_name, object_path, "expected an object, got " + Describe(object));
+    SceneGraphNode node;
+    const auto id = object.find("id");
+    if (id == object.end()) return PathError(objects_name, object_path, "missing key \"id\"");
+    if (!IdOf(*id, &node.id)) {
+      return PathError(objects_name, object_path + "/id",
+                       "expected an id (a string or a non-negative integer), got " + Describe(*id));
+    }
+    const auto label = object.find("label");
+    if (label == object.end()) return PathError(objects_name, object_path, "missing key \"label\"");
+    if (!label->is_string() || label->get<std::string>().empty()) {
+      return PathError(objects_name, object_path + "/label",
+                       "expected a non-empty string, got " + Describe(*label));
+    }
+    node.label = label->get<std::string>();
+    if (!ids.insert(node.id).second) {
+      return PathError(
+          objects_name, object_path + "/id",
+          "object id \"" + node.id + "\" appears twice in scan \"" + scan_graph.scan + "\"");
+    }
+    scan_graph.graph.nodes.push_back(std::move(node));
+  }
+  return OkStatus();
+}
+
+// Scans, nodes, and per scan the set of its object ids (what relationships may name).
+struct ParsedObjects {
   SceneGraphs graphs;
   std::unordered_map<std::string, std::size_t> scan_index;
   std::vector<std::set<std::string>> ids_of_scan;
+};
+
+Status ParseObjectsDocument(const json& objects, std::string_view objects_name,
+                            ParsedObjects& out) {
   const auto object_scans = ScansOf(objects, objects_name);
   if (!object_scans.ok()) return object_scans.error();
   for (std::size_t s = 0; s < (*object_scans)->size(); ++s) {
@@ -82,49 +122,59 @@ Expected<SceneGraphs> ParseSceneGraphs(const json& objects, std::string_view obj
                                            : "expected a non-empty string, got " + Describe(*scan));
     }
     const std::string scan_id = scan->get<std::string>();
-    if (!scan_index.emplace(scan_id, graphs.scans.size()).second) {
+    if (!out.scan_index.emplace(scan_id, out.graphs.scans.size()).second) {
       return PathError(objects_name, path + "/scan",
                        "scan \"" + scan_id + "\" appears twice (first at /scans/" +
-                           std::to_string(scan_index[scan_id]) + ")");
+                           std::to_string(out.scan_index[scan_id]) + ")");
     }
     ScanGraph scan_graph{scan_id, {}};
     std::set<std::string> ids;
-    const auto list = entry.find("objects");
-    if (list == entry.end()) return PathError(objects_name, path, "missing key \"objects\"");
-    if (!list->is_array())
-      return PathError(objects_name, path + "/objects",
-                       "expected an array, got " + Describe(*list));
-    for (std::size_t o = 0; o < list->size(); ++o) {
-      const json& object = (*list)[o];
-      const std::string object_path = path + "/objects/" + std::to_string(o);
-      if (!object.is_object())
-        return PathError(objects_name, object_path, "expected an object, got " + Describe(object));
-      SceneGraphNode node;
-      const auto id = object.find("id");
-      if (id == object.end()) return PathError(objects_name, object_path, "missing key \"id\"");
-      if (!IdOf(*id, &node.id)) {
-        return PathError(
-            objects_name, object_path + "/id",
-            "expected an id (a string or a non-negative integer), got " + Describe(*id));
-      }
-      const auto label = object.find("label");
-      if (label == object.end())
-        return PathError(objects_name, object_path, "missing key \"label\"");
-      if (!label->is_string() || label->get<std::string>().empty()) {
-        return PathError(objects_name, object_path + "/label",
-                         "expected a non-empty string, got " + Describe(*label));
-      }
-      node.label = label->get<std::string>();
-      if (!ids.insert(node.id).second) {
-        return PathError(objects_name, object_path + "/id",
-                         "object id \"" + node.id + "\" appears twice in scan \"" + scan_id + "\"");
-      }
-      scan_graph.graph.nodes.push_back(std::move(node));
-    }
-    ids_of_scan.push_back(std::move(ids));
-    graphs.scans.push_back(std::move(scan_graph));
+    if (Status st = ParseObjects(entry, objects_name, path, scan_graph, ids); !st.ok()) return st;
+    out.ids_of_scan.push_back(std::move(ids));
+    out.graphs.scans.push_back(std::move(scan_graph));
   }
+  return OkStatus();
+}
 
+// One [subject_id, object_id, predicate_id, "predicate name"] entry.
+Expected<SceneGraphRelationship> ParseRelationship(
+    const json& relation, std::string_view relationships_name, const std::string& relation_path,
+    const std::set<std::string>& ids, const std::string& scan_id, std::string_view objects_name) {
+  if (!relation.is_array() || relation.size() < 3 || relation.size() > 4) {
+    return PathError(relationships_name, relation_path,
+                     "expected [subject_id, object_id, predicate_id, \"predicate name\"], got " +
+                         Describe(relation));
+  }
+  SceneGraphRelationship edge;
+  for (int k = 0; k < 2; ++k) {
+    std::string* id = k == 0 ? &edge.subject_id : &edge.object_id;
+    const std::string id_path = relation_path + "/" + std::to_string(k);
+    if (!IdOf(relation[k], id)) {
+      return PathError(relationships_name, id_path,
+                       "expected an object id, got " + Describe(relation[k]));
+    }
+    if (!ids.contains(*id)) {
+      return PathError(relationships_name, id_path,
+                       "object id \"" + *id + "\" is not an object of scan \"" + scan_id +
+                           "\" in " + std::string(objects_name));
+    }
+  }
+  if (relation.size() == 4) {
+    if (!relation[3].is_string() || relation[3].get<std::string>().empty()) {
+      return PathError(
+          relationships_name, relation_path + "/3",
+          "expected the predicate name (a non-empty string), got " + Describe(relation[3]));
+    }
+    edge.predicate = relation[3].get<std::string>();
+  } else if (!IdOf(relation[2], &edge.predicate)) {
+    return PathError(relationships_name, relation_path + "/2",
+                     "expected a predicate id, got " + Describe(relation[2]));
+  }
+  return edge;
+}
+
+Status ParseRelationshipsDocument(const json& relationships, std::string_view relationships_name,
+                                  std::string_view objects_name, ParsedObjects& parsed) {
   const auto relation_scans = ScansOf(relationships, relationships_name);
   if (!relation_scans.ok()) return relation_scans.error();
   std::set<std::string> seen_relation_scans;
@@ -140,8 +190,8 @@ Expected<SceneGraphs> ParseSceneGraphs(const json& objects, std::string_view obj
                                            : "expected a string, got " + Describe(*scan));
     }
     const std::string scan_id = scan->get<std::string>();
-    const auto index = scan_index.find(scan_id);
-    if (index == scan_index.end()) {
+    const auto index = parsed.scan_index.find(scan_id);
+    if (index == parsed.scan_index.end()) {
       return PathError(relationships_name, path + "/scan",
                        "scan \"" + scan_id + "\" is not in " + std::string(objects_name));
     }
@@ -155,58 +205,31 @@ Expected<SceneGraphs> ParseSceneGraphs(const json& objects, std::string_view obj
     if (!list->is_array())
       return PathError(relationships_name, path + "/relationships",
                        "expected an array, got " + Describe(*list));
-    SceneGraph& graph = graphs.scans[index->second].graph;
-    const std::set<std::string>& ids = ids_of_scan[index->second];
+    SceneGraph& graph = parsed.graphs.scans[index->second].graph;
     for (std::size_t r = 0; r < list->size(); ++r) {
-      const json& relation = (*list)[r];
-      const std::string relation_path = path + "/relationships/" + std::to_string(r);
-      if (!relation.is_array() || relation.size() < 3 || relation.size() > 4) {
-        return PathError(
-            relationships_name, relation_path,
-            "expected [subject_id, object_id, predicate_id, \"predicate name\"], got " +
-                Describe(relation));
-      }
-      SceneGraphRelationship edge;
-      for (int k = 0; k < 2; ++k) {
-        std::string* id = k == 0 ? &edge.subject_id : &edge.object_id;
-        const std::string id_path = relation_path + "/" + std::to_string(k);
-        if (!IdOf(relation[k], id)) {
-          return PathError(relationships_name, id_path,
-                           "expected an object id, got " + Describe(relation[k]));
-        }
-        if (!ids.contains(*id)) {
-          return PathError(relationships_name, id_path,
-                           "object id \"" + *id + "\" is not an object of scan \"" + scan_id +
-                               "\" in " + std::string(objects_name));
-        }
-      }
-      if (relation.size() == 4) {
-        if (!relation[3].is_string() || relation[3].get<std::string>().empty()) {
-          return PathError(
-              relationships_name, relation_path + "/3",
-              "expected the predicate name (a non-empty string), got " + Describe(relation[3]));
-        }
-        edge.predicate = relation[3].get<std::string>();
-      } else if (!IdOf(relation[2], &edge.predicate)) {
-        return PathError(relationships_name, relation_path + "/2",
-                         "expected a predicate id, got " + Describe(relation[2]));
-      }
-      graph.relationships.push_back(std::move(edge));
+      auto edge = ParseRelationship((*list)[r], relationships_name,
+                                    path + "/relationships/" + std::to_string(r),
+                                    parsed.ids_of_scan[index->second], scan_id, objects_name);
+      if (!edge.ok()) return edge.error();
+      graph.relationships.push_back(std::move(*edge));
     }
   }
-  return graphs;
+  return OkStatus();
 }
 
-Expected<nlohmann::json> ReadJsonFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path.string() + ": cannot open the file"};
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  try {
-    return json::parse(buffer.str());
-  } catch (const json::parse_error& e) {
-    return Error{path.string() + ": not valid JSON: " + e.what()};
+}  // namespace
+
+Expected<SceneGraphs> ParseSceneGraphs(const json& objects, std::string_view objects_name,
+                                       const json& relationships,
+                                       std::string_view relationships_name) {
+  ParsedObjects parsed;
+  if (Status st = ParseObjectsDocument(objects, objects_name, parsed); !st.ok()) return st.error();
+  if (Status st =
+          ParseRelationshipsDocument(relationships, relationships_name, objects_name, parsed);
+      !st.ok()) {
+    return st.error();
   }
+  return std::move(parsed.graphs);
 }
 
 Expected<SceneGraphs> ReadSceneGraphs(const std::filesystem::path& objects_path,

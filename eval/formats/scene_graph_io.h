@@ -49,7 +49,4 @@ nlohmann::json RelationshipsJson(const SceneGraphs& graphs);
 Status WriteSceneGraphs(const std::filesystem::path& objects_path,
                         const std::filesystem::path& relationships_path, const SceneGraphs& graphs);
 
-// Reads a whole JSON file; errors name the path and, for syntax errors, the parser's position.
-Expected<nlohmann::json> ReadJsonFile(const std::filesystem::path& path);
-
 }  // namespace rio10

@@ -1,5 +1,8 @@
 #include "eval/formats/stats_table.h"
 
+#include "metrics/base/file_io.h"
+#include "metrics/base/text_parse.h"
+
 #include <charconv>
 #include <fstream>
 #include <limits>
@@ -12,27 +15,13 @@ namespace {
 constexpr std::string_view kHeader =
     "frame\tNSSD\tNCCOEFF\tSemanticChange\tGeometricChange\tVoL\tContext\tPoseNovelity";
 
-std::vector<std::string_view> SplitFields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-    if (i > start) fields.push_back(line.substr(start, i - start));
-  }
-  return fields;
-}
-
+// Python writes NaN as "nan" (and some writers "-nan"): both read as the same quiet NaN.
 bool ParseNumber(std::string_view text, double* value) {
   if (text == "nan" || text == "-nan") {
     *value = std::numeric_limits<double>::quiet_NaN();
     return true;
   }
-  const char* begin = text.data();
-  if (!text.empty() && text[0] == '+') ++begin;
-  const auto [end, ec] = std::from_chars(begin, text.data() + text.size(), *value);
-  return ec == std::errc() && end == text.data() + text.size();
+  return ParseDouble(text, *value) == NumberStatus::kOk;
 }
 
 std::string Where(std::string_view name, int line) {
@@ -47,18 +36,14 @@ Expected<StatsTable> ParseStatsTable(std::string_view contents, std::string_view
   if (contents.substr(0, 3) == "\xEF\xBB\xBF") contents.remove_prefix(3);
   StatsTable table;
   table.name = std::string(name);
-  const auto expected_header = SplitFields(kHeader);
-  int line_number = 0;
+  const auto expected_header = SplitBlanks(kHeader);
   bool header_seen = false;
-  std::size_t pos = 0;
-  while (pos < contents.size()) {
-    std::size_t end = contents.find('\n', pos);
-    if (end == std::string_view::npos) end = contents.size();
-    std::string_view line = contents.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    const auto fields = SplitFields(line);
+  LineCursor lines(contents);
+  std::string_view line;
+  std::vector<std::string_view> fields;
+  while (lines.Next(line)) {
+    const int line_number = lines.line_number();
+    SplitBlanks(line, fields);
     if (fields.empty()) continue;
     if (!header_seen) {
       if (fields != expected_header) {
@@ -104,12 +89,9 @@ Expected<StatsTable> ParseStatsTable(std::string_view contents, std::string_view
 }
 
 Expected<StatsTable> ReadStatsTable(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path.string() + ": cannot open the stats file"};
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  if (in.bad()) return Error{path.string() + ": read error"};
-  return ParseStatsTable(contents.str(), path.string());
+  Expected<std::string> contents = ReadFile(path);
+  if (!contents) return contents.error();
+  return ParseStatsTable(*contents, path.string());
 }
 
 }  // namespace rio10

@@ -9,23 +9,14 @@
 #include <sstream>
 #include <system_error>
 
-#include "metrics/base/file_io.h"
 #include "eval/formats/python_round.h"
 #include "eval/formats/stats_table.h"
+#include "metrics/base/file_io.h"
 
 namespace rio10 {
 namespace fs = std::filesystem;
 
 namespace {
-
-Expected<std::string> ReadWholeFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path.string() + ": cannot open for reading"};
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return Error{path.string() + ": read failed"};
-  return text.str();
-}
 
 // Validates `contents` as a stats table and collects each row's line verbatim (with '\n').
 Status CollectRows(const std::string& contents, const fs::path& path,
@@ -88,7 +79,7 @@ Expected<StatsWriter> StatsWriter::Open(const fs::path& out_path) {
   writer.partial_path_ = fs::path(out_path.string() + ".partial");
   std::error_code ec;
   if (fs::exists(writer.partial_path_, ec)) {
-    auto contents = ReadWholeFile(writer.partial_path_);
+    auto contents = ReadFile(writer.partial_path_);
     if (!contents) return contents.error();
     std::string text = std::move(*contents);
     const std::size_t last_newline = text.rfind('\n');
@@ -109,7 +100,7 @@ Expected<StatsWriter> StatsWriter::Open(const fs::path& out_path) {
     return writer;
   }
   if (fs::exists(out_path, ec)) {
-    auto contents = ReadWholeFile(out_path);
+    auto contents = ReadFile(out_path);
     if (!contents) return contents.error();
     if (auto s = CollectRows(*contents, out_path, &writer.rows_); !s) return s.error();
   }

@@ -12,13 +12,6 @@
 namespace rio10 {
 namespace {
 
-std::string Slurp(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 FrameId Frame(int scene, int scan, int index) { return {{scene, scan}, index}; }
 
 ChangeStats Values(double base) {
@@ -42,7 +35,7 @@ TEST(StatsWriter, WritesASortedCompleteFileTheReaderAccepts) {
   EXPECT_FALSE(std::filesystem::exists(out));  // only the partial file while running
   ASSERT_TRUE(writer.Finish().ok());
   EXPECT_FALSE(std::filesystem::exists(writer.partial_path()));
-  EXPECT_EQ(Slurp(out),
+  EXPECT_EQ(testing::ReadTextFile(out),
             StatsHeaderLine() +
                 "seq01_02/frame-000001\t1.123\t0.8\t0.001\t11.319\t40.5\t2.675\t651.0\n"
                 "seq01_02/frame-000003\t2.123\t0.8\t0.001\t11.319\t40.5\t2.675\t652.0\n"
@@ -73,7 +66,7 @@ TEST(StatsWriter, ResumesAfterACrashMidWrite) {
   ASSERT_TRUE(resumed.Finish().ok());
   const StatsTable table = ReadStatsTable(out).value();
   EXPECT_EQ(table.rows.size(), 3u);
-  EXPECT_EQ(Slurp(out).back(), '\n');
+  EXPECT_EQ(testing::ReadTextFile(out).back(), '\n');
 }
 
 TEST(StatsWriter, ExtendsAFinishedFileAndKeepsItsRows) {
@@ -84,11 +77,13 @@ TEST(StatsWriter, ExtendsAFinishedFileAndKeepsItsRows) {
   EXPECT_TRUE(writer.HasFrame(Frame(5, 2, 7)));
   ASSERT_TRUE(writer.Append({{Frame(5, 2, 1), Values(0)}}).ok());
   // Until Finish(), the old OUT is untouched.
-  EXPECT_EQ(Slurp(out), StatsHeaderLine() + "seq05_02/frame-000007  0.5 0.25 0 1 2 3 4");
+  EXPECT_EQ(testing::ReadTextFile(out),
+            StatsHeaderLine() + "seq05_02/frame-000007  0.5 0.25 0 1 2 3 4");
   ASSERT_TRUE(writer.Finish().ok());
-  EXPECT_EQ(Slurp(out), StatsHeaderLine() +
-                            "seq05_02/frame-000001\t0.123\t0.8\t0.001\t11.319\t40.5\t2.675\t650.0\n"
-                            "seq05_02/frame-000007\t0.5\t0.25\t0\t1\t2\t3\t4\n");
+  EXPECT_EQ(testing::ReadTextFile(out),
+            StatsHeaderLine() +
+                "seq05_02/frame-000001\t0.123\t0.8\t0.001\t11.319\t40.5\t2.675\t650.0\n"
+                "seq05_02/frame-000007\t0.5\t0.25\t0\t1\t2\t3\t4\n");
 }
 
 TEST(StatsWriter, RefusesAFileThatIsNotStats) {

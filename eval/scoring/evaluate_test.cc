@@ -27,13 +27,6 @@ Pose At(double x, double y, double z) {
   return pose;
 }
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // One scene: seq01_01 trains, seq01_02 validates (3 frames, a fronto-parallel plane at 2 m
 // seen by cameras along x), seq01_03 tests.
 class EvaluateTest : public ::testing::Test {
@@ -228,7 +221,7 @@ TEST_F(EvaluateTest, StatsAddFiltersAndOutputsAreWritten) {
 
   const fs::path out = dir_ / "out";
   ASSERT_TRUE(WriteEvaluationOutputs(*result, out));
-  const std::string errors = ReadText(out / "errors.txt");
+  const std::string errors = testing::ReadTextFile(out / "errors.txt");
   EXPECT_EQ(errors.substr(0, errors.find('\n')), "seq01_02/frame-000000 0 0 0");
   const auto read_back = ReadErrorsFile(out / "errors.txt");
   ASSERT_TRUE(read_back.ok()) << read_back.message();
@@ -240,9 +233,9 @@ TEST_F(EvaluateTest, StatsAddFiltersAndOutputsAreWritten) {
   EXPECT_EQ(headed->size(), 2u);
   ASSERT_TRUE(WriteFileAtomically(dir_ / "late_header.txt", errors + "frame dt dr dcre\n").ok());
   EXPECT_FALSE(ReadErrorsFile(dir_ / "late_header.txt").ok());
-  EXPECT_EQ(nlohmann::json::parse(ReadText(out / "summary.json")), result->summary);
-  EXPECT_NE(ReadText(out / "summary.txt").find("e_f(.15)"), std::string::npos);
-  EXPECT_NE(ReadText(out / "report.html").find("<html"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(testing::ReadTextFile(out / "summary.json")), result->summary);
+  EXPECT_NE(testing::ReadTextFile(out / "summary.txt").find("e_f(.15)"), std::string::npos);
+  EXPECT_NE(testing::ReadTextFile(out / "report.html").find("<html"), std::string::npos);
 }
 
 }  // namespace

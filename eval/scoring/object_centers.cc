@@ -8,62 +8,41 @@
 #include <vector>
 
 #include "metrics/base/file_io.h"
+#include "metrics/base/problem_list.h"
+#include "metrics/base/text_parse.h"
 #include "render/mesh_io.h"
 
 namespace rio10 {
-namespace {
-
-std::vector<std::string_view> Tokens(std::string_view line) {
-  std::vector<std::string_view> tokens;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-    if (i > start) tokens.push_back(line.substr(start, i - start));
-  }
-  return tokens;
-}
-
-}  // namespace
-
 Expected<ObjectCenters> ParseObjectCenters(std::string_view contents, std::string_view name) {
   ObjectCenters centers;
   std::map<std::pair<std::string, int>, int> line_of;
-  int line_number = 0;
-  std::size_t pos = 0;
-  while (pos < contents.size()) {
-    std::size_t end = contents.find('\n', pos);
-    if (end == std::string_view::npos) end = contents.size();
-    std::string_view line = contents.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    const auto tokens = Tokens(line);
+  LineCursor lines(contents);
+  std::string_view line;
+  std::vector<std::string_view> tokens;
+  while (lines.Next(line)) {
+    const int line_number = lines.line_number();
+    SplitBlanks(line, tokens);
     if (tokens.empty() || tokens[0].front() == '#') continue;
     const std::string where = std::string(name) + ":" + std::to_string(line_number) + ": ";
-    std::string quoted(1, '"');  // built stepwise: GCC 12 -Wrestrict misfires on "x" + string
-    quoted.append(line.substr(0, 120)).push_back('"');
+    const std::string quoted = Quoted(line.substr(0, 120));
     if (tokens.size() != 5) {
       return Error{where + std::to_string(tokens.size()) +
                    " columns, expected `scan_id instance_id cx cy cz`: " + quoted};
     }
-    int instance = 0;
-    const auto [iptr, iec] =
-        std::from_chars(tokens[1].data(), tokens[1].data() + tokens[1].size(), instance);
-    if (iec != std::errc() || iptr != tokens[1].data() + tokens[1].size() || instance < 0) {
+    const std::optional<int> instance_id = ParseNonNegativeInt(tokens[1]);
+    if (!instance_id) {
       return Error{where + "instance id \"" + std::string(tokens[1]) +
                    "\" is not a non-negative integer"};
     }
+    const int instance = *instance_id;
     Eigen::Vector3d centre;
     for (int k = 0; k < 3; ++k) {
       const std::string_view token = tokens[2 + k];
-      double value = 0;
-      const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
-      if (ec != std::errc() || ptr != token.data() + token.size() || !std::isfinite(value)) {
+      const std::optional<double> value = ParseDouble(token);
+      if (!value || !std::isfinite(*value)) {
         return Error{where + "\"" + std::string(token) + "\" is not a finite number"};
       }
-      centre[k] = value;
+      centre[k] = *value;
     }
     const auto key = std::make_pair(std::string(tokens[0]), instance);
     if (const auto [it, inserted] = line_of.emplace(key, line_number); !inserted) {
@@ -76,11 +55,9 @@ Expected<ObjectCenters> ParseObjectCenters(std::string_view contents, std::strin
 }
 
 Expected<ObjectCenters> ReadObjectCenters(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path.string() + ": cannot open the file"};
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return ParseObjectCenters(buffer.str(), path.string());
+  Expected<std::string> contents = ReadFile(path);
+  if (!contents) return contents.error();
+  return ParseObjectCenters(*contents, path.string());
 }
 
 std::string FormatObjectCenters(const ObjectCenters& centers) {

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
@@ -139,13 +140,6 @@ TEST(RenderReportHtml, InlinesTheChartBundleAndStyleWithoutExternalReferences) {
   EXPECT_THAT(page, Not(HasSubstr("<link")));
 }
 
-std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // The embedded chunks (cmake/EmbedFile.cmake, several raw literals for the ~200 kB bundle)
 // join back into the esbuild output byte for byte.
 TEST(RenderReportHtml, InlinesTheBundleExactlyAsBuilt) {
@@ -153,12 +147,12 @@ TEST(RenderReportHtml, InlinesTheBundleExactlyAsBuilt) {
   const std::filesystem::path style = testing::BinaryDir() / "web" / "report.css";
   ASSERT_TRUE(std::filesystem::exists(bundle)) << bundle << " (run through ctest)";
   const std::string page = RenderReportHtml(Document("m"));
-  const std::string script = ReadFile(bundle);
+  const std::string script = testing::ReadTextFile(bundle);
   EXPECT_GT(script.size(), 60'000u);  // more than one chunk
   EXPECT_THAT(page, HasSubstr("<script>" + script + "</script>"));
-  EXPECT_THAT(page, HasSubstr("<style>" + ReadFile(style) + "</style>"));
+  EXPECT_THAT(page, HasSubstr("<style>" + testing::ReadTextFile(style) + "</style>"));
   EXPECT_THAT(
-      page, HasSubstr("script-src " + ReadFile(testing::BinaryDir() / "web" / "report.js.sha256")));
+      page, HasSubstr("script-src " + testing::ReadTextFile(testing::BinaryDir() / "web" / "report.js.sha256")));
 }
 
 TEST(RenderReportHtml, ADocumentWithoutTitleOrObjectShapeStillGivesAPage) {
@@ -172,7 +166,7 @@ TEST(WriteReportHtml, WritesThePageAndReportsAnUnwritablePath) {
   const nlohmann::json document = Document("m");
   const std::filesystem::path path = dir / "out" / "report.html";
   ASSERT_TRUE(WriteReportHtml(path, document)) << WriteReportHtml(path, document).message();
-  EXPECT_EQ(ReadFile(path), RenderReportHtml(document));
+  EXPECT_EQ(testing::ReadTextFile(path), RenderReportHtml(document));
 
   std::ofstream(dir / "a_file") << "x";
   const Status status = WriteReportHtml(dir / "a_file" / "report.html", document);

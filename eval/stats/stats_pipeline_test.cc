@@ -123,13 +123,6 @@ struct TinyDataset {
   }
 };
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(StatsPipeline, WritesStatsForTheValidationSplitAndResumes) {
   TinyDataset data;
   StatsOptions options;
@@ -142,7 +135,7 @@ TEST(StatsPipeline, WritesStatsForTheValidationSplitAndResumes) {
   const StatsSummary first = RunStats(options).value();
   EXPECT_EQ(first.frames, 3u);
   EXPECT_EQ(first.computed, 3u);
-  const std::string text = Slurp(options.out_path);
+  const std::string text = testing::ReadTextFile(options.out_path);
   const StatsTable table = ReadStatsTable(options.out_path).value();
   ASSERT_EQ(table.rows.size(), 3u);
   // Frame 0 is seen from the identity pose, which is also training frame 0.
@@ -158,7 +151,7 @@ TEST(StatsPipeline, WritesStatsForTheValidationSplitAndResumes) {
   const StatsSummary second = RunStats(options).value();
   EXPECT_EQ(second.computed, 0u);
   EXPECT_EQ(second.skipped, 3u);
-  EXPECT_EQ(Slurp(options.out_path), text);
+  EXPECT_EQ(testing::ReadTextFile(options.out_path), text);
 
   // A crash after two rows, with a torn third: the rerun completes to the same file.
   fs::remove(options.out_path);
@@ -173,7 +166,7 @@ TEST(StatsPipeline, WritesStatsForTheValidationSplitAndResumes) {
   const StatsSummary third = RunStats(options).value();
   EXPECT_TRUE(third.repaired_torn_line);
   EXPECT_EQ(third.computed, 1u);
-  EXPECT_EQ(Slurp(options.out_path), text);
+  EXPECT_EQ(testing::ReadTextFile(options.out_path), text);
   EXPECT_FALSE(fs::exists(options.out_path.string() + ".partial"));
 }
 

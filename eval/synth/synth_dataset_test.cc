@@ -14,6 +14,7 @@
 #include "eval/formats/pose_file.h"
 #include "metrics/dcre.h"
 #include "render/mesh_io.h"
+#include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
@@ -37,23 +38,16 @@ SynthOptions TinyOptions(const fs::path& root, std::uint64_t seed = 7) {
   return o;
 }
 
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Relative path -> contents of every file under dir.
 std::map<std::string, std::string> Tree(const fs::path& dir) {
   std::map<std::string, std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = ReadAll(e.path());
+    if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = testing::ReadTextFile(e.path());
   }
   return files;
 }
 
-nlohmann::json ReadJson(const fs::path& path) { return nlohmann::json::parse(ReadAll(path)); }
+nlohmann::json ReadJson(const fs::path& path) { return nlohmann::json::parse(testing::ReadTextFile(path)); }
 
 // One tiny world shared by the tests of this file (generating it is the slow part).
 class SynthDatasetTest : public ::testing::Test {
@@ -85,12 +79,12 @@ TEST_F(SynthDatasetTest, SameSeedGivesIdenticalBytesOtherSeedDiffers) {
     ASSERT_TRUE(b.count(name)) << name;
     EXPECT_TRUE(b.at(name) == contents) << name << " differs between two runs with one seed";
   }
-  EXPECT_EQ(ReadAll(hidden() / "test_gt.txt"), ReadAll(other / "world.hidden" / "test_gt.txt"));
+  EXPECT_EQ(testing::ReadTextFile(hidden() / "test_gt.txt"), testing::ReadTextFile(other / "world.hidden" / "test_gt.txt"));
 
   TempDir third;
   ASSERT_TRUE(GenerateSynthDataset(TinyOptions(third / "world", 8)));
-  EXPECT_NE(ReadAll(root() / "seq01/seq01_01/frame-000000.color.jpg"),
-            ReadAll(third / "world/seq01/seq01_01/frame-000000.color.jpg"));
+  EXPECT_NE(testing::ReadTextFile(root() / "seq01/seq01_01/frame-000000.color.jpg"),
+            testing::ReadTextFile(third / "world/seq01/seq01_01/frame-000000.color.jpg"));
 }
 
 TEST_F(SynthDatasetTest, RefusesToOverwriteWithoutForce) {

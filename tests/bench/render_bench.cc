@@ -2,7 +2,7 @@
 // Mrays/s at 540x960 on a generated ~300k-triangle room, 16-ray packets over 8x8 tiles versus
 // one rtcIntersect1 call per pixel on the same scene and threads, plus a plain serial
 // rtcIntersect1 loop written directly against Embree; and the encode cost of the 16-bit PNG
-// writers alone (libspng vs OpenCV at zlib level 1 vs OpenImageIO defaults).
+// writer alone (OpenCV at zlib level 1).
 //   build/bench/render_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
@@ -230,11 +230,11 @@ const DepthImage& DepthToEncode() {
   return depth;
 }
 
-void EncodePng(benchmark::State& state, PngEncoder encoder) {
+void BM_EncodeDepthPng(benchmark::State& state) {
   const DepthImage& depth = DepthToEncode();
   std::size_t bytes = 0;
   for (auto _ : state) {
-    Expected<std::string> png = EncodePng16(depth, encoder, 1);
+    Expected<std::string> png = EncodePng16(depth, 1);
     if (!png.ok()) {
       state.SkipWithError(png.message().c_str());
       return;
@@ -246,12 +246,7 @@ void EncodePng(benchmark::State& state, PngEncoder encoder) {
   state.counters["images/s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-void BM_EncodeDepthPng_Spng(benchmark::State& state) { EncodePng(state, PngEncoder::kSpng); }
-void BM_EncodeDepthPng_OpenCv(benchmark::State& state) { EncodePng(state, PngEncoder::kOpenCv); }
-void BM_EncodeDepthPng_Oiio(benchmark::State& state) { EncodePng(state, PngEncoder::kOiio); }
-BENCHMARK(BM_EncodeDepthPng_Spng)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_EncodeDepthPng_OpenCv)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_EncodeDepthPng_Oiio)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EncodeDepthPng)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Reading the ~300k-triangle room back from files our writers produced (in the temp folder).
 const std::filesystem::path& MeshFiles() {

@@ -24,9 +24,10 @@
 
 #include "eval/dataset/benchmark.h"
 #include "eval/dataset/dataset.h"
-#include "eval/scoring/evaluate.h"
 #include "eval/formats/pose_file.h"
+#include "eval/scoring/evaluate.h"
 #include "eval/synth/synth_dataset.h"
+#include "metrics/base/gzip.h"
 #include "server/accounts.h"
 #include "server/leaderboard_server.h"
 #include "server/scoring.h"
@@ -63,8 +64,6 @@ void Check(bool ok, const std::string& what) {
     std::exit(1);
   }
 }
-
-std::string Gzip(std::string_view text) { return GzipBytes(text, 6); }
 
 struct Percentiles {
   std::size_t n = 0;

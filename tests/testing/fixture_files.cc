@@ -4,6 +4,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
+#include "metrics/base/file_io.h"
+
 namespace rio10::testing {
 namespace {
 
@@ -31,6 +33,11 @@ void WriteTextFile(const std::filesystem::path& path, std::string_view contents)
   std::ofstream out(path, std::ios::binary);
   out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
   if (!out) throw std::runtime_error("fixture: cannot write " + path.string());
+}
+
+std::string ReadTextFile(const std::filesystem::path& path) {
+  Expected<std::string> bytes = ReadFile(path);
+  return bytes.ok() ? std::move(*bytes) : std::string();
 }
 
 void WriteDepthPngFixture(const std::filesystem::path& path, const DepthImage& depth_mm) {

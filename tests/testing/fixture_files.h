@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 #include "metrics/base/image.h"
@@ -10,6 +11,8 @@
 namespace rio10::testing {
 
 void WriteTextFile(const std::filesystem::path& path, std::string_view contents);
+// The bytes of a file ("" when it cannot be read), through rio10::ReadFile.
+std::string ReadTextFile(const std::filesystem::path& path);
 void WriteDepthPngFixture(const std::filesystem::path& path, const DepthImage& depth_mm);
 void WriteInstancePngFixture(const std::filesystem::path& path, const InstanceImage& ids);
 // Format from the extension (.jpg or .png).
