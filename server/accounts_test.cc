@@ -9,6 +9,7 @@
 
 #include "submissions/leaderboard_db.h"
 #include "submissions/upload_store.h"
+#include "submissions/crypto.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {

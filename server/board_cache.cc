@@ -1,6 +1,7 @@
 #include "server/board_cache.h"
 
 #include "eval/formats/pose_file.h"
+#include "metrics/base/gzip.h"
 
 namespace rio10 {
 
@@ -26,7 +27,7 @@ Expected<BoardCache::Answer> BoardCache::Get(const std::string& key, const Build
   }
   Expected<std::string> body = build();
   Answer answer;
-  if (body.ok()) answer = {*body, GzipBytes(*body)};
+  if (body.ok()) answer = {*body, Gzip(*body)};
   if (owner) {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (generation == generation_) {

@@ -1,5 +1,6 @@
 // BoardCache: an answer is built once per key and max age, failures are not kept,
 // Invalidate drops everything, and concurrent readers of a missing key share one build.
+#include "metrics/base/gzip.h"
 #include "server/board_cache.h"
 
 #include <gtest/gtest.h>
@@ -23,7 +24,7 @@ TEST(BoardCache, BuildsOncePerKeyUntilItExpires) {
   Expected<BoardCache::Answer> first = cache.Get("test|e_a", build);
   ASSERT_TRUE(first.ok());
   EXPECT_EQ(first->body, "board 1");
-  EXPECT_EQ(GunzipBytes(first->gzip_body, "board").value(), "board 1");
+  EXPECT_EQ(GunzipNamed(first->gzip_body, "board", 1 << 20).value(), "board 1");
   EXPECT_EQ(cache.Get("test|e_a", build)->body, "board 1");
   EXPECT_EQ(cache.Get("val|e_a", build)->body, "board 2");  // another key
   std::this_thread::sleep_for(std::chrono::milliseconds(250));

@@ -55,11 +55,15 @@ std::optional<UploadRequest> ReadUploadBody(const httplib::Request& req, httplib
   bool saw_file = false;
   std::size_t total = 0;
   bool too_large = false;
+  // Past the limit a little more is read and dropped, so a client still sending gets the 413
+  // answer instead of a reset connection.
+  constexpr std::size_t kDrainBytes = 1u << 20;
   const auto count = [&](std::size_t n) {
     total += n;
     too_large = too_large || total > limits.upload_bytes;
     return !too_large;
   };
+  const auto keep_reading = [&] { return total <= limits.upload_bytes + kDrainBytes; };
   bool ok = true;
   if (req.is_multipart_form_data()) {
     std::string current;
@@ -73,7 +77,7 @@ std::optional<UploadRequest> ReadUploadBody(const httplib::Request& req, httplib
           return true;
         },
         [&](const char* data, std::size_t n) {
-          if (!count(n)) return false;
+          if (!count(n)) return keep_reading();
           if (current == "file") {
             file.append(data, n);
             return true;
@@ -90,7 +94,7 @@ std::optional<UploadRequest> ReadUploadBody(const httplib::Request& req, httplib
   } else {
     saw_file = true;
     ok = reader([&](const char* data, std::size_t n) {
-      if (!count(n)) return false;
+      if (!count(n)) return keep_reading();
       file.append(data, n);
       return true;
     });

@@ -1,6 +1,7 @@
 #include "server/bundle_cache.h"
 
 #include "eval/formats/pose_file.h"
+#include "metrics/base/gzip.h"
 
 namespace rio10 {
 
@@ -11,7 +12,7 @@ std::string BundleCache::GzipOf(const std::filesystem::path& file, const std::st
   const std::lock_guard<std::mutex> lock(mutex_);
   Bundle& bundle = bundles_[file];
   if (bundle.gzip.empty() || bundle.written != written || bundle.size_bytes != bytes.size()) {
-    bundle = {written, bytes.size(), GzipBytes(bytes)};
+    bundle = {written, bytes.size(), Gzip(bytes)};
   }
   return bundle.gzip;
 }

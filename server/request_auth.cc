@@ -3,6 +3,7 @@
 #include "server/http_answers.h"
 #include "server/http_request.h"
 #include "server/unix_time.h"
+#include "submissions/crypto.h"
 
 // After Eigen: <resolv.h>, which httplib includes, defines a macro `_res`.
 #include <httplib.h>

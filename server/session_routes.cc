@@ -9,6 +9,7 @@
 #include "server/routes.h"
 #include "server/server_state.h"
 #include "server/unix_time.h"
+#include "submissions/crypto.h"
 
 // After Eigen: <resolv.h>, which httplib includes, defines a macro `_res`.
 #include <httplib.h>

@@ -14,6 +14,7 @@
 
 #include "server/accounts.h"
 #include "server/unix_time.h"
+#include "submissions/crypto.h"
 #include "submissions/leaderboard_db.h"
 #include "submissions/upload_store.h"
 

@@ -13,6 +13,7 @@
 
 #include "server/unix_time.h"
 #include "submissions/upload_store.h"
+#include "submissions/crypto.h"
 #include "tests/testing/leaderboard_fixture.h"
 #include "tests/testing/temp_dir.h"
 

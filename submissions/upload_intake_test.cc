@@ -1,5 +1,6 @@
 // TakeUpload on real inputs without HTTP: a real SQLite file and store in a temp dir, the
 // split frames of a tiny dataset on disk, real pose files (plain and gzip).
+#include "metrics/base/gzip.h"
 #include "submissions/upload_intake.h"
 
 #include <gtest/gtest.h>
@@ -7,6 +8,7 @@
 #include <filesystem>
 
 #include "eval/dataset/dataset.h"
+#include "submissions/crypto.h"
 #include "tests/testing/leaderboard_fixture.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
@@ -102,7 +104,7 @@ TEST_F(UploadIntakeTest, AcceptsAUsableFileStoresItAndQueuesOneSubmission) {
 
 TEST_F(UploadIntakeTest, GzipIsDecodedAndTheDecompressedBytesAreStored) {
   const std::string text = testing::TestPrediction(world_);
-  const IntakeOutcome outcome = Take(GzipBytes(text), {{"method", "Mine"}, {"split", "test"}});
+  const IntakeOutcome outcome = Take(Gzip(text), {{"method", "Mine"}, {"split", "test"}});
   ASSERT_EQ(outcome.verdict, IntakeVerdict::kAccepted) << outcome.message;
   EXPECT_TRUE(store_->Contains(Sha256Hex(text)));
   EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions WHERE split = 'test'"), 1);
@@ -124,13 +126,13 @@ TEST_F(UploadIntakeTest, RefusesBrokenRequestsBeforeLookingAtTheFile) {
 }
 
 TEST_F(UploadIntakeTest, CorruptOrOversizedGzipIsRefused) {
-  std::string truncated = GzipBytes(testing::ValPrediction(world_, 0.0));
+  std::string truncated = Gzip(testing::ValPrediction(world_, 0.0));
   truncated.resize(truncated.size() / 2);
   const IntakeOutcome corrupt = Take(truncated);
   EXPECT_EQ(corrupt.verdict, IntakeVerdict::kBadGzip);
   EXPECT_EQ(corrupt.message.rfind("pred.txt: ", 0), 0u);
   context_.max_decompressed_bytes = 64;
-  EXPECT_EQ(Take(GzipBytes(testing::ValPrediction(world_, 0.0))).verdict,
+  EXPECT_EQ(Take(Gzip(testing::ValPrediction(world_, 0.0))).verdict,
             IntakeVerdict::kDecompressedTooLarge);
   EXPECT_EQ(StoredObjects(), 0u);
 }
