@@ -12,16 +12,16 @@
 #include <string>
 #include <vector>
 
-#include "metrics/base/file_io.h"
 #include "eval/dataset/benchmark.h"
 #include "eval/dataset/dataset.h"
 #include "eval/formats/frame_id.h"
 #include "eval/formats/pose_file.h"
-#include "metrics/base/progress.h"
 #include "eval/synth/synth_annotations.h"
 #include "eval/synth/synth_rescan.h"
 #include "eval/synth/synth_room.h"
 #include "eval/synth/synth_trajectory.h"
+#include "metrics/base/file_io.h"
+#include "metrics/base/progress.h"
 #include "render/image_writers.h"
 #include "render/mesh_io.h"
 #include "render/render_scene.h"
@@ -118,6 +118,149 @@ nlohmann::json OptionsJson(const SynthOptions& o, bool complete) {
           {"complete", complete}};
 }
 
+// Models: textured OBJ and labels.ply with the RIO10 properties.
+Status WriteScanModel(const Mesh& mesh, const std::map<int, std::string>& label_of,
+                      const fs::path& model_dir) {
+  if (Status s = WriteObj(mesh, model_dir, "mesh"); !s) return s;
+  PlyWriteOptions ply;
+  std::vector<std::uint16_t>& nyu40 = ply.extra_labels["NYU40"];
+  std::vector<std::uint16_t>& eigen13 = ply.extra_labels["Eigen13"];
+  std::vector<std::uint16_t>& rio27 = ply.extra_labels["RIO27"];
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const auto label = label_of.find(mesh.vertex_instance_ids[v]);
+    nyu40.push_back(mesh.vertex_class_ids[v]);
+    eigen13.push_back(static_cast<std::uint16_t>(Eigen13OfNyu40(mesh.vertex_class_ids[v])));
+    rio27.push_back(static_cast<std::uint16_t>(
+        Rio27OfLabel(label == label_of.end() ? std::string() : label->second)));
+  }
+  return WritePly(mesh, model_dir / "labels.ply", ply);
+}
+
+// instances.txt: the instances present in this scan.
+Status WriteInstancesTxt(const SynthRoom& room, const SynthScan& state,
+                         const fs::path& semantics_dir) {
+  std::string instances_txt;
+  for (std::size_t i = 0; i < room.objects.size(); ++i) {
+    if (state.objects[i].present) {
+      instances_txt +=
+          std::to_string(room.objects[i].instance_id) + " " + room.objects[i].label + "\n";
+    }
+  }
+  return WriteFileAtomically(semantics_dir / "instances.txt", instances_txt);
+}
+
+// Where and how one scan's frames are written.
+struct ScanFrameOutput {
+  SequenceId sequence;
+  fs::path sequence_dir, semantics_dir;
+  bool public_poses = true;  // pose.txt and instances.png (not for test scans)
+};
+
+// Frames, rendered in parallel; the first error wins.
+Status WriteScanFrames(const RenderScene& render_scene, const SynthScan& state,
+                       const std::vector<SynthFrame>& trajectory, const ScanFrameOutput& out,
+                       const Intrinsics& camera, int jpeg_quality, Progress& progress) {
+  std::vector<std::string> errors(trajectory.size());
+  RenderOptions render_options;
+  render_options.color = true;
+  render_options.instances = out.public_poses;
+  render_options.far_m = 20.0;
+  tbb::parallel_for(std::size_t{0}, trajectory.size(), [&](std::size_t k) {
+    const FrameId frame{out.sequence, static_cast<int>(k)};
+    const SynthFrame& f = trajectory[k];
+    const RenderedFrame rendered = render_scene.Render(camera, f.world_from_cam, render_options);
+    const std::string stem = frame.FileStem();
+    Status s = WriteColorImage(out.sequence_dir / (stem + ".color.jpg"),
+                               FinishColor(rendered.color, state, f), jpeg_quality);
+    if (s) s = WritePng16(out.sequence_dir / (stem + ".rendered.depth.png"), rendered.depth_mm);
+    if (s && out.public_poses)
+      s = WritePoseMatrixFile(out.sequence_dir / (stem + ".pose.txt"), f.world_from_cam);
+    if (s && out.public_poses)
+      s = WritePng16(out.semantics_dir / (stem + ".instances.png"), rendered.instance_ids);
+    if (!s) errors[k] = s.message();
+    progress.Advance();
+  });
+  for (const std::string& e : errors) {
+    if (!e.empty()) return Error{e};
+  }
+  return OkStatus();
+}
+
+// The files written once for the whole dataset, gathered scan by scan.
+struct DatasetWideFiles {
+  std::vector<SynthSceneScans> annotations;
+  nlohmann::json metadata = nlohmann::json::array();
+  std::string intrinsics_txt;
+  std::vector<PoseRecord> val_gt, test_gt;
+};
+
+struct GeneratedScan {
+  SynthScan state;
+  std::vector<SynthFrame> trajectory;
+};
+
+// One scan of a room: its state and path, the model, instances.txt and every frame.
+Expected<GeneratedScan> GenerateScan(const SynthOptions& options, const SynthRoom& room,
+                                     const std::map<int, std::string>& label_of,
+                                     SequenceId sequence, Progress& progress) {
+  const int scan = sequence.scan;
+  GeneratedScan out{MakeSynthScan(room, scan, options.seed),
+                    MakeSynthTrajectory(room, scan, options.frames, options.seed)};
+  const Mesh mesh = BuildScanMesh(room, out.state);
+  auto render_scene = RenderScene::Create(mesh);
+  if (!render_scene) return Error{sequence.ToString() + ": " + render_scene.message()};
+  const fs::path model_dir = options.root / "models" / sequence.ToString();
+  if (Status s = WriteScanModel(mesh, label_of, model_dir); !s) return s.error();
+  ScanFrameOutput frames;
+  frames.sequence = sequence;
+  frames.semantics_dir = options.root / "semantics" / sequence.ToString();
+  if (Status s = WriteInstancesTxt(room, out.state, frames.semantics_dir); !s) return s.error();
+  frames.sequence_dir =
+      options.root / ("seq" + sequence.ToString().substr(3, 2)) / sequence.ToString();
+  frames.public_poses = SplitOfScan(scan) != Split::kTest;
+  const Intrinsics camera = SynthIntrinsics().ScaledTo(options.width_px, options.height_px);
+  if (Status s = WriteScanFrames(*render_scene, out.state, out.trajectory, frames, camera,
+                                 options.jpeg_quality, progress);
+      !s) {
+    return s.error();
+  }
+  return out;
+}
+
+// Adds a written scan to the ground truth, intrinsics.txt and the scene's split entry.
+void RecordScan(SequenceId sequence, const std::vector<SynthFrame>& trajectory,
+                nlohmann::json& scene_split, DatasetWideFiles& files) {
+  const Split split_kind = SplitOfScan(sequence.scan);
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    PoseRecord r;
+    r.frame = FrameId{sequence, static_cast<int>(k)};
+    r.world_from_cam = trajectory[k].world_from_cam;
+    if (split_kind == Split::kVal) files.val_gt.push_back(r);
+    if (split_kind == Split::kTest) files.test_gt.push_back(r);
+  }
+  const Intrinsics full = SynthIntrinsics();
+  files.intrinsics_txt += sequence.ToString() + " " + Fixed(full.fx, 3) + " " + Fixed(full.fy, 3) +
+                          " " + Fixed(full.cx, 3) + " " + Fixed(full.cy, 3) + "\n";
+  if (split_kind == Split::kTrain) scene_split["train"] = sequence.ToString();
+  if (split_kind == Split::kVal) scene_split["val"] = sequence.ToString();
+  if (split_kind == Split::kTest) scene_split["test"].push_back(sequence.ToString());
+}
+
+Status WriteDatasetWideFiles(const SynthOptions& options, const DatasetWideFiles& files,
+                             const fs::path& hidden_gt_dir) {
+  for (const auto& [name, json] :
+       {std::pair<const char*, nlohmann::json>{"metadata.json", files.metadata},
+        {"3RScan.json", Make3RScanJson(files.annotations)},
+        {"objects.json", MakeObjectsJson(files.annotations)},
+        {"relationships.json", MakeRelationshipsJson(files.annotations)}}) {
+    if (Status s = WriteJson(options.root / name, json); !s) return s;
+  }
+  if (Status s = WriteFileAtomically(options.root / "intrinsics.txt", files.intrinsics_txt); !s)
+    return s;
+  if (Status s = WritePoseFile(hidden_gt_dir / "test_gt.txt", files.test_gt); !s) return s;
+  return WritePoseFile(hidden_gt_dir / "val_gt.txt", files.val_gt);
+}
+
 }  // namespace
 
 Status SynthOptions::Check() const {
@@ -155,19 +298,14 @@ Expected<SynthSummary> GenerateSynthDataset(const SynthOptions& options) {
   if (Status s = WriteJson(options.root / kMarkerFile, OptionsJson(options, false)); !s)
     return s.error();
 
-  const Intrinsics full = SynthIntrinsics();
-  const Intrinsics camera = full.ScaledTo(options.width_px, options.height_px);
   const int scans_per_scene = options.rescans + 1;
   const std::size_t total_frames = static_cast<std::size_t>(options.scenes) * scans_per_scene *
                                    static_cast<std::size_t>(options.frames);
   Progress progress("synth", total_frames, options.quiet);
 
-  std::vector<SynthRoom> rooms;
+  std::vector<SynthRoom> rooms;  // SynthSceneScans point into it: reserved, never reallocated
   rooms.reserve(static_cast<std::size_t>(options.scenes));
-  std::vector<SynthSceneScans> annotations;
-  nlohmann::json metadata = nlohmann::json::array();
-  std::string intrinsics_txt;
-  std::vector<PoseRecord> val_gt, test_gt;
+  DatasetWideFiles files;
   SynthSummary summary;
   summary.hidden_gt_dir = SynthHiddenGtDir(options);
 
@@ -182,105 +320,22 @@ Expected<SynthSummary> GenerateSynthDataset(const SynthOptions& options) {
 
     for (int scan = 1; scan <= scans_per_scene; ++scan) {
       const SequenceId sequence{scene, scan};
-      const Split split_kind = SplitOfScan(scan);
-      const SynthScan state = MakeSynthScan(room, scan, options.seed);
-      const std::vector<SynthFrame> trajectory =
-          MakeSynthTrajectory(room, scan, options.frames, options.seed);
-      const Mesh mesh = BuildScanMesh(room, state);
-      auto render_scene = RenderScene::Create(mesh);
-      if (!render_scene) return Error{sequence.ToString() + ": " + render_scene.message()};
-
-      // Models: textured OBJ and labels.ply with the RIO10 properties.
-      const fs::path model_dir = options.root / "models" / sequence.ToString();
-      if (Status s = WriteObj(mesh, model_dir, "mesh"); !s) return s.error();
-      PlyWriteOptions ply;
-      std::vector<std::uint16_t>& nyu40 = ply.extra_labels["NYU40"];
-      std::vector<std::uint16_t>& eigen13 = ply.extra_labels["Eigen13"];
-      std::vector<std::uint16_t>& rio27 = ply.extra_labels["RIO27"];
-      for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
-        nyu40.push_back(mesh.vertex_class_ids[v]);
-        eigen13.push_back(static_cast<std::uint16_t>(Eigen13OfNyu40(mesh.vertex_class_ids[v])));
-        rio27.push_back(
-            static_cast<std::uint16_t>(Rio27OfLabel(label_of[mesh.vertex_instance_ids[v]])));
-      }
-      if (Status s = WritePly(mesh, model_dir / "labels.ply", ply); !s) return s.error();
-
-      // instances.txt: the instances present in this scan.
-      std::string instances_txt;
-      for (std::size_t i = 0; i < room.objects.size(); ++i) {
-        if (state.objects[i].present) {
-          instances_txt +=
-              std::to_string(room.objects[i].instance_id) + " " + room.objects[i].label + "\n";
-        }
-      }
-      const fs::path semantics_dir = options.root / "semantics" / sequence.ToString();
-      if (Status s = WriteFileAtomically(semantics_dir / "instances.txt", instances_txt); !s)
-        return s.error();
-
-      // Frames, rendered in parallel; the first error wins.
-      const fs::path sequence_dir =
-          options.root / ("seq" + sequence.ToString().substr(3, 2)) / sequence.ToString();
-      const bool public_poses = split_kind != Split::kTest;
-      std::vector<std::string> errors(trajectory.size());
-      RenderOptions render_options;
-      render_options.color = true;
-      render_options.instances = public_poses;
-      render_options.far_m = 20.0;
-      tbb::parallel_for(std::size_t{0}, trajectory.size(), [&](std::size_t k) {
-        const FrameId frame{sequence, static_cast<int>(k)};
-        const SynthFrame& f = trajectory[k];
-        const RenderedFrame rendered =
-            render_scene->Render(camera, f.world_from_cam, render_options);
-        const std::string stem = frame.FileStem();
-        Status s = WriteColorImage(sequence_dir / (stem + ".color.jpg"),
-                                   FinishColor(rendered.color, state, f), options.jpeg_quality);
-        if (s) s = WritePng16(sequence_dir / (stem + ".rendered.depth.png"), rendered.depth_mm);
-        if (s && public_poses)
-          s = WritePoseMatrixFile(sequence_dir / (stem + ".pose.txt"), f.world_from_cam);
-        if (s && public_poses)
-          s = WritePng16(semantics_dir / (stem + ".instances.png"), rendered.instance_ids);
-        if (!s) errors[k] = s.message();
-        progress.Advance();
-      });
-      for (const std::string& e : errors) {
-        if (!e.empty()) return Error{e};
-      }
-      for (std::size_t k = 0; k < trajectory.size(); ++k) {
-        PoseRecord r;
-        r.frame = FrameId{sequence, static_cast<int>(k)};
-        r.world_from_cam = trajectory[k].world_from_cam;
-        if (split_kind == Split::kVal) val_gt.push_back(r);
-        if (split_kind == Split::kTest) test_gt.push_back(r);
-      }
-      summary.frames += trajectory.size();
+      auto generated = GenerateScan(options, room, label_of, sequence, progress);
+      if (!generated) return generated.error();
+      RecordScan(sequence, generated->trajectory, split, files);
+      summary.frames += generated->trajectory.size();
       ++summary.sequences;
-
-      intrinsics_txt += sequence.ToString() + " " + Fixed(full.fx, 3) + " " + Fixed(full.fy, 3) +
-                        " " + Fixed(full.cx, 3) + " " + Fixed(full.cy, 3) + "\n";
-      if (split_kind == Split::kTrain) split["train"] = sequence.ToString();
-      if (split_kind == Split::kVal) split["val"] = sequence.ToString();
-      if (split_kind == Split::kTest) split["test"].push_back(sequence.ToString());
-      record.scans.push_back(state);
+      record.scans.push_back(std::move(generated->state));
       record.sequences.push_back(sequence);
-      record.splits.push_back(split_kind);
+      record.splits.push_back(SplitOfScan(scan));
     }
-    metadata.push_back({{"train", split["train"]}, {"val", split["val"]}, {"test", split["test"]}});
-    annotations.push_back(std::move(record));
+    files.metadata.push_back(
+        {{"train", split["train"]}, {"val", split["val"]}, {"test", split["test"]}});
+    files.annotations.push_back(std::move(record));
   }
   progress.Finish();
 
-  for (const auto& [name, json] :
-       {std::pair<const char*, nlohmann::json>{"metadata.json", metadata},
-        {"3RScan.json", Make3RScanJson(annotations)},
-        {"objects.json", MakeObjectsJson(annotations)},
-        {"relationships.json", MakeRelationshipsJson(annotations)}}) {
-    if (Status s = WriteJson(options.root / name, json); !s) return s.error();
-  }
-  if (Status s = WriteFileAtomically(options.root / "intrinsics.txt", intrinsics_txt); !s)
-    return s.error();
-  if (Status s = WritePoseFile(summary.hidden_gt_dir / "test_gt.txt", test_gt); !s)
-    return s.error();
-  if (Status s = WritePoseFile(summary.hidden_gt_dir / "val_gt.txt", val_gt); !s) return s.error();
+  if (Status s = WriteDatasetWideFiles(options, files, summary.hidden_gt_dir); !s) return s.error();
   if (Status s = WriteJson(options.root / kMarkerFile, OptionsJson(options, true)); !s)
     return s.error();
   return summary;

@@ -177,10 +177,4 @@ void AddHeightSheet(SynthSurface& surface, const SynthAtlas& atlas, double x0, d
   }
 }
 
-SynthSurface Transformed(const SynthSurface& surface, const Eigen::Isometry3d& world_from_local) {
-  SynthSurface out = surface;
-  for (Eigen::Vector3d& v : out.vertices) v = world_from_local * v;
-  return out;
-}
-
 }  // namespace rio10

@@ -1,7 +1,7 @@
 // Textured primitive geometry of the synthetic world: boxes, cylinders and height-field sheets
 // built in an object's own frame (metres, +Z up), with texture coordinates into the shared
-// atlas (eval/synth/synth_texture.h). Large faces are cut into cells of `cell_m` so that the texture
-// tile repeats with the geometry instead of being stretched.
+// atlas (eval/synth/synth_texture.h). Large faces are cut into cells of `cell_m` so that the
+// texture tile repeats with the geometry instead of being stretched.
 #pragma once
 
 #include <Eigen/Core>
@@ -35,8 +35,5 @@ void AddCylinder(SynthSurface& surface, const SynthAtlas& atlas, const Eigen::Ve
 void AddHeightSheet(SynthSurface& surface, const SynthAtlas& atlas, double x0, double y0,
                     double size_x, double size_y, int nx, int ny,
                     const std::function<double(double, double)>& height_m, SynthMaterial material);
-
-// The surface moved by a rigid transform.
-SynthSurface Transformed(const SynthSurface& surface, const Eigen::Isometry3d& world_from_local);
 
 }  // namespace rio10

@@ -71,12 +71,8 @@ struct SynthRoom {
   std::vector<SynthViewSpot> view_spots;  // one plain wall, one change, up to two close-ups
 };
 
-// Deterministic for (scene, seed).
+// Deterministic for (scene, seed). The object builders are in eval/synth/synth_furniture.h.
 SynthRoom MakeSynthRoom(int scene, std::uint64_t seed);
-
-// The blanket's surface in its object frame for a deformation seed (wrinkles differ per seed).
-SynthSurface MakeBlanketSurface(const SynthAtlas& atlas, const Eigen::Vector2d& size_m,
-                                std::uint64_t deformation_seed);
 
 // world_from_object for a position on the floor plane (z) and a turn about +Z.
 Eigen::Isometry3d PlaceOnFloor(double x_m, double y_m, double z_m, double yaw_rad);

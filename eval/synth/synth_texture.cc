@@ -136,34 +136,94 @@ Color Wood(const TileNoise& noise, Color base, double s, double t) {
   return base * (0.7 + 0.2 * rings + 0.15 * streak + 0.1 * grain);
 }
 
+// 2 x 2 tiles per texture tile with grout, each tile its own shade.
+Color FloorTiles(const Palette& pal, const TileNoise& noise, double s, double t) {
+  const int tx = static_cast<int>(s * 2), ty = static_cast<int>(t * 2);
+  const double fs = s * 2 - tx, ft = t * 2 - ty;
+  if (fs < 0.03 || fs > 0.97 || ft < 0.03 || ft > 0.97) return {0.35, 0.33, 0.3};
+  const double jitter = noise.Lattice(tx, ty, 2, 9);
+  return pal.floor_tile * (0.8 + 0.25 * jitter + 0.2 * noise.Fbm(s, t, 8, 3));
+}
+
+// Four planks per texture tile with dark joints, each plank its own shade.
+Color FloorPlanks(const Palette& pal, const TileNoise& noise, double s, double t) {
+  const int plank = static_cast<int>(t * 4);
+  const double ft = t * 4 - plank;
+  if (ft < 0.03) return pal.wood_dark * 0.5;
+  const double jitter = noise.Lattice(plank, 0, 4, 11);
+  return Wood(noise, pal.wood_light * (0.8 + 0.3 * jitter), s, t * 4);
+}
+
+// Smooth paint with a faint grain (roller texture): plain, but not perfectly flat.
+Color WallPaint(const Palette& pal, const TileNoise& noise, double s, double t) {
+  const double grain = noise.Lattice(static_cast<int>(s * kSynthTilePx),
+                                     static_cast<int>(t * kSynthTilePx), kSynthTilePx, 13);
+  return pal.wall * (0.75 + 0.15 * noise.Fbm(s, t, 4, 5) + 0.25 * grain);
+}
+
+Color StripedPaint(const Palette& pal, const TileNoise& noise, double s, double t) {
+  const double stripes = std::fmod(s * 8, 1.0) < 0.5 ? 1.0 : 0.85;
+  return pal.wall_accent * (stripes * (0.85 + 0.15 * noise.Fbm(s, t, 4, 4)));
+}
+
+Color BrushedMetal(const TileNoise& noise, double s, double t) {
+  const double brushed = noise.Value(s * 0.05, t, 64, 3);
+  return Color{0.6, 0.62, 0.65} * (0.75 + 0.3 * brushed);
+}
+
+Color WindowSky(const TileNoise& noise, double s, double t) {
+  if (s < 0.05 || s > 0.95 || t < 0.05 || t > 0.95 || std::abs(s - 0.5) < 0.02 ||
+      std::abs(t - 0.5) < 0.02) {
+    return {0.9, 0.9, 0.88};  // frame and cross bars
+  }
+  const double cloud = noise.Fbm(s, t, 3, 5);
+  return Mix(Color{0.35, 0.55, 0.9}, Color{0.97, 0.97, 0.97},
+             std::clamp(cloud * 1.6 - 0.5, 0.0, 1.0));
+}
+
+// A wooden door with two panels.
+Color PanelDoor(const Palette& pal, const TileNoise& noise, double s, double t) {
+  const bool panel = (s > 0.15 && s < 0.85) && ((t > 0.1 && t < 0.45) || (t > 0.55 && t < 0.9));
+  const bool near_panel_border = std::abs(t - 0.275) > 0.145 && std::abs(t - 0.725) > 0.145;
+  const bool panel_edge = panel && (s < 0.18 || s > 0.82 || near_panel_border);
+  const Color wood = Wood(noise, pal.wood_dark * 1.3, t, s);
+  return panel_edge ? wood * 0.6 : (panel ? wood * 0.9 : wood);
+}
+
+Color CheckedBlanket(const Palette& pal, const TileNoise& noise, double s, double t) {
+  const double checks = (static_cast<int>(s * 6) + static_cast<int>(t * 6)) % 2 ? 1.0 : 0.7;
+  return Fabric(noise, pal.blanket * checks, s, t, 20);
+}
+
+// Twelve book spines per texture tile, each its own colour, with dark gaps.
+Color BookSpines(const TileNoise& noise, double s, double t) {
+  const int book = static_cast<int>(s * 12);
+  const double jitter = noise.Lattice(book, 0, 12, 5);
+  const double jitter2 = noise.Lattice(book, 1, 12, 6);
+  const Color c{0.2 + 0.7 * jitter, 0.15 + 0.6 * jitter2, 0.2 + 0.5 * (1 - jitter)};
+  const double fs = s * 12 - book;
+  return fs < 0.08 ? Color{0.05, 0.05, 0.05} : c * (0.85 + 0.15 * noise.Fbm(s, t, 4, 2));
+}
+
+// Concentric square bands of two fabrics.
+Color BandedRug(const Palette& pal, const TileNoise& noise, double s, double t) {
+  const double d = std::max(std::abs(s - 0.5), std::abs(t - 0.5));
+  const int band = static_cast<int>(d * 10);
+  const Color c = band % 2 ? pal.fabric_red : pal.fabric_blue * 1.2;
+  return Fabric(noise, c, s, t, 28);
+}
+
 Color MaterialColor(SynthMaterial material, const Palette& pal, const TileNoise& noise,
                     const std::array<Picture, 6>& pictures, double s, double t) {
   switch (material) {
-    case SynthMaterial::kFloorTiles: {
-      // 2 x 2 tiles per texture tile with grout, each tile its own shade.
-      const int tx = static_cast<int>(s * 2), ty = static_cast<int>(t * 2);
-      const double fs = s * 2 - tx, ft = t * 2 - ty;
-      if (fs < 0.03 || fs > 0.97 || ft < 0.03 || ft > 0.97) return {0.35, 0.33, 0.3};
-      const double jitter = noise.Lattice(tx, ty, 2, 9);
-      return pal.floor_tile * (0.8 + 0.25 * jitter + 0.2 * noise.Fbm(s, t, 8, 3));
-    }
-    case SynthMaterial::kFloorWood: {
-      const int plank = static_cast<int>(t * 4);
-      const double ft = t * 4 - plank;
-      if (ft < 0.03) return pal.wood_dark * 0.5;
-      const double jitter = noise.Lattice(plank, 0, 4, 11);
-      return Wood(noise, pal.wood_light * (0.8 + 0.3 * jitter), s, t * 4);
-    }
-    case SynthMaterial::kWallPaint: {
-      // Smooth paint with a faint grain (roller texture): plain, but not perfectly flat.
-      const double grain = noise.Lattice(static_cast<int>(s * kSynthTilePx),
-                                         static_cast<int>(t * kSynthTilePx), kSynthTilePx, 13);
-      return pal.wall * (0.75 + 0.15 * noise.Fbm(s, t, 4, 5) + 0.25 * grain);
-    }
-    case SynthMaterial::kWallPaintAccent: {
-      const double stripes = std::fmod(s * 8, 1.0) < 0.5 ? 1.0 : 0.85;
-      return pal.wall_accent * (stripes * (0.85 + 0.15 * noise.Fbm(s, t, 4, 4)));
-    }
+    case SynthMaterial::kFloorTiles:
+      return FloorTiles(pal, noise, s, t);
+    case SynthMaterial::kFloorWood:
+      return FloorPlanks(pal, noise, s, t);
+    case SynthMaterial::kWallPaint:
+      return WallPaint(pal, noise, s, t);
+    case SynthMaterial::kWallPaintAccent:
+      return StripedPaint(pal, noise, s, t);
     case SynthMaterial::kCeiling:
       return Color{0.92, 0.92, 0.9} * (0.9 + 0.1 * noise.Fbm(s, t, 8, 3));
     case SynthMaterial::kWoodLight:
@@ -178,50 +238,24 @@ Color MaterialColor(SynthMaterial material, const Palette& pal, const TileNoise&
       return Fabric(noise, pal.fabric_green, s, t, 16);
     case SynthMaterial::kFabricGrey:
       return Fabric(noise, pal.fabric_grey, s, t, 32);
-    case SynthMaterial::kMetal: {
-      const double brushed = noise.Value(s * 0.05, t, 64, 3);
-      return Color{0.6, 0.62, 0.65} * (0.75 + 0.3 * brushed);
-    }
+    case SynthMaterial::kMetal:
+      return BrushedMetal(noise, s, t);
     case SynthMaterial::kPlastic:
       return pal.plastic * (0.85 + 0.15 * noise.Fbm(s, t, 8, 2));
-    case SynthMaterial::kWindowSky: {
-      if (s < 0.05 || s > 0.95 || t < 0.05 || t > 0.95 || std::abs(s - 0.5) < 0.02 ||
-          std::abs(t - 0.5) < 0.02) {
-        return {0.9, 0.9, 0.88};  // frame and cross bars
-      }
-      const double cloud = noise.Fbm(s, t, 3, 5);
-      return Mix(Color{0.35, 0.55, 0.9}, Color{0.97, 0.97, 0.97},
-                 std::clamp(cloud * 1.6 - 0.5, 0.0, 1.0));
-    }
-    case SynthMaterial::kDoor: {
-      const bool panel = (s > 0.15 && s < 0.85) && ((t > 0.1 && t < 0.45) || (t > 0.55 && t < 0.9));
-      const bool near_panel_border = std::abs(t - 0.275) > 0.145 && std::abs(t - 0.725) > 0.145;
-      const bool panel_edge = panel && (s < 0.18 || s > 0.82 || near_panel_border);
-      const Color wood = Wood(noise, pal.wood_dark * 1.3, t, s);
-      return panel_edge ? wood * 0.6 : (panel ? wood * 0.9 : wood);
-    }
-    case SynthMaterial::kBlanket: {
-      const double checks = (static_cast<int>(s * 6) + static_cast<int>(t * 6)) % 2 ? 1.0 : 0.7;
-      return Fabric(noise, pal.blanket * checks, s, t, 20);
-    }
+    case SynthMaterial::kWindowSky:
+      return WindowSky(noise, s, t);
+    case SynthMaterial::kDoor:
+      return PanelDoor(pal, noise, s, t);
+    case SynthMaterial::kBlanket:
+      return CheckedBlanket(pal, noise, s, t);
     case SynthMaterial::kPillow:
       return Fabric(noise, pal.pillow, s, t, 30);
     case SynthMaterial::kLampShade:
       return Color{0.95, 0.88, 0.7} * (0.85 + 0.15 * noise.Fbm(s, t, 8, 3));
-    case SynthMaterial::kBooks: {
-      const int book = static_cast<int>(s * 12);
-      const double jitter = noise.Lattice(book, 0, 12, 5);
-      const double jitter2 = noise.Lattice(book, 1, 12, 6);
-      const Color c{0.2 + 0.7 * jitter, 0.15 + 0.6 * jitter2, 0.2 + 0.5 * (1 - jitter)};
-      const double fs = s * 12 - book;
-      return fs < 0.08 ? Color{0.05, 0.05, 0.05} : c * (0.85 + 0.15 * noise.Fbm(s, t, 4, 2));
-    }
-    case SynthMaterial::kRug: {
-      const double d = std::max(std::abs(s - 0.5), std::abs(t - 0.5));
-      const int band = static_cast<int>(d * 10);
-      const Color c = band % 2 ? pal.fabric_red : pal.fabric_blue * 1.2;
-      return Fabric(noise, c, s, t, 28);
-    }
+    case SynthMaterial::kBooks:
+      return BookSpines(noise, s, t);
+    case SynthMaterial::kRug:
+      return BandedRug(pal, noise, s, t);
     default: {
       const int index = static_cast<int>(material) - static_cast<int>(SynthMaterial::kPicture0);
       return PictureColor(pictures[static_cast<std::size_t>(index)], s, t);

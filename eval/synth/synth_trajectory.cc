@@ -142,6 +142,96 @@ std::vector<Keyframe> SceneRoute(const SynthRoom& room, bool novel_view, SynthRn
   return route;
 }
 
+// The scan's jitter of the route's keyframes, then yaw unwrapped so that the camera turns the
+// short way.
+void PerturbRoute(std::vector<Keyframe>& route, SynthRng& rng) {
+  for (Keyframe& k : route) {
+    if (k.perturb) {
+      k.position_m +=
+          Eigen::Vector3d(rng.Normal(0, 0.05), rng.Normal(0, 0.05), rng.Normal(0, 0.03));
+    }
+    k.yaw_rad += rng.Normal(0, 0.05);
+    k.pitch_rad = std::clamp(k.pitch_rad + rng.Normal(0, 0.04), -1.0, 0.3);
+    k.dwell *= rng.Uniform(0.6, 1.4);
+  }
+  for (std::size_t i = 1; i < route.size(); ++i) {
+    route[i].yaw_rad = route[i - 1].yaw_rad + WrapAngle(route[i].yaw_rad - route[i - 1].yaw_rad);
+  }
+}
+
+// Time: a walk from keyframe i - 1 to i takes as long as its distance or turn needs (at
+// about 9 cm or 0.12 rad per time unit), then the camera dwells 2.5 units per dwell.
+struct RouteTiming {
+  std::vector<double> walk, hold;  // per keyframe
+  double total = 0;
+};
+
+RouteTiming TimeRoute(const std::vector<Keyframe>& route) {
+  RouteTiming timing{std::vector<double>(route.size(), 0.0), std::vector<double>(route.size(), 0.0),
+                     0.0};
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    if (i > 0) {
+      const double distance = (route[i].position_m - route[i - 1].position_m).norm();
+      const double turn = std::hypot(route[i].yaw_rad - route[i - 1].yaw_rad,
+                                     route[i].pitch_rad - route[i - 1].pitch_rad);
+      timing.walk[i] = std::max({distance / 0.09, turn / 0.12, 1.0});
+    }
+    timing.hold[i] = 2.5 * route[i].dwell;
+    timing.total += timing.walk[i] + timing.hold[i];
+  }
+  return timing;
+}
+
+// The hand's shake over the sequence and the amplitude of the pan while dwelling.
+struct HandShake {
+  Wiggle x, y, z, yaw, pitch, roll;
+  double pan_rad = 0;
+};
+
+HandShake DrawHandShake(SynthRng& rng) {
+  // Braced initialisers run left to right: the draws keep their order.
+  return HandShake{Wiggle(rng, 3, 9), Wiggle(rng, 3, 9), Wiggle(rng, 3, 9),      Wiggle(rng, 3, 9),
+                   Wiggle(rng, 3, 9), Wiggle(rng, 2, 6), rng.Uniform(0.08, 0.18)};
+}
+
+struct CameraAim {
+  Eigen::Vector3d position_m;
+  double yaw_rad = 0, pitch_rad = 0;
+};
+
+// Where the camera is `local` time units into segment `segment` (walking from the previous
+// keyframe, then dwelling with a slow look left and right, back to the keyframe).
+CameraAim AimOnRoute(const std::vector<Keyframe>& route, const RouteTiming& timing,
+                     std::size_t segment, double local, double pan_rad) {
+  const Keyframe& b = route[segment];
+  const Keyframe& a = route[segment > 0 ? segment - 1 : 0];
+  CameraAim aim{b.position_m, b.yaw_rad, b.pitch_rad};
+  const double walk = timing.walk[segment], hold = timing.hold[segment];
+  if (local < walk && segment > 0) {
+    const double x = local / walk;
+    const double s = Ease(x);
+    aim.position_m = a.position_m + s * (b.position_m - a.position_m);
+    aim.yaw_rad = a.yaw_rad + s * (b.yaw_rad - a.yaw_rad);
+    aim.pitch_rad = a.pitch_rad + s * (b.pitch_rad - a.pitch_rad);
+  } else if (hold > 0) {
+    const double x = std::clamp((local - walk) / hold, 0.0, 1.0);
+    aim.yaw_rad += pan_rad * std::sin(2 * kPi * x);
+    aim.pitch_rad += 0.3 * pan_rad * std::sin(kPi * x);
+  }
+  return aim;
+}
+
+void DrawMotionBlur(SynthRng& rng, SynthFrame& frame) {
+  const double blur = rng.Uniform01();
+  if (blur < 0.04) {  // strong motion blur: a fast swing of the hand
+    frame.blur_length_px = rng.Uniform(22, 40);
+    frame.blur_angle_rad = rng.Uniform(0, kPi);
+  } else if (blur < 0.12) {
+    frame.blur_length_px = rng.Uniform(5, 15);
+    frame.blur_angle_rad = rng.Uniform(0, kPi);
+  }
+}
+
 }  // namespace
 
 Eigen::Quaterniond CameraRotation(double yaw_rad, double pitch_rad, double roll_rad) {
@@ -170,75 +260,30 @@ std::vector<SynthFrame> MakeSynthTrajectory(const SynthRoom& room, int scan, int
   std::vector<Keyframe> route = SceneRoute(room, scan > 1, route_rng);
   SynthRng rng = SynthRng(seed).Fork(static_cast<std::uint64_t>(room.scene) * 1000003 +
                                      static_cast<std::uint64_t>(scan) * 17);
-  for (Keyframe& k : route) {
-    if (k.perturb) {
-      k.position_m +=
-          Eigen::Vector3d(rng.Normal(0, 0.05), rng.Normal(0, 0.05), rng.Normal(0, 0.03));
-    }
-    k.yaw_rad += rng.Normal(0, 0.05);
-    k.pitch_rad = std::clamp(k.pitch_rad + rng.Normal(0, 0.04), -1.0, 0.3);
-    k.dwell *= rng.Uniform(0.6, 1.4);
-  }
-  // Unwrapped yaw, so that the camera turns the short way.
-  for (std::size_t i = 1; i < route.size(); ++i) {
-    route[i].yaw_rad = route[i - 1].yaw_rad + WrapAngle(route[i].yaw_rad - route[i - 1].yaw_rad);
-  }
-  // Time: a walk from keyframe i - 1 to i takes as long as its distance or turn needs (at
-  // about 9 cm or 0.12 rad per time unit), then the camera dwells 2.5 units per dwell.
-  std::vector<double> walk(route.size(), 0.0), hold(route.size(), 0.0);
-  double total = 0;
-  for (std::size_t i = 0; i < route.size(); ++i) {
-    if (i > 0) {
-      const double distance = (route[i].position_m - route[i - 1].position_m).norm();
-      const double turn = std::hypot(route[i].yaw_rad - route[i - 1].yaw_rad,
-                                     route[i].pitch_rad - route[i - 1].pitch_rad);
-      walk[i] = std::max({distance / 0.09, turn / 0.12, 1.0});
-    }
-    hold[i] = 2.5 * route[i].dwell;
-    total += walk[i] + hold[i];
-  }
-  const Wiggle shake_x(rng, 3, 9), shake_y(rng, 3, 9), shake_z(rng, 3, 9), shake_yaw(rng, 3, 9),
-      shake_pitch(rng, 3, 9), roll(rng, 2, 6);
-  const double pan = rng.Uniform(0.08, 0.18);
+  PerturbRoute(route, rng);
+  const RouteTiming timing = TimeRoute(route);
+  const HandShake shake = DrawHandShake(rng);
   std::size_t segment = 0;
   double segment_start = 0;
   for (int k = 0; k < frame_count; ++k) {
     const double u = static_cast<double>(k) / frame_count;
-    const double t = total * (frame_count > 1 ? static_cast<double>(k) / (frame_count - 1) : 0);
-    while (segment + 1 < route.size() && t > segment_start + walk[segment] + hold[segment]) {
-      segment_start += walk[segment] + hold[segment];
+    const double t =
+        timing.total * (frame_count > 1 ? static_cast<double>(k) / (frame_count - 1) : 0);
+    while (segment + 1 < route.size() &&
+           t > segment_start + timing.walk[segment] + timing.hold[segment]) {
+      segment_start += timing.walk[segment] + timing.hold[segment];
       ++segment;
     }
-    const Keyframe& b = route[segment];
-    const Keyframe& a = route[segment > 0 ? segment - 1 : 0];
-    Eigen::Vector3d position = b.position_m;
-    double yaw = b.yaw_rad, pitch = b.pitch_rad;
-    const double local = t - segment_start;
-    if (local < walk[segment] && segment > 0) {
-      const double x = local / walk[segment];
-      const double s = Ease(x);
-      position = a.position_m + s * (b.position_m - a.position_m);
-      yaw = a.yaw_rad + s * (b.yaw_rad - a.yaw_rad);
-      pitch = a.pitch_rad + s * (b.pitch_rad - a.pitch_rad);
-    } else if (hold[segment] > 0) {
-      const double x = std::clamp((local - walk[segment]) / hold[segment], 0.0, 1.0);
-      yaw += pan * std::sin(2 * kPi * x);  // a slow look left and right, back to the keyframe
-      pitch += 0.3 * pan * std::sin(kPi * x);
-    }
-    position += Eigen::Vector3d(0.02 * shake_x(u), 0.02 * shake_y(u), 0.015 * shake_z(u));
+    const CameraAim aim = AimOnRoute(route, timing, segment, t - segment_start, shake.pan_rad);
+    Eigen::Vector3d position = aim.position_m;
+    position += Eigen::Vector3d(0.02 * shake.x(u), 0.02 * shake.y(u), 0.015 * shake.z(u));
     position.z() = std::clamp(position.z(), 1.25, 1.65);
     SynthFrame& frame = frames[static_cast<std::size_t>(k)];
     frame.world_from_cam.rotation =
-        CameraRotation(yaw + 0.015 * shake_yaw(u), pitch + 0.015 * shake_pitch(u), 0.05 * roll(u));
+        CameraRotation(aim.yaw_rad + 0.015 * shake.yaw(u), aim.pitch_rad + 0.015 * shake.pitch(u),
+                       0.05 * shake.roll(u));
     frame.world_from_cam.translation = position;
-    const double blur = rng.Uniform01();
-    if (blur < 0.04) {  // strong motion blur: a fast swing of the hand
-      frame.blur_length_px = rng.Uniform(22, 40);
-      frame.blur_angle_rad = rng.Uniform(0, kPi);
-    } else if (blur < 0.12) {
-      frame.blur_length_px = rng.Uniform(5, 15);
-      frame.blur_angle_rad = rng.Uniform(0, kPi);
-    }
+    DrawMotionBlur(rng, frame);
   }
   return frames;
 }
