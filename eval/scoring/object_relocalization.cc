@@ -37,6 +37,176 @@ ObjectRecallRow MakeRow(const std::string& name,
   return row;
 }
 
+// The usable predictions by (rescan, instance) and the keys of the non-finite ones.
+struct PredictionIndex {
+  std::map<Key, const ObjectPrediction*> usable;
+  std::set<Key> non_finite;
+};
+
+PredictionIndex IndexPredictions(const ObjectPredictionFile& predictions) {
+  PredictionIndex index;
+  for (const ObjectPrediction& p : predictions.records) index.usable[{p.rescan, p.instance}] = &p;
+  for (const ObjectPrediction& p : predictions.non_finite) {
+    index.non_finite.insert({p.rescan, p.instance});
+  }
+  return index;
+}
+
+// What a re-scan says about the reference's instances.
+struct RescanChanges {
+  std::map<int, const RigidChange*> change_of;  // by reference instance
+  std::set<int> gone, deformed;
+};
+
+RescanChanges ChangesOf(const RescanAnnotation& rescan) {
+  RescanChanges changes;
+  for (const RigidChange& change : rescan.rigid) {
+    changes.change_of[change.instance_reference] = &change;
+  }
+  changes.gone = std::set<int>(rescan.removed.begin(), rescan.removed.end());
+  changes.deformed = std::set<int>(rescan.nonrigid.begin(), rescan.nonrigid.end());
+  return changes;
+}
+
+// The poses a prediction of `change`'s instance may match: its own, then those of its
+// look-alikes that are still rigid in the re-scan (moved or in place).
+struct CandidateTruths {
+  std::vector<Eigen::Matrix4d> rescan_from_reference;
+  std::vector<int> instances;  // parallel
+};
+
+CandidateTruths CandidateTruthsOf(const SceneAnnotation& scene, const RescanChanges& changes,
+                                  const RigidChange& change) {
+  CandidateTruths truths{{change.rescan_from_reference}, {change.instance_reference}};
+  for (const auto& [twin, twin_from_instance] : LookAlikesOf(scene, change.instance_reference)) {
+    if (const auto twin_change = changes.change_of.find(twin);
+        twin_change != changes.change_of.end()) {
+      truths.rescan_from_reference.push_back(twin_change->second->rescan_from_reference *
+                                             twin_from_instance);
+    } else if (!changes.gone.contains(twin) && !changes.deformed.contains(twin)) {
+      truths.rescan_from_reference.push_back(twin_from_instance);
+    } else {
+      continue;
+    }
+    truths.instances.push_back(twin);
+  }
+  return truths;
+}
+
+// An instance's result before scoring: ids, symmetry, label and category.
+ObjectInstanceResult UnscoredResult(const SceneAnnotation& scene, const RescanAnnotation& rescan,
+                                    const RigidChange& change, const ObjectLabels& labels,
+                                    const ObjectCategories& categories) {
+  ObjectInstanceResult result;
+  result.reference = scene.reference;
+  result.rescan = rescan.id;
+  result.instance = change.instance_reference;
+  result.symmetry = change.symmetry;
+  result.matched_instance = change.instance_reference;
+  if (const auto label = labels.find({scene.reference, change.instance_reference});
+      label != labels.end()) {
+    result.label = label->second;
+    result.category = categories.CategoryOf(label->second);
+  } else {
+    result.category = std::string(kOtherCategory);
+  }
+  return result;
+}
+
+// Annotated instances without a centre (the first few named).
+struct MissingCentres {
+  std::vector<std::string> examples;
+  std::size_t count = 0;
+};
+
+// Everything the annotated instances are scored against.
+struct ObjectTruthInputs {
+  const PredictionIndex& predictions;
+  const ObjectCenters& centers;
+  const ObjectLabels& labels;
+  const ObjectCategories& categories;
+  const ObjectEvaluationOptions& options;
+};
+
+// Scores the rigid changes of one re-scan into `evaluation`, recording the annotated keys.
+void EvaluateRescan(const ObjectTruthInputs& in, const SceneAnnotation& scene,
+                    const RescanAnnotation& rescan, ObjectEvaluation& evaluation,
+                    std::set<Key>& annotated, MissingCentres& missing) {
+  const RescanChanges changes = ChangesOf(rescan);
+  for (const RigidChange& change : rescan.rigid) {
+    const Key key{rescan.id, change.instance_reference};
+    annotated.insert(key);
+    ObjectInstanceResult result = UnscoredResult(scene, rescan, change, in.labels, in.categories);
+    const auto centre = in.centers.find({scene.reference, change.instance_reference});
+    if (centre == in.centers.end()) {
+      if (missing.examples.size() < 5) {
+        missing.examples.push_back(scene.reference + " instance " +
+                                   std::to_string(change.instance_reference));
+      }
+      ++missing.count;
+      continue;
+    }
+    const auto prediction = in.predictions.usable.find(key);
+    if (prediction != in.predictions.usable.end()) {
+      const CandidateTruths truths = CandidateTruthsOf(scene, changes, change);
+      const ObjectPoseError error = SymmetryAwareObjectError(
+          prediction->second->rescan_from_reference, truths.rescan_from_reference, centre->second,
+          change.symmetry, in.options.error);
+      result.predicted = true;
+      result.rotation_deg = error.rotation_deg;
+      result.translation_m = error.translation_m;
+      result.matched_instance = truths.instances[error.truth_index];
+      ++evaluation.matched_predictions;
+      if (error.truth_index != 0) ++evaluation.look_alike_matches;
+    } else if (in.predictions.non_finite.contains(key)) {
+      ++evaluation.not_predicted_non_finite;
+    }
+    evaluation.instances.push_back(std::move(result));
+  }
+}
+
+Error MissingCentresError(const MissingCentres& missing) {
+  std::string examples;
+  for (const std::string& m : missing.examples) examples += (examples.empty() ? "" : ", ") + m;
+  return Error{std::to_string(missing.count) + " annotated instance(s) have no centre (e.g. " +
+               examples +
+               "): pass --centers FILE or --data ROOT with the reference scans' labels.ply"};
+}
+
+void CountUnknownPredictions(const ObjectPredictionFile& predictions,
+                             const std::set<Key>& annotated, std::size_t max_examples,
+                             ObjectEvaluation& evaluation) {
+  for (const ObjectPrediction& p : predictions.records) {
+    if (annotated.contains({p.rescan, p.instance})) continue;
+    if (evaluation.unknown_examples.size() < max_examples) {
+      evaluation.unknown_examples.push_back(p.rescan + " " + std::to_string(p.instance) + " (" +
+                                            p.where + ")");
+    }
+    ++evaluation.unknown_predictions;
+  }
+}
+
+// The overall row and one row per category in the categories' order ("other" last).
+void AddRecallRows(const ObjectCategories& categories,
+                   const std::vector<RecallThreshold>& thresholds, ObjectEvaluation& evaluation) {
+  std::vector<const ObjectInstanceResult*> all;
+  std::map<std::string, std::vector<const ObjectInstanceResult*>> by_category;
+  for (const ObjectInstanceResult& r : evaluation.instances) {
+    all.push_back(&r);
+    by_category[r.category].push_back(&r);
+  }
+  evaluation.overall = MakeRow("all", all, thresholds);
+  std::vector<std::string> order = categories.order;
+  if (std::find(order.begin(), order.end(), kOtherCategory) == order.end()) {
+    order.emplace_back(kOtherCategory);
+  }
+  for (const std::string& category : order) {
+    const auto it = by_category.find(category);
+    if (it == by_category.end()) continue;
+    evaluation.categories.push_back(MakeRow(category, it->second, thresholds));
+  }
+}
+
 }  // namespace
 
 Expected<ObjectEvaluation> EvaluateObjects(const ObjectAnnotations& annotations,
@@ -44,102 +214,27 @@ Expected<ObjectEvaluation> EvaluateObjects(const ObjectAnnotations& annotations,
                                            const ObjectCenters& centers, const ObjectLabels& labels,
                                            const ObjectCategories& categories,
                                            const ObjectEvaluationOptions& options) {
-  std::map<Key, const ObjectPrediction*> predicted;
-  for (const ObjectPrediction& p : predictions.records) predicted[{p.rescan, p.instance}] = &p;
-  std::set<Key> non_finite;
-  for (const ObjectPrediction& p : predictions.non_finite)
-    non_finite.insert({p.rescan, p.instance});
-
+  const PredictionIndex index = IndexPredictions(predictions);
+  const ObjectTruthInputs inputs{index, centers, labels, categories, options};
   ObjectEvaluation evaluation;
   evaluation.thresholds = options.thresholds;
   std::set<Key> annotated;
-  std::vector<std::string> missing_centres;
-  std::size_t missing_centre_count = 0;
+  MissingCentres missing;
   for (const SceneAnnotation& scene : annotations.scenes) {
     if (options.scene_type && scene.type != *options.scene_type) continue;
     ++evaluation.scenes;
     for (const RescanAnnotation& rescan : scene.rescans) {
       ++evaluation.rescans;
-      std::map<int, const RigidChange*> change_of;
-      for (const RigidChange& change : rescan.rigid) change_of[change.instance_reference] = &change;
-      const std::set<int> gone(rescan.removed.begin(), rescan.removed.end());
-      const std::set<int> deformed(rescan.nonrigid.begin(), rescan.nonrigid.end());
-      for (const RigidChange& change : rescan.rigid) {
-        const Key key{rescan.id, change.instance_reference};
-        annotated.insert(key);
-        ObjectInstanceResult result;
-        result.reference = scene.reference;
-        result.rescan = rescan.id;
-        result.instance = change.instance_reference;
-        result.symmetry = change.symmetry;
-        result.matched_instance = change.instance_reference;
-        if (const auto label = labels.find({scene.reference, change.instance_reference});
-            label != labels.end()) {
-          result.label = label->second;
-          result.category = categories.CategoryOf(label->second);
-        } else {
-          result.category = std::string(kOtherCategory);
-        }
-        const auto centre = centers.find({scene.reference, change.instance_reference});
-        if (centre == centers.end()) {
-          if (missing_centres.size() < 5) {
-            missing_centres.push_back(scene.reference + " instance " +
-                                      std::to_string(change.instance_reference));
-          }
-          ++missing_centre_count;
-          continue;
-        }
-        const auto prediction = predicted.find(key);
-        if (prediction != predicted.end()) {
-          std::vector<Eigen::Matrix4d> truths = {change.rescan_from_reference};
-          std::vector<int> truth_instances = {change.instance_reference};
-          for (const auto& [twin, twin_from_instance] :
-               LookAlikesOf(scene, change.instance_reference)) {
-            if (const auto twin_change = change_of.find(twin); twin_change != change_of.end()) {
-              truths.push_back(twin_change->second->rescan_from_reference * twin_from_instance);
-            } else if (!gone.contains(twin) && !deformed.contains(twin)) {
-              truths.push_back(twin_from_instance);
-            } else {
-              continue;
-            }
-            truth_instances.push_back(twin);
-          }
-          const ObjectPoseError error =
-              SymmetryAwareObjectError(prediction->second->rescan_from_reference, truths,
-                                       centre->second, change.symmetry, options.error);
-          result.predicted = true;
-          result.rotation_deg = error.rotation_deg;
-          result.translation_m = error.translation_m;
-          result.matched_instance = truth_instances[error.truth_index];
-          ++evaluation.matched_predictions;
-          if (error.truth_index != 0) ++evaluation.look_alike_matches;
-        } else if (non_finite.contains(key)) {
-          ++evaluation.not_predicted_non_finite;
-        }
-        evaluation.instances.push_back(std::move(result));
-      }
+      EvaluateRescan(inputs, scene, rescan, evaluation, annotated, missing);
     }
   }
-  if (missing_centre_count > 0) {
-    std::string examples;
-    for (const std::string& m : missing_centres) examples += (examples.empty() ? "" : ", ") + m;
-    return Error{std::to_string(missing_centre_count) +
-                 " annotated instance(s) have no centre (e.g. " + examples +
-                 "): pass --centers FILE or --data ROOT with the reference scans' labels.ply"};
-  }
+  if (missing.count > 0) return MissingCentresError(missing);
   if (evaluation.instances.empty()) {
     return Error{"the annotations hold no rigid change to evaluate" +
                  (options.scene_type ? " in scenes of type \"" + *options.scene_type + "\""
                                      : std::string())};
   }
-  for (const ObjectPrediction& p : predictions.records) {
-    if (annotated.contains({p.rescan, p.instance})) continue;
-    if (evaluation.unknown_examples.size() < options.max_unknown_examples) {
-      evaluation.unknown_examples.push_back(p.rescan + " " + std::to_string(p.instance) + " (" +
-                                            p.where + ")");
-    }
-    ++evaluation.unknown_predictions;
-  }
+  CountUnknownPredictions(predictions, annotated, options.max_unknown_examples, evaluation);
   if (evaluation.matched_predictions == 0) {
     return Error{
         predictions.name + ": no prediction matches an annotated (rescan, instance) pair (" +
@@ -149,23 +244,7 @@ Expected<ObjectEvaluation> EvaluateObjects(const ObjectAnnotations& annotations,
                                              : ", e.g. " + evaluation.unknown_examples.front()) +
         ")"};
   }
-
-  std::vector<const ObjectInstanceResult*> all;
-  std::map<std::string, std::vector<const ObjectInstanceResult*>> by_category;
-  for (const ObjectInstanceResult& r : evaluation.instances) {
-    all.push_back(&r);
-    by_category[r.category].push_back(&r);
-  }
-  evaluation.overall = MakeRow("all", all, options.thresholds);
-  std::vector<std::string> order = categories.order;
-  if (std::find(order.begin(), order.end(), kOtherCategory) == order.end()) {
-    order.emplace_back(kOtherCategory);
-  }
-  for (const std::string& category : order) {
-    const auto it = by_category.find(category);
-    if (it == by_category.end()) continue;
-    evaluation.categories.push_back(MakeRow(category, it->second, options.thresholds));
-  }
+  AddRecallRows(categories, options.thresholds, evaluation);
   return evaluation;
 }
 
