@@ -49,7 +49,7 @@ int RunStats(int argc, char** argv) {
     return 2;
   }
   if (!ground_truth.empty()) options.ground_truth = ground_truth;
-  const auto summary = RunStats(options);
+  const auto summary = ComputeStatsFile(options);
   if (!summary) {
     std::fprintf(stderr, "rio10 stats: %s\n", summary.message().c_str());
     return 1;

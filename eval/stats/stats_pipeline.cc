@@ -96,13 +96,45 @@ Expected<std::vector<SequenceId>> ResolveStatsSelection(const Dataset& dataset,
 
 namespace {
 
-// One sequence's loaded context (render scenes shared by the threads).
-struct LoadedSequence {
+using PosesByFrame = std::unordered_map<FrameId, Pose>;
+
+// The query poses of --ground-truth (empty without it).
+Expected<PosesByFrame> ReadGivenPoses(const StatsOptions& options,
+                                      const std::vector<SequenceId>& sequences) {
+  PosesByFrame given_poses;
+  if (!options.ground_truth) return given_poses;
+  auto truth = ReadGroundTruthFile(*options.ground_truth, sequences, "the selected sequences");
+  if (!truth) return truth.error();
+  for (const PoseRecord& record : *truth) given_poses[record.frame] = record.world_from_cam;
+  return given_poses;
+}
+
+struct SequenceToDo {
   SequenceId sequence;
   std::vector<FrameId> frames;  // not yet in the output
-  std::unique_ptr<RenderScene> scan, reference;
-  StatsSceneInputs inputs;
 };
+
+// The frames of each sequence not yet in the output; counts selected and skipped frames.
+Expected<std::vector<SequenceToDo>> FramesToDo(const Dataset& dataset,
+                                               const std::vector<SequenceId>& sequences,
+                                               const StatsWriter& writer, StatsSummary& summary) {
+  std::vector<SequenceToDo> todo;
+  for (const SequenceId sequence : sequences) {
+    auto frames = dataset.ListFrames(sequence);
+    if (!frames) return frames.error();
+    summary.frames += frames->size();
+    std::vector<FrameId> remaining;
+    for (const FrameId& frame : *frames) {
+      if (writer.HasFrame(frame)) {
+        ++summary.skipped;
+      } else {
+        remaining.push_back(frame);
+      }
+    }
+    if (!remaining.empty()) todo.push_back({sequence, std::move(remaining)});
+  }
+  return todo;
+}
 
 Expected<std::vector<Pose>> TrainingPoses(const Dataset& dataset, SequenceId train) {
   auto frames = dataset.ListFrames(train);
@@ -125,118 +157,135 @@ Expected<std::unique_ptr<RenderScene>> BuildScene(const Dataset& dataset, Sequen
   return std::make_unique<RenderScene>(std::move(*scene));
 }
 
+// One sequence's loaded context (render scenes shared by the threads).
+struct LoadedSequence {
+  std::unique_ptr<RenderScene> scan, reference;  // reference: null when the scan is M_0
+  StatsSceneInputs inputs;                       // points into scan and reference
+};
+
+Expected<LoadedSequence> LoadSequence(const Dataset& dataset, SequenceId sequence) {
+  const SequenceId train = *dataset.benchmark().TrainOf(sequence);
+  auto intrinsics = dataset.IntrinsicsOf(sequence);
+  if (!intrinsics) return intrinsics.error();
+  auto training = TrainingPoses(dataset, train);
+  if (!training) return training.error();
+  if (training->empty()) return Error{train.ToString() + ": no training pose"};
+  auto scan = BuildScene(dataset, sequence);
+  if (!scan) return scan.error();
+  LoadedSequence loaded;
+  loaded.scan = std::move(*scan);
+  if (train != sequence) {
+    auto built = BuildScene(dataset, train);
+    if (!built) return built.error();
+    loaded.reference = std::move(*built);
+  }
+  const RenderScene* reference = loaded.reference ? loaded.reference.get() : loaded.scan.get();
+  loaded.inputs = StatsSceneInputs{loaded.scan.get(), reference, *intrinsics, std::move(*training)};
+  return loaded;
+}
+
+// A frame's statistics from its pose (given or pose.txt), rendered depth and colour image;
+// errors name the frame.
+Expected<ChangeStats> StatsOfFrame(const Dataset& dataset, const PosesByFrame& given_poses,
+                                   const StatsOptions& options, const StatsSceneInputs& scene,
+                                   const FrameId& frame) {
+  auto fail = [&](const std::string& message) { return Error{frame.ToString() + ": " + message}; };
+  StatsFrameInputs in;
+  if (const auto it = given_poses.find(frame); it != given_poses.end()) {
+    in.world_from_cam = it->second;
+  } else {
+    auto pose = ReadPoseMatrixFile(dataset.PosePath(frame));
+    if (!pose) {
+      return fail(pose.message() + (options.ground_truth
+                                        ? " (and not in " + options.ground_truth->string() + ")"
+                                        : " (hidden poses: pass --ground-truth FILE)"));
+    }
+    in.world_from_cam = *pose;
+  }
+  auto depth = ReadDepthPng(dataset.DepthPath(frame));
+  if (!depth) return fail(depth.message());
+  in.depth_mm = std::move(*depth);
+  auto color = ReadColorImage(dataset.ColorPath(frame));
+  if (!color) return fail(color.message());
+  in.color = std::move(*color);
+  auto stats = ComputeFrameStats(scene, in);
+  if (!stats) return fail(stats.message());
+  return stats;
+}
+
+// Everything one run shares between the batches.
+struct StatsRun {
+  const Dataset& dataset;
+  const StatsOptions& options;
+  const PosesByFrame& given_poses;
+  tbb::task_arena& arena;
+  Progress& progress;
+  StatsWriter& writer;
+};
+
+// Computes frames[begin, end) in parallel and appends the good rows; the first error (in frame
+// order) after the append, naming where the rows are kept.
+Status ComputeBatch(const StatsRun& run, const StatsSceneInputs& scene,
+                    const std::vector<FrameId>& frames, std::size_t begin, std::size_t end,
+                    StatsSummary& summary) {
+  std::vector<std::optional<Expected<ChangeStats>>> results(end - begin);
+  run.arena.execute([&] {
+    tbb::parallel_for(begin, end, [&](std::size_t i) {
+      results[i - begin] =
+          StatsOfFrame(run.dataset, run.given_poses, run.options, scene, frames[i]);
+      if (results[i - begin]->ok()) run.progress.Advance();
+    });
+  });
+  std::vector<std::pair<FrameId, ChangeStats>> rows;
+  const Error* first_error = nullptr;
+  for (std::size_t i = begin; i < end; ++i) {
+    const auto& result = results[i - begin];
+    if (result->ok()) {
+      rows.emplace_back(frames[i], **result);
+    } else if (first_error == nullptr) {
+      first_error = &result->error();
+    }
+  }
+  if (auto s = run.writer.Append(rows); !s) return s.error();
+  summary.computed += rows.size();
+  if (first_error != nullptr) {
+    return Error{first_error->message + " (" + std::to_string(run.writer.size()) +
+                 " rows kept in " + run.writer.partial_path().string() + "; rerun to resume)"};
+  }
+  return OkStatus();
+}
+
 }  // namespace
 
-Expected<StatsSummary> RunStats(const StatsOptions& options) {
+Expected<StatsSummary> ComputeStatsFile(const StatsOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   auto dataset = Dataset::Open(options.data_root);
   if (!dataset) return dataset.error();
   auto sequences = ResolveStatsSelection(*dataset, options.selection);
   if (!sequences) return sequences.error();
-
-  std::unordered_map<FrameId, Pose> given_poses;
-  if (options.ground_truth) {
-    auto truth = ReadGroundTruthFile(*options.ground_truth, *sequences, "the selected sequences");
-    if (!truth) return truth.error();
-    for (const PoseRecord& record : *truth) given_poses[record.frame] = record.world_from_cam;
-  }
-
+  auto given_poses = ReadGivenPoses(options, *sequences);
+  if (!given_poses) return given_poses.error();
   auto writer = StatsWriter::Open(options.out_path);
   if (!writer) return writer.error();
   StatsSummary summary;
   summary.repaired_torn_line = writer->repaired_torn_line();
+  auto todo = FramesToDo(*dataset, *sequences, *writer, summary);
+  if (!todo) return todo.error();
 
-  // Frames to do, per sequence.
-  std::vector<std::pair<SequenceId, std::vector<FrameId>>> todo;
   std::size_t total_todo = 0;
-  for (const SequenceId sequence : *sequences) {
-    auto frames = dataset->ListFrames(sequence);
-    if (!frames) return frames.error();
-    summary.frames += frames->size();
-    std::vector<FrameId> remaining;
-    for (const FrameId& frame : *frames) {
-      if (writer->HasFrame(frame)) {
-        ++summary.skipped;
-      } else {
-        remaining.push_back(frame);
-      }
-    }
-    total_todo += remaining.size();
-    if (!remaining.empty()) todo.emplace_back(sequence, std::move(remaining));
-  }
-
+  for (const SequenceToDo& sequence : *todo) total_todo += sequence.frames.size();
   const int threads = options.jobs > 0 ? options.jobs : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   Progress progress("stats", total_todo, options.quiet);
-  for (auto& [sequence, frames] : todo) {
-    const SequenceId train = *dataset->benchmark().TrainOf(sequence);
-    auto intrinsics = dataset->IntrinsicsOf(sequence);
-    if (!intrinsics) return intrinsics.error();
-    auto training = TrainingPoses(*dataset, train);
-    if (!training) return training.error();
-    if (training->empty()) return Error{train.ToString() + ": no training pose"};
-    auto scan = BuildScene(*dataset, sequence);
-    if (!scan) return scan.error();
-    std::unique_ptr<RenderScene> reference_storage;
-    const RenderScene* reference = scan->get();
-    if (train != sequence) {
-      auto built = BuildScene(*dataset, train);
-      if (!built) return built.error();
-      reference_storage = std::move(*built);
-      reference = reference_storage.get();
-    }
-    StatsSceneInputs inputs{scan->get(), reference, *intrinsics, std::move(*training)};
-
-    const std::size_t batch = std::max<std::size_t>(options.batch_frames, 1);
+  const StatsRun run{*dataset, options, *given_poses, arena, progress, *writer};
+  const std::size_t batch = std::max<std::size_t>(options.batch_frames, 1);
+  for (const auto& [sequence, frames] : *todo) {
+    auto loaded = LoadSequence(*dataset, sequence);
+    if (!loaded) return loaded.error();
     for (std::size_t begin = 0; begin < frames.size(); begin += batch) {
       const std::size_t end = std::min(frames.size(), begin + batch);
-      std::vector<std::optional<Expected<ChangeStats>>> results(end - begin);
-      arena.execute([&] {
-        tbb::parallel_for(begin, end, [&](std::size_t i) {
-          const FrameId& frame = frames[i];
-          auto fail = [&](const std::string& message) {
-            results[i - begin] = Expected<ChangeStats>(Error{frame.ToString() + ": " + message});
-          };
-          StatsFrameInputs in;
-          if (const auto it = given_poses.find(frame); it != given_poses.end()) {
-            in.world_from_cam = it->second;
-          } else {
-            auto pose = ReadPoseMatrixFile(dataset->PosePath(frame));
-            if (!pose) {
-              return fail(pose.message() +
-                          (options.ground_truth
-                               ? " (and not in " + options.ground_truth->string() + ")"
-                               : " (hidden poses: pass --ground-truth FILE)"));
-            }
-            in.world_from_cam = *pose;
-          }
-          auto depth = ReadDepthPng(dataset->DepthPath(frame));
-          if (!depth) return fail(depth.message());
-          in.depth_mm = std::move(*depth);
-          auto color = ReadColorImage(dataset->ColorPath(frame));
-          if (!color) return fail(color.message());
-          in.color = std::move(*color);
-          auto stats = ComputeFrameStats(inputs, in);
-          if (!stats) return fail(stats.message());
-          results[i - begin] = std::move(stats);
-          progress.Advance();
-        });
-      });
-      std::vector<std::pair<FrameId, ChangeStats>> rows;
-      const Error* first_error = nullptr;
-      for (std::size_t i = begin; i < end; ++i) {
-        const auto& result = results[i - begin];
-        if (result->ok()) {
-          rows.emplace_back(frames[i], **result);
-        } else if (first_error == nullptr) {
-          first_error = &result->error();
-        }
-      }
-      if (auto s = writer->Append(rows); !s) return s.error();
-      summary.computed += rows.size();
-      if (first_error != nullptr) {
-        return Error{first_error->message + " (" + std::to_string(writer->size()) +
-                     " rows kept in " + writer->partial_path().string() + "; rerun to resume)"};
+      if (auto s = ComputeBatch(run, loaded->inputs, frames, begin, end, summary); !s) {
+        return s.error();
       }
     }
   }

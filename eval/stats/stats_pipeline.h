@@ -20,10 +20,10 @@
 #include <vector>
 
 #include "eval/dataset/dataset.h"
-#include "metrics/camera.h"
-#include "metrics/challenge_filters.h"
 #include "metrics/base/expected.h"
 #include "metrics/base/image.h"
+#include "metrics/camera.h"
+#include "metrics/challenge_filters.h"
 #include "metrics/pose_novelty.h"
 #include "render/render_scene.h"
 
@@ -77,7 +77,8 @@ struct StatsSummary {
 Expected<std::vector<SequenceId>> ResolveStatsSelection(const Dataset& dataset,
                                                         const std::vector<std::string>& selection);
 
-// Runs the whole job; on failure the rows computed so far stay in OUT.partial for a rerun.
-Expected<StatsSummary> RunStats(const StatsOptions& options);
+// Computes stats.txt for the selection (the pipeline of `rio10 stats`); on failure the rows
+// computed so far stay in OUT.partial for a rerun.
+Expected<StatsSummary> ComputeStatsFile(const StatsOptions& options);
 
 }  // namespace rio10

@@ -139,7 +139,7 @@ TEST(StatsPipeline, WritesStatsForTheValidationSplitAndResumes) {
   options.quiet = true;
   options.jobs = 2;
   options.batch_frames = 2;
-  const StatsSummary first = RunStats(options).value();
+  const StatsSummary first = ComputeStatsFile(options).value();
   EXPECT_EQ(first.frames, 3u);
   EXPECT_EQ(first.computed, 3u);
   const std::string text = Slurp(options.out_path);
@@ -155,7 +155,7 @@ TEST(StatsPipeline, WritesStatsForTheValidationSplitAndResumes) {
   EXPECT_EQ(text.substr(0, StatsHeaderLine().size()), StatsHeaderLine());
 
   // A rerun does nothing and leaves the same bytes.
-  const StatsSummary second = RunStats(options).value();
+  const StatsSummary second = ComputeStatsFile(options).value();
   EXPECT_EQ(second.computed, 0u);
   EXPECT_EQ(second.skipped, 3u);
   EXPECT_EQ(Slurp(options.out_path), text);
@@ -170,7 +170,7 @@ TEST(StatsPipeline, WritesStatsForTheValidationSplitAndResumes) {
   std::getline(lines, row3);
   testing::WriteTextFile(fs::path(options.out_path.string() + ".partial"),
                          header + "\n" + row1 + "\n" + row2 + "\n" + row3.substr(0, 10));
-  const StatsSummary third = RunStats(options).value();
+  const StatsSummary third = ComputeStatsFile(options).value();
   EXPECT_TRUE(third.repaired_torn_line);
   EXPECT_EQ(third.computed, 1u);
   EXPECT_EQ(Slurp(options.out_path), text);
@@ -191,13 +191,13 @@ TEST(StatsPipeline, HiddenPosesComeFromAGroundTruthFile) {
   options.selection = {"seq01_02"};
   options.out_path = data.dir.path() / "stats.txt";
   options.quiet = true;
-  const auto without = RunStats(options);
+  const auto without = ComputeStatsFile(options);
   ASSERT_FALSE(without.ok());
   EXPECT_NE(without.message().find("--ground-truth"), std::string::npos) << without.message();
   const fs::path gt = data.dir.path() / "gt.txt";
   ASSERT_TRUE(WritePoseFile(gt, records).ok());
   options.ground_truth = gt;
-  const StatsSummary summary = RunStats(options).value();
+  const StatsSummary summary = ComputeStatsFile(options).value();
   EXPECT_EQ(summary.computed, 3u);
   EXPECT_EQ(ReadStatsTable(options.out_path).value().Find({{1, 2}, 0})->semantic_change, 0.03);
 }

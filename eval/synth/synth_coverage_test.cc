@@ -36,7 +36,7 @@ TEST(SynthCoverage, ValidationFramesCoverEveryChallengeFilter) {
   stats.selection = {"val"};
   stats.out_path = dir.path() / "stats_val.txt";
   stats.quiet = true;
-  const auto run = RunStats(stats);
+  const auto run = ComputeStatsFile(stats);
   ASSERT_TRUE(run) << run.message();
   const auto table = ReadStatsTable(stats.out_path);
   ASSERT_TRUE(table) << table.message();
