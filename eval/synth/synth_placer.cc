@@ -31,17 +31,11 @@ std::optional<Eigen::Isometry3d> SynthPlacer::AgainstAnyWall(SynthRng& rng,
                                                              double off_from_wall_m) const {
   const double half_x = std::max(-object.local_box.min().x(), object.local_box.max().x());
   const double back = -object.local_box.min().y();
-  for (int attempt = 0; attempt < 200; ++attempt) {
-    const int wall = rng.UniformInt(0, 3);
-    const double length = WallLengthM(room_, wall);
-    if (length < 2 * half_x + 0.2) continue;
-    const double along = rng.Uniform(half_x + 0.1, length - half_x - 0.1);
-    const Eigen::Isometry3d pose =
-        PlaceAgainstWall(room_, wall, along, back + off_from_wall_m, 0.0);
-    const Eigen::AlignedBox2d box = Footprint(object, pose);
-    if (InsideRoom(box) && FreeOnFloor(box) && ClearOfWalk(object, pose, 0.35)) return pose;
-  }
-  return std::nullopt;
+  return RandomPoseAgainstWall(
+      room_, rng, half_x, back + off_from_wall_m, [&](const Eigen::Isometry3d& pose) {
+        const Eigen::AlignedBox2d box = Footprint(object, pose);
+        return InsideRoom(box) && FreeOnFloor(box) && ClearOfWalk(object, pose, 0.35);
+      });
 }
 
 std::optional<Eigen::Isometry3d> SynthPlacer::AnywhereOnFloor(SynthRng& rng,

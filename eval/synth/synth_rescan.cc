@@ -84,21 +84,12 @@ std::optional<Eigen::Isometry3d> RelocatedPose(const SynthRoom& room, const Synt
   const Eigen::Isometry3d start = o.world_from_object;
   const double back = -o.local_box.min().y() + 0.05;
   const double half_x = o.local_box.max().x();
-  for (int attempt = 0; attempt < 200; ++attempt) {
-    const int wall = rng.UniformInt(0, 3);
-    const double length = WallLengthM(room, wall);
-    if (length < 2 * half_x + 0.2) continue;
-    const double along = rng.Uniform(half_x + 0.1, length - half_x - 0.1);
-    const Eigen::Isometry3d pose = PlaceAgainstWall(room, wall, along, back, 0.0);
+  return RandomPoseAgainstWall(room, rng, half_x, back, [&](const Eigen::Isometry3d& pose) {
     const Eigen::AlignedBox2d box = Footprint(o, pose);
-    if ((pose.translation() - start.translation()).norm() < 1.5 || !InsideRoom(room, box) ||
-        !ClearOfWalk(room, o, pose, 0.35) || !ClearOfViewSpots(room, box) ||
-        Overlaps(box, FootprintsOn(room, out, 1, i)) || Overlaps(box, wall_items)) {
-      continue;
-    }
-    return pose;
-  }
-  return std::nullopt;
+    return !((pose.translation() - start.translation()).norm() < 1.5) && InsideRoom(room, box) &&
+           ClearOfWalk(room, o, pose, 0.35) && ClearOfViewSpots(room, box) &&
+           !Overlaps(box, FootprintsOn(room, out, 1, i)) && !Overlaps(box, wall_items);
+  });
 }
 
 // A movable object shifted on the floor near its place, or anywhere in its support area;

@@ -307,6 +307,20 @@ double WallLengthM(const SynthRoom& room, int wall) {
   return wall % 2 == 0 ? room.size_x_m : room.size_y_m;
 }
 
+std::optional<Eigen::Isometry3d> RandomPoseAgainstWall(
+    const SynthRoom& room, SynthRng& rng, double half_width_m, double off_m,
+    const std::function<bool(const Eigen::Isometry3d&)>& fits) {
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    const int wall = rng.UniformInt(0, 3);
+    const double length = WallLengthM(room, wall);
+    if (length < 2 * half_width_m + 0.2) continue;
+    const double along = rng.Uniform(half_width_m + 0.1, length - half_width_m - 0.1);
+    const Eigen::Isometry3d pose = PlaceAgainstWall(room, wall, along, off_m, 0.0);
+    if (fits(pose)) return pose;
+  }
+  return std::nullopt;
+}
+
 bool InsideRoom(const SynthRoom& room, const Eigen::AlignedBox2d& box) {
   return box.min().x() > 0.03 && box.min().y() > 0.03 && box.max().x() < room.size_x_m - 0.03 &&
          box.max().y() < room.size_y_m - 0.03;

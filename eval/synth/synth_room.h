@@ -9,10 +9,13 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "eval/synth/synth_geometry.h"
+#include "eval/synth/synth_random.h"
 #include "eval/synth/synth_texture.h"
 #include "metrics/object_symmetry.h"
 
@@ -89,6 +92,11 @@ bool ClearOfViewSpots(const SynthRoom& room, const Eigen::AlignedBox2d& footprin
 Eigen::Isometry3d PlaceAgainstWall(const SynthRoom& room, int wall, double along_m, double off_m,
                                    double z_m);
 double WallLengthM(const SynthRoom& room, int wall);
+// Up to 200 random spots along random walls for an object whose back is off_m from the wall
+// (its origin at least half_width_m + 0.1 from the wall's ends): the first pose `fits` accepts.
+std::optional<Eigen::Isometry3d> RandomPoseAgainstWall(
+    const SynthRoom& room, SynthRng& rng, double half_width_m, double off_m,
+    const std::function<bool(const Eigen::Isometry3d&)>& fits);
 // True when a footprint box stays 3 cm inside the walls.
 bool InsideRoom(const SynthRoom& room, const Eigen::AlignedBox2d& footprint);
 
