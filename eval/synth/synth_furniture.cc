@@ -83,14 +83,23 @@ SynthSofa MakeSofa(const SynthAtlas& atlas, SynthRng& rng) {
   return {MakeSynthObject("sofa", kNyuSofa, ObjectSymmetry::kNone, std::move(s)), depth - 0.2};
 }
 
+namespace {
+
+// Two metal handles at x = -x_m and +x_m on a front at y_m.
+void AddHandlePair(SynthSurface& s, const SynthAtlas& atlas, double x_m, double y_m, double z_m,
+                   const Eigen::Vector3d& size_m) {
+  for (const double sx : {-1.0, 1.0}) {
+    AddBox(s, atlas, {sx * x_m, y_m, z_m}, size_m, SynthMaterial::kMetal, 0.0);
+  }
+}
+
+}  // namespace
+
 SynthObject MakeCabinet(const SynthAtlas& atlas, SynthRng& rng) {
   const double width = rng.Uniform(0.8, 1.2), depth = 0.45, height = rng.Uniform(0.8, 1.0);
   SynthSurface s;
   AddBox(s, atlas, {0, 0, height / 2}, {width, depth, height}, SynthMaterial::kWoodLight, 0.5);
-  for (const double sx : {-1.0, 1.0}) {
-    AddBox(s, atlas, {sx * 0.08, depth / 2 + 0.01, height * 0.6}, {0.03, 0.02, 0.15},
-           SynthMaterial::kMetal, 0.0);
-  }
+  AddHandlePair(s, atlas, 0.08, depth / 2 + 0.01, height * 0.6, {0.03, 0.02, 0.15});
   return MakeSynthObject("cabinet", kNyuCabinet, ObjectSymmetry::kNone, std::move(s));
 }
 
@@ -102,10 +111,7 @@ SynthObject MakeWardrobe(const SynthAtlas& atlas, SynthRng& rng) {
   AddBox(s, atlas, {0, 0, height / 2}, {width, depth, height}, wood, 0.5);
   AddBox(s, atlas, {0, depth / 2 + 0.005, height / 2}, {0.015, 0.01, height - 0.1},
          SynthMaterial::kWoodDark, 0.0);  // the gap between the doors
-  for (const double sx : {-1.0, 1.0}) {
-    AddBox(s, atlas, {sx * 0.06, depth / 2 + 0.015, height * 0.55}, {0.025, 0.03, 0.25},
-           SynthMaterial::kMetal, 0.0);
-  }
+  AddHandlePair(s, atlas, 0.06, depth / 2 + 0.015, height * 0.55, {0.025, 0.03, 0.25});
   return MakeSynthObject("wardrobe", kNyuOtherFurniture, ObjectSymmetry::kNone, std::move(s));
 }
 
