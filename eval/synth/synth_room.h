@@ -9,10 +9,13 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "eval/synth/synth_geometry.h"
+#include "eval/synth/synth_random.h"
 #include "eval/synth/synth_texture.h"
 #include "metrics/object_symmetry.h"
 
@@ -71,12 +74,8 @@ struct SynthRoom {
   std::vector<SynthViewSpot> view_spots;  // one plain wall, one change, up to two close-ups
 };
 
-// Deterministic for (scene, seed).
+// Deterministic for (scene, seed). The object builders are in eval/synth/synth_furniture.h.
 SynthRoom MakeSynthRoom(int scene, std::uint64_t seed);
-
-// The blanket's surface in its object frame for a deformation seed (wrinkles differ per seed).
-SynthSurface MakeBlanketSurface(const SynthAtlas& atlas, const Eigen::Vector2d& size_m,
-                                std::uint64_t deformation_seed);
 
 // world_from_object for a position on the floor plane (z) and a turn about +Z.
 Eigen::Isometry3d PlaceOnFloor(double x_m, double y_m, double z_m, double yaw_rad);
@@ -93,6 +92,11 @@ bool ClearOfViewSpots(const SynthRoom& room, const Eigen::AlignedBox2d& footprin
 Eigen::Isometry3d PlaceAgainstWall(const SynthRoom& room, int wall, double along_m, double off_m,
                                    double z_m);
 double WallLengthM(const SynthRoom& room, int wall);
+// Up to 200 random spots along random walls for an object whose back is off_m from the wall
+// (its origin at least half_width_m + 0.1 from the wall's ends): the first pose `fits` accepts.
+std::optional<Eigen::Isometry3d> RandomPoseAgainstWall(
+    const SynthRoom& room, SynthRng& rng, double half_width_m, double off_m,
+    const std::function<bool(const Eigen::Isometry3d&)>& fits);
 // True when a footprint box stays 3 cm inside the walls.
 bool InsideRoom(const SynthRoom& room, const Eigen::AlignedBox2d& footprint);
 
