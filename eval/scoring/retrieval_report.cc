@@ -31,6 +31,25 @@ std::string_view GraphPartsName(GraphParts parts) {
   return parts == GraphParts::kNodes ? "nodes" : "graph";
 }
 
+std::optional<RetrievalQueries> ParseRetrievalQueries(std::string_view name) {
+  for (const RetrievalQueries q : {RetrievalQueries::kRescans, RetrievalQueries::kFrames}) {
+    if (RetrievalQueriesName(q) == name) return q;
+  }
+  return std::nullopt;
+}
+std::optional<SetSimilarity> ParseSetSimilarity(std::string_view name) {
+  for (const SetSimilarity s : {SetSimilarity::kJaccard, SetSimilarity::kSzymkiewiczSimpson}) {
+    if (SetSimilarityName(s) == name) return s;
+  }
+  return std::nullopt;
+}
+std::optional<GraphParts> ParseGraphParts(std::string_view name) {
+  for (const GraphParts p : {GraphParts::kNodes, GraphParts::kGraph}) {
+    if (GraphPartsName(p) == name) return p;
+  }
+  return std::nullopt;
+}
+
 json RetrievalSummaryJson(const RetrievalEvaluation& evaluation, const json& options) {
   double truth_score_sum = 0;
   for (const RetrievalQueryResult& q : evaluation.queries) truth_score_sum += q.truth_score;

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "eval/scoring/retrieval_queries.h"
 
@@ -13,6 +15,10 @@ namespace rio10 {
 std::string_view RetrievalQueriesName(RetrievalQueries queries);  // "rescans", "frames"
 std::string_view SetSimilarityName(SetSimilarity similarity);     // "jaccard", "simpson"
 std::string_view GraphPartsName(GraphParts parts);                // "nodes", "graph"
+// The inverses of the names above; nothing for any other text.
+std::optional<RetrievalQueries> ParseRetrievalQueries(std::string_view name);
+std::optional<SetSimilarity> ParseSetSimilarity(std::string_view name);
+std::optional<GraphParts> ParseGraphParts(std::string_view name);
 
 // `options` is stored as given under "options".
 nlohmann::json RetrievalSummaryJson(const RetrievalEvaluation& evaluation,
