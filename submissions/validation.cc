@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <optional>
+#include <string>
 #include <unordered_map>
 #include <utility>
 
@@ -94,12 +96,17 @@ std::string SeverityName(const PoseFileProblem& problem) {
   return problem.is_error() ? "error" : "warning";
 }
 
-}  // namespace
+// The frames of the split: one coverage row per sequence (in sequence order), the row of each
+// frame.
+struct SplitIndex {
+  std::map<SequenceId, std::size_t> row_of;
+  std::unordered_map<std::uint64_t, std::size_t> frame_row;
+};
 
-ValidationReport ValidatePoseFile(const PoseFile& file, Split split,
-                                  const std::vector<FrameId>& split_frames,
-                                  const std::vector<PoseRecord>* ground_truth,
-                                  const ValidationOptions& options) {
+// Ignored frames per split they belong to ("none": no benchmark sequence), for the hints.
+using IgnoredBySplit = std::map<std::string, std::size_t>;
+
+ValidationReport ReportOfParsedFile(const PoseFile& file, Split split) {
   ValidationReport report;
   report.file = file.name;
   report.split = split;
@@ -114,32 +121,38 @@ ValidationReport ValidatePoseFile(const PoseFile& file, Split split,
   report.problems_dropped = file.problems_dropped;
   report.errors = file.error_count();
   report.warnings = file.warning_count();
+  return report;
+}
 
-  // Split frames -> coverage row.
-  std::map<SequenceId, std::size_t> row_of;
-  for (const FrameId& frame : split_frames) row_of.emplace(frame.sequence, 0);
-  for (auto& [sequence, row] : row_of) {
+SplitIndex IndexSplitFrames(const std::vector<FrameId>& split_frames, ValidationReport& report) {
+  SplitIndex index;
+  for (const FrameId& frame : split_frames) index.row_of.emplace(frame.sequence, 0);
+  for (auto& [sequence, row] : index.row_of) {
     row = report.coverage.size();
     report.coverage.push_back(SequenceCoverage{sequence});
   }
-  std::unordered_map<std::uint64_t, std::size_t> frame_row;
-  frame_row.reserve(split_frames.size());
+  index.frame_row.reserve(split_frames.size());
   for (const FrameId& frame : split_frames) {
-    if (frame_row.emplace(frame.Key(), row_of[frame.sequence]).second) {
-      ++report.coverage[row_of[frame.sequence]].expected;
-    }
+    const std::size_t row = index.row_of[frame.sequence];
+    if (index.frame_row.emplace(frame.Key(), row).second) ++report.coverage[row].expected;
   }
-  report.expected = frame_row.size();
+  report.expected = index.frame_row.size();
+  return index;
+}
 
-  std::map<std::string, std::size_t> ignored_by_split;  // for the `--split` hint
+// Counts every pose line into its coverage row, or as an unknown or ignored frame (with the
+// first examples, in line order).
+IgnoredBySplit ClassifyPoseLines(const PoseFile& file, const SplitIndex& index,
+                                 const ValidationOptions& options, ValidationReport& report) {
+  IgnoredBySplit ignored_by_split;
   const auto classify = [&](const PoseRecord& record, bool finite) {
-    const auto it = frame_row.find(record.frame.Key());
-    if (it != frame_row.end()) {
+    const auto it = index.frame_row.find(record.frame.Key());
+    if (it != index.frame_row.end()) {
       SequenceCoverage& row = report.coverage[it->second];
       ++(finite ? row.predicted : row.non_finite);
       return;
     }
-    if (row_of.contains(record.frame.sequence)) {
+    if (index.row_of.contains(record.frame.sequence)) {
       if (report.unknown_examples.size() < options.max_examples) {
         report.unknown_examples.push_back({record.frame, record.line});
       }
@@ -157,11 +170,15 @@ ValidationReport ValidatePoseFile(const PoseFile& file, Split split,
   };
   for (const PoseRecord& record : file.records) classify(record, true);
   for (const PoseRecord& record : file.non_finite) classify(record, false);
-  // Examples in line order (records and non-finite lines were classified separately).
+  // Records and non-finite lines were classified separately.
   const auto by_line = [](const FrameExample& a, const FrameExample& b) { return a.line < b.line; };
   std::sort(report.ignored_examples.begin(), report.ignored_examples.end(), by_line);
   std::sort(report.unknown_examples.begin(), report.unknown_examples.end(), by_line);
+  return ignored_by_split;
+}
 
+// Missing frames per row and in total; returns the NaN/Inf lines of split frames.
+std::size_t TotalCoverage(ValidationReport& report) {
   std::size_t non_finite_in_split = 0;
   for (SequenceCoverage& row : report.coverage) {
     row.missing = row.expected - row.predicted;
@@ -169,51 +186,62 @@ ValidationReport ValidatePoseFile(const PoseFile& file, Split split,
     non_finite_in_split += row.non_finite;
   }
   report.missing = report.expected - report.predicted;
+  return non_finite_in_split;
+}
 
-  std::vector<PoseFileProblem> added;
-  const std::string split_name(SplitName(split));
-  if (report.ignored > 0) {
-    std::string hint = "they are not scored; remove them, or check --split";
-    if (!ignored_by_split.empty()) {
-      // The split most of them belong to; frames of no benchmark sequence are named apart
-      // (a tie with them must not hide the split that the others belong to).
-      const auto none = ignored_by_split.find("none");
-      const std::size_t outside_benchmark = none == ignored_by_split.end() ? 0 : none->second;
-      std::string most_split;
-      std::size_t most_count = 0;
-      for (const auto& [name, count] : ignored_by_split) {
-        if (name != "none" && count > most_count) {
-          most_split = name;
-          most_count = count;
-        }
-      }
-      if (most_split.empty()) {
-        hint = "their sequences are not part of the benchmark: check the sequence ids";
-      } else {
-        hint = "they are not scored; " +
-               std::string(most_count == report.ignored ? "they" : "most") + " belong to the " +
-               most_split + " split: remove them, or use --split " + most_split;
-        if (outside_benchmark > 0) {
-          hint += "; " + std::to_string(outside_benchmark) +
-                  " are of sequences that are not part of the benchmark: check their ids";
-        }
-      }
+std::string IgnoredFramesHint(const IgnoredBySplit& ignored_by_split, std::size_t ignored) {
+  if (ignored_by_split.empty()) return "they are not scored; remove them, or check --split";
+  // The split most of them belong to; frames of no benchmark sequence are named apart (a tie
+  // with them must not hide the split that the others belong to).
+  const auto none = ignored_by_split.find("none");
+  const std::size_t outside_benchmark = none == ignored_by_split.end() ? 0 : none->second;
+  std::string most_split;
+  std::size_t most_count = 0;
+  for (const auto& [name, count] : ignored_by_split) {
+    if (name != "none" && count > most_count) {
+      most_split = name;
+      most_count = count;
     }
-    added.push_back(SplitProblem(
-        Severity::kWarning, "ignored-frames", report.ignored_examples.front().line,
-        std::to_string(report.ignored) + " frame(s) of sequences outside the " + split_name +
-            " split are ignored: " + Examples(report.ignored_examples, report.ignored),
-        std::move(hint)));
   }
-  if (report.unknown > 0) {
-    added.push_back(SplitProblem(Severity::kWarning, "unknown-frames",
-                                 report.unknown_examples.front().line,
-                                 std::to_string(report.unknown) + " frame(s) of " + split_name +
-                                     " sequences are not frames of the split and are ignored: " +
-                                     Examples(report.unknown_examples, report.unknown),
-                                 "check the frame numbering: ids are the file names of the dataset "
-                                 "(seqXX_YY/frame-NNNNNN, the first frame is frame-000000)"));
+  if (most_split.empty()) {
+    return "their sequences are not part of the benchmark: check the sequence ids";
   }
+  std::string hint = "they are not scored; " +
+                     std::string(most_count == ignored ? "they" : "most") + " belong to the " +
+                     most_split + " split: remove them, or use --split " + most_split;
+  if (outside_benchmark > 0) {
+    hint += "; " + std::to_string(outside_benchmark) +
+            " are of sequences that are not part of the benchmark: check their ids";
+  }
+  return hint;
+}
+
+std::optional<PoseFileProblem> IgnoredFramesProblem(const ValidationReport& report,
+                                                    const IgnoredBySplit& ignored_by_split) {
+  if (report.ignored == 0) return std::nullopt;
+  return SplitProblem(Severity::kWarning, "ignored-frames", report.ignored_examples.front().line,
+                      std::to_string(report.ignored) + " frame(s) of sequences outside the " +
+                          std::string(SplitName(report.split)) + " split are ignored: " +
+                          Examples(report.ignored_examples, report.ignored),
+                      IgnoredFramesHint(ignored_by_split, report.ignored));
+}
+
+std::optional<PoseFileProblem> UnknownFramesProblem(const ValidationReport& report) {
+  if (report.unknown == 0) return std::nullopt;
+  return SplitProblem(Severity::kWarning, "unknown-frames", report.unknown_examples.front().line,
+                      std::to_string(report.unknown) + " frame(s) of " +
+                          std::string(SplitName(report.split)) +
+                          " sequences are not frames of the split and are ignored: " +
+                          Examples(report.unknown_examples, report.unknown),
+                      "check the frame numbering: ids are the file names of the dataset "
+                      "(seqXX_YY/frame-NNNNNN, the first frame is frame-000000)");
+}
+
+// No frame of the split predicted (an error), or some not (a warning).
+std::optional<PoseFileProblem> CoverageProblem(const ValidationReport& report,
+                                               const IgnoredBySplit& ignored_by_split,
+                                               std::size_t non_finite_in_split) {
+  const std::string split_name(SplitName(report.split));
   if (report.pose_lines > 0 && report.predicted == 0) {
     std::string hint = "predict the frames of the " + split_name + " split";
     if (!ignored_by_split.empty()) {
@@ -224,47 +252,67 @@ ValidationReport ValidatePoseFile(const PoseFile& file, Split split,
         hint = "the file holds frames of the " + most->first + " split: use --split " + most->first;
       }
     }
-    added.push_back(SplitProblem(
-        Severity::kError, "no-matching-frame", 0,
-        "none of the " + std::to_string(report.pose_lines) +
-            " pose lines is a finite pose of a frame of the " + split_name + " split (" +
-            std::to_string(report.expected) + " frames" +
-            (non_finite_in_split > 0
-                 ? "; " + std::to_string(non_finite_in_split) + " match but hold NaN/Inf)"
-                 : ")"),
-        std::move(hint)));
-  } else if (report.missing > 0 && report.expected > 0) {
-    std::string message = std::to_string(report.missing) + " of " +
-                          std::to_string(report.expected) + " frames of the " + split_name +
-                          " split are not predicted";
-    if (non_finite_in_split > 0) {
-      message += " (" + std::to_string(non_finite_in_split) + " of them with NaN/Inf)";
-    }
-    added.push_back(SplitProblem(Severity::kWarning, "missing-frames", 0,
-                                 message + "; they count as failures",
-                                 "predict every frame of the split; the coverage table lists "
-                                 "the missing frames per sequence"));
+    return SplitProblem(Severity::kError, "no-matching-frame", 0,
+                        "none of the " + std::to_string(report.pose_lines) +
+                            " pose lines is a finite pose of a frame of the " + split_name +
+                            " split (" + std::to_string(report.expected) + " frames" +
+                            (non_finite_in_split > 0 ? "; " + std::to_string(non_finite_in_split) +
+                                                           " match but hold NaN/Inf)"
+                                                     : ")"),
+                        std::move(hint));
   }
-  if (ground_truth != nullptr) {
-    report.inversion = CheckInversion(file.records, *ground_truth, options);
-    if (report.inversion->looks_inverted) {
-      added.push_back(SplitProblem(
-          Severity::kWarning, "inverted-poses", 0,
-          "the poses look inverted: median translation error " +
-              Metres(report.inversion->median_dt_m_as_given) + " as read (" +
-              std::string(PoseConventionName(file.convention)) + "), " +
-              Metres(report.inversion->median_dt_m_inverted) + " with every pose inverted (" +
-              std::to_string(report.inversion->frames) + " frames)",
-          InvertedHint(file.convention)));
-    }
+  if (report.missing == 0 || report.expected == 0) return std::nullopt;
+  std::string message = std::to_string(report.missing) + " of " + std::to_string(report.expected) +
+                        " frames of the " + split_name + " split are not predicted";
+  if (non_finite_in_split > 0) {
+    message += " (" + std::to_string(non_finite_in_split) + " of them with NaN/Inf)";
   }
-  for (PoseFileProblem& problem : added) {
-    ++(problem.is_error() ? report.errors : report.warnings);
-    report.problems.push_back(std::move(problem));
+  return SplitProblem(Severity::kWarning, "missing-frames", 0, message + "; they count as failures",
+                      "predict every frame of the split; the coverage table lists "
+                      "the missing frames per sequence");
+}
+
+std::optional<PoseFileProblem> InvertedPosesProblem(const ValidationReport& report) {
+  if (!report.inversion || !report.inversion->looks_inverted) return std::nullopt;
+  return SplitProblem(Severity::kWarning, "inverted-poses", 0,
+                      "the poses look inverted: median translation error " +
+                          Metres(report.inversion->median_dt_m_as_given) + " as read (" +
+                          std::string(PoseConventionName(report.convention)) + "), " +
+                          Metres(report.inversion->median_dt_m_inverted) +
+                          " with every pose inverted (" + std::to_string(report.inversion->frames) +
+                          " frames)",
+                      InvertedHint(report.convention));
+}
+
+// Counts the split-level problems and sorts all problems by line (whole-file ones first).
+void AddSplitProblems(std::vector<std::optional<PoseFileProblem>> added, ValidationReport& report) {
+  for (std::optional<PoseFileProblem>& problem : added) {
+    if (!problem) continue;
+    ++(problem->is_error() ? report.errors : report.warnings);
+    report.problems.push_back(std::move(*problem));
   }
   std::stable_sort(
       report.problems.begin(), report.problems.end(),
       [](const PoseFileProblem& a, const PoseFileProblem& b) { return a.line < b.line; });
+}
+
+}  // namespace
+
+ValidationReport ValidatePoseFile(const PoseFile& file, Split split,
+                                  const std::vector<FrameId>& split_frames,
+                                  const std::vector<PoseRecord>* ground_truth,
+                                  const ValidationOptions& options) {
+  ValidationReport report = ReportOfParsedFile(file, split);
+  const SplitIndex index = IndexSplitFrames(split_frames, report);
+  const IgnoredBySplit ignored_by_split = ClassifyPoseLines(file, index, options, report);
+  const std::size_t non_finite_in_split = TotalCoverage(report);
+  if (ground_truth != nullptr) {
+    report.inversion = CheckInversion(file.records, *ground_truth, options);
+  }
+  AddSplitProblems({IgnoredFramesProblem(report, ignored_by_split), UnknownFramesProblem(report),
+                    CoverageProblem(report, ignored_by_split, non_finite_in_split),
+                    InvertedPosesProblem(report)},
+                   report);
   report.usable = report.errors == 0 && report.predicted > 0;
   return report;
 }
@@ -273,7 +321,10 @@ std::string FormatValidationText(const ValidationReport& report) {
   std::string out;
   for (const PoseFileProblem& problem : report.problems) {
     out += report.file;
-    if (problem.line > 0) out += ":" + std::to_string(problem.line);
+    if (problem.line > 0) {  // appended: GCC 12 -Wrestrict misfires on ":" + string here
+      out += ':';
+      out += std::to_string(problem.line);
+    }
     out += ": " + SeverityName(problem) + ": " + problem.message + " [" + problem.code + "]\n";
     if (!problem.text.empty()) out += "  | " + problem.text + "\n";
     if (!problem.hint.empty()) out += "  hint: " + problem.hint + "\n";
