@@ -1,13 +1,15 @@
-// `rio10 baseline`: baseline re-localizers writing a prediction pose file (eval/baselines/baseline_run.h).
+// `rio10 baseline`: baseline re-localizers writing a prediction pose file
+// (eval/baselines/baseline_run.h).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 
 #include "eval/baselines/baseline_run.h"
+#include "eval/cli/dataset_exit_code.h"
+#include "eval/cli/verbs.h"
 #include "eval/dataset/dataset.h"
 #include "eval/formats/pose_file.h"
-#include "eval/cli/verbs.h"
 
 namespace rio10 {
 
@@ -58,7 +60,7 @@ int RunBaseline(int argc, char** argv) {
   auto dataset = Dataset::Open(data);
   if (!dataset) {
     std::fprintf(stderr, "rio10 baseline: %s\n", dataset.message().c_str());
-    return 1;
+    return DatasetOpenExitCode(data);
   }
   auto result = LocalizeSplit(*dataset, options);
   if (!result) {

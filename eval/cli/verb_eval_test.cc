@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "eval/dataset/dataset.h"
 #include "eval/cli/verbs.h"
+#include "eval/dataset/dataset.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
@@ -370,6 +370,28 @@ TEST_F(VerbEvalTest, WithoutConfidenceOrStatsTheirEntriesAreNull) {
   EXPECT_TRUE(summary["change_correlation"].is_null());
   EXPECT_THAT(ReadText(dir_ / "out" / "report.html"),
               ::testing::Not(::testing::HasSubstr("Precision / recall by confidence")));
+}
+
+// A --data folder that does not exist is a bad argument (exit 2) in every verb that reads a
+// dataset; one that exists but is no dataset is unusable input (exit 1).
+TEST_F(VerbEvalTest, MissingDataFolderIsABadArgument) {
+  const std::string missing = (dir_ / "no-such-root").string();
+  const std::string out = (dir_ / "out.txt").string();
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(RunVerb(RunPackDepth, {"pack-depth", "--data", missing, "--out", out, "--quiet"}), 2);
+  EXPECT_EQ(RunVerb(RunBaseline, {"baseline", "--data", missing, "--out", out, "--quiet"}), 2);
+  std::vector<std::string> eval_args = EvalArgs();
+  eval_args[2] = missing;
+  EXPECT_EQ(RunVerb(RunEval, eval_args), 2);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_THAT(err, ::testing::HasSubstr("no-such-root: dataset folder not found"));
+
+  testing::WriteTextFile(dir_ / "not-a-dataset" / "metadata.json", "{");
+  const std::string broken = (dir_ / "not-a-dataset").string();
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(RunVerb(RunPackDepth, {"pack-depth", "--data", broken, "--out", out, "--quiet"}), 1);
+  EXPECT_EQ(RunVerb(RunBaseline, {"baseline", "--data", broken, "--out", out, "--quiet"}), 1);
+  ::testing::internal::GetCapturedStderr();
 }
 
 }  // namespace

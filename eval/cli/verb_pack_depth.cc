@@ -4,8 +4,9 @@
 #include <cstdio>
 #include <string>
 
-#include "eval/dataset/depth_store.h"
+#include "eval/cli/dataset_exit_code.h"
 #include "eval/cli/verbs.h"
+#include "eval/dataset/depth_store.h"
 
 namespace rio10 {
 
@@ -53,7 +54,7 @@ int RunPackDepth(int argc, char** argv) {
   auto dataset = Dataset::Open(root);
   if (!dataset) {
     std::fprintf(stderr, "rio10 pack-depth: %s\n", dataset.message().c_str());
-    return 1;
+    return DatasetOpenExitCode(root);
   }
   const auto start = std::chrono::steady_clock::now();
   auto stats = PackDepthStore(*dataset, options, out);
