@@ -1,0 +1,320 @@
+// The steps of `rio10 demo` (server/cli/demo_steps.h).
+// Eigen before httplib.h: <resolv.h>, which httplib includes, defines a macro `_res`.
+#include "eval/formats/object_annotations_io.h"
+// (the line above must stay first)
+
+#include "server/cli/demo_steps.h"
+
+#include <httplib.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "eval/cli/verbs.h"
+#include "metrics/base/file_io.h"
+#include "server/accounts.h"
+#include "server/cli/verbs.h"
+#include "submissions/leaderboard_db.h"
+
+extern char** environ;
+
+namespace rio10 {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Runs a verb in-process with the given arguments after printing the command line.
+int RunStep(int (*verb)(int, char**), std::vector<std::string> args) {
+  std::string line = "rio10";
+  for (const std::string& arg : args) line += " " + arg;
+  std::fprintf(stderr, "\n[demo] %s\n", line.c_str());
+  std::vector<char*> argv;
+  for (std::string& arg : args) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  return verb(static_cast<int>(args.size()), argv.data());
+}
+
+Expected<std::string> DemoToken(const fs::path& db_path, const fs::path& token_path) {
+  if (fs::exists(token_path)) {
+    std::FILE* in = std::fopen(token_path.c_str(), "r");
+    char buffer[256] = {};
+    const bool read = in != nullptr && std::fgets(buffer, sizeof buffer, in) != nullptr;
+    if (in != nullptr) std::fclose(in);
+    std::string token = read ? buffer : "";
+    while (!token.empty() && (token.back() == '\n' || token.back() == '\r')) token.pop_back();
+    if (!token.empty()) return token;
+  }
+  Expected<sqlite::Database> db = OpenLeaderboardDatabase(db_path.string());
+  if (!db.ok()) return db.error();
+  const std::int64_t now_s = std::chrono::duration_cast<std::chrono::seconds>(
+                                 std::chrono::system_clock::now().time_since_epoch())
+                                 .count();
+  Expected<NewToken> token = AddUser(*db, "baselines", now_s);
+  if (!token.ok()) token = ResetToken(*db, "baselines", now_s);
+  if (!token.ok()) return token.error();
+  const Status written = WriteFileAtomically(token_path, token->token + "\n");
+  if (!written.ok()) return written.error();
+  fs::permissions(token_path, fs::perms::owner_read | fs::perms::owner_write);
+  return token->token;
+}
+
+// The "nothing moved" object baseline: the identity for every annotated rigid change, so that
+// `rio10 objects` has a prediction file to score (its recall is that of objects that barely
+// moved or whose symmetry hides the motion).
+Status WriteStaticObjectPredictions(const fs::path& annotations_path, const fs::path& out) {
+  Expected<ObjectAnnotations> annotations = ReadObjectAnnotations(annotations_path);
+  if (!annotations.ok()) return annotations.error();
+  std::string text = "# rescan_id instance_id qw qx qy qz tx ty tz (the identity: nothing moved)\n";
+  for (const SceneAnnotation& scene : annotations->scenes) {
+    for (const RescanAnnotation& rescan : scene.rescans) {
+      for (const RigidChange& change : rescan.rigid) {
+        text += rescan.id + " " + std::to_string(change.instance_reference) + " 1 0 0 0 0 0 0\n";
+      }
+    }
+  }
+  return WriteFileAtomically(out, text);
+}
+
+bool WaitForHealthy(const std::string& host, int port, pid_t server_pid) {
+  httplib::Client client(host, port);
+  client.set_connection_timeout(1, 0);
+  for (int attempt = 0; attempt < 300; ++attempt) {
+    int status = 0;
+    if (::waitpid(server_pid, &status, WNOHANG) == server_pid) return false;  // it exited
+    if (auto res = client.Get("/healthz"); res && res->status == 200) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
+const std::vector<std::string> kMethods = {"retrieval", "pnp"};
+
+// RunStep, failing with the command's name when the verb does.
+Status Step(int (*verb)(int, char**), std::vector<std::string> args) {
+  const std::string name = args.front();
+  const int code = RunStep(verb, std::move(args));
+  if (code != 0) return Error{"rio10 " + name + " failed (exit code " + std::to_string(code) + ")"};
+  return OkStatus();
+}
+
+std::vector<std::string> WithQuiet(const DemoOptions& options, std::vector<std::string> args) {
+  if (options.quiet) args.push_back("--quiet");
+  return args;
+}
+
+// Submits every baseline prediction file not submitted by an earlier run; the failures.
+int SubmitDemoBaselines(const DemoPaths& paths, const std::string& url, const std::string& token) {
+  int failures = 0;
+  for (const std::string& method : kMethods) {
+    for (const std::string split : {"val", "test"}) {
+      const fs::path marker = paths.work / "submitted" / (method + "_" + split);
+      if (fs::exists(marker)) continue;
+      const int rc = RunStep(
+          RunSubmit, {"submit", "--server", url, "--token", token, "--split", split, "--method",
+                      "baseline-" + method, "--public", "--description",
+                      "rio10 " + method + " baseline", paths.Predictions(method, split).string()});
+      if (rc == 0) {
+        (void)WriteFileAtomically(marker, "submitted\n");
+      } else {
+        ++failures;
+      }
+    }
+  }
+  return failures;
+}
+
+// `rio10 serve ...` as a child process of this executable, once /healthz answers.
+Expected<pid_t> StartDemoServer(const DemoPaths& paths, const DemoOptions& options) {
+  char exe[4096] = {};
+  const ssize_t exe_length = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (exe_length <= 0) return Error{"cannot find the rio10 executable"};
+  std::vector<std::string> serve_args = {
+      exe,           "serve",
+      "--data",      paths.world.string(),
+      "--hidden-gt", paths.hidden.string(),
+      "--db",        (paths.work / "leaderboard.sqlite").string(),
+      "--store",     (paths.work / "uploads").string(),
+      "--host",      options.host,
+      "--port",      std::to_string(options.port)};
+  std::fprintf(stderr, "\n[demo] rio10");
+  for (std::size_t i = 1; i < serve_args.size(); ++i)
+    std::fprintf(stderr, " %s", serve_args[i].c_str());
+  std::fprintf(stderr, "\n");
+  std::vector<char*> serve_argv;
+  for (std::string& arg : serve_args) serve_argv.push_back(arg.data());
+  serve_argv.push_back(nullptr);
+  pid_t server_pid = 0;
+  if (::posix_spawn(&server_pid, exe, nullptr, nullptr, serve_argv.data(), environ) != 0) {
+    return Error{"cannot start rio10 serve"};
+  }
+  if (!WaitForHealthy(options.host, options.port, server_pid)) {
+    ::kill(server_pid, SIGTERM);
+    ::waitpid(server_pid, nullptr, 0);
+    return Error{"the leaderboard did not come up at http://" + options.host + ":" +
+                 std::to_string(options.port) + " (port in use? try --port)"};
+  }
+  return server_pid;
+}
+
+void PrintReports(const std::vector<fs::path>& reports) {
+  for (const fs::path& report : reports) std::printf("  file://%s\n", report.c_str());
+}
+
+}  // namespace
+
+DemoPaths::DemoPaths(const fs::path& work_dir)
+    : work(fs::absolute(work_dir)),
+      world(work / "world"),
+      hidden(work / "world.hidden"),
+      predictions(work / "predictions"),
+      stats(work / "stats.txt") {}
+
+fs::path DemoPaths::Predictions(const std::string& method, const std::string& split) const {
+  return predictions / (method + "_" + split + ".txt");
+}
+
+Status MakeDemoWorld(const DemoPaths& paths, const DemoOptions& options) {
+  if (fs::exists(paths.world / "metadata.json")) {
+    std::fprintf(stderr, "[demo] reusing the world in %s\n", paths.world.c_str());
+    return OkStatus();
+  }
+  return Step(RunSynth,
+              WithQuiet(options, {"synth", "--out", paths.world.string(), "--hidden-gt",
+                                  paths.hidden.string(), "--scenes", std::to_string(options.scenes),
+                                  "--frames", std::to_string(options.frames)}));
+}
+
+Status RunDemoBaselines(const DemoPaths& paths, const DemoOptions& options) {
+  for (const std::string& method : kMethods) {
+    for (const std::string split : {"val", "test"}) {
+      const fs::path out = paths.Predictions(method, split);
+      if (fs::exists(out)) continue;
+      if (Status s = Step(RunBaseline, WithQuiet(options, {"baseline", "--method", method, "--data",
+                                                           paths.world.string(), "--split", split,
+                                                           "--out", out.string()}));
+          !s) {
+        return s;
+      }
+    }
+  }
+  return OkStatus();
+}
+
+// The test poses come from the hidden ground truth; `rio10 stats` resumes by itself. The
+// offline eval reads the val rows; the leaderboard's scorer finds the file in the hidden folder.
+Status MakeDemoStats(const DemoPaths& paths, const DemoOptions& options) {
+  if (!fs::exists(paths.stats)) {
+    if (Status s = Step(RunStats, WithQuiet(options, {"stats", "--data", paths.world.string(),
+                                                      "--split", "val", "test", "--ground-truth",
+                                                      (paths.hidden / "test_gt.txt").string(),
+                                                      "--out", paths.stats.string()}));
+        !s) {
+      return s;
+    }
+  }
+  std::error_code ec;
+  fs::copy_file(paths.stats, paths.hidden / "stats.txt", fs::copy_options::skip_existing, ec);
+  if (ec) {
+    return Error{"cannot copy " + paths.stats.string() + " to " +
+                 (paths.hidden / "stats.txt").string() + ": " + ec.message()};
+  }
+  return OkStatus();
+}
+
+Expected<std::vector<fs::path>> ScoreDemoBaselines(const DemoPaths& paths) {
+  std::vector<fs::path> reports;
+  for (const std::string& method : kMethods) {
+    const fs::path out = paths.work / "eval" / (method + "_val");
+    if (Status s = Step(RunEval, {"eval", "--data", paths.world.string(), "--split", "val",
+                                  "--stats", paths.stats.string(), "--quiet", "--out", out.string(),
+                                  paths.Predictions(method, "val").string()});
+        !s) {
+      return s.error();
+    }
+    reports.push_back(out / "report.html");
+  }
+  RunStep(RunFilters, {"filters", "--stats", paths.stats.string(), "--errors",
+                       (paths.work / "eval" / "pnp_val" / "errors.txt").string()});
+  return reports;
+}
+
+Expected<std::vector<fs::path>> ScoreDemoRetrievalAndObjects(const DemoPaths& paths) {
+  std::vector<fs::path> reports;
+  const std::string objects_json = (paths.world / "objects.json").string();
+  const std::string relationships_json = (paths.world / "relationships.json").string();
+  for (const std::string queries : {"rescans", "frames"}) {
+    const fs::path out = paths.work / "retrieval" / queries;
+    if (Status s = Step(RunRetrieval, {"retrieval", "--objects", objects_json, "--relationships",
+                                       relationships_json, "--frames", paths.world.string(),
+                                       "--queries", queries, "--quiet", "--out", out.string()});
+        !s) {
+      return s.error();
+    }
+    reports.push_back(out / "report.html");
+  }
+  const fs::path annotations = paths.world / "3RScan.json";
+  const fs::path static_objects = paths.predictions / "objects_static.txt";
+  if (Status s = WriteStaticObjectPredictions(annotations, static_objects); !s) return s.error();
+  const fs::path out = paths.work / "objects" / "static";
+  if (Status s = Step(RunObjects, {"objects", "--annotations", annotations.string(),
+                                   "--predictions", static_objects.string(), "--data",
+                                   paths.world.string(), "--quiet", "--out", out.string()});
+      !s) {
+    return s.error();
+  }
+  reports.push_back(out / "report.html");
+  return reports;
+}
+
+Status ServeDemoLeaderboard(const DemoPaths& paths, const DemoOptions& options,
+                            const std::vector<fs::path>& reports) {
+  Expected<std::string> token =
+      DemoToken(paths.work / "leaderboard.sqlite", paths.work / "baselines-token.txt");
+  if (!token) return token.error();
+  Expected<pid_t> server_pid = StartDemoServer(paths, options);
+  if (!server_pid) return server_pid.error();
+  const std::string url = "http://" + options.host + ":" + std::to_string(options.port);
+  const int failures = SubmitDemoBaselines(paths, url, *token);
+  std::printf("\nLeaderboard: %s/   (API: %s/api/v1/leaderboard?split=val)\n", url.c_str(),
+              url.c_str());
+  std::printf("Offline reports:\n");
+  PrintReports(reports);
+  if (options.exit_after_submit) {
+    ::kill(*server_pid, SIGTERM);
+  } else {
+    std::printf("The leaderboard runs until Ctrl-C.\n");
+    std::fflush(stdout);
+  }
+  int status = 0;
+  ::waitpid(*server_pid, &status, 0);
+  if (failures > 0) return Error{std::to_string(failures) + " baseline submission(s) failed"};
+  return OkStatus();
+}
+
+Status RunDemoPipeline(const DemoOptions& options) {
+  const DemoPaths paths(options.dir);
+  std::error_code ec;
+  fs::create_directories(paths.predictions, ec);
+  if (ec) return Error{"cannot create " + paths.predictions.string() + ": " + ec.message()};
+  if (Status s = MakeDemoWorld(paths, options); !s) return s;
+  if (Status s = RunDemoBaselines(paths, options); !s) return s;
+  if (Status s = MakeDemoStats(paths, options); !s) return s;
+  Expected<std::vector<fs::path>> reports = ScoreDemoBaselines(paths);
+  if (!reports) return reports.error();
+  Expected<std::vector<fs::path>> more = ScoreDemoRetrievalAndObjects(paths);
+  if (!more) return more.error();
+  reports->insert(reports->end(), more->begin(), more->end());
+  std::printf("\nOffline reports:\n");
+  PrintReports(*reports);
+  if (options.no_serve) return OkStatus();
+  return ServeDemoLeaderboard(paths, options, *reports);
+}
+
+}  // namespace rio10
