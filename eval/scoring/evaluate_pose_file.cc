@@ -1,0 +1,47 @@
+#include "eval/scoring/evaluate_pose_file.h"
+
+#include <cstdio>
+#include <string>
+
+#include "eval/formats/pose_file_problems.h"
+
+namespace rio10 {
+namespace {
+
+// Frames without a stats.txt row are left out of the challenge filters: say so (a stats.txt
+// of the other split gives empty filters otherwise without a word).
+void WarnAboutFramesWithoutStats(const EvaluationResult& result, const EvaluateOptions& options) {
+  const nlohmann::json& s = result.summary;
+  if (!s.contains("stats") || !s["stats"].is_object()) return;
+  const auto without = s["stats"].value("frames_without_stats", std::size_t{0});
+  if (without == 0) return;
+  const std::string stats = options.stats_file ? options.stats_file->string() : "";
+  std::fprintf(stderr,
+               "rio10 eval: warning: %s: %zu of %zu ground-truth frames have no row; the "
+               "challenge filters and change correlation count only the %zu with one\n",
+               stats.c_str(), without, s["frames"].value("ground_truth", std::size_t{0}),
+               s["stats"].value("frames_with_stats", std::size_t{0}));
+}
+
+}  // namespace
+
+Expected<EvaluationResult> EvaluatePoseFileToFolder(const Dataset& dataset,
+                                                    const std::filesystem::path& predictions,
+                                                    const PoseFileOptions& parse_options,
+                                                    const EvaluateOptions& options,
+                                                    const std::filesystem::path& out_dir) {
+  Expected<PoseFile> file = ReadPoseFile(predictions, parse_options);
+  if (!file) return file.error();
+  std::fputs(FormatPoseFileProblems(*file).c_str(), stderr);
+  if (!file->usable()) {
+    return Error{predictions.string() + " is unusable (" + std::to_string(file->error_count()) +
+                 " errors, " + std::to_string(file->records.size()) + " usable lines)"};
+  }
+  Expected<EvaluationResult> result = Evaluate(dataset, *file, options);
+  if (!result) return result.error();
+  WarnAboutFramesWithoutStats(*result, options);
+  if (Status s = WriteEvaluationOutputs(*result, out_dir); !s) return s.error();
+  return result;
+}
+
+}  // namespace rio10
