@@ -1,0 +1,58 @@
+#include "eval/scoring/filter_scores.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/testing/fixture_files.h"
+#include "tests/testing/temp_dir.h"
+
+namespace rio10 {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr const char* kStatsHeader =
+    "frame\tNSSD\tNCCOEFF\tSemanticChange\tGeometricChange\tVoL\tContext\tPoseNovelity\n";
+
+TEST(FilterScores, ErrorsOfOneSplitScoreOnlyThatSplitsRows) {
+  testing::TempDir dir;
+  testing::WriteTextFile(dir / "stats.txt",
+                         std::string(kStatsHeader) +
+                             "seq01_02/frame-000000\t0.1\t0.9\t0.05\t10.0\t40.0\t3.0\t100.0\n"
+                             "seq01_03/frame-000000\t0.1\t0.9\t0.05\t10.0\t40.0\t3.0\t100.0\n");
+  testing::WriteTextFile(dir / "errors.txt", "seq01_02/frame-000000 0 0 0.01\n");
+  const Expected<FilterScoring> scoring =
+      ScoreFiltersOfFiles(dir / "stats.txt", dir / "errors.txt", std::nullopt);
+  ASSERT_TRUE(scoring.ok()) << scoring.message();
+  ASSERT_TRUE(scoring->inferred_split.has_value());
+  EXPECT_EQ(*scoring->inferred_split, Split::kVal);
+  EXPECT_EQ(scoring->frames, 1u);
+  const nlohmann::json json = FilterScoresJson(*scoring);
+  ASSERT_EQ(json.size(), 9u);
+  EXPECT_EQ(json[0]["name"], "well-textured");
+  EXPECT_DOUBLE_EQ(json[0]["e_f_0.15"].get<double>(), 1.0);
+  EXPECT_THAT(FormatFilterTable(*scoring), HasSubstr("(1 frames with statistics)"));
+}
+
+TEST(FilterScores, WithoutErrorsOnlyCountsAndEveryRow) {
+  testing::TempDir dir;
+  testing::WriteTextFile(dir / "stats.txt",
+                         std::string(kStatsHeader) +
+                             "seq01_02/frame-000000\t0.1\t0.9\t0.05\t10.0\t40.0\t3.0\t100.0\n"
+                             "seq01_03/frame-000000\t0.1\t0.9\t0.05\t10.0\t40.0\t3.0\t100.0\n");
+  const Expected<FilterScoring> scoring = ScoreFiltersOfFiles(dir / "stats.txt", {}, std::nullopt);
+  ASSERT_TRUE(scoring.ok()) << scoring.message();
+  EXPECT_FALSE(scoring->inferred_split.has_value());
+  EXPECT_EQ(scoring->frames, 2u);
+  EXPECT_FALSE(FilterScoresJson(*scoring)[0].contains("e_f_0.15"));
+  EXPECT_THAT(FormatFilterTable(*scoring), ::testing::StartsWith("filter "));
+}
+
+TEST(FilterScores, UnreadableStatsNameTheFile) {
+  testing::TempDir dir;
+  EXPECT_THAT(ScoreFiltersOfFiles(dir / "none.txt", {}, std::nullopt).message(),
+              HasSubstr("none.txt"));
+}
+
+}  // namespace
+}  // namespace rio10
