@@ -3,11 +3,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <string>
 
+#include "server/cli/verbs.h"
 #include "server/leaderboard_server.h"
 #include "server/scoring.h"
 #include "server/signal_wait.h"
-#include "server/cli/verbs.h"
 
 namespace rio10 {
 namespace {
@@ -23,16 +24,16 @@ std::optional<std::filesystem::path> DefaultWebDir() {
   return web;
 }
 
-}  // namespace
-
-int RunServe(int argc, char** argv) {
-  CLI::App app{
-      "Run the leaderboard web service: JSON API under /api/v1, pages, /healthz, "
-      "/metrics, and scoring workers (docs/API.md)",
-      "rio10 serve"};
-  ServerOptions options;
+// The options that are not ServerOptions fields as typed.
+struct ServeArguments {
   std::string web_dir;
+  bool no_web = false;
   int score_threads = 1;
+  std::size_t max_upload_mb = ServerOptions{}.max_upload_bytes >> 20;
+  std::size_t max_text_mb = ServerOptions{}.max_decompressed_bytes >> 20;
+};
+
+void AddServeOptions(CLI::App& app, ServerOptions& options, ServeArguments& args) {
   app.add_option("--data", options.data_root, "dataset root (frames of val and test)")
       ->required()
       ->check(CLI::ExistingDirectory);
@@ -44,30 +45,27 @@ int RunServe(int argc, char** argv) {
       ->required();
   app.add_option("--store", options.store_dir, "folder for uploaded files (by content hash)")
       ->required();
-  app.add_option("--web", web_dir,
+  app.add_option("--web", args.web_dir,
                  "folder of the built pages (pages/*.html, *.js, *.css: `node web/build.mjs "
                  "--outdir DIR`); default: web/ next to the rio10 executable (the CMake build "
                  "writes build/web/) if it holds pages/, else only the API is served");
-  bool no_web = false;
-  app.add_flag("--no-web", no_web, "serve only the API, no pages");
+  app.add_flag("--no-web", args.no_web, "serve only the API, no pages");
   app.add_option("--host", options.host, "address to listen on")->capture_default_str();
   app.add_option("--port", options.port, "port (0: any free port, printed)")->capture_default_str();
   app.add_option("--workers", options.scoring_workers,
                  "scoring threads inside the server (0: only `rio10 worker` processes score)")
       ->capture_default_str()
       ->check(CLI::Range(0, 64));
-  app.add_option("--score-threads", score_threads, "threads per scoring job")
+  app.add_option("--score-threads", args.score_threads, "threads per scoring job")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   app.add_option("--http-threads", options.http_threads, "HTTP thread pool size")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
-  std::size_t max_upload_mb = options.max_upload_bytes >> 20;
-  std::size_t max_text_mb = options.max_decompressed_bytes >> 20;
-  app.add_option("--max-upload-mb", max_upload_mb, "maximum request body (MiB)")
+  app.add_option("--max-upload-mb", args.max_upload_mb, "maximum request body (MiB)")
       ->capture_default_str()
       ->check(CLI::Range(1, 4096));
-  app.add_option("--max-text-mb", max_text_mb, "maximum size of a decompressed upload (MiB)")
+  app.add_option("--max-text-mb", args.max_text_mb, "maximum size of a decompressed upload (MiB)")
       ->capture_default_str()
       ->check(CLI::Range(1, 16384));
   app.add_option("--test-per-day", options.limits.test_per_day,
@@ -85,46 +83,37 @@ int RunServe(int argc, char** argv) {
   app.add_option("--debug-score-delay-ms", options.debug_score_delay_ms,
                  "testing only: hold every job this long before scoring");
   app.add_flag("--quiet", options.quiet, "no log lines");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+}
+
+// Sets options.web_dir from --web / --no-web (default: DefaultWebDir); the message of a bad
+// argument.
+std::optional<std::string> ResolveWebDir(const ServeArguments& args, ServerOptions& options) {
+  if (!args.web_dir.empty() && args.no_web) return "--web and --no-web exclude each other";
+  if (args.web_dir.empty()) {
+    if (!args.no_web) options.web_dir = DefaultWebDir();
+    return std::nullopt;
   }
-  if (!web_dir.empty() && no_web) {
-    std::fprintf(stderr, "rio10 serve: --web and --no-web exclude each other\n");
-    return 2;
+  if (!std::filesystem::is_regular_file(std::filesystem::path(args.web_dir) / "pages" /
+                                        "leaderboard.html")) {
+    return "--web " + args.web_dir + ": no pages/leaderboard.html (build the pages with `node " +
+           "web/build.mjs --outdir " + args.web_dir + "`)";
   }
-  if (!web_dir.empty()) {
-    if (!std::filesystem::is_regular_file(std::filesystem::path(web_dir) / "pages" /
-                                          "leaderboard.html")) {
-      std::fprintf(stderr,
-                   "rio10 serve: --web %s: no pages/leaderboard.html (build the pages with "
-                   "`node web/build.mjs --outdir %s`)\n",
-                   web_dir.c_str(), web_dir.c_str());
-      return 2;
-    }
-    options.web_dir = web_dir;
-  } else if (!no_web) {
-    options.web_dir = DefaultWebDir();
-  }
-  options.max_upload_bytes = max_upload_mb << 20;
-  options.max_decompressed_bytes = max_text_mb << 20;
+  options.web_dir = args.web_dir;
+  return std::nullopt;
+}
+
+// The scorer, the server, then serving until SIGINT/SIGTERM.
+Status ServeUntilStopped(const ServerOptions& options, int score_threads) {
   ScoringConfig scoring;
   scoring.data_root = options.data_root;
   scoring.hidden_gt_dir = options.hidden_gt_dir;
   scoring.threads_per_job = score_threads;
   scoring.quiet = options.quiet;
   Expected<Scorer> scorer = MakeEvaluationScorer(scoring);
-  if (!scorer.ok()) {
-    std::fprintf(stderr, "rio10 serve: %s\n", scorer.message().c_str());
-    return 1;
-  }
+  if (!scorer.ok()) return scorer.error();
   SignalWaiter signals;
   Expected<std::unique_ptr<LeaderboardServer>> server = LeaderboardServer::Start(options, *scorer);
-  if (!server.ok()) {
-    std::fprintf(stderr, "rio10 serve: %s\n", server.message().c_str());
-    return 1;
-  }
+  if (!server.ok()) return server.error();
   LeaderboardServer* running = server->get();
   signals.Start([running] { running->Stop(); });
   std::printf("rio10 serve: listening on http://%s:%d/\n", options.host.c_str(), running->port());
@@ -135,6 +124,34 @@ int RunServe(int argc, char** argv) {
   }
   std::fflush(stdout);
   running->Run();
+  return OkStatus();
+}
+
+}  // namespace
+
+int RunServe(int argc, char** argv) {
+  CLI::App app{
+      "Run the leaderboard web service: JSON API under /api/v1, pages, /healthz, "
+      "/metrics, and scoring workers (docs/API.md)",
+      "rio10 serve"};
+  ServerOptions options;
+  ServeArguments args;
+  AddServeOptions(app, options, args);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (std::optional<std::string> bad = ResolveWebDir(args, options)) {
+    std::fprintf(stderr, "rio10 serve: %s\n", bad->c_str());
+    return 2;
+  }
+  options.max_upload_bytes = args.max_upload_mb << 20;
+  options.max_decompressed_bytes = args.max_text_mb << 20;
+  if (Status served = ServeUntilStopped(options, args.score_threads); !served) {
+    std::fprintf(stderr, "rio10 serve: %s\n", served.message().c_str());
+    return 1;
+  }
   return 0;
 }
 
