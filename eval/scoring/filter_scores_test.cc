@@ -11,15 +11,18 @@ namespace {
 
 using ::testing::HasSubstr;
 
-constexpr const char* kStatsHeader =
-    "frame\tNSSD\tNCCOEFF\tSemanticChange\tGeometricChange\tVoL\tContext\tPoseNovelity\n";
+// stats.txt with one val row (seq01_02) and one test row (seq01_03), as the official one.
+void WriteValAndTestRows(const std::filesystem::path& path) {
+  testing::WriteTextFile(
+      path,
+      "frame\tNSSD\tNCCOEFF\tSemanticChange\tGeometricChange\tVoL\tContext\tPoseNovelity\n"
+      "seq01_02/frame-000000\t0.1\t0.9\t0.05\t10.0\t40.0\t3.0\t100.0\n"
+      "seq01_03/frame-000000\t0.1\t0.9\t0.05\t10.0\t40.0\t3.0\t100.0\n");
+}
 
 TEST(FilterScores, ErrorsOfOneSplitScoreOnlyThatSplitsRows) {
   testing::TempDir dir;
-  testing::WriteTextFile(dir / "stats.txt",
-                         std::string(kStatsHeader) +
-                             "seq01_02/frame-000000\t0.1\t0.9\t0.05\t10.0\t40.0\t3.0\t100.0\n"
-                             "seq01_03/frame-000000\t0.1\t0.9\t0.05\t10.0\t40.0\t3.0\t100.0\n");
+  WriteValAndTestRows(dir / "stats.txt");
   testing::WriteTextFile(dir / "errors.txt", "seq01_02/frame-000000 0 0 0.01\n");
   const Expected<FilterScoring> scoring =
       ScoreFiltersOfFiles(dir / "stats.txt", dir / "errors.txt", std::nullopt);
@@ -36,10 +39,7 @@ TEST(FilterScores, ErrorsOfOneSplitScoreOnlyThatSplitsRows) {
 
 TEST(FilterScores, WithoutErrorsOnlyCountsAndEveryRow) {
   testing::TempDir dir;
-  testing::WriteTextFile(dir / "stats.txt",
-                         std::string(kStatsHeader) +
-                             "seq01_02/frame-000000\t0.1\t0.9\t0.05\t10.0\t40.0\t3.0\t100.0\n"
-                             "seq01_03/frame-000000\t0.1\t0.9\t0.05\t10.0\t40.0\t3.0\t100.0\n");
+  WriteValAndTestRows(dir / "stats.txt");
   const Expected<FilterScoring> scoring = ScoreFiltersOfFiles(dir / "stats.txt", {}, std::nullopt);
   ASSERT_TRUE(scoring.ok()) << scoring.message();
   EXPECT_FALSE(scoring->inferred_split.has_value());
