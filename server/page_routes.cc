@@ -1,10 +1,9 @@
 // The pages (docs/WEB.md). --web DIR is what `node web/build.mjs --outdir DIR` writes (the
 // CMake build: build/web): DIR/pages/NAME.html, served at /, /method/ID, /upload, /mine,
 // /login, and the bundles DIR/NAME.js and DIR/NAME.css, served at /static/NAME.js|css.
-#include <fstream>
-#include <sstream>
 #include <string>
 
+#include "metrics/base/file_io.h"
 #include "server/http_answers.h"
 #include "server/http_request.h"
 #include "server/routes.h"
@@ -23,11 +22,8 @@ constexpr const char* kPageCsp =
     "img-src 'self'; form-action 'self'; base-uri 'none'; frame-ancestors 'none'";
 
 std::string ReadFileOrEmpty(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
+  Expected<std::string> bytes = ReadFile(path);
+  return bytes ? std::move(*bytes) : std::string();
 }
 
 void Page(const ServerState& state, const std::string& name, httplib::Response& res) {

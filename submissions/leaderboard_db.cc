@@ -1,5 +1,7 @@
 #include "submissions/leaderboard_db.h"
 
+#include "metrics/base/embedded_text.h"
+
 #include <cstddef>
 #include <iterator>
 #include <string>
@@ -27,9 +29,7 @@ const std::vector<Migration>& LeaderboardMigrations() {
   static const std::vector<std::string> texts = [] {
     std::vector<std::string> joined;
     for (const MigrationSource& source : kMigrationSources) {
-      std::string text;
-      for (std::size_t i = 0; i < *source.chunk_count; ++i) text += source.chunks[i];
-      joined.push_back(std::move(text));
+      joined.push_back(JoinEmbeddedChunks(source.chunks, *source.chunk_count));
     }
     return joined;
   }();

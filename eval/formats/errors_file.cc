@@ -1,4 +1,5 @@
 #include "eval/formats/errors_file.h"
+#include "metrics/base/file_io.h"
 
 #include <charconv>
 #include <cstdio>
@@ -74,13 +75,9 @@ Expected<std::vector<FrameErrors>> ParseErrorsFile(std::string_view text, const 
 }
 
 Expected<std::vector<FrameErrors>> ReadErrorsFile(const std::filesystem::path& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return Error{path.string() + ": cannot open the errors file"};
-  std::string text;
-  char chunk[65536];
-  for (std::size_t n; (n = std::fread(chunk, 1, sizeof(chunk), f)) > 0;) text.append(chunk, n);
-  std::fclose(f);
-  return ParseErrorsFile(text, path.string());
+  Expected<std::string> text = ReadFile(path);
+  if (!text) return text.error();
+  return ParseErrorsFile(*text, path.string());
 }
 
 }  // namespace rio10

@@ -50,13 +50,9 @@ Expected<std::optional<StatsTable>> ReadStatsIfGiven(const EvaluateOptions& opti
 }
 
 Expected<IntrinsicsBySequence> ReadIntrinsicsFile(const fs::path& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return Error{path.string() + ": cannot open the intrinsics file"};
-  std::string text;
-  char chunk[4096];
-  for (std::size_t n; (n = std::fread(chunk, 1, sizeof(chunk), f)) > 0;) text.append(chunk, n);
-  std::fclose(f);
-  return ParseIntrinsicsTable(text, path.string());
+  Expected<std::string> text = ReadFile(path);
+  if (!text) return text.error();
+  return ParseIntrinsicsTable(*text, path.string());
 }
 
 // The intrinsics of every ground-truth sequence, from --intrinsics or the dataset, checked

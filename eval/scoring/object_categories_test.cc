@@ -3,8 +3,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
 
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
@@ -16,11 +14,7 @@ using ::testing::HasSubstr;
 
 TEST(ObjectCategories, BuiltInMappingEqualsTheShippedFile) {
   const auto path = testing::SourceDir() / "eval/scoring/object_categories.txt";
-  std::ifstream in(path, std::ios::binary);
-  ASSERT_TRUE(in) << path;
-  std::stringstream contents;
-  contents << in.rdbuf();
-  EXPECT_EQ(contents.str(), DefaultObjectCategoriesText());
+  EXPECT_EQ(testing::ReadTextFile(path), DefaultObjectCategoriesText());
 }
 
 TEST(ObjectCategories, DefaultHasTheSevenSpecCategoriesInOrder) {

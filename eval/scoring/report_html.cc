@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <string_view>
 
+#include "metrics/base/embedded_text.h"
 #include "metrics/base/file_io.h"
 
 // Generated at build time by cmake/EmbedFile.cmake from the esbuild outputs of
@@ -25,16 +26,6 @@ extern const std::size_t kStyleHashSize;
 
 namespace rio10 {
 namespace {
-
-void AppendChunks(const std::string_view* chunks, std::size_t count, std::string& out) {
-  for (std::size_t i = 0; i < count; ++i) out += chunks[i];
-}
-
-std::string Joined(const std::string_view* chunks, std::size_t count) {
-  std::string out;
-  AppendChunks(chunks, count, out);
-  return out;
-}
 
 std::string EscapeHtmlText(std::string_view text) {
   std::string out;
@@ -107,9 +98,9 @@ std::string JsonForScriptElement(const nlohmann::json& value) {
 std::string RenderReportHtml(const nlohmann::json& document) {
   namespace assets = report_assets;
   const std::string csp = "default-src 'none'; script-src " +
-                          Joined(assets::kScriptHash, assets::kScriptHashChunkCount) +
+                          JoinEmbeddedChunks(assets::kScriptHash, assets::kScriptHashChunkCount) +
                           "; style-src " +
-                          Joined(assets::kStyleHash, assets::kStyleHashChunkCount) +
+                          JoinEmbeddedChunks(assets::kStyleHash, assets::kStyleHashChunkCount) +
                           "; img-src data:; base-uri 'none'; form-action 'none'";
   const std::string data = JsonForScriptElement(document);
   std::string page;
@@ -119,13 +110,13 @@ std::string RenderReportHtml(const nlohmann::json& document) {
   page += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
   page += "<meta name=\"referrer\" content=\"no-referrer\">\n";
   page += "<title>" + EscapeHtmlText(PageTitle(document)) + "</title>\n<style>";
-  AppendChunks(assets::kStyle, assets::kStyleChunkCount, page);
+  AppendEmbeddedChunks(assets::kStyle, assets::kStyleChunkCount, page);
   page +=
       "</style>\n</head>\n<body>\n<main id=\"rio10-main\"><noscript><p>This report draws its "
       "tables and charts with JavaScript. The data is in this file as JSON (element "
       "#rio10-report).</p></noscript></main>\n";
   page += "<script type=\"application/json\" id=\"rio10-report\">" + data + "</script>\n<script>";
-  AppendChunks(assets::kScript, assets::kScriptChunkCount, page);
+  AppendEmbeddedChunks(assets::kScript, assets::kScriptChunkCount, page);
   page += "</script>\n</body>\n</html>\n";
   return page;
 }

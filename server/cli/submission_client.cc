@@ -1,10 +1,9 @@
 #include "server/cli/submission_client.h"
+#include "metrics/base/file_io.h"
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <thread>
 
 // After everything that may include Eigen: <resolv.h> (from httplib) defines `_res`.
@@ -16,12 +15,10 @@ namespace {
 // POST /api/v1/submissions; prints the validation text; the submission id once accepted.
 Expected<std::int64_t> Upload(httplib::Client& client, const httplib::Headers& auth,
                               const SubmissionUpload& upload) {
-  std::ifstream in(upload.file, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  if (!in.good() && !in.eof()) return Error{"cannot read " + upload.file.string()};
+  Expected<std::string> bytes = ReadFile(upload.file);
+  if (!bytes) return bytes.error();
   httplib::MultipartFormDataItems items = {
-      {"file", bytes.str(), upload.file.filename().string(), "application/octet-stream"},
+      {"file", *bytes, upload.file.filename().string(), "application/octet-stream"},
       {"method", upload.method, "", ""},
       {"split", upload.split, "", ""},
       {"public", upload.is_public ? "true" : "false", "", ""},
