@@ -13,6 +13,20 @@ add_compile_options(-Wall -Wextra -Werror)
 option(RIO10_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(RIO10_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
 
+# In-tree fuzz targets (tests/fuzz). OFF: each target is built with a replay driver and
+# replays its corpus in CTest. ON (clang only): the whole project is compiled with libFuzzer
+# coverage, AddressSanitizer and UndefinedBehaviorSanitizer, and each target links libFuzzer.
+option(RIO10_FUZZ "Build the project with sanitizers and the fuzz targets with libFuzzer" OFF)
+if(RIO10_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RIO10_FUZZ=ON needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                        "configure a new build folder with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g -Wno-unknown-warning-option)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(Dependencies)
 include(Rio10Folder)

@@ -6,6 +6,7 @@ if(RIO10_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 if(RIO10_BUILD_TESTS)
+  add_subdirectory(fuzz)
   add_subdirectory(browser)
   # `rio10 demo` end to end (world, baselines, stats, reports in headless Chromium, retrieval,
   # objects, the leaderboard with the baselines, a rerun that reuses everything).
