@@ -11,6 +11,9 @@ if(NOT RIO10_FUZZ)
   add_library(rio10_fuzz_replay OBJECT replay_main.cc)
 endif()
 
+# `ninja fuzz_targets` builds every target (and only what they link).
+add_custom_target(fuzz_targets)
+
 set(RIO10_FUZZ_SECONDS 60 CACHE STRING "Length of each fuzz/NAME_run test (RIO10_FUZZ=ON)")
 
 function(rio10_fuzz_target name)
@@ -23,6 +26,7 @@ function(rio10_fuzz_target name)
   endif()
   target_link_libraries(${exe} PRIVATE rio10_fuzz_support ${ARGN})
   set_target_properties(${exe} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests/fuzz)
+  add_dependencies(fuzz_targets ${exe})
 
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   set(folders ${corpus})
