@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "eval/formats/scene_graph_io.h"
+#include "eval/formats/json_file.h"
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
