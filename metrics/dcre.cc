@@ -9,69 +9,28 @@
 #include <string>
 
 #include "metrics/base/simd.h"
+#include "metrics/dcre_row_kernel.h"
 
 namespace rio10 {
 namespace {
 
-// Geometry of one row, shared by the pixels of that row: the ray direction in the estimated
-// camera before the depth scale is a * col + b (a = R.col(0) / fx,
-// b = R.col(1) (row - cy) / fy + R.col(2) - R.col(0) cx / fx).
-struct RowSetup {
-  double ax, ay, az;  // per column step
-  double bx, by, bz;  // at column 0
-  double tx, ty, tz;  // translation of cam_hat_from_cam
-  double fx, fy, cx;
-  double cy_minus_row;
-  double inv_diagonal_px;
-  bool behind_counts_as_failure;
-};
+using dcre_kernel::Row;
 
-// One pixel, scalar: the arithmetic every SIMD lane below repeats. Returns e (0 for D = 0).
-inline double PixelError(const RowSetup& s, std::uint16_t raw, double col, double behind_limit) {
-  const double d_m = static_cast<double>(raw) * 0.001;
-  const double x = d_m * (s.ax * col + s.bx) + s.tx;
-  const double y = d_m * (s.ay * col + s.by) + s.ty;
-  const double z = d_m * (s.az * col + s.bz) + s.tz;
-  const double inv_z = 1.0 / z;
-  const double du = s.fx * x * inv_z + s.cx - col;
-  const double dv = s.fy * y * inv_z + s.cy_minus_row;
-  const double e_raw = std::sqrt(du * du + dv * dv) * s.inv_diagonal_px;
-  // NaN (0/0) compares false and clamps like the official fmin(NaN, 1) = 1.
-  double e = e_raw < 1.0 ? e_raw : 1.0;
-  if (z <= behind_limit) e = 1.0;
-  return raw != 0 ? e : 0.0;
-}
-
-// Points with X'z <= 0 get e = 1 when the limit is 0 (z <= 0 fails), never when it is -inf.
-double BehindLimit(const RowSetup& s) {
-  return s.behind_counts_as_failure ? 0.0 : -std::numeric_limits<double>::infinity();
-}
-
-std::int64_t SumRowScalar(const RowSetup& s, const std::uint16_t* depth_mm, int begin, int end,
+std::int64_t SumRowScalar(const Row& s, const std::uint16_t* depth_mm, int begin, int end,
                           double* acc) {
-  const double behind_limit = BehindLimit(s);
   std::int64_t valid = 0;
   for (int col = begin; col < end; ++col) {
-    acc[col % 8] += PixelError(s, depth_mm[col], static_cast<double>(col), behind_limit);
-    valid += depth_mm[col] != 0;
+    if (depth_mm[col] == 0) continue;
+    acc[col % 8] += dcre_kernel::PixelError(s, depth_mm[col], static_cast<double>(col));
+    ++valid;
   }
   return valid;
 }
 
-// The same arithmetic, 4 and 8 pixels at a time. Hand-written intrinsics because the
-// project builds without -march and GCC will not auto-vectorise sqrt without -fno-math-errno;
-// chosen at run time from the CPU. Division and sqrt are IEEE-exact in every width.
-__attribute__((target("avx2,fma"))) std::int64_t SumRowAvx2(const RowSetup& s,
+__attribute__((target("avx2,fma"))) std::int64_t SumRowAvx2(const Row& s,
                                                             const std::uint16_t* depth_mm,
                                                             int count, double* acc) {
-  const __m256d ax = _mm256_set1_pd(s.ax), ay = _mm256_set1_pd(s.ay), az = _mm256_set1_pd(s.az);
-  const __m256d bx = _mm256_set1_pd(s.bx), by = _mm256_set1_pd(s.by), bz = _mm256_set1_pd(s.bz);
-  const __m256d tx = _mm256_set1_pd(s.tx), ty = _mm256_set1_pd(s.ty), tz = _mm256_set1_pd(s.tz);
-  const __m256d fx = _mm256_set1_pd(s.fx), fy = _mm256_set1_pd(s.fy), cx = _mm256_set1_pd(s.cx);
-  const __m256d cy_minus_row = _mm256_set1_pd(s.cy_minus_row);
-  const __m256d inv_diagonal = _mm256_set1_pd(s.inv_diagonal_px);
-  const __m256d behind_limit = _mm256_set1_pd(BehindLimit(s));
-  const __m256d one = _mm256_set1_pd(1.0), milli = _mm256_set1_pd(0.001);
+  const dcre_kernel::RowAvx2 k = dcre_kernel::BroadcastAvx2(s);
   const __m256d zero = _mm256_setzero_pd(), step = _mm256_set1_pd(4.0);
   __m256d col = _mm256_setr_pd(0, 1, 2, 3);
   __m256d sum = _mm256_setzero_pd();
@@ -82,17 +41,7 @@ __attribute__((target("avx2,fma"))) std::int64_t SumRowAvx2(const RowSetup& s,
     std::memcpy(&packed, depth_mm + i, sizeof(packed));
     const __m256d raw =
         _mm256_cvtepi32_pd(_mm_cvtepu16_epi32(_mm_cvtsi64_si128(static_cast<long long>(packed))));
-    const __m256d d_m = _mm256_mul_pd(raw, milli);
-    const __m256d x = _mm256_fmadd_pd(d_m, _mm256_fmadd_pd(ax, col, bx), tx);
-    const __m256d y = _mm256_fmadd_pd(d_m, _mm256_fmadd_pd(ay, col, by), ty);
-    const __m256d z = _mm256_fmadd_pd(d_m, _mm256_fmadd_pd(az, col, bz), tz);
-    const __m256d inv_z = _mm256_div_pd(one, z);
-    const __m256d du = _mm256_fmadd_pd(_mm256_mul_pd(fx, x), inv_z, _mm256_sub_pd(cx, col));
-    const __m256d dv = _mm256_fmadd_pd(_mm256_mul_pd(fy, y), inv_z, cy_minus_row);
-    const __m256d e_raw =
-        _mm256_mul_pd(_mm256_sqrt_pd(_mm256_fmadd_pd(du, du, _mm256_mul_pd(dv, dv))), inv_diagonal);
-    __m256d e = _mm256_min_pd(e_raw, one);  // NaN -> second operand, 1
-    e = _mm256_blendv_pd(e, one, _mm256_cmp_pd(z, behind_limit, _CMP_LE_OQ));
+    const __m256d e = dcre_kernel::PixelErrorsAvx2(k, raw, col);
     const __m256d is_valid = _mm256_cmp_pd(raw, zero, _CMP_NEQ_OQ);
     sum = _mm256_add_pd(sum, _mm256_and_pd(e, is_valid));
     valid += __builtin_popcount(static_cast<unsigned>(_mm256_movemask_pd(is_valid)));
@@ -108,17 +57,10 @@ __attribute__((target("avx2,fma"))) std::int64_t SumRowAvx2(const RowSetup& s,
 // positive): silenced for this one function.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-__attribute__((target("avx512f"))) std::int64_t SumRowAvx512(const RowSetup& s,
+__attribute__((target("avx512f"))) std::int64_t SumRowAvx512(const Row& s,
                                                              const std::uint16_t* depth_mm,
                                                              int count, double* acc) {
-  const __m512d ax = _mm512_set1_pd(s.ax), ay = _mm512_set1_pd(s.ay), az = _mm512_set1_pd(s.az);
-  const __m512d bx = _mm512_set1_pd(s.bx), by = _mm512_set1_pd(s.by), bz = _mm512_set1_pd(s.bz);
-  const __m512d tx = _mm512_set1_pd(s.tx), ty = _mm512_set1_pd(s.ty), tz = _mm512_set1_pd(s.tz);
-  const __m512d fx = _mm512_set1_pd(s.fx), fy = _mm512_set1_pd(s.fy), cx = _mm512_set1_pd(s.cx);
-  const __m512d cy_minus_row = _mm512_set1_pd(s.cy_minus_row);
-  const __m512d inv_diagonal = _mm512_set1_pd(s.inv_diagonal_px);
-  const __m512d behind_limit = _mm512_set1_pd(BehindLimit(s));
-  const __m512d one = _mm512_set1_pd(1.0), milli = _mm512_set1_pd(0.001);
+  const dcre_kernel::RowAvx512 k = dcre_kernel::BroadcastAvx512(s);
   const __m512d step = _mm512_set1_pd(8.0);
   __m512d col = _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7);
   __m512d sum = _mm512_setzero_pd();
@@ -126,19 +68,8 @@ __attribute__((target("avx512f"))) std::int64_t SumRowAvx512(const RowSetup& s,
   int i = 0;
   for (; i + 8 <= count; i += 8) {
     const __m128i raw16 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(depth_mm + i));
-    const __m256i raw32 = _mm256_cvtepu16_epi32(raw16);
-    const __m512d raw = _mm512_cvtepi32_pd(raw32);
-    const __m512d d_m = _mm512_mul_pd(raw, milli);
-    const __m512d x = _mm512_fmadd_pd(d_m, _mm512_fmadd_pd(ax, col, bx), tx);
-    const __m512d y = _mm512_fmadd_pd(d_m, _mm512_fmadd_pd(ay, col, by), ty);
-    const __m512d z = _mm512_fmadd_pd(d_m, _mm512_fmadd_pd(az, col, bz), tz);
-    const __m512d inv_z = _mm512_div_pd(one, z);
-    const __m512d du = _mm512_fmadd_pd(_mm512_mul_pd(fx, x), inv_z, _mm512_sub_pd(cx, col));
-    const __m512d dv = _mm512_fmadd_pd(_mm512_mul_pd(fy, y), inv_z, cy_minus_row);
-    const __m512d e_raw =
-        _mm512_mul_pd(_mm512_sqrt_pd(_mm512_fmadd_pd(du, du, _mm512_mul_pd(dv, dv))), inv_diagonal);
-    __m512d e = _mm512_min_pd(e_raw, one);  // NaN -> second operand, 1
-    e = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(z, behind_limit, _CMP_LE_OQ), e, one);
+    const __m512d raw = _mm512_cvtepi32_pd(_mm256_cvtepu16_epi32(raw16));
+    const __m512d e = dcre_kernel::PixelErrorsAvx512(k, raw, col);
     const __mmask8 is_valid = _mm512_cmp_pd_mask(raw, _mm512_setzero_pd(), _CMP_NEQ_OQ);
     sum = _mm512_mask_add_pd(sum, is_valid, sum, e);
     valid += __builtin_popcount(static_cast<unsigned>(is_valid));
@@ -156,7 +87,7 @@ __attribute__((target("avx512f"))) std::int64_t SumRowAvx512(const RowSetup& s,
 // without fast-math) and returns the number of valid pixels.
 std::atomic<int> forced_simd_level{-1};
 
-std::int64_t SumRow(const RowSetup& s, const std::uint16_t* depth_mm, int count, double* acc) {
+std::int64_t SumRow(const Row& s, const std::uint16_t* depth_mm, int count, double* acc) {
   switch (SimdWidthCappedAt(forced_simd_level.load(std::memory_order_relaxed))) {
     case SimdWidth::kAvx512:
       return SumRowAvx512(s, depth_mm, count, acc);
@@ -201,7 +132,7 @@ DisplacementSum SumClampedPixelDisplacement(DepthView depth_mm, const Intrinsics
   const Eigen::Matrix3d& r = cam_hat_from_cam.linear();
   const Eigen::Vector3d& t = cam_hat_from_cam.translation();
   const double fx = intrinsics.fx, fy = intrinsics.fy, cx = intrinsics.cx, cy = intrinsics.cy;
-  RowSetup s{};
+  Row s{};
   s.ax = r(0, 0) / fx;
   s.ay = r(1, 0) / fx;
   s.az = r(2, 0) / fx;
@@ -215,7 +146,8 @@ DisplacementSum SumClampedPixelDisplacement(DepthView depth_mm, const Intrinsics
                                        static_cast<double>(depth_mm.height) * depth_mm.height);
   s.inv_diagonal_px = 1.0 / diagonal_px;
   const double stop_above = stop_above_px / diagonal_px;
-  s.behind_counts_as_failure = options.behind_camera_counts_as_failure;
+  s.behind_limit =
+      options.behind_camera_counts_as_failure ? 0.0 : -std::numeric_limits<double>::infinity();
 
   DisplacementSum result;
   result.diagonal_px = diagonal_px;

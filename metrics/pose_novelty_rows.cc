@@ -1,5 +1,7 @@
 #include "metrics/pose_novelty_rows.h"
 
+#include "metrics/dcre_row_kernel.h"
+
 #include <immintrin.h>
 #include <algorithm>
 #include <atomic>
@@ -11,44 +13,19 @@
 namespace rio10 {
 namespace {
 
-// One row: the ray in the estimated camera before the depth scale is a * col + b (as in
-// metrics/dcre.cc).
-struct Row {
-  double ax, ay, az, bx, by, bz, tx, ty, tz;
-  double fx, fy, cx, cy_minus_row, inv_diagonal_px;
-  double behind_limit;  // z <= this counts as e = 1: 0 with the option, -inf without
-};
+using dcre_kernel::Row;
 
 double SumRowScalar(const Row& s, const std::uint16_t* depth_mm, int begin, int end) {
   double sum = 0;
   for (int i = begin; i < end; ++i) {
-    if (depth_mm[i] == 0) continue;
-    const double col = i;
-    const double d_m = static_cast<double>(depth_mm[i]) * 0.001;
-    const double x = d_m * (s.ax * col + s.bx) + s.tx;
-    const double y = d_m * (s.ay * col + s.by) + s.ty;
-    const double z = d_m * (s.az * col + s.bz) + s.tz;
-    const double inv_z = 1.0 / z;
-    const double du = s.fx * x * inv_z + s.cx - col;
-    const double dv = s.fy * y * inv_z + s.cy_minus_row;
-    const double e_raw = std::sqrt(du * du + dv * dv) * s.inv_diagonal_px;
-    double e = e_raw < 1.0 ? e_raw : 1.0;  // NaN -> 1, as fmin(NaN, 1)
-    if (z <= s.behind_limit) e = 1.0;
-    sum += e;
+    if (depth_mm[i] != 0) sum += dcre_kernel::PixelError(s, depth_mm[i], static_cast<double>(i));
   }
   return sum;
 }
 
 __attribute__((target("avx2,fma"))) double SumRowAvx2(const Row& s, const std::uint16_t* depth_mm,
                                                       int count) {
-  const __m256d ax = _mm256_set1_pd(s.ax), ay = _mm256_set1_pd(s.ay), az = _mm256_set1_pd(s.az);
-  const __m256d bx = _mm256_set1_pd(s.bx), by = _mm256_set1_pd(s.by), bz = _mm256_set1_pd(s.bz);
-  const __m256d tx = _mm256_set1_pd(s.tx), ty = _mm256_set1_pd(s.ty), tz = _mm256_set1_pd(s.tz);
-  const __m256d fx = _mm256_set1_pd(s.fx), fy = _mm256_set1_pd(s.fy), cx = _mm256_set1_pd(s.cx);
-  const __m256d cy_minus_row = _mm256_set1_pd(s.cy_minus_row);
-  const __m256d inv_diagonal = _mm256_set1_pd(s.inv_diagonal_px);
-  const __m256d behind_limit = _mm256_set1_pd(s.behind_limit);
-  const __m256d one = _mm256_set1_pd(1.0), milli = _mm256_set1_pd(0.001);
+  const dcre_kernel::RowAvx2 k = dcre_kernel::BroadcastAvx2(s);
   const __m256d zero = _mm256_setzero_pd(), step = _mm256_set1_pd(4.0);
   __m256d col = _mm256_setr_pd(0, 1, 2, 3);
   __m256d sum = _mm256_setzero_pd();
@@ -62,17 +39,7 @@ __attribute__((target("avx2,fma"))) double SumRowAvx2(const Row& s, const std::u
     }
     const __m256d raw =
         _mm256_cvtepi32_pd(_mm_cvtepu16_epi32(_mm_cvtsi64_si128(static_cast<long long>(packed))));
-    const __m256d d_m = _mm256_mul_pd(raw, milli);
-    const __m256d x = _mm256_fmadd_pd(d_m, _mm256_fmadd_pd(ax, col, bx), tx);
-    const __m256d y = _mm256_fmadd_pd(d_m, _mm256_fmadd_pd(ay, col, by), ty);
-    const __m256d z = _mm256_fmadd_pd(d_m, _mm256_fmadd_pd(az, col, bz), tz);
-    const __m256d inv_z = _mm256_div_pd(one, z);
-    const __m256d du = _mm256_fmadd_pd(_mm256_mul_pd(fx, x), inv_z, _mm256_sub_pd(cx, col));
-    const __m256d dv = _mm256_fmadd_pd(_mm256_mul_pd(fy, y), inv_z, cy_minus_row);
-    const __m256d e_raw =
-        _mm256_mul_pd(_mm256_sqrt_pd(_mm256_fmadd_pd(du, du, _mm256_mul_pd(dv, dv))), inv_diagonal);
-    __m256d e = _mm256_min_pd(e_raw, one);  // NaN -> second operand, 1
-    e = _mm256_blendv_pd(e, one, _mm256_cmp_pd(z, behind_limit, _CMP_LE_OQ));
+    const __m256d e = dcre_kernel::PixelErrorsAvx2(k, raw, col);
     sum = _mm256_add_pd(sum, _mm256_and_pd(e, _mm256_cmp_pd(raw, zero, _CMP_NEQ_OQ)));
     col = _mm256_add_pd(col, step);
   }
@@ -87,14 +54,7 @@ __attribute__((target("avx2,fma"))) double SumRowAvx2(const Row& s, const std::u
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 __attribute__((target("avx512f"))) double SumRowAvx512(const Row& s, const std::uint16_t* depth_mm,
                                                        int count) {
-  const __m512d ax = _mm512_set1_pd(s.ax), ay = _mm512_set1_pd(s.ay), az = _mm512_set1_pd(s.az);
-  const __m512d bx = _mm512_set1_pd(s.bx), by = _mm512_set1_pd(s.by), bz = _mm512_set1_pd(s.bz);
-  const __m512d tx = _mm512_set1_pd(s.tx), ty = _mm512_set1_pd(s.ty), tz = _mm512_set1_pd(s.tz);
-  const __m512d fx = _mm512_set1_pd(s.fx), fy = _mm512_set1_pd(s.fy), cx = _mm512_set1_pd(s.cx);
-  const __m512d cy_minus_row = _mm512_set1_pd(s.cy_minus_row);
-  const __m512d inv_diagonal = _mm512_set1_pd(s.inv_diagonal_px);
-  const __m512d behind_limit = _mm512_set1_pd(s.behind_limit);
-  const __m512d one = _mm512_set1_pd(1.0), milli = _mm512_set1_pd(0.001);
+  const dcre_kernel::RowAvx512 k = dcre_kernel::BroadcastAvx512(s);
   const __m512d step = _mm512_set1_pd(8.0);
   __m512d col = _mm512_setr_pd(0, 1, 2, 3, 4, 5, 6, 7);
   __m512d sum = _mm512_setzero_pd();
@@ -106,17 +66,7 @@ __attribute__((target("avx512f"))) double SumRowAvx512(const Row& s, const std::
       continue;
     }
     const __m512d raw = _mm512_cvtepi32_pd(_mm256_cvtepu16_epi32(raw16));
-    const __m512d d_m = _mm512_mul_pd(raw, milli);
-    const __m512d x = _mm512_fmadd_pd(d_m, _mm512_fmadd_pd(ax, col, bx), tx);
-    const __m512d y = _mm512_fmadd_pd(d_m, _mm512_fmadd_pd(ay, col, by), ty);
-    const __m512d z = _mm512_fmadd_pd(d_m, _mm512_fmadd_pd(az, col, bz), tz);
-    const __m512d inv_z = _mm512_div_pd(one, z);
-    const __m512d du = _mm512_fmadd_pd(_mm512_mul_pd(fx, x), inv_z, _mm512_sub_pd(cx, col));
-    const __m512d dv = _mm512_fmadd_pd(_mm512_mul_pd(fy, y), inv_z, cy_minus_row);
-    const __m512d e_raw =
-        _mm512_mul_pd(_mm512_sqrt_pd(_mm512_fmadd_pd(du, du, _mm512_mul_pd(dv, dv))), inv_diagonal);
-    __m512d e = _mm512_min_pd(e_raw, one);  // NaN -> second operand, 1
-    e = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(z, behind_limit, _CMP_LE_OQ), e, one);
+    const __m512d e = dcre_kernel::PixelErrorsAvx512(k, raw, col);
     const __mmask8 is_valid = _mm512_cmp_pd_mask(raw, _mm512_setzero_pd(), _CMP_NEQ_OQ);
     sum = _mm512_mask_add_pd(sum, is_valid, sum, e);
     col = _mm512_add_pd(col, step);
