@@ -8,14 +8,13 @@
 #include <random>
 #include <thread>
 
-#include "tests/testing/process_test_util.h"
-#include "tests/testing/test_world.h"
 #include "submissions/leaderboard_db.h"
 #include "submissions/sqlite_db.h"
+#include "tests/testing/process_test_util.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/test_world.h"
 
-// After Eigen: <resolv.h> (from httplib) defines `_res`.
-#include <httplib.h>
+#include "server/http.h"
 
 namespace rio10 {
 namespace {
@@ -203,8 +202,7 @@ TEST_F(CrashRecoveryTest, ServerKilledWhileScoringRequeuesOnRestartAndRecordsOnc
   EXPECT_EQ(done.attempts, 2);
   EXPECT_EQ(done.results, 1);
   EXPECT_TRUE(done.lease_owner.empty());
-  EXPECT_NE(done.result_worker.find(PidTag(serve->pid())), std::string::npos)
-      << done.result_worker;
+  EXPECT_NE(done.result_worker.find(PidTag(serve->pid())), std::string::npos) << done.result_worker;
   EXPECT_EQ(Count("SELECT COUNT(*) FROM results"), 1);
   const Json board = Leaderboard();
   ASSERT_EQ(board["entries"].size(), 1u) << board.dump();
@@ -271,8 +269,7 @@ TEST_F(CrashRecoveryTest, KilledWorkerJobIsRequeuedWhenItsLeaseEndsAndScoredByAn
   ASSERT_EQ(done.status, "finished") << done.reason << "\n" << other->Stderr();
   EXPECT_EQ(done.attempts, 2);
   EXPECT_EQ(done.results, 1);
-  EXPECT_NE(done.result_worker.find(PidTag(other->pid())), std::string::npos)
-      << done.result_worker;
+  EXPECT_NE(done.result_worker.find(PidTag(other->pid())), std::string::npos) << done.result_worker;
   EXPECT_LE(waited, seconds(8)) << "the 2 s lease should have ended long before";
   EXPECT_NE(other->Stderr().find("scored by"), std::string::npos) << other->Stderr();
 }

@@ -1,7 +1,6 @@
 #include "server/http_request.h"
 
-// After Eigen: <resolv.h>, which httplib includes, defines a macro `_res`.
-#include <httplib.h>
+#include "server/http.h"
 
 namespace rio10 {
 

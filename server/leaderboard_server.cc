@@ -9,8 +9,7 @@
 #include "server/server_state.h"
 #include "submissions/leaderboard_db.h"
 
-// After Eigen: <resolv.h>, which httplib includes, defines a macro `_res`.
-#include <httplib.h>
+#include "server/http.h"
 
 namespace rio10 {
 namespace {

@@ -21,8 +21,7 @@
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
 
-// After Eigen: <resolv.h> (from httplib) defines `_res`.
-#include <httplib.h>
+#include "server/http.h"
 
 namespace rio10 {
 namespace {

@@ -13,12 +13,11 @@
 #include "server/accounts.h"
 #include "server/leaderboard_server.h"
 #include "server/scoring.h"
-#include "tests/testing/test_world.h"
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/test_world.h"
 
-// After Eigen: <resolv.h> (from httplib) defines `_res`.
-#include <httplib.h>
+#include "server/http.h"
 
 namespace rio10 {
 namespace {

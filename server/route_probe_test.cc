@@ -13,20 +13,19 @@
 #include <thread>
 
 #include "eval/dataset/dataset.h"
-#include "eval/scoring/evaluate.h"
 #include "eval/formats/pose_file.h"
+#include "eval/scoring/evaluate.h"
 #include "server/accounts.h"
-#include "tests/testing/json_schema_check.h"
 #include "server/leaderboard_query.h"
 #include "server/leaderboard_server.h"
 #include "server/scoring.h"
-#include "tests/testing/test_world.h"
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/fixture_files.h"
+#include "tests/testing/json_schema_check.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/test_world.h"
 
-// After Eigen: <resolv.h> (from httplib) defines `_res`.
-#include <httplib.h>
+#include "server/http.h"
 
 namespace rio10 {
 namespace {

@@ -10,8 +10,7 @@
 #include "server/routes.h"
 #include "server/server_state.h"
 
-// After Eigen: <resolv.h>, which httplib includes, defines a macro `_res`.
-#include <httplib.h>
+#include "server/http.h"
 
 namespace rio10 {
 namespace {

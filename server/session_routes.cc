@@ -11,8 +11,7 @@
 #include "server/unix_time.h"
 #include "submissions/crypto.h"
 
-// After Eigen: <resolv.h>, which httplib includes, defines a macro `_res`.
-#include <httplib.h>
+#include "server/http.h"
 
 namespace rio10 {
 namespace {

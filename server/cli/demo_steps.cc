@@ -1,14 +1,11 @@
 // The steps of `rio10 demo` (server/cli/demo_steps.h).
-// Eigen before httplib.h: <resolv.h>, which httplib includes, defines a macro `_res`.
-#include "eval/formats/object_annotations_io.h"
-// (the line above must stay first)
-
 #include "server/cli/demo_steps.h"
 
-#include <httplib.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "eval/formats/object_annotations_io.h"
+#include "server/http.h"
 
 #include <chrono>
 #include <cstdio>

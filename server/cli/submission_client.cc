@@ -6,8 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-// After everything that may include Eigen: <resolv.h> (from httplib) defines `_res`.
-#include <httplib.h>
+#include "server/http.h"
 
 namespace rio10 {
 namespace {

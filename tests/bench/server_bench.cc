@@ -38,8 +38,7 @@
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
-// After Eigen: <resolv.h> (from httplib) defines `_res`.
-#include <httplib.h>
+#include "server/http.h"
 
 namespace rio10 {
 namespace {
