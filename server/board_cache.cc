@@ -1,6 +1,8 @@
 #include "server/board_cache.h"
 
-#include "eval/formats/pose_file.h"
+#include <exception>
+#include <string>
+
 #include "metrics/base/gzip.h"
 
 namespace rio10 {
@@ -25,7 +27,12 @@ Expected<BoardCache::Answer> BoardCache::Get(const std::string& key, const Build
     if (!entry->refreshing) entry->refreshing = owner = true;
     generation = generation_;
   }
-  Expected<std::string> body = build();
+  Expected<std::string> body = Error{"the leaderboard could not be built"};
+  try {
+    body = build();
+  } catch (const std::exception& e) {  // the entry must not stay "refreshing" for the others
+    body = Error{std::string("the leaderboard could not be built: ") + e.what()};
+  }
   Answer answer;
   if (body.ok()) answer = {*body, Gzip(*body)};
   if (owner) {

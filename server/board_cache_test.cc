@@ -1,11 +1,12 @@
 // BoardCache: an answer is built once per key and max age, failures are not kept,
 // Invalidate drops everything, and concurrent readers of a missing key share one build.
-#include "metrics/base/gzip.h"
 #include "server/board_cache.h"
+#include "metrics/base/gzip.h"
 
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -71,6 +72,27 @@ TEST(BoardCache, ConcurrentReadersOfAMissingAnswerShareOneBuild) {
   for (std::thread& reader : readers) reader.join();
   EXPECT_EQ(answers.load(), 8);
   EXPECT_EQ(builds.load(), 1);
+}
+
+// A builder that throws (a board holding text JSON cannot encode) must not leave the key
+// "refreshing": the next reader builds again at once instead of waiting for a build that
+// never ends (it waited 5 s per request, forever).
+TEST(BoardCache, AThrowingBuildIsAnErrorAndTheNextReaderBuildsAgain) {
+  BoardCache cache(std::chrono::hours(1));
+  bool fail = true;
+  const auto build = [&]() -> Expected<std::string> {
+    if (fail) throw std::runtime_error("cannot encode");
+    return std::string("board");
+  };
+  Expected<BoardCache::Answer> first = cache.Get("val|e_a", build);
+  ASSERT_FALSE(first.ok());
+  EXPECT_NE(first.message().find("cannot encode"), std::string::npos) << first.message();
+  fail = false;
+  const auto start = std::chrono::steady_clock::now();
+  Expected<BoardCache::Answer> second = cache.Get("val|e_a", build);
+  ASSERT_TRUE(second.ok()) << second.message();
+  EXPECT_EQ(second->body, "board");
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "server/server_state.h"
 #include "submissions/leaderboard_db.h"
 
+#include "eval/formats/json_file.h"
 #include "server/http.h"
 
 namespace rio10 {
@@ -56,7 +57,7 @@ void GetLeaderboard(ServerState& state, const httplib::Request& req, httplib::Re
         }
         const Expected<nlohmann::json> board = BuildLeaderboard(**db, split, *sort);
         if (!board.ok()) return board.error();
-        return board->dump();
+        return DumpJson(*board);
       });
   if (answered || DatabaseFailed(res, answer)) return;
   SendBoard(req, res, *answer);

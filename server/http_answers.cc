@@ -2,13 +2,14 @@
 
 #include <utility>
 
+#include "eval/formats/json_file.h"
 #include "server/http.h"
 
 namespace rio10 {
 
 void SendJson(httplib::Response& res, int status, const nlohmann::json& body) {
   res.status = status;
-  res.set_content(body.dump(), kJsonType);
+  res.set_content(DumpJson(body), kJsonType);
 }
 
 void SendError(httplib::Response& res, int status, std::string_view code, std::string_view message,
@@ -16,7 +17,7 @@ void SendError(httplib::Response& res, int status, std::string_view code, std::s
   nlohmann::json body = std::move(extra);
   body["error"] = {{"code", code}, {"message", message}};
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  res.set_content(DumpJson(body), "application/json");
 }
 
 void SendDatabaseUnavailable(httplib::Response& res, std::string_view message) {

@@ -467,5 +467,51 @@ TEST(ServerStart, RefusesBrokenHiddenGroundTruth) {
   EXPECT_TRUE(server.ok()) << server.message();
 }
 
+// Invalid UTF-8 in a path used to abort the process (the 404 message could not be encoded as
+// JSON); in a method name it was accepted and then broke the board for everyone.
+TEST_F(ServerTest, InvalidUtf8NeverAbortsOrBreaksTheBoard) {
+  StartServer(/*scoring_workers=*/1);
+  for (const char* path : {"/%ff", "/api/v1/%c0", "/api/v1/submissions/%ff%fe"}) {
+    const std::string answer =
+        RawRequest(server_->port(), std::string("GET ") + path + " HTTP/1.1\r\nHost: x\r\n\r\n");
+    EXPECT_NE(answer.find("HTTP/1.1 404"), std::string::npos) << path << "\n" << answer;
+    EXPECT_NE(answer.find("\"not_found\""), std::string::npos) << path << "\n" << answer;
+  }
+  ExpectError(Upload(ann_, ValFile(0.5), "val",
+                     "bad\xff"
+                     "name"),
+              400, "bad_field");
+  ExpectError(Upload(ann_, ValFile(0.5), "val", "M", true, "description", "caf\xc3"), 400,
+              "bad_field");
+  ExpectError(Upload(ann_, ValFile(0.5), "val", "M", true, "paper_url", "https://x/\xe0\x80\xaf"),
+              400, "bad_field");
+  // A name stored before this check (or by hand) still gives a board, to everyone, quickly.
+  auto accepted = Upload(ann_, ValFile(0.5), "val", "Good");
+  ASSERT_TRUE(accepted);
+  ASSERT_EQ(accepted->status, 202) << accepted->body;
+  const std::int64_t id = Json::parse(accepted->body)["id"].get<std::int64_t>();
+  WaitFinished(id, ann_);
+  {
+    Expected<sqlite::Database> db = OpenLeaderboardDatabase(dir_ / "lb.sqlite");
+    ASSERT_TRUE(db.ok()) << db.message();
+    sqlite::Query rename(db->Prepare("UPDATE submissions SET method = ? WHERE id = ?"));
+    rename
+        .Bind(1, std::string("bad\xff"
+                             "name"))
+        .Bind(2, id);
+    ASSERT_TRUE(rename.Step().ok());
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // past the board cache's age
+  for (int i = 0; i < 3; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    auto board = client_->Get("/api/v1/leaderboard?split=val");
+    ASSERT_TRUE(board);
+    EXPECT_EQ(board->status, 200) << board->body;
+    EXPECT_NE(board->body.find("bad\xef\xbf\xbdname"), std::string::npos) << board->body;
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+  }
+  EXPECT_EQ(client_->Get("/healthz")->status, 200);
+}
+
 }  // namespace
 }  // namespace rio10

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "eval/dataset/dataset.h"
+#include "eval/formats/json_file.h"
 #include "eval/formats/pose_file.h"
 
 namespace rio10 {
@@ -53,7 +54,7 @@ Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config) {
           return Error{"scoring failed: " + result.message()};
         }
         JobResult out;
-        out.summary_json = result->summary.dump();
+        out.summary_json = DumpJson(result->summary);
         out.summary_text = result->summary_text;
         if (!test) out.errors_text = FormatErrorsFile(result->errors);
         return out;

@@ -2,6 +2,9 @@
 
 #include <utility>
 
+#include "eval/formats/json_file.h"
+#include "metrics/base/problem_list.h"
+#include "metrics/base/utf8.h"
 #include "submissions/validation.h"
 
 namespace rio10 {
@@ -91,15 +94,16 @@ Status CheckMethodName(std::string_view method) {
     return Error{"`method` is required: the name of your method (1-100 characters)"};
   }
   if (method.size() > 100) return Error{"`method` has more than 100 characters"};
+  if (!IsValidUtf8(method)) return Error{"`method` is not valid UTF-8"};
   if (HasControlCharacters(method, false)) return Error{"`method` contains control characters"};
   return OkStatus();
 }
 
 Status CheckUrl(std::string_view field, std::string_view url) {
   if (url.empty()) return OkStatus();
-  std::string prefix = "`";  // appended: GCC 12 -Wrestrict misfires on "`" + string
-  prefix.append(field).append("` ");
+  const std::string prefix = Quoted(field, '`') + " ";
   if (url.size() > 500) return Error{prefix + "has more than 500 characters"};
+  if (!IsValidUtf8(url)) return Error{prefix + "is not valid UTF-8"};
   if (HasControlCharacters(url, false) || url.find(' ') != std::string_view::npos) {
     return Error{prefix + "contains spaces or control characters"};
   }
@@ -111,6 +115,7 @@ Status CheckUrl(std::string_view field, std::string_view url) {
 
 Status CheckDescription(std::string_view description) {
   if (description.size() > 2000) return Error{"`description` has more than 2000 characters"};
+  if (!IsValidUtf8(description)) return Error{"`description` is not valid UTF-8"};
   if (HasControlCharacters(description, true)) {
     return Error{"`description` contains control characters"};
   }
@@ -170,7 +175,7 @@ IntakeOutcome TakeUpload(sqlite::Database& db, UploadRequest request, const Inta
                    "cannot store the upload: " + digest.message());
   }
   submission->content_sha256 = *digest;
-  submission->validation_json = validated.validation.dump();
+  submission->validation_json = DumpJson(validated.validation);
   return Enqueue(db, *submission, context, now_s, std::move(validated));
 }
 

@@ -1,18 +1,8 @@
 #include "metrics/base/problem_list.h"
 
+#include "metrics/base/utf8.h"
+
 namespace rio10 {
-namespace {
-
-// The length of the UTF-8 sequence `lead` starts (0: not a lead byte of a valid sequence).
-std::size_t SequenceLength(unsigned char lead) {
-  if (lead < 0x80) return 1;
-  if ((lead & 0xE0) == 0xC0 && lead >= 0xC2) return 2;
-  if ((lead & 0xF0) == 0xE0) return 3;
-  if ((lead & 0xF8) == 0xF0 && lead <= 0xF4) return 4;
-  return 0;
-}
-
-}  // namespace
 
 std::string Quoted(std::string_view text, char quote) {
   std::string out;
@@ -34,11 +24,8 @@ std::string SanitizedUtf8(std::string_view text, std::size_t max_chars) {
       return out;
     }
     const auto c = static_cast<unsigned char>(text[i]);
-    const std::size_t length = SequenceLength(c);
-    bool valid = length > 0 && i + length <= text.size();
-    for (std::size_t k = 1; valid && k < length; ++k) {
-      valid = (static_cast<unsigned char>(text[i + k]) & 0xC0) == 0x80;
-    }
+    const std::size_t length = Utf8SequenceLength(text, i);
+    bool valid = length > 0;
     if (valid && length == 1 && (c < 0x20 || c == 0x7F) && c != '\t') valid = false;
     if (valid) {
       out.append(text.substr(i, length));

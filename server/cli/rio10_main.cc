@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <string_view>
 
 #include "eval/cli/verbs.h"
@@ -64,6 +65,21 @@ void PrintUsage(std::FILE* out) {
   }
 }
 
+// The last resort: an exception no verb handled ends the verb with a message and exit code 1,
+// never std::terminate (exit 134).
+int RunGuarded(const Verb& verb, int argc, char** argv) {
+  try {
+    return verb.run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rio10 %.*s: internal error: %s\n", static_cast<int>(verb.name.size()),
+                 verb.name.data(), e.what());
+  } catch (...) {
+    std::fprintf(stderr, "rio10 %.*s: internal error (unknown exception)\n",
+                 static_cast<int>(verb.name.size()), verb.name.data());
+  }
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -73,7 +89,7 @@ int main(int argc, char** argv) {
   }
   if (std::strcmp(argv[1], "--version") == 0) return RunVersion(argc, argv);
   for (const Verb& verb : kVerbs) {
-    if (verb.name == argv[1]) return verb.run(argc - 1, argv + 1);
+    if (verb.name == argv[1]) return RunGuarded(verb, argc - 1, argv + 1);
   }
   std::fprintf(stderr, "rio10: unknown verb '%s'\n\n", argv[1]);
   PrintUsage(stderr);

@@ -35,6 +35,10 @@ def known(target, name, data):
     put("known", target, name, data)
 
 
+def fixed(target, name, data):
+    put("crashes", target, name, data)
+
+
 def read(path):
     with open(path, "rb") as f:
         return f.read()
@@ -89,8 +93,8 @@ def pose_files(synth):
     seed("pose_file", "empty.txt", "")
     # Overlong UTF-8 (E0 80 AF is '/' in three bytes) and a UTF-16 surrogate (ED A0 80) in
     # lines that the report quotes.
-    known("pose_file", "overlong_utf8.txt", b"seq01_02\xe0\x80\xafframe-000000 1 0 0 0 0 0 0\n")
-    known("pose_file", "surrogate_utf8.txt", b"seq01_02/frame-000000 1 0 0 0 \xed\xa0\x80 0 0\n")
+    fixed("pose_file", "overlong_utf8.txt", b"seq01_02\xe0\x80\xafframe-000000 1 0 0 0 0 0 0\n")
+    fixed("pose_file", "surrogate_utf8.txt", b"seq01_02/frame-000000 1 0 0 0 \xed\xa0\x80 0 0\n")
 
 
 def uploads(synth):
@@ -244,7 +248,7 @@ def json_files():
     seed("json_file", "object.json", '{"scans": [{"scan": "seq01_01", "objects": []}]}')
     seed("json_file", "array.json", '[1, -2.5e3, "x\\u00e9", true, null, {"a": [{}]}]')
     seed("json_file", "syntax_error.json", '{"scans": [}')
-    known("json_file", "number_overflow_1e400.json", '{"scans": [{"scan": 1e400}]}')
+    fixed("json_file", "number_overflow_1e400.json", '{"scans": [{"scan": 1e400}]}')
 
 
 def depth_stores(store_dir):
