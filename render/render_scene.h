@@ -9,9 +9,9 @@
 #include <memory>
 #include <vector>
 
-#include "metrics/camera.h"
 #include "metrics/base/expected.h"
 #include "metrics/base/image.h"
+#include "metrics/camera.h"
 #include "render/mesh.h"
 
 namespace rio10 {
@@ -61,6 +61,8 @@ struct RenderedFrame {
   Image<std::uint16_t> class_ids;
 };
 
+struct RenderSceneState;  // render/render_scene_state.h
+
 class RenderScene {
  public:
   // Validates the mesh (indices in range, attribute lengths) and builds the Embree scene.
@@ -86,9 +88,8 @@ class RenderScene {
   const Mesh& mesh() const;
 
  private:
-  struct Impl;
-  explicit RenderScene(std::unique_ptr<Impl> impl);
-  std::unique_ptr<Impl> impl_;
+  explicit RenderScene(std::unique_ptr<RenderSceneState> impl);
+  std::unique_ptr<RenderSceneState> impl_;
 };
 
 }  // namespace rio10
