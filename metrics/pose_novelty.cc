@@ -31,6 +31,73 @@ Status CheckInputs(DepthView depth_mm, const Intrinsics& intrinsics,
   return OkStatus();
 }
 
+// Coarse lower bound per training pose into `coarse_bound`; returns the poses in the order of
+// their estimate (ties by index), the order in which they are visited.
+std::vector<std::size_t> OrderByEstimate(const NoveltyTiles& coarse, const Pose& world_from_cam,
+                                         std::span<const Pose> training_world_from_cam,
+                                         const Intrinsics& k, double inv_diagonal,
+                                         std::vector<double>& coarse_bound) {
+  const std::size_t n = training_world_from_cam.size();
+  coarse_bound.resize(n);
+  std::vector<double> estimate(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const NoveltyBound b =
+        BoundTiles(coarse, 0, coarse.size(),
+                   MakeNoveltyBoundSetup(CamHatFromCam(world_from_cam, training_world_from_cam[j]),
+                                         k, inv_diagonal));
+    coarse_bound[j] = b.lower_bound;
+    estimate[j] = b.estimate;
+  }
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return estimate[a] != estimate[b] ? estimate[a] < estimate[b] : a < b;
+  });
+  return order;
+}
+
+// The band search's buffers, sized once per query (no allocation per candidate).
+struct BandScratch {
+  std::vector<double> bound, gain;  // per band: fine lower bound, estimate minus that bound
+  std::vector<std::size_t> order;   // the bands with valid pixels
+  explicit BandScratch(std::size_t bands) : bound(bands), gain(bands) { order.reserve(bands); }
+};
+
+// Fine bound band by band, abandoned as soon as it exceeds `skip_above`.
+double FineBoundSum(const NoveltyTiles& fine, const NoveltyBoundSetup& setup, double skip_above,
+                    BandScratch& scratch) {
+  const std::size_t bands = fine.band_first.size() - 1;
+  double total = 0;
+  scratch.order.clear();
+  for (std::size_t b = 0; b < bands && !(total > skip_above); ++b) {
+    const int first = fine.band_first[b], last = fine.band_first[b + 1];
+    if (first == last) continue;  // no valid pixel in these rows
+    const NoveltyBound bound = BoundTiles(fine, first, last, setup);
+    scratch.bound[b] = bound.lower_bound;
+    scratch.gain[b] = bound.estimate - bound.lower_bound;
+    scratch.order.push_back(b);
+    total += bound.lower_bound;
+  }
+  return total;
+}
+
+// Bands summed exactly, the most promising (largest estimate above its bound) first, until the
+// total exceeds `skip_above`; the total stays a lower bound of the pose's sum (exact sums of the
+// bands done + bounds of the others).
+double BandSumsUntil(const DisplacementRows& rows, int band_rows, int height, double total,
+                     double skip_above, BandScratch& scratch, std::int64_t& bands_summed) {
+  std::sort(scratch.order.begin(), scratch.order.end(),
+            [&](std::size_t a, std::size_t b) { return scratch.gain[a] > scratch.gain[b]; });
+  for (const std::size_t b : scratch.order) {
+    const int row_begin = static_cast<int>(b) * band_rows;
+    const double exact = rows.SumNormalized(row_begin, std::min(row_begin + band_rows, height));
+    ++bands_summed;
+    total += exact - scratch.bound[b];
+    if (total > skip_above) break;
+  }
+  return total;
+}
+
 }  // namespace
 
 Expected<double> PoseNoveltyBruteForcePx(DepthView depth_mm, const Intrinsics& intrinsics,
@@ -72,28 +139,12 @@ Expected<double> PoseNoveltyPx(DepthView depth_mm, const Intrinsics& intrinsics,
   if (coarse.size() == 0) {
     return Error{"pose novelty: the depth map has no valid pixel (every depth is 0)"};
   }
+  st.candidates = static_cast<std::int64_t>(training_world_from_cam.size());
+  std::vector<double> coarse_bound;
+  const std::vector<std::size_t> order = OrderByEstimate(
+      coarse, world_from_cam, training_world_from_cam, k, inv_diagonal, coarse_bound);
 
-  const std::size_t n = training_world_from_cam.size();
-  st.candidates = static_cast<std::int64_t>(n);
-  std::vector<double> coarse_bound(n), estimate(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    const NoveltyBound b =
-        BoundTiles(coarse, 0, coarse.size(),
-                   MakeNoveltyBoundSetup(CamHatFromCam(world_from_cam, training_world_from_cam[j]),
-                                         k, inv_diagonal));
-    coarse_bound[j] = b.lower_bound;
-    estimate[j] = b.estimate;
-  }
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return estimate[a] != estimate[b] ? estimate[a] < estimate[b] : a < b;
-  });
-
-  const std::size_t bands = fine.band_first.size() - 1;
-  std::vector<double> band_bound(bands), band_gain(bands);
-  std::vector<std::size_t> band_order;
-  band_order.reserve(bands);
+  BandScratch scratch(fine.band_first.size() - 1);
   double best_sum = std::numeric_limits<double>::infinity();  // normalised sum of the best
   std::int64_t valid_pixels = 0;
   for (const std::size_t j : order) {
@@ -105,37 +156,16 @@ Expected<double> PoseNoveltyPx(DepthView depth_mm, const Intrinsics& intrinsics,
     // Recomputed for the few poses that get here rather than kept for all (the same bits).
     const Eigen::Isometry3d relative = CamHatFromCam(world_from_cam, training_world_from_cam[j]);
     if (std::isfinite(best_sum)) {
-      // Fine bound band by band, abandoned as soon as it exceeds the best.
-      const NoveltyBoundSetup setup = MakeNoveltyBoundSetup(relative, k, inv_diagonal);
-      double total = 0;
-      band_order.clear();
-      for (std::size_t b = 0; b < bands && !(total > skip_above); ++b) {
-        const int first = fine.band_first[b], last = fine.band_first[b + 1];
-        if (first == last) continue;  // no valid pixel in these rows
-        const NoveltyBound bound = BoundTiles(fine, first, last, setup);
-        band_bound[b] = bound.lower_bound;
-        band_gain[b] = bound.estimate - bound.lower_bound;
-        band_order.push_back(b);
-        total += bound.lower_bound;
-      }
+      double total =
+          FineBoundSum(fine, MakeNoveltyBoundSetup(relative, k, inv_diagonal), skip_above, scratch);
       if (total > skip_above) {
         ++st.pruned_by_fine_bound;
         continue;
       }
       ++st.summed;
-      // Bands summed exactly, the most promising (largest estimate above its bound) first;
-      // total stays a lower bound of the pose's sum (exact sums of the bands done + bounds).
-      std::sort(band_order.begin(), band_order.end(),
-                [&](std::size_t a, std::size_t b) { return band_gain[a] > band_gain[b]; });
       const DisplacementRows rows(depth_mm, k, relative, options.dcre);
-      for (const std::size_t b : band_order) {
-        const int row_begin = static_cast<int>(b) * band_rows;
-        const double exact =
-            rows.SumNormalized(row_begin, std::min(row_begin + band_rows, depth_mm.height));
-        ++st.bands_summed;
-        total += exact - band_bound[b];
-        if (total > skip_above) break;
-      }
+      total = BandSumsUntil(rows, band_rows, depth_mm.height, total, skip_above, scratch,
+                            st.bands_summed);
       if (total > skip_above) {
         ++st.stopped_early;
         continue;
