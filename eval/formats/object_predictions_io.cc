@@ -194,23 +194,113 @@ void ParseText(std::string_view contents, ObjectPredictionFile* file, Collector*
 
 std::string DumpTruncated(const json& value) { return SanitizedUtf8(value.dump(), kMaxTextChars); }
 
+constexpr const char* kJsonHint = "see docs/FORMATS.md, \"Object predictions\"";
+
+void AddJsonError(Collector* problems, const std::string& where, const json& value,
+                  std::string message, std::string hint = kJsonHint) {
+  problems->Add(Severity::kError, 0, where, DumpTruncated(value), std::move(message),
+                std::move(hint));
+}
+
+// The 16 numbers of "transform", or the 4 of "quaternion" then the 3 of "translation";
+// nullopt (with the problem added) when one is missing or not a number.
+std::optional<std::vector<double>> PoseNumbers(const json& entry, const std::string& where,
+                                               bool has_matrix, Collector* problems) {
+  std::vector<double> numbers;
+  bool ok = true;
+  auto collect = [&](const char* key, std::size_t count) {
+    const auto it = entry.find(key);
+    if (it == entry.end() || !it->is_array() || it->size() != count) {
+      AddJsonError(
+          problems, where + "/" + key, entry,
+          std::string("expected \"") + key + "\" with " + std::to_string(count) + " numbers");
+      ok = false;
+      return;
+    }
+    for (std::size_t k = 0; k < count; ++k) {
+      if (!(*it)[k].is_number()) {
+        AddJsonError(problems, where + "/" + key + "/" + std::to_string(k), (*it)[k],
+                     "\"" + DumpTruncated((*it)[k]) + "\" is not a number");
+        ok = false;
+        return;
+      }
+      numbers.push_back((*it)[k].get<double>());
+    }
+  };
+  if (has_matrix) {
+    collect("transform", 16);
+  } else {
+    collect("quaternion", 4);
+    if (ok) collect("translation", 3);
+  }
+  if (!ok) return std::nullopt;
+  return numbers;
+}
+
+// One entry of a scan's "instances": a record, a non-finite record, or problems.
+void ParseJsonInstance(const json& entry, const std::string& rescan, const std::string& where,
+                       DuplicateCheck& duplicates, ObjectPredictionFile* file,
+                       Collector* problems) {
+  if (!entry.is_object()) {
+    AddJsonError(problems, where, entry, "expected an object");
+    return;
+  }
+  ObjectPrediction record;
+  record.rescan = rescan;
+  record.where = where;
+  const auto instance = entry.find("instance");
+  if (instance == entry.end() || !instance->is_number_integer() || instance->get<long long>() < 0 ||
+      instance->get<long long>() > 999999999) {
+    AddJsonError(
+        problems, where + "/instance", entry, "expected \"instance\", a non-negative integer id",
+        "the integer instance id of the reference scan (3RScan.json's instance_reference)");
+    return;
+  }
+  record.instance = instance->get<int>();
+  const bool has_matrix = entry.contains("transform");
+  const bool has_quaternion = entry.contains("quaternion") || entry.contains("translation");
+  if (has_matrix == has_quaternion) {
+    AddJsonError(
+        problems, where, entry,
+        "expected either \"transform\" (16 numbers) or \"quaternion\" and \"translation\"");
+    return;
+  }
+  if (const auto first = duplicates.Seen(record.rescan, record.instance, where)) {
+    AddJsonError(problems, where, entry,
+                 "the prediction for re-scan \"" + record.rescan + "\" instance " +
+                     std::to_string(record.instance) + " appears twice: " + *first + " and " +
+                     where,
+                 "keep one entry per (rescan, instance)");
+    return;
+  }
+  if (has_matrix && entry["transform"].is_null()) {
+    file->non_finite.push_back(record);
+    return;
+  }
+  const std::optional<std::vector<double>> numbers =
+      PoseNumbers(entry, where, has_matrix, problems);
+  if (!numbers) return;
+  auto add = [&](Severity severity, std::string message, std::string hint) {
+    problems->Add(severity, 0, where, DumpTruncated(entry), std::move(message), std::move(hint));
+  };
+  const auto transform = TransformOf(*numbers, !has_matrix, &file->normalised, add);
+  if (!transform) return;
+  record.rescan_from_reference = *transform;
+  file->records.push_back(std::move(record));
+}
+
 void ParseJson(std::string_view contents, ObjectPredictionFile* file, Collector* problems) {
   json document;
   try {
     document = json::parse(contents);
   } catch (const json::parse_error& e) {
     problems->Add(Severity::kError, 0, "", "", std::string("not valid JSON: ") + e.what(),
-                  "see docs/FORMATS.md, \"Object predictions\"");
+                  kJsonHint);
     return;
   }
-  auto add_at = [&](const std::string& where, const json& value, std::string message,
-                    std::string hint = "see docs/FORMATS.md, \"Object predictions\"") {
-    problems->Add(Severity::kError, 0, where, DumpTruncated(value), std::move(message),
-                  std::move(hint));
-  };
   const auto scans = document.find("scans");
   if (scans == document.end() || !scans->is_array()) {
-    add_at("/scans", document, "expected an array \"scans\" at the top level");
+    AddJsonError(problems, "/scans", document, "expected an array \"scans\" at the top level");
     return;
   }
   DuplicateCheck duplicates;
@@ -218,91 +308,23 @@ void ParseJson(std::string_view contents, ObjectPredictionFile* file, Collector*
     const json& scan = (*scans)[s];
     const std::string scan_path = "/scans/" + std::to_string(s);
     if (!scan.is_object()) {
-      add_at(scan_path, scan, "expected an object");
+      AddJsonError(problems, scan_path, scan, "expected an object");
       continue;
     }
     const auto rescan = scan.find("rescan");
     if (rescan == scan.end() || !rescan->is_string() || rescan->get<std::string>().empty()) {
-      add_at(scan_path + "/rescan", scan, "expected the re-scan id as a non-empty string");
+      AddJsonError(problems, scan_path + "/rescan", scan,
+                   "expected the re-scan id as a non-empty string");
       continue;
     }
     const auto instances = scan.find("instances");
     if (instances == scan.end() || !instances->is_array()) {
-      add_at(scan_path + "/instances", scan, "expected an array \"instances\"");
+      AddJsonError(problems, scan_path + "/instances", scan, "expected an array \"instances\"");
       continue;
     }
     for (std::size_t i = 0; i < instances->size(); ++i) {
-      const json& entry = (*instances)[i];
-      const std::string where = scan_path + "/instances/" + std::to_string(i);
-      if (!entry.is_object()) {
-        add_at(where, entry, "expected an object");
-        continue;
-      }
-      ObjectPrediction record;
-      record.rescan = rescan->get<std::string>();
-      record.where = where;
-      const auto instance = entry.find("instance");
-      if (instance == entry.end() || !instance->is_number_integer() ||
-          instance->get<long long>() < 0 || instance->get<long long>() > 999999999) {
-        add_at(where + "/instance", entry, "expected \"instance\", a non-negative integer id",
-               "the integer instance id of the reference scan (3RScan.json's instance_reference)");
-        continue;
-      }
-      record.instance = instance->get<int>();
-      const bool has_matrix = entry.contains("transform");
-      const bool has_quaternion = entry.contains("quaternion") || entry.contains("translation");
-      if (has_matrix == has_quaternion) {
-        add_at(where, entry,
-               "expected either \"transform\" (16 numbers) or \"quaternion\" and \"translation\"");
-        continue;
-      }
-      if (const auto first = duplicates.Seen(record.rescan, record.instance, where)) {
-        add_at(where, entry,
-               "the prediction for re-scan \"" + record.rescan + "\" instance " +
-                   std::to_string(record.instance) + " appears twice: " + *first + " and " + where,
-               "keep one entry per (rescan, instance)");
-        continue;
-      }
-      if (has_matrix && entry["transform"].is_null()) {
-        file->non_finite.push_back(record);
-        continue;
-      }
-      std::vector<double> numbers;
-      bool ok = true;
-      auto collect = [&](const char* key, std::size_t count) {
-        const auto it = entry.find(key);
-        if (it == entry.end() || !it->is_array() || it->size() != count) {
-          add_at(
-              where + "/" + key, entry,
-              std::string("expected \"") + key + "\" with " + std::to_string(count) + " numbers");
-          ok = false;
-          return;
-        }
-        for (std::size_t k = 0; k < count; ++k) {
-          if (!(*it)[k].is_number()) {
-            add_at(where + "/" + key + "/" + std::to_string(k), (*it)[k],
-                   "\"" + DumpTruncated((*it)[k]) + "\" is not a number");
-            ok = false;
-            return;
-          }
-          numbers.push_back((*it)[k].get<double>());
-        }
-      };
-      if (has_matrix) {
-        collect("transform", 16);
-      } else {
-        collect("quaternion", 4);
-        if (ok) collect("translation", 3);
-      }
-      if (!ok) continue;
-      auto add = [&](Severity severity, std::string message, std::string hint) {
-        problems->Add(severity, 0, where, DumpTruncated(entry), std::move(message),
-                      std::move(hint));
-      };
-      const auto transform = TransformOf(numbers, !has_matrix, &file->normalised, add);
-      if (!transform) continue;
-      record.rescan_from_reference = *transform;
-      file->records.push_back(std::move(record));
+      ParseJsonInstance((*instances)[i], rescan->get<std::string>(),
+                        scan_path + "/instances/" + std::to_string(i), duplicates, file, problems);
     }
   }
 }
