@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string_view>
 #include <system_error>
 #include <type_traits>
@@ -231,7 +232,12 @@ Status ReadListProperty(Reader& reader, const std::string& file, const PlyElemen
     if (!reader.Next(property.type, value)) {
       return MissingValue(reader, file, element, record, property);
     }
-    if (is_face) polygon.push_back(static_cast<int>(value));
+    if (!is_face) continue;
+    if (!(value >= 0 && value < static_cast<double>(std::numeric_limits<int>::max()))) {
+      return Error{file + ": " + reader.Where() + "face " + std::to_string(record) +
+                   " has vertex index " + std::to_string(value) + " out of range"};
+    }
+    polygon.push_back(static_cast<int>(value));
   }
   if (!is_face) return OkStatus();
   if (n < 3) {
@@ -260,6 +266,10 @@ Status StoreScalar(Reader& reader, const std::string& file, const PropertySlots&
     return OkStatus();
   }
   if (s < 6) {
+    if (!std::isfinite(value)) {
+      return Error{file + ": " + reader.Where() + "vertex " + std::to_string(record) +
+                   ": colour property '" + property.name + "' is " + std::to_string(value)};
+    }
     const double c = std::clamp(std::round(value * slots.color_scale), 0.0, 255.0);
     std::uint8_t* rgb = &data.colors[record].r;
     rgb[s - 3] = static_cast<std::uint8_t>(c);

@@ -38,17 +38,60 @@ bool IsTruncatedJpeg(std::string_view text) {
 
 // cv::imread says nothing about why it failed, and decodes a truncated JPEG without an error
 // (grey rows at the bottom): tell missing, empty, truncated and undecodable apart.
-Expected<cv::Mat> ReadImageFile(const fs::path& path, int flags) {
+enum class ImageKind { kPng, kPngOrJpeg };
+
+bool IsPng(std::string_view bytes) { return bytes.starts_with("\x89PNG\r\n\x1a\n"); }
+bool IsJpeg(std::string_view bytes) { return bytes.starts_with("\xFF\xD8\xFF"); }
+
+// A dataset image is 540 x 960; this bound only keeps a forged header from allocating GBs.
+constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 26;
+
+std::uint32_t BigEndian32(std::string_view bytes, std::size_t at) {
+  std::uint32_t value = 0;
+  for (std::size_t i = 0; i < 4; ++i)
+    value = (value << 8) | static_cast<unsigned char>(bytes[at + i]);
+  return value;
+}
+
+// Only PNG (and for colour images JPEG) bytes reach OpenCV, so no other decoder it carries
+// (DICOM, TIFF, ...) ever sees dataset bytes; a PNG's declared size is checked before decoding.
+Status CheckImageBytes(const fs::path& path, std::string_view bytes, ImageKind kind) {
+  if (IsPng(bytes)) {
+    if (bytes.size() < 24) return Error{path.string() + ": truncated PNG header"};
+    const std::uint64_t pixels =
+        std::uint64_t{BigEndian32(bytes, 16)} * std::uint64_t{BigEndian32(bytes, 20)};
+    if (pixels > kMaxImagePixels) {
+      return Error{path.string() + ": PNG of " + std::to_string(BigEndian32(bytes, 16)) + " x " +
+                   std::to_string(BigEndian32(bytes, 20)) + " pixels, more than any RIO10 image"};
+    }
+    return OkStatus();
+  }
+  if (kind == ImageKind::kPngOrJpeg && IsJpeg(bytes)) {
+    if (IsTruncatedJpeg(bytes)) {
+      return Error{path.string() +
+                   ": truncated JPEG (no end-of-image marker after the image data)"};
+    }
+    return OkStatus();
+  }
+  return Error{path.string() + ": not a " +
+               std::string(kind == ImageKind::kPng ? "PNG" : "PNG or JPEG") +
+               " file (its first bytes are no such signature)"};
+}
+
+Expected<cv::Mat> ReadImageFile(const fs::path& path, int flags, ImageKind kind) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return Error{path.string() + ": file not found"};
   Expected<std::string> bytes = ReadFile(path);
   if (!bytes) return bytes.error();
   if (bytes->empty()) return Error{path.string() + ": file is empty"};
-  if (IsTruncatedJpeg(*bytes)) {
-    return Error{path.string() + ": truncated JPEG (no end-of-image marker after the image data)"};
-  }
+  if (Status checked = CheckImageBytes(path, *bytes, kind); !checked.ok()) return checked.error();
   const cv::Mat encoded(1, static_cast<int>(bytes->size()), CV_8UC1, bytes->data());
-  cv::Mat image = cv::imdecode(encoded, flags);
+  cv::Mat image;
+  try {
+    image = cv::imdecode(encoded, flags);
+  } catch (const cv::Exception& e) {
+    return Error{path.string() + ": cannot decode the image: " + e.what()};
+  }
   if (image.empty()) {
     return Error{path.string() + ": cannot decode the image (truncated or not an image file)"};
   }
@@ -184,7 +227,7 @@ Status WritePoseMatrixFile(const fs::path& path, const Pose& world_from_cam) {
 }
 
 Expected<DepthImage> ReadDepthPng(const fs::path& path) {
-  auto image = ReadImageFile(path, cv::IMREAD_UNCHANGED);
+  auto image = ReadImageFile(path, cv::IMREAD_UNCHANGED, ImageKind::kPng);
   if (!image) return image.error();
   if (image->type() != CV_16UC1) {
     return Error{path.string() + ": expected a 16-bit single-channel depth PNG, found " +
@@ -199,7 +242,7 @@ Expected<DepthImage> ReadDepthPng(const fs::path& path) {
 }
 
 Expected<ColorImage> ReadColorImage(const fs::path& path) {
-  auto image = ReadImageFile(path, cv::IMREAD_COLOR);
+  auto image = ReadImageFile(path, cv::IMREAD_COLOR, ImageKind::kPngOrJpeg);
   if (!image) return image.error();
   ColorImage color(image->cols, image->rows);
   for (int row = 0; row < image->rows; ++row) {
@@ -212,7 +255,7 @@ Expected<ColorImage> ReadColorImage(const fs::path& path) {
 }
 
 Expected<InstanceImage> ReadInstancePng(const fs::path& path) {
-  auto image = ReadImageFile(path, cv::IMREAD_UNCHANGED);
+  auto image = ReadImageFile(path, cv::IMREAD_UNCHANGED, ImageKind::kPng);
   if (!image) return image.error();
   if (image->channels() != 1 || (image->depth() != CV_16U && image->depth() != CV_8U)) {
     return Error{path.string() + ": expected an 8- or 16-bit single-channel instance PNG, found " +

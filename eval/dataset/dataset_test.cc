@@ -175,7 +175,7 @@ TEST(ColorImage, TruncatedMissingAndEmptyFilesNameThePath) {
   EXPECT_NE(ReadColorImage(dir / "none.jpg").message().find("none.jpg: file not found"),
             std::string::npos);
   WriteTextFile(dir / "text.jpg", "not an image at all");
-  EXPECT_NE(ReadColorImage(dir / "text.jpg").message().find("text.jpg: cannot decode"),
+  EXPECT_NE(ReadColorImage(dir / "text.jpg").message().find("text.jpg: not a PNG or JPEG file"),
             std::string::npos);
 }
 
@@ -221,6 +221,30 @@ TEST(InstancePng, ReadsIdsAndLabels) {
   const auto bad = ReadInstanceLabels(dir / "bad.txt");
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.message().find("bad.txt:2"), std::string::npos) << bad.message();
+}
+
+// Only PNG (and JPEG for colour) bytes reach OpenCV: a DICOM file named depth.png used to reach
+// OpenCV's DICOM reader (2 GB, then an abort); a forged PNG size is refused before decoding.
+TEST(DatasetImages, OnlyPngOrJpegBytesAreDecoded) {
+  testing::TempDir dir;
+  std::string dicom(128, '\0');
+  dicom += "DICM";
+  dicom += std::string(200, '\x01');
+  testing::WriteTextFile(dir / "frame-000000.rendered.depth.png", dicom);
+  const auto depth = ReadDepthPng(dir / "frame-000000.rendered.depth.png");
+  ASSERT_FALSE(depth.ok());
+  EXPECT_NE(depth.message().find("not a PNG file"), std::string::npos) << depth.message();
+  const auto color = ReadColorImage(dir / "frame-000000.rendered.depth.png");
+  ASSERT_FALSE(color.ok());
+  EXPECT_NE(color.message().find("not a PNG or JPEG file"), std::string::npos) << color.message();
+
+  std::string huge = "\x89PNG\r\n\x1a\n";
+  huge += std::string("\0\0\0\x0dIHDR", 8);
+  huge += std::string("\x00\x00\x7f\xff\x00\x00\x7f\xff\x10\x00\x00\x00\x00", 13);
+  testing::WriteTextFile(dir / "huge.png", huge);
+  const auto forged = ReadDepthPng(dir / "huge.png");
+  ASSERT_FALSE(forged.ok());
+  EXPECT_NE(forged.message().find("32767 x 32767 pixels"), std::string::npos) << forged.message();
 }
 
 }  // namespace

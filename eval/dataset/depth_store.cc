@@ -239,7 +239,9 @@ Expected<DepthStore> DepthStore::Open(const fs::path& path) {
     return Error{name + ": truncated or damaged depth store: " + std::to_string(file_bytes) +
                  " bytes, its header says " + std::to_string(header.file_bytes)};
   }
+  // frame_count is bounded by the file size first, so frame_count * kEntryBytes cannot wrap.
   if (header.split > static_cast<std::uint32_t>(Split::kTest) ||
+      header.frame_count > file_bytes / kEntryBytes ||
       header.index_bytes != header.frame_count * kEntryBytes ||
       header.index_offset + header.index_bytes != file_bytes ||
       header.index_offset < kHeaderBytes) {

@@ -293,7 +293,7 @@ void ParseJson(std::string_view contents, ObjectPredictionFile* file, Collector*
   json document;
   try {
     document = json::parse(contents);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // syntax, and numbers such as 1e400
     problems->Add(Severity::kError, 0, "", "", std::string("not valid JSON: ") + e.what(),
                   kJsonHint);
     return;

@@ -239,7 +239,7 @@ def predictions():
          '"quaternion": [1, 0, 0], "translation": [0, 0, 0]}, {"instance": 2, "transform": '
          '[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 2]}]}, {"instances": []}]}')
     # nlohmann::json throws json::out_of_range (not a parse_error) on a number that overflows.
-    known("object_predictions", "number_overflow_1e400.json",
+    fixed("object_predictions", "number_overflow_1e400.json",
           '{"scans": [{"rescan": "r", "instances": [{"instance": 1, "transform": '
           '[1e400, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}]}]}')
 
@@ -262,7 +262,7 @@ def depth_stores(store_dir):
     wrapped = bytearray(val)
     count = struct.unpack_from("<Q", wrapped, 16)[0]
     struct.pack_into("<Q", wrapped, 16, (1 << 60) + count)
-    known("depth_store", "frame_count_wraps.store", bytes(wrapped))
+    fixed("depth_store", "frame_count_wraps.store", bytes(wrapped))
 
 
 def images(synth):
@@ -280,7 +280,7 @@ def images(synth):
     # bytes of pixel data) that imdecode hands to GDCM: 32767 x 32767 pixels are allocated in
     # full (2 GB, then bad_alloc or the OOM killer); 65535 x 65535 make OpenCV throw cv::Exception.
     for rows, name in ((0x7FFF, "dicom_2gb.depth.png"), (0xFFFF, "dicom_too_many_pixels.depth.png")):
-        known("images", name, dicom(rows, rows))
+        fixed("images", name, dicom(rows, rows))
 
 
 def dicom_element(group, elem, vr, value):
@@ -351,9 +351,9 @@ def ply_meshes():
     seed("ply_mesh", "bad_index.ply", ply_header("ascii", 4, 1) + ascii_body.split("3 0")[0] +
          "3 0 1 7\n")
     # An ASCII face index of 4.29e9 (cast from double to int) and a NaN colour (cast to uint8).
-    known("ply_mesh", "face_index_4e9.ply", ply_header("ascii", 4, 1) +
+    fixed("ply_mesh", "face_index_4e9.ply", ply_header("ascii", 4, 1) +
           ascii_body.split("3 0")[0] + "3 0 1 4294967295\n")
-    known("ply_mesh", "nan_colour.ply", ply_header("ascii", 4, 1) +
+    fixed("ply_mesh", "nan_colour.ply", ply_header("ascii", 4, 1) +
           ascii_body.split("3 0")[0].replace("200 100 50", "nan 100 50", 1) + "3 0 1 2\n")
 
 
