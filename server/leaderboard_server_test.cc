@@ -1,6 +1,7 @@
 // The HTTP API over a real socket on 127.0.0.1 (ephemeral port), with a stand-in Scorer (the
-// real one is exercised by server/end_to_end_test.cc): uploads, statuses, leaderboard, every
-// 4xx path with its JSON error, auth, sessions and CSRF, the daily quota, body limits.
+// real one is exercised by server/scoring_test.cc and server/crash_recovery_test.cc):
+// uploads, statuses, leaderboard, every 4xx path with its JSON error, auth, sessions and CSRF,
+// the daily quota, body limits.
 #include "server/leaderboard_server.h"
 
 #include <arpa/inet.h>
