@@ -97,14 +97,17 @@ void TraceTileSingleRays(RTCScene scene, RTCIntersectContext& context, const Ray
 template <typename Shade>
 void TraceTilePackets(RTCScene scene, RTCIntersectContext& context, const RayCamera& cam,
                       const PixelRect& tile, const Shade& shade) {
-  for (int pr0 = tile.row0; pr0 < tile.row1; pr0 += kPacketRows) {
-    for (int pc0 = tile.col0; pc0 < tile.col1; pc0 += kPacketCols) {
+  // Locals, not tile's members: the int stores to valid[] below could alias those, which
+  // keeps the compiler from vectorising the packet set-up (see docs/PERFORMANCE.md, Renderer).
+  const int col1 = tile.col1, row1 = tile.row1;
+  for (int pr0 = tile.row0; pr0 < row1; pr0 += kPacketRows) {
+    for (int pc0 = tile.col0; pc0 < col1; pc0 += kPacketCols) {
       alignas(64) RTCRayHit16 rh;
       alignas(64) int valid[16];
       for (int i = 0; i < 16; ++i) {
         const int col = pc0 + i % kPacketCols;
         const int row = pr0 + i / kPacketCols;
-        valid[i] = (col < tile.col1 && row < tile.row1) ? -1 : 0;
+        valid[i] = (col < col1 && row < row1) ? -1 : 0;
         const float fc = static_cast<float>(col), fr = static_cast<float>(row);
         rh.ray.org_x[i] = cam.org[0];
         rh.ray.org_y[i] = cam.org[1];

@@ -54,27 +54,33 @@ Status ReadFileInto(const fs::path& path, std::string& bytes) {
   bytes.clear();
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return Error{path.string() + ": cannot open: " + OsError(errno)};
+  const auto read_error = [&](int error) {
+    ::close(fd);
+    bytes.clear();
+    return Error{path.string() + ": read error: " + OsError(error)};
+  };
   struct stat info {};
   if (::fstat(fd, &info) == 0 && S_ISREG(info.st_mode)) {
-    bytes.reserve(static_cast<std::size_t>(info.st_size) + 1);
+    bytes.resize(static_cast<std::size_t>(info.st_size));  // one block for the known size
   }
-  constexpr std::size_t kChunk = 1 << 16;
   std::size_t used = 0;
-  while (true) {  // to the end, even when the file grew or its size is unknown
-    bytes.resize(std::max(bytes.capacity(), used + kChunk));
+  while (used < bytes.size()) {
     const ssize_t n = ::read(fd, bytes.data() + used, bytes.size() - used);
     if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int error = errno;
-      ::close(fd);
-      bytes.clear();
-      return Error{path.string() + ": read error: " + OsError(error)};
-    }
+    if (n < 0) return read_error(errno);
     if (n == 0) break;
     used += static_cast<std::size_t>(n);
   }
-  ::close(fd);
   bytes.resize(used);
+  char chunk[1 << 16];
+  while (true) {  // to the end, even when the file grew or its size is unknown
+    const ssize_t n = ::read(fd, chunk, sizeof(chunk));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return read_error(errno);
+    if (n == 0) break;
+    bytes.append(chunk, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
   return OkStatus();
 }
 
