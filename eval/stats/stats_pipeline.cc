@@ -109,16 +109,17 @@ Expected<PosesByFrame> ReadGivenPoses(const StatsOptions& options,
   return given_poses;
 }
 
-struct SequenceToDo {
+struct PendingSequence {
   SequenceId sequence;
   std::vector<FrameId> frames;  // not yet in the output
 };
 
 // The frames of each sequence not yet in the output; counts selected and skipped frames.
-Expected<std::vector<SequenceToDo>> FramesToDo(const Dataset& dataset,
-                                               const std::vector<SequenceId>& sequences,
-                                               const StatsWriter& writer, StatsSummary& summary) {
-  std::vector<SequenceToDo> todo;
+Expected<std::vector<PendingSequence>> PendingFrames(const Dataset& dataset,
+                                                     const std::vector<SequenceId>& sequences,
+                                                     const StatsWriter& writer,
+                                                     StatsSummary& summary) {
+  std::vector<PendingSequence> pending;
   for (const SequenceId sequence : sequences) {
     auto frames = dataset.ListFrames(sequence);
     if (!frames) return frames.error();
@@ -131,9 +132,9 @@ Expected<std::vector<SequenceToDo>> FramesToDo(const Dataset& dataset,
         remaining.push_back(frame);
       }
     }
-    if (!remaining.empty()) todo.push_back({sequence, std::move(remaining)});
+    if (!remaining.empty()) pending.push_back({sequence, std::move(remaining)});
   }
-  return todo;
+  return pending;
 }
 
 Expected<std::vector<Pose>> TrainingPoses(const Dataset& dataset, SequenceId train) {
@@ -269,17 +270,17 @@ Expected<StatsSummary> ComputeStatsFile(const StatsOptions& options) {
   if (!writer) return writer.error();
   StatsSummary summary;
   summary.repaired_torn_line = writer->repaired_torn_line();
-  auto todo = FramesToDo(*dataset, *sequences, *writer, summary);
-  if (!todo) return todo.error();
+  auto pending = PendingFrames(*dataset, *sequences, *writer, summary);
+  if (!pending) return pending.error();
 
-  std::size_t total_todo = 0;
-  for (const SequenceToDo& sequence : *todo) total_todo += sequence.frames.size();
+  std::size_t total_pending = 0;
+  for (const PendingSequence& sequence : *pending) total_pending += sequence.frames.size();
   const int threads = options.jobs > 0 ? options.jobs : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
-  Progress progress("stats", total_todo, options.quiet);
+  Progress progress("stats", total_pending, options.quiet);
   const StatsRun run{*dataset, options, *given_poses, arena, progress, *writer};
   const std::size_t batch = std::max<std::size_t>(options.batch_frames, 1);
-  for (const auto& [sequence, frames] : *todo) {
+  for (const auto& [sequence, frames] : *pending) {
     auto loaded = LoadSequence(*dataset, sequence);
     if (!loaded) return loaded.error();
     for (std::size_t begin = 0; begin < frames.size(); begin += batch) {
