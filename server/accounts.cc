@@ -96,6 +96,17 @@ Expected<NewToken> AddUser(sqlite::Database& db, std::string_view name, std::int
   return result;
 }
 
+namespace {
+
+// Every web session of the user ends: after new credentials or a disable, log in again.
+Status EndSessionsOf(sqlite::Database& db, std::int64_t user_id) {
+  Query drop(db.Prepare("DELETE FROM sessions WHERE user_id = ?1"));
+  drop.Bind(1, user_id);
+  return drop.Run();
+}
+
+}  // namespace
+
 Expected<NewToken> ResetToken(sqlite::Database& db, std::string_view name, std::int64_t now_s) {
   Expected<sqlite::Transaction> tx =
       sqlite::Transaction::Begin(db, sqlite::Transaction::Mode::kImmediate);
@@ -108,6 +119,7 @@ Expected<NewToken> ResetToken(sqlite::Database& db, std::string_view name, std::
   revoke.Bind(1, (*user)->id).Bind(2, now_s);
   Status revoked = revoke.Run();
   if (!revoked.ok()) return revoked.error();
+  if (Status ended = EndSessionsOf(db, (*user)->id); !ended.ok()) return ended.error();
   Expected<std::string> token = IssueToken(db, (*user)->id, now_s);
   if (!token.ok()) return token.error();
   Status committed = tx->Commit();
@@ -123,9 +135,7 @@ Status DisableUser(sqlite::Database& db, std::string_view name) {
   if (query.Changes() == 0) return NoSuchUser(name);
   Expected<std::optional<User>> user = FindUser(db, name);
   if (!user.ok()) return user.error();
-  Query drop(db.Prepare("DELETE FROM sessions WHERE user_id = ?1"));
-  drop.Bind(1, (*user)->id);
-  return drop.Run();
+  return EndSessionsOf(db, (*user)->id);
 }
 
 Expected<std::vector<User>> ListUsers(sqlite::Database& db) {
@@ -157,7 +167,9 @@ Status SetPassword(sqlite::Database& db, std::string_view name, std::string_view
   Status run = query.Run();
   if (!run.ok()) return run;
   if (query.Changes() == 0) return NoSuchUser(name);
-  return OkStatus();
+  Expected<std::optional<User>> user = FindUser(db, name);
+  if (!user.ok()) return user.error();
+  return EndSessionsOf(db, (*user)->id);
 }
 
 Expected<std::optional<User>> AuthenticateToken(sqlite::Database& db, std::string_view token) {

@@ -7,9 +7,9 @@
 
 #include <set>
 
+#include "submissions/crypto.h"
 #include "submissions/leaderboard_db.h"
 #include "submissions/upload_store.h"
-#include "submissions/crypto.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
@@ -170,6 +170,22 @@ TEST_F(AccountsTest, DisablingAUserRefusesTokensSessionsAndLogins) {
   EXPECT_FALSE(ByPassword("ann", "correct horse"));
   EXPECT_EQ(Text("SELECT COUNT(*) FROM sessions"), "0");
   EXPECT_FALSE(DisableUser(*db_, "nobody").ok());
+}
+
+// A new password or a new token ends the web sessions (they used to survive both).
+TEST_F(AccountsTest, NewCredentialsEndTheSessions) {
+  Expected<NewToken> ann = AddUser(*db_, "ann", kNow);
+  ASSERT_TRUE(ann.ok());
+  Expected<Session> before_password = CreateSession(*db_, ann->user, kNow, 3600);
+  ASSERT_TRUE(before_password.ok());
+  ASSERT_TRUE(SetPassword(*db_, "ann", "correct horse").ok());
+  EXPECT_FALSE(Lookup(before_password->cookie_value, kNow));
+  Expected<Session> before_token = CreateSession(*db_, ann->user, kNow, 3600);
+  ASSERT_TRUE(before_token.ok());
+  EXPECT_TRUE(Lookup(before_token->cookie_value, kNow));
+  ASSERT_TRUE(ResetToken(*db_, "ann", kNow).ok());
+  EXPECT_FALSE(Lookup(before_token->cookie_value, kNow));
+  EXPECT_TRUE(ByPassword("ann", "correct horse"));
 }
 
 TEST(Secrets, CompareInFullAndAreRandomHex) {

@@ -53,6 +53,10 @@ Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config) {
           }
           return Error{"scoring failed: " + result.message()};
         }
+        // Public answers name no path of the server's (the hidden folder holds stats.txt).
+        if (result->summary.contains("stats") && result->summary["stats"].is_object()) {
+          result->summary["stats"]["file"] = "stats.txt";
+        }
         JobResult out;
         out.summary_json = DumpJson(result->summary);
         out.summary_text = result->summary_text;

@@ -60,5 +60,32 @@ TEST(Scoring, ErrorsTextIsTheErrorsFileOfRio10Eval) {
   EXPECT_NE(nine_digits, errors_txt);
 }
 
+// The hidden folder's path used to appear in public summaries (summary.stats.file).
+TEST(Scoring, PublicSummariesNameNoServerPath) {
+  testing::TempDir dir;
+  const testing::TestWorld world = testing::WriteTestWorld(dir.path());
+  std::string stats =
+      "frame\tNSSD\tNCCOEFF\tSemanticChange\tGeometricChange\tVoL\tContext\tPoseNovelity\n";
+  for (const std::string& frame : world.val_frames) {
+    stats += frame + "\t0.1\t0.9\t0.0\t5.0\t40.0\t1.0\t100.0\n";
+  }
+  testing::WriteTextFile(world.hidden / "stats.txt", stats);
+  ScoringConfig config;
+  config.data_root = world.data;
+  config.hidden_gt_dir = world.hidden;
+  config.quiet = true;
+  const Expected<Scorer> scorer = MakeEvaluationScorer(config);
+  ASSERT_TRUE(scorer.ok()) << scorer.message();
+  ClaimedJob job;
+  job.submission_id = 1;
+  job.split = "val";
+  job.file_name = "PRED.txt";
+  const Expected<JobResult> served = (*scorer)(job, testing::ValPrediction(world, 0.01));
+  ASSERT_TRUE(served.ok()) << served.message();
+  EXPECT_NE(served->summary_json.find("\"stats.txt\""), std::string::npos) << served->summary_json;
+  EXPECT_EQ(served->summary_json.find(world.hidden.string()), std::string::npos)
+      << served->summary_json;
+}
+
 }  // namespace
 }  // namespace rio10
