@@ -514,5 +514,18 @@ TEST_F(ServerTest, InvalidUtf8NeverAbortsOrBreaksTheBoard) {
   EXPECT_EQ(client_->Get("/healthz")->status, 200);
 }
 
+// An empty pre-login CSRF cookie with an empty token used to pass the check.
+TEST_F(ServerTest, AnEmptyCsrfCookieAndTokenDoNotLogIn) {
+  StartServer(/*scoring_workers=*/0);
+  const std::string body = "name=ann&password=correct+horse&csrf_token=";
+  const std::string answer =
+      RawRequest(server_->port(),
+                 "POST /api/v1/login HTTP/1.1\r\nHost: x\r\nCookie: rio10_csrf=\r\n"
+                 "Content-Type: application/x-www-form-urlencoded\r\nContent-Length: " +
+                     std::to_string(body.size()) + "\r\n\r\n" + body);
+  EXPECT_NE(answer.find("HTTP/1.1 403"), std::string::npos) << answer;
+  EXPECT_NE(answer.find("\"csrf_failed\""), std::string::npos) << answer;
+}
+
 }  // namespace
 }  // namespace rio10

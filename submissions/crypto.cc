@@ -41,7 +41,7 @@ std::string RandomHexToken(std::size_t bytes) {
 }
 
 bool SecretsEqual(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
+  if (a.empty() || a.size() != b.size()) return false;  // an empty secret never matches
   EnsureSodium();
   return sodium_memcmp(a.data(), b.data(), a.size()) == 0;
 }

@@ -14,7 +14,7 @@ void EnsureSodium();
 std::string Sha256Hex(std::string_view bytes);
 // `bytes` random bytes (randombytes_buf) as lower-case hex.
 std::string RandomHexToken(std::size_t bytes);
-// Constant-time comparison of two secrets.
+// Constant-time comparison of two secrets; an empty one never matches.
 bool SecretsEqual(std::string_view a, std::string_view b);
 
 }  // namespace rio10

@@ -28,7 +28,9 @@ TEST(Crypto, SecretsEqualComparesContentAndLength) {
   EXPECT_TRUE(SecretsEqual("abc", "abc"));
   EXPECT_FALSE(SecretsEqual("abc", "abd"));
   EXPECT_FALSE(SecretsEqual("abc", "abcd"));
-  EXPECT_TRUE(SecretsEqual("", ""));
+  // An empty CSRF cookie with an empty token used to pass the login check.
+  EXPECT_FALSE(SecretsEqual("", ""));
+  EXPECT_FALSE(SecretsEqual("", "abc"));
 }
 
 }  // namespace
