@@ -46,64 +46,107 @@ bool RefuseBody(const httplib::Request& req, httplib::Response& res, const BodyL
   return Refuse(res, 411, "length_required", "send a Content-Length header (0 for an empty body)");
 }
 
+namespace {
+
+// Counts the body bytes against the upload limit. Past the limit a little more is read and
+// dropped, so a client still sending gets the 413 answer instead of a reset connection.
+class BodyCounter {
+ public:
+  explicit BodyCounter(std::size_t limit_bytes) : limit_bytes_(limit_bytes) {}
+  // False once the body is over the limit (the bytes are then dropped).
+  bool Add(std::size_t n) {
+    total_ += n;
+    return total_ <= limit_bytes_;
+  }
+  bool over() const { return total_ > limit_bytes_; }
+  bool KeepDraining() const { return total_ <= limit_bytes_ + kDrainBytes; }
+
+ private:
+  static constexpr std::size_t kDrainBytes = 1u << 20;
+  std::size_t limit_bytes_;
+  std::size_t total_ = 0;
+};
+
+// What went wrong with a form field, if anything.
+struct FieldProblem {
+  std::string duplicate;  // a form field (or the file) sent twice
+  std::string oversized;  // a form field over the small-body limit
+};
+
+// Reads the multipart parts: the file into `file`, the other fields into upload.fields.
+bool ReadMultipartBody(const httplib::ContentReader& reader, const BodyLimits& limits,
+                       BodyCounter& counter, UploadRequest& upload, std::string& file,
+                       bool& saw_file, FieldProblem& problem) {
+  std::string current;
+  return reader(
+      [&](const httplib::MultipartFormData& part) {
+        current = part.name;
+        if (current == "file" ? saw_file : upload.fields.contains(current)) {
+          problem.duplicate = current;  // they used to be concatenated
+          return false;
+        }
+        if (current == "file") {
+          saw_file = true;
+          if (!part.filename.empty()) upload.file_name = part.filename;
+        } else {
+          upload.fields[current];
+        }
+        return true;
+      },
+      [&](const char* data, std::size_t n) {
+        if (!counter.Add(n)) return counter.KeepDraining();
+        if (current == "file") {
+          file.append(data, n);
+          return true;
+        }
+        std::string& field = upload.fields[current];
+        if (field.size() + n > limits.small_bytes) {
+          problem.oversized = current;
+          return false;
+        }
+        field.append(data, n);
+        return true;
+      });
+}
+
+}  // namespace
+
 std::optional<UploadRequest> ReadUploadBody(const httplib::Request& req, httplib::Response& res,
                                             const httplib::ContentReader& reader,
                                             const BodyLimits& limits) {
   UploadRequest upload;
   std::string file;
   bool saw_file = false;
-  std::size_t total = 0;
-  bool too_large = false;
-  // Past the limit a little more is read and dropped, so a client still sending gets the 413
-  // answer instead of a reset connection.
-  constexpr std::size_t kDrainBytes = 1u << 20;
-  const auto count = [&](std::size_t n) {
-    total += n;
-    too_large = too_large || total > limits.upload_bytes;
-    return !too_large;
-  };
-  const auto keep_reading = [&] { return total <= limits.upload_bytes + kDrainBytes; };
+  BodyCounter counter(limits.upload_bytes);
+  FieldProblem field;
   bool ok = true;
   if (req.is_multipart_form_data()) {
-    std::string current;
-    ok = reader(
-        [&](const httplib::MultipartFormData& part) {
-          current = part.name;
-          if (current == "file") {
-            saw_file = true;
-            if (!part.filename.empty()) upload.file_name = part.filename;
-          }
-          return true;
-        },
-        [&](const char* data, std::size_t n) {
-          if (!count(n)) return keep_reading();
-          if (current == "file") {
-            file.append(data, n);
-            return true;
-          }
-          std::string& field = upload.fields[current];
-          if (field.size() + n > limits.small_bytes) {
-            too_large = true;
-            return false;
-          }
-          field.append(data, n);
-          return true;
-        });
+    ok = ReadMultipartBody(reader, limits, counter, upload, file, saw_file, field);
     saw_file = saw_file && !file.empty();  // an empty file part is no file
   } else {
     saw_file = true;
     ok = reader([&](const char* data, std::size_t n) {
-      if (!count(n)) return keep_reading();
+      if (!counter.Add(n)) return counter.KeepDraining();
       file.append(data, n);
       return true;
     });
     for (const auto& [key, value] : req.params) upload.fields[key] = value;
     if (req.has_param("file_name")) upload.file_name = req.get_param_value("file_name");
   }
-  if (too_large) {
+  if (counter.over()) {
     Refuse(res, 413, "payload_too_large",
            "the upload exceeds " + std::to_string(limits.upload_bytes) +
                " bytes (gzip the file: it is accepted)");
+    return std::nullopt;
+  }
+  if (!field.duplicate.empty()) {
+    Refuse(res, 400, "bad_field", "`" + field.duplicate + "` is sent twice: send each field once");
+    return std::nullopt;
+  }
+  if (!field.oversized.empty()) {
+    Refuse(res, 413, "payload_too_large",
+           "the form field `" + field.oversized + "` exceeds " +
+               std::to_string(limits.small_bytes) + " bytes");
     return std::nullopt;
   }
   if (!ok) {

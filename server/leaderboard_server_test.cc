@@ -527,5 +527,18 @@ TEST_F(ServerTest, AnEmptyCsrfCookieAndTokenDoNotLogIn) {
   EXPECT_NE(answer.find("\"csrf_failed\""), std::string::npos) << answer;
 }
 
+// A field sent twice used to be concatenated; a field over 64 KiB was reported with the
+// 64 MiB upload limit.
+TEST_F(ServerTest, DuplicateAndOversizedFormFieldsAreNamed) {
+  StartServer(/*scoring_workers=*/0);
+  auto twice = Upload(ann_, ValFile(0.5), "val", "M", true, "method", "N");
+  ExpectError(twice, 400, "bad_field");
+  EXPECT_NE(twice->body.find("`method` is sent twice"), std::string::npos) << twice->body;
+  auto big = Upload(ann_, ValFile(0.5), "val", "M", true, "description", std::string(70'000, 'x'));
+  ExpectError(big, 413, "payload_too_large");
+  EXPECT_NE(big->body.find("the form field `description` exceeds 65536 bytes"), std::string::npos)
+      << big->body;
+}
+
 }  // namespace
 }  // namespace rio10
