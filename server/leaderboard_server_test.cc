@@ -540,5 +540,18 @@ TEST_F(ServerTest, DuplicateAndOversizedFormFieldsAreNamed) {
       << big->body;
 }
 
+// Garbage methods used to become /metrics labels as sent (label injection, a series each).
+TEST_F(ServerTest, MetricsLabelsAreOnlyKnownMethods) {
+  StartServer(/*scoring_workers=*/0);
+  for (const char* method : {"X\"} evil{a=\"1", "FOO1", "FOO2"}) {
+    RawRequest(server_->port(), std::string(method) + " /healthz HTTP/1.1\r\nHost: x\r\n\r\n");
+  }
+  auto metrics = client_->Get("/metrics");
+  ASSERT_TRUE(metrics);
+  EXPECT_EQ(metrics->body.find("evil"), std::string::npos) << metrics->body;
+  EXPECT_EQ(metrics->body.find("FOO"), std::string::npos) << metrics->body;
+  EXPECT_NE(metrics->body.find("method=\"GET\""), std::string::npos) << metrics->body;
+}
+
 }  // namespace
 }  // namespace rio10

@@ -6,9 +6,23 @@
 
 namespace rio10 {
 
+namespace {
+
+// The label of a request method: one of the HTTP methods, else "other", so a client cannot
+// inject label text or grow the series without bound.
+std::string MethodLabel(const std::string& method) {
+  for (const char* known : {"GET", "HEAD", "POST", "PUT", "PATCH", "DELETE", "OPTIONS"}) {
+    if (method == known) return method;
+  }
+  return "other";
+}
+
+}  // namespace
+
 void ServerCounters::CountRequest(const std::string& method, int status) {
+  const int code = status >= 100 && status <= 599 ? status : 0;
   const std::lock_guard<std::mutex> lock(mutex_);
-  ++requests_[{method, status}];
+  ++requests_[{MethodLabel(method), code}];
 }
 
 void ServerCounters::CountUpload(bool accepted) { (accepted ? accepted_ : rejected_).fetch_add(1); }
