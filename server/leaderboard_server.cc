@@ -36,6 +36,19 @@ Status LoadHiddenGroundTruth(const ServerOptions& options, ServerState& state) {
   return OkStatus();
 }
 
+// The database holds token digests and password hashes, the store every upload: readable by
+// the service's user only (SQLite gives its -wal and -shm files the database file's mode).
+Status KeepPrivate(const ServerOptions& options) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::permissions(options.db_path, fs::perms::owner_read | fs::perms::owner_write,
+                  fs::perm_options::replace, ec);
+  if (ec) return Error{options.db_path.string() + ": cannot make it private: " + ec.message()};
+  fs::permissions(options.store_dir, fs::perms::owner_all, fs::perm_options::replace, ec);
+  if (ec) return Error{options.store_dir.string() + ": cannot make it private: " + ec.message()};
+  return OkStatus();
+}
+
 // The database (migrated), the store, the dataset, its split frames and the val ground truth.
 Status OpenData(const ServerOptions& options, ServerState& state) {
   if (Expected<sqlite::Database> db = OpenLeaderboardDatabase(options.db_path); !db.ok()) {
@@ -44,6 +57,7 @@ Status OpenData(const ServerOptions& options, ServerState& state) {
   state.db_pool = std::make_unique<DbPool>(options.db_path);
   Expected<UploadStore> store = UploadStore::Open(options.store_dir);
   if (!store.ok()) return store.error();
+  if (Status owned = KeepPrivate(options); !owned.ok()) return owned;
   state.store.emplace(std::move(*store));
   Expected<Dataset> dataset = Dataset::Open(options.data_root);
   if (!dataset.ok()) return dataset.error();

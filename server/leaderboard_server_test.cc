@@ -466,6 +466,11 @@ TEST(ServerStart, RefusesBrokenHiddenGroundTruth) {
   testing::WriteTextFile(world.hidden / "test_gt.txt", testing::TestPrediction(world));
   server = LeaderboardServer::Start(options, FakeScorer);
   EXPECT_TRUE(server.ok()) << server.message();
+  // The database and the store are the service user's only (they were 0644 / 0755).
+  namespace fs = std::filesystem;
+  EXPECT_EQ(fs::status(options.db_path).permissions(),
+            fs::perms::owner_read | fs::perms::owner_write);
+  EXPECT_EQ(fs::status(options.store_dir).permissions(), fs::perms::owner_all);
 }
 
 // Invalid UTF-8 in a path used to abort the process (the 404 message could not be encoded as
