@@ -5,20 +5,27 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
+#include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
 
 namespace rio10 {
 namespace {
 
-std::string ReadAll(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+// The leaderboard's scorer on a val upload of `contents`, as a worker would run it.
+Expected<JobResult> ScoreVal(const testing::TestWorld& world, const std::string& contents) {
+  ScoringConfig config;
+  config.data_root = world.data;
+  config.hidden_gt_dir = world.hidden;
+  config.quiet = true;
+  const Expected<Scorer> scorer = MakeEvaluationScorer(config);
+  if (!scorer.ok()) return scorer.error();
+  ClaimedJob job;
+  job.submission_id = 1;
+  job.split = "val";
+  job.file_name = "PRED.txt";
+  return (*scorer)(job, contents);
 }
 
 TEST(Scoring, ErrorsTextIsTheErrorsFileOfRio10Eval) {
@@ -26,17 +33,7 @@ TEST(Scoring, ErrorsTextIsTheErrorsFileOfRio10Eval) {
   const testing::TestWorld world = testing::WriteTestWorld(dir.path());
   const std::string contents = testing::ValPrediction(world, 0.0123456789012345);
 
-  ScoringConfig config;
-  config.data_root = world.data;
-  config.hidden_gt_dir = world.hidden;
-  config.quiet = true;
-  const Expected<Scorer> scorer = MakeEvaluationScorer(config);
-  ASSERT_TRUE(scorer.ok()) << scorer.message();
-  ClaimedJob job;
-  job.submission_id = 1;
-  job.split = "val";
-  job.file_name = "PRED.txt";
-  const Expected<JobResult> served = (*scorer)(job, contents);
+  const Expected<JobResult> served = ScoreVal(world, contents);
   ASSERT_TRUE(served.ok()) << served.message();
 
   const Dataset dataset = Dataset::Open(world.data).value();
@@ -46,7 +43,7 @@ TEST(Scoring, ErrorsTextIsTheErrorsFileOfRio10Eval) {
       Evaluate(dataset, ParsePoseFile(contents, "PRED.txt"), options);
   ASSERT_TRUE(offline.ok()) << offline.message();
   ASSERT_TRUE(WriteEvaluationOutputs(*offline, dir / "out").ok());
-  const std::string errors_txt = ReadAll(dir / "out" / "errors.txt");
+  const std::string errors_txt = testing::ReadTextFile(dir / "out" / "errors.txt");
   ASSERT_FALSE(errors_txt.empty());
   EXPECT_EQ(served->errors_text.value_or(""), errors_txt);
   // The world can tell the two: nine significant digits give other bytes here.
@@ -70,17 +67,7 @@ TEST(Scoring, PublicSummariesNameNoServerPath) {
     stats += frame + "\t0.1\t0.9\t0.0\t5.0\t40.0\t1.0\t100.0\n";
   }
   testing::WriteTextFile(world.hidden / "stats.txt", stats);
-  ScoringConfig config;
-  config.data_root = world.data;
-  config.hidden_gt_dir = world.hidden;
-  config.quiet = true;
-  const Expected<Scorer> scorer = MakeEvaluationScorer(config);
-  ASSERT_TRUE(scorer.ok()) << scorer.message();
-  ClaimedJob job;
-  job.submission_id = 1;
-  job.split = "val";
-  job.file_name = "PRED.txt";
-  const Expected<JobResult> served = (*scorer)(job, testing::ValPrediction(world, 0.01));
+  const Expected<JobResult> served = ScoreVal(world, testing::ValPrediction(world, 0.01));
   ASSERT_TRUE(served.ok()) << served.message();
   EXPECT_NE(served->summary_json.find("\"stats.txt\""), std::string::npos) << served->summary_json;
   EXPECT_EQ(served->summary_json.find(world.hidden.string()), std::string::npos)
