@@ -1,5 +1,6 @@
 #include "metrics/challenge_filters.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "metrics/recall_summary.h"
@@ -64,6 +65,10 @@ std::string_view ChallengeFilterName(ChallengeFilter filter) {
 }
 
 bool PassesFilter(ChallengeFilter filter, const ChangeStats& s) {
+  // A statistic without a value (nothing was compared) puts the frame in no filter at all.
+  for (int k = 0; k < kChangeStatisticCount; ++k) {
+    if (std::isnan(StatisticValue(s, static_cast<ChangeStatistic>(k)))) return false;
+  }
   const double sigma = s.vol, nu = s.context, eta = s.pose_novelty;
   const double rho = s.nccoeff, zs = s.semantic_change, zg = s.geometric_change;
   // The common "sigma > 7.2, nu in [0.2, 8], eta <= 650" of most rows.

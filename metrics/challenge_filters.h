@@ -1,4 +1,4 @@
-// Per-frame scene-change statistics (the 7 columns of stats.txt, SPEC section 5), the nine
+// Per-frame scene-change statistics (the 7 columns of stats.txt, docs/METRICS.md), the nine
 // challenge filters of thesis Tbl. 8.3 and their per-filter score e_f(0.15) (Tbl. 8.4).
 #pragma once
 
@@ -49,13 +49,14 @@ enum class ChallengeFilter {
   kHardChanges
 };
 inline constexpr int kChallengeFilterCount = 9;
-// All nine in the order of SPEC 5's table.
+// All nine in the order of docs/METRICS.md.
 const std::array<ChallengeFilter, kChallengeFilterCount>& AllChallengeFilters();
-// Names exactly as SPEC 5 writes them: "well-textured", "texture-less", "high context",
+// Names exactly as docs/METRICS.md writes them: "well-textured", "texture-less", "high context",
 // "medium context", "low context", "novel poses", "not novel poses", "easy changes",
 // "hard changes".
 std::string_view ChallengeFilterName(ChallengeFilter filter);
-// The conditions of SPEC 5 (all must hold; ranges [a, b] inclusive, > and <= as written).
+// The conditions of docs/METRICS.md#challenge-filters (all must hold; ranges [a, b]
+// inclusive, > and <= as written); a NaN in any of the seven statistics fails every filter.
 bool PassesFilter(ChallengeFilter filter, const ChangeStats& stats);
 
 struct FilterScore {

@@ -183,6 +183,12 @@ TEST(ChallengeFilters, RemainingEdgesOfEveryRow) {
   ChangeStats nan = Base();
   nan.context = std::numeric_limits<double>::quiet_NaN();
   for (const auto f : AllChallengeFilters()) EXPECT_FALSE(Passes(f, nan)) << static_cast<int>(f);
+  // Also a statistic that only the change rows use: nothing compared, no filter.
+  ChangeStats not_compared = Base();
+  not_compared.semantic_change = std::numeric_limits<double>::quiet_NaN();
+  for (const auto f : AllChallengeFilters()) {
+    EXPECT_FALSE(Passes(f, not_compared)) << static_cast<int>(f);
+  }
 }
 
 TEST(ScoreChallengeFilters, CountsAndScoresWithMissingAsFailure) {

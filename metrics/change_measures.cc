@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -108,7 +109,8 @@ double SemanticChange(ImageView<std::uint16_t> instance_ids, ImageView<std::uint
     ++both;
     differ += a != b;
   }
-  return both == 0 ? 0.0 : static_cast<double>(differ) / static_cast<double>(both);
+  return both == 0 ? std::numeric_limits<double>::quiet_NaN()
+                   : static_cast<double>(differ) / static_cast<double>(both);
 }
 
 double GeometricChangeMm(DepthView depth_mm, DepthView ref_depth_mm) {
@@ -121,7 +123,8 @@ double GeometricChangeMm(DepthView depth_mm, DepthView ref_depth_mm) {
     ++both;
     sum_abs_mm += std::abs(a - b);
   }
-  return both == 0 ? 0.0 : static_cast<double>(sum_abs_mm) / static_cast<double>(both);
+  return both == 0 ? std::numeric_limits<double>::quiet_NaN()
+                   : static_cast<double>(sum_abs_mm) / static_cast<double>(both);
 }
 
 }  // namespace rio10

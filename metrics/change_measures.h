@@ -1,4 +1,4 @@
-// Per-frame scene-change measures of stats.txt (SPEC section 5): the renders of the scan's own
+// Per-frame scene-change measures of stats.txt (docs/METRICS.md): the renders of the scan's own
 // mesh (I, D, S) against the renders of the reference mesh (I', D', S'), same pose and camera.
 // Pure functions over equal-size images; the callers render (eval/stats/stats_pipeline.h).
 #pragma once
@@ -23,12 +23,12 @@ double Nssd(ImageView<Rgb8> image, ImageView<Rgb8> templ);
 double Nccoeff(ImageView<Rgb8> image, ImageView<Rgb8> templ);
 
 // SemanticChange: among the pixels where both instance images have an id (!= 0), the fraction
-// whose ids differ, in [0, 1]. 0 when no pixel has an id in both (nothing to compare: no
-// evidence of change).
+// whose ids differ, in [0, 1]. NaN when no pixel has an id in both: nothing was compared, so
+// there is no value (stats.txt prints `nan`, and the frame is in no challenge filter).
 double SemanticChange(ImageView<std::uint16_t> instance_ids, ImageView<std::uint16_t> ref_ids);
 
 // GeometricChange: mean |D - D'| in millimetres over the pixels where both depths are valid
-// (> 0). 0 when no pixel is valid in both.
+// (> 0). NaN when no pixel is valid in both (nothing was compared).
 double GeometricChangeMm(DepthView depth_mm, DepthView ref_depth_mm);
 
 }  // namespace rio10

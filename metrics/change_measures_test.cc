@@ -161,7 +161,7 @@ TEST(ChangeMeasures, SemanticChangeCountsDifferingLabelledPixels) {
   }
   EXPECT_DOUBLE_EQ(SemanticChange(s, s_ref), 2.0 / 5.0);
   EXPECT_EQ(SemanticChange(s, s), 0.0);
-  EXPECT_EQ(SemanticChange(InstanceImage(4, 2), s_ref), 0.0);  // nothing to compare
+  EXPECT_TRUE(std::isnan(SemanticChange(InstanceImage(4, 2), s_ref)));  // nothing compared
 }
 
 TEST(ChangeMeasures, GeometricChangeIsMeanAbsoluteDifferenceWhereBothValid) {
@@ -170,7 +170,7 @@ TEST(ChangeMeasures, GeometricChangeIsMeanAbsoluteDifferenceWhereBothValid) {
   d_ref.pixels = {1200, 900, 2400};
   EXPECT_DOUBLE_EQ(GeometricChangeMm(d, d_ref), (200.0 + 100.0) / 2);
   EXPECT_EQ(GeometricChangeMm(d, d), 0.0);
-  EXPECT_EQ(GeometricChangeMm(DepthImage(3, 1), d_ref), 0.0);
+  EXPECT_TRUE(std::isnan(GeometricChangeMm(DepthImage(3, 1), d_ref)));  // nothing compared
 }
 
 TEST(ChangeMeasures, DifferentSizesAreABrokenCaller) {

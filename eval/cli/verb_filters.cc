@@ -1,4 +1,4 @@
-// `rio10 filters`: the challenge filters of SPEC section 5 over a stats.txt, with their scores
+// `rio10 filters`: the challenge filters of docs/METRICS.md over a stats.txt, with their scores
 // when an errors file is given (thesis Tbl. 8.3 / 8.4).
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -17,7 +17,7 @@ struct FiltersArguments {
 };
 
 void AddFiltersOptions(CLI::App& app, FiltersArguments& args) {
-  app.add_option("--stats", args.stats_path, "stats.txt (SPEC 5)")
+  app.add_option("--stats", args.stats_path, "stats.txt (docs/METRICS.md)")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--errors", args.errors_path,
@@ -34,9 +34,10 @@ void AddFiltersOptions(CLI::App& app, FiltersArguments& args) {
 
 int RunFilters(int argc, char** argv) {
   CLI::App app{
-      "List the nine challenge filters of SPEC section 5 (thesis Tbl. 8.3) with the number of "
+      "List the nine challenge filters of docs/METRICS.md (thesis Tbl. 8.3) with the number of "
       "frames of stats.txt in each; with --errors also each filter's e_f(0.15), the fraction "
-      "of its frames with DCRE < 0.15 (frames without an errors line count as failures). Exit "
+      "of its frames with DCRE < 0.15 (frames without an errors line, or with the official "
+      "DCRE -1 of an unmeasured frame, count as failures). Exit "
       "code 0: printed, 1: a file is unusable (the message names file and line), 2: bad "
       "arguments (also a file that does not exist).",
       "rio10 filters"};
@@ -64,6 +65,12 @@ int RunFilters(int argc, char** argv) {
                  "--split to choose)\n",
                  std::string(SplitName(*scoring->inferred_split)).c_str(),
                  args.errors_path.c_str());
+  }
+  if (scoring->unmeasured_frames > 0) {
+    std::fprintf(stderr,
+                 "rio10 filters: %zu frames of %s have DCRE -1 (the official evaluator's mark for "
+                 "a frame without a depth map): counted as failures\n",
+                 scoring->unmeasured_frames, args.errors_path.c_str());
   }
   if (args.as_json) {
     std::printf("%s\n", FilterScoresJson(*scoring).dump(1).c_str());

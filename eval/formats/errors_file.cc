@@ -65,6 +65,10 @@ Expected<std::vector<FrameErrors>> ParseErrorsFile(std::string_view text, const 
         return Error{where + "not a number: '" + std::string(fields[c + 1]) + "'"};
       }
     }
+    if (values[2] < 0 && values[2] != kUnmeasuredDcre) {
+      return Error{where + "DCRE " + std::string(fields[3]) +
+                   " is negative; a DCRE is in [0, 1], or -1 for a frame that was not measured"};
+    }
     if (const auto [it, inserted] = seen.emplace(*frame, line_number); !inserted) {
       return Error{where + "frame " + frame->ToString() + " listed twice (first on line " +
                    std::to_string(it->second) + ")"};

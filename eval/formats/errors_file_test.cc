@@ -43,6 +43,11 @@ TEST(ErrorsFile, HeaderCommentsAndProblemsByLine) {
   EXPECT_THAT(ParseErrorsFile("seq01_02/frame-000003 0 0 0\nseq01_02/frame-000003 0 0 0\n", "e.txt")
                   .message(),
               HasSubstr("e.txt:2: frame seq01_02/frame-000003 listed twice (first on line 1)"));
+  EXPECT_THAT(ParseErrorsFile("seq01_02/frame-000003 0 0 -0.5\n", "e.txt").message(),
+              HasSubstr("e.txt:1: DCRE -0.5 is negative"));
+  const auto unmeasured = ParseErrorsFile("seq01_02/frame-000003 0.1 2 -1\n", "e.txt");
+  ASSERT_TRUE(unmeasured.ok()) << unmeasured.message();
+  EXPECT_FALSE(DcreMeasured((*unmeasured)[0]));
 }
 
 }  // namespace

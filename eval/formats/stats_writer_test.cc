@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "eval/formats/stats_table.h"
+#include "metrics/challenge_filters.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
@@ -24,6 +26,25 @@ TEST(StatsWriter, FormatsRowsByteForByte) {
   const ChangeStats s{1.0, -0.00001, 0.5, 11.3194, 1234.56789, 2.675, 0.0};
   EXPECT_EQ(FormatStatsRow(Frame(2, 3, 42), s),
             "seq02_03/frame-000042\t1.0\t-0.0\t0.5\t11.319\t1234.568\t2.675\t0.0\n");
+}
+
+// A frame where nothing could be compared (both renders empty) prints `nan`, as Python's
+// str(round(nan, 3)), and reads back as a frame in no challenge filter.
+TEST(StatsWriter, NothingComparedIsNanAndInNoFilter) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const ChangeStats empty{1.0, 1.0, nan, nan, 40.5, 0.5, 100.0};
+  const std::string row = FormatStatsRow(Frame(1, 2, 7), empty);
+  EXPECT_EQ(row, "seq01_02/frame-000007\t1.0\t1.0\tnan\tnan\t40.5\t0.5\t100.0\n");
+  const auto table = ParseStatsTable(StatsHeaderLine() + row, "stats.txt");
+  ASSERT_TRUE(table.ok()) << table.message();
+  for (const ChallengeFilter f : AllChallengeFilters()) {
+    EXPECT_FALSE(PassesFilter(f, table->rows[0].stats)) << ChallengeFilterName(f);
+  }
+  // The control: the same frame with values passes "low context".
+  ChangeStats measured = empty;
+  measured.semantic_change = 0;
+  measured.geometric_change = 0;
+  EXPECT_TRUE(PassesFilter(ChallengeFilter::kLowContext, measured));
 }
 
 TEST(StatsWriter, WritesASortedCompleteFileTheReaderAccepts) {

@@ -16,13 +16,14 @@ Expected<FilterScoring> ScoreFiltersOfFiles(const std::filesystem::path& stats_p
   if (!table) return table.error();
   FilterScoring scoring;
   scoring.with_errors = !errors_path.empty();
-  std::unordered_map<FrameId, double> dcre_of;
+  // nullopt: a line with DCRE -1, a failure like a missing line.
+  std::unordered_map<FrameId, std::optional<double>> dcre_of;
   if (scoring.with_errors) {
     auto errors = ReadErrorsFile(errors_path);
     if (!errors) return errors.error();
     std::set<Split> splits;
     for (const FrameErrors& e : *errors) {
-      dcre_of[e.frame] = e.dcre;
+      dcre_of[e.frame] = DcreMeasured(e) ? std::optional<double>(e.dcre) : std::nullopt;
       if (const auto s = Benchmark::Official().SplitOf(e.frame.sequence)) splits.insert(*s);
     }
     if (!split && splits.size() == 1) split = scoring.inferred_split = *splits.begin();
@@ -34,7 +35,8 @@ Expected<FilterScoring> ScoreFiltersOfFiles(const std::filesystem::path& stats_p
     stats.push_back(row.stats);
     if (scoring.with_errors) {
       const auto it = dcre_of.find(row.frame);
-      dcre.push_back(it == dcre_of.end() ? std::nullopt : std::optional<double>(it->second));
+      if (it != dcre_of.end() && !it->second) ++scoring.unmeasured_frames;
+      dcre.push_back(it == dcre_of.end() ? std::nullopt : it->second);
     }
   }
   scoring.scores = ScoreChallengeFilters(stats, dcre);

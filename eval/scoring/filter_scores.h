@@ -1,4 +1,4 @@
-// `rio10 filters` as one library call (SPEC section 5, thesis Tbl. 8.3 / 8.4): the challenge
+// `rio10 filters` as one library call (docs/METRICS.md, thesis Tbl. 8.3 / 8.4): the challenge
 // filters over the rows of a stats.txt, with e_f(0.15) of each when an errors file is given
 // (frames without an errors line count as failures), as a table or JSON.
 #pragma once
@@ -24,6 +24,9 @@ struct FilterScoring {
   // Without a split asked for: the split of the errors file's frames when they are of one
   // (the official stats.txt holds val and test rows; val errors must not fail every test row).
   std::optional<Split> inferred_split;
+  // Errors lines with DCRE -1 (not measured by the official evaluator) in the rows scored:
+  // failures, never DCRE < 0.15.
+  std::size_t unmeasured_frames = 0;
 };
 
 // `split`: only rows of that split of the official benchmark; `errors` may be empty.

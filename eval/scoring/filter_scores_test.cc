@@ -37,6 +37,25 @@ TEST(FilterScores, ErrorsOfOneSplitScoreOnlyThatSplitsRows) {
   EXPECT_THAT(FormatFilterTable(*scoring), HasSubstr("(1 frames with statistics)"));
 }
 
+// The official evaluator writes DCRE -1 for a frame without a depth map: a failure, counted.
+TEST(FilterScores, OfficialMinusOneDcreIsAFailureAndCounted) {
+  testing::TempDir dir;
+  WriteValAndTestRows(dir / "stats.txt");
+  testing::WriteTextFile(dir / "errors.txt", "seq01_02/frame-000000 0.01 0.5 -1\n");
+  const Expected<FilterScoring> scoring =
+      ScoreFiltersOfFiles(dir / "stats.txt", dir / "errors.txt", std::nullopt);
+  ASSERT_TRUE(scoring.ok()) << scoring.message();
+  EXPECT_EQ(scoring->unmeasured_frames, 1u);
+  EXPECT_DOUBLE_EQ(FilterScoresJson(*scoring)[0]["e_f_0.15"].get<double>(), 0.0);
+  // The control: a measured DCRE below 0.15 is a success and nothing is counted.
+  testing::WriteTextFile(dir / "errors.txt", "seq01_02/frame-000000 0.01 0.5 0.1\n");
+  const Expected<FilterScoring> control =
+      ScoreFiltersOfFiles(dir / "stats.txt", dir / "errors.txt", std::nullopt);
+  ASSERT_TRUE(control.ok()) << control.message();
+  EXPECT_EQ(control->unmeasured_frames, 0u);
+  EXPECT_DOUBLE_EQ(FilterScoresJson(*control)[0]["e_f_0.15"].get<double>(), 1.0);
+}
+
 TEST(FilterScores, WithoutErrorsOnlyCountsAndEveryRow) {
   testing::TempDir dir;
   WriteValAndTestRows(dir / "stats.txt");
