@@ -1,4 +1,4 @@
-// Pinhole camera and pose conventions of SPEC sections 4 and 6, shared by the renderer and DCRE.
+// Pinhole camera and pose conventions (docs/METRICS.md), shared by the renderer and DCRE.
 //
 // Camera frame: x right, y down, z forward (the camera looks along +z). Pixel (col, row) is
 // addressed by its integer indices with no +0.5 offset, as in the official RIO10 evaluator:
@@ -22,7 +22,7 @@ struct Intrinsics {
 
   // The same camera for an image of another size: fx, fy, cx, cy all scale by
   // new_width_px / width_px (the official evaluator does exactly this for depth maps smaller
-  // than the colour images; SPEC section 2).
+  // than the colour images; docs/FORMATS.md#dataset-layout).
   Intrinsics ScaledTo(int new_width_px, int new_height_px) const {
     const double s = static_cast<double>(new_width_px) / width_px;
     return {fx * s, fy * s, cx * s, cy * s, new_width_px, new_height_px};

@@ -1,4 +1,4 @@
-// Change correlation (thesis Fig. 8.5, SPEC section 5): frames binned by one statistic of
+// Change correlation (thesis Fig. 8.5, docs/METRICS.md): frames binned by one statistic of
 // stats.txt into [x, x + step); per bin the fraction with DCRE < 0.15, plus a running average.
 #pragma once
 

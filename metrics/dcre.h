@@ -1,4 +1,4 @@
-// Dense Correspondence Re-projection Error (SPEC section 4, thesis Sec. 8.2).
+// Dense Correspondence Re-projection Error (docs/METRICS.md, thesis Sec. 8.2).
 //
 // For every pixel (col, row) of the ground-truth frame's rendered depth map D (W x H, mm) with
 // D > 0: d = D / 1000, X = (d (col - cx) / fx, d (row - cy) / fy, d) in the true camera,
@@ -13,9 +13,9 @@
 
 #include <Eigen/Geometry>
 
-#include "metrics/camera.h"
 #include "metrics/base/expected.h"
 #include "metrics/base/image.h"
+#include "metrics/camera.h"
 
 namespace rio10 {
 
@@ -27,7 +27,8 @@ struct DcreOptions {
 };
 
 // Intrinsics for a depth map of width_px: `intrinsics` unchanged when its width matches,
-// otherwise scaled by width_px / intrinsics.width_px (SPEC section 2, as the official one).
+// otherwise scaled by width_px / intrinsics.width_px (docs/FORMATS.md#dataset-layout, as the
+// official one).
 Intrinsics IntrinsicsForDepth(const Intrinsics& intrinsics, int width_px, int height_px);
 
 // The relative transform of DCRE: maps points in the true camera to the estimated camera,
@@ -36,7 +37,7 @@ Eigen::Isometry3d CamHatFromCam(const Pose& world_from_cam, const Pose& world_fr
 
 // Sum over valid pixels (D > 0) of e = min(||(u - col, v - row)|| / diagonal, 1), diagonal =
 // sqrt(W^2 + H^2): the kernel under DCRE (= sum_normalized / valid_pixels) and pose novelty
-// (SPEC 5: DCRE * diagonal = sum_px() / valid_pixels, in pixels). `intrinsics` must be for
+// (docs/METRICS.md: DCRE * diagonal = sum_px() / valid_pixels, in pixels). `intrinsics` must be for
 // the depth map's size (see IntrinsicsForDepth). Stops early, after a row, once sum_px()
 // exceeds stop_above_px (for pruned minimum searches; `stopped_early` then says the sum is
 // partial and already > the bound). No allocation; thread-safe; about 1 ns per pixel.

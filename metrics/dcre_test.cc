@@ -43,7 +43,7 @@ DepthImage RandomDepth(std::mt19937& rng, int width, int height) {
 }
 
 // The official evaluator's arithmetic (RIO10 src/eval/main.cpp), float and all, to check the
-// 1e-5 agreement SPEC section 4 asks for.
+// 1e-5 agreement with the official evaluator that docs/METRICS.md promises.
 double OfficialFloatDcre(const DepthImage& depth, const Intrinsics& k540, const Pose& truth,
                          const Pose& estimate) {
   const Eigen::Matrix4f gt = truth.Matrix().cast<float>();

@@ -1,5 +1,5 @@
-// Symmetry- and ambiguity-aware error of one predicted object transform (SPEC section 8,
-// thesis Sec. 9.4, eq. 9.6-9.7). Pure: std and Eigen only.
+// Symmetry- and ambiguity-aware error of one predicted object transform
+// (docs/METRICS.md#object-re-localization, thesis Sec. 9.4, eq. 9.6-9.7). Pure: std and Eigen only.
 //
 // Transforms are rigid 4x4 matrices acting on points in reference-scan coordinates (metres),
 // `rescan_from_reference` in the sense of 3RScan.json's rigid changes: they move the instance
@@ -31,7 +31,7 @@ struct ObjectPoseError {
 
 // How the best valid truth is chosen when there are several (look-alikes): the one with the
 // smallest max(translation_m / translation_scale_m, rotation_deg / rotation_scale_deg). With
-// the scales of the tightest recall threshold and thresholds proportional to it (SPEC: 0.1 m,
+// the scales of the tightest recall threshold and thresholds proportional to it (0.1 m,
 // 10 deg and 0.2 m, 20 deg), a prediction is within a threshold iff some valid truth is.
 struct ObjectPoseErrorOptions {
   double translation_scale_m = 0.1;

@@ -1,7 +1,8 @@
-// The symmetry codes of 3RScan.json rigid changes (SPEC section 8) and what each means: the one
-// place that maps the integer code to a symmetry. 3RScan documents only 0 (none); 1-3 follow the
-// order of Scan2CAD's labels and are this project's convention. Every symmetry is about the
-// object's vertical (+Z, up) axis through its centre, in reference-scan coordinates.
+// The symmetry codes of 3RScan.json rigid changes (docs/METRICS.md#object-re-localization) and what
+// each means: the one place that maps the integer code to a symmetry. 3RScan documents only 0
+// (none); 1-3 follow the order of Scan2CAD's labels and are this project's convention. Every
+// symmetry is about the object's vertical (+Z, up) axis through its centre, in reference-scan
+// coordinates.
 #pragma once
 
 #include <optional>

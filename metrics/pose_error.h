@@ -1,4 +1,4 @@
-// Translation and rotation error of a camera pose estimate (SPEC section 4).
+// Translation and rotation error of a camera pose estimate (docs/METRICS.md).
 #pragma once
 
 #include <Eigen/Geometry>

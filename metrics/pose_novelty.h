@@ -1,4 +1,4 @@
-// PoseNovelity of stats.txt (SPEC section 5): the smallest mean pixel displacement between a
+// PoseNovelity of stats.txt (docs/METRICS.md): the smallest mean pixel displacement between a
 // query view and any training view, min_j DCRE(D, P, P_j) * sqrt(W^2 + H^2), in pixels.
 //
 // The exact minimum without visiting every (training pose, pixel) pair:
@@ -29,10 +29,10 @@
 #include <cstdint>
 #include <span>
 
-#include "metrics/camera.h"
-#include "metrics/dcre.h"
 #include "metrics/base/expected.h"
 #include "metrics/base/image.h"
+#include "metrics/camera.h"
+#include "metrics/dcre.h"
 
 namespace rio10 {
 

@@ -1,5 +1,5 @@
-// Ranking a pool of candidate scenes for one retrieval query, and top-k accuracy (SPEC
-// section 7). Pure: std only.
+// Ranking a pool of candidate scenes for one retrieval query, and top-k accuracy
+// (docs/METRICS.md#scene-retrieval). Pure: std only.
 #pragma once
 
 #include <cstddef>

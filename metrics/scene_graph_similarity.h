@@ -1,5 +1,5 @@
-// Scene-graph similarity for scene retrieval (SPEC section 7, thesis Ch. 7 eq. 7.1-7.6).
-// Pure: std only. A graph is reduced to three multisets:
+// Scene-graph similarity for scene retrieval (docs/METRICS.md#scene-retrieval, thesis Ch. 7
+// eq. 7.1-7.6). Pure: std only. A graph is reduced to three multisets:
 //   objects:       the set of (label, count of that label) pairs (eq. 7.3; each distinct label
 //                  once, so {chair, chair, table} -> {(chair, 2), (table, 1)});
 //   edges:         one (subject label, object label) pair per distinct ordered (subject id,
@@ -61,7 +61,7 @@ SceneGraphMultisets BuildMultisets(const SceneGraph& graph);
 
 // Mean of the component similarities used: objects only (kNodes) or objects, edges and
 // relationships (kGraph). A graph without relationships therefore scores at most 1/3 against
-// itself with kGraph (the empty components score 0, as SPEC says).
+// itself with kGraph (the empty components score 0).
 double GraphSimilarity(const SceneGraphMultisets& a, const SceneGraphMultisets& b,
                        SetSimilarity kind, GraphParts parts);
 
@@ -69,8 +69,8 @@ double GraphSimilarity(const SceneGraphMultisets& a, const SceneGraphMultisets& 
 // "front", "behind" (compared case-insensitively, surrounding spaces ignored).
 bool IsDirectionalPredicate(std::string_view predicate);
 
-// The graph of what one frame sees (SPEC section 7, 2D-3D queries): the nodes whose ids are in
-// `visible_ids`, the relationships among them, directional predicates dropped.
+// The graph of what one frame sees (docs/METRICS.md#scene-retrieval, 2D-3D queries): the nodes
+// whose ids are in `visible_ids`, the relationships among them, directional predicates dropped.
 SceneGraph FrameSubgraph(const SceneGraph& graph, const std::set<std::string>& visible_ids);
 
 }  // namespace rio10

@@ -1,4 +1,4 @@
-// VoL of stats.txt (SPEC section 5): the variance of the Laplacian of the frame's real colour
+// VoL of stats.txt (docs/METRICS.md): the variance of the Laplacian of the frame's real colour
 // image converted to grey, a measure of motion blur and texture. Reproduces OpenCV's pipeline
 //   cvtColor(COLOR_BGR2GRAY) on 8-bit -> Laplacian(CV_64F, ksize=1) -> meanStdDev, sigma^2
 // bit for bit, without OpenCV types in metrics/ (the tests compare against OpenCV itself).

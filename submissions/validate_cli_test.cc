@@ -1,6 +1,6 @@
 // End to end: the real `rio10` binary validates a real-format ground-truth file of 40,000
 // lines (the ten official val sequences) and a copy of it with one planted defect of every
-// kind of SPEC section 3 at known lines.
+// kind of docs/FORMATS.md#pose-files at known lines.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>

@@ -1,5 +1,5 @@
-// `rio10 validate`: checks a pose file against the frames of a split (SPEC section 3) and
-// prints the report (submissions/validation.h) as text or JSON.
+// `rio10 validate`: checks a pose file against the frames of a split (docs/FORMATS.md#pose-files)
+// and prints the report (submissions/validation.h) as text or JSON.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -30,7 +30,8 @@ void AddValidateOptions(CLI::App& app, ValidateArguments& args) {
       "inverted-poses hint");
   auto* data_option = app.add_option(
       "--data", args.data_root,
-      "a RIO10 dataset ROOT (SPEC section 2): the expected frames are the frames found in the "
+      "a RIO10 dataset ROOT (docs/FORMATS.md#dataset-layout): the expected frames are the frames "
+      "found in the "
       "split's sequence folders; the inverted-poses hint uses a sample of their pose.txt files "
       "when present (val)");
   gt_option->excludes(data_option);
@@ -62,8 +63,9 @@ bool FileExists(const std::string& path, const char* what) {
 
 int RunValidate(int argc, char** argv) {
   CLI::App app{
-      "Check a pose file (frame_id qw qx qy qz tx ty tz [confidence], camera-to-world; SPEC "
-      "section 3, docs/FORMATS.md) against the frames of a split: every problem with its line "
+      "Check a pose file (frame_id qw qx qy qz tx ty tz [confidence], camera-to-world; the "
+      "rules are in docs/FORMATS.md#pose-files) against the frames of a split: every problem with "
+      "its line "
       "number and a hint, frames outside the split (ignored), frames of the split without a "
       "pose (not predicted: they count as failures), per-sequence coverage, and a hint when the "
       "poses look inverted. Exit code 0: usable (warnings allowed), 1: not usable, 2: bad "

@@ -20,7 +20,7 @@ int RunBaseline(int argc, char** argv) {
       "or the weighted average of the --top-k most similar, with the best cosine similarity as "
       "the confidence column; 'pnp' matches ORB features to 3D "
       "points of the top retrieved training frames (their depth and pose) and solves PnP with "
-      "RANSAC, leaving out frames where it fails. Writes a SPEC 3 pose file.",
+      "RANSAC, leaving out frames where it fails. Writes a pose file (docs/FORMATS.md#pose-files).",
       "rio10 baseline"};
   std::string method = "retrieval", data, split = "val", out;
   BaselineOptions options;

@@ -1,5 +1,5 @@
-// `rio10 eval`: scores a prediction file against a split (eval/scoring/evaluate.h, SPEC sections
-// 4-5).
+// `rio10 eval`: scores a prediction file against a split (eval/scoring/evaluate.h; the metrics
+// are in docs/METRICS.md).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
@@ -30,7 +30,7 @@ void AddEvalOptions(CLI::App& app, EvalArguments& args, EvaluateOptions& options
                  "ROOT/intrinsics.txt or the official ones")
       ->check(CLI::ExistingFile);
   app.add_option("--stats", args.stats,
-                 "stats.txt (SPEC 5): adds challenge filters and change correlation")
+                 "stats.txt (docs/METRICS.md): adds challenge filters and change correlation")
       ->check(CLI::ExistingFile);
   app.add_option("--depth-store", args.depth_store,
                  "depth store from `rio10 pack-depth` instead of the depth PNGs")
@@ -53,7 +53,7 @@ void AddEvalOptions(CLI::App& app, EvalArguments& args, EvaluateOptions& options
 
 int RunEval(int argc, char** argv) {
   CLI::App app{
-      "Score camera re-localization predictions against a RIO10 split (SPEC sections 4 and 5): "
+      "Score camera re-localization predictions against a RIO10 split (docs/METRICS.md): "
       "per-frame dt, dr and DCRE (DIR/errors.txt), the summary table of thesis Tbl. 8.1 "
       "(DIR/summary.txt, DIR/summary.json), and DIR/report.html with the cumulative curves, "
       "per-filter bars and change-correlation curves. Exit code 0: written, 1: an input is "

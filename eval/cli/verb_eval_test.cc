@@ -239,7 +239,7 @@ TEST_F(VerbEvalTest, FiltersAndPackDepth) {
                                  (dir_ / "errors.txt").string()}),
             0);
   const std::string out = ::testing::internal::GetCapturedStdout();
-  // One line per filter: name (SPEC spelling), frames, score ("-" for an empty subset).
+  // One line per filter: name (as in docs/METRICS.md), frames, score ("-" for an empty subset).
   auto line_of = [&](const std::string& name) {
     const std::size_t at = out.find("\n" + name + " ");
     return at == std::string::npos ? std::string()
@@ -256,7 +256,8 @@ TEST_F(VerbEvalTest, FiltersAndPackDepth) {
   args.push_back("--depth-store");
   args.push_back((dir_ / "val.depth").string());
   EXPECT_EQ(RunVerb(RunEval, args), 0);
-  EXPECT_EQ(testing::ReadTextFile(dir_ / "out" / "errors.txt").substr(0, 27), "seq01_02/frame-000000 0 0 0");
+  EXPECT_EQ(testing::ReadTextFile(dir_ / "out" / "errors.txt").substr(0, 27),
+            "seq01_02/frame-000000 0 0 0");
 }
 
 TEST_F(VerbEvalTest, FiltersScoreTheSplitOfTheErrorsFile) {
@@ -300,7 +301,8 @@ TEST_F(VerbEvalTest, FiltersScoreTheSplitOfTheErrorsFile) {
 TEST_F(VerbEvalTest, SchemaCheckerCatchesViolations) {
   // The checker below must fail on what the schema forbids, or the next tests prove nothing.
   ASSERT_EQ(RunVerb(RunEval, EvalArgs()), 0);
-  nlohmann::json summary = nlohmann::json::parse(testing::ReadTextFile(dir_ / "out" / "summary.json"));
+  nlohmann::json summary =
+      nlohmann::json::parse(testing::ReadTextFile(dir_ / "out" / "summary.json"));
   EXPECT_THAT(SummarySchemaErrors(summary), ::testing::IsEmpty());
   nlohmann::json broken = summary;
   broken["metrics"]["e_f_0.15"] = 1.5;
@@ -331,7 +333,8 @@ TEST_F(VerbEvalTest, ConfidenceAndStatsGiveSchemaValidOutputs) {
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_THAT(err, ::testing::HasSubstr("stats.txt: 1 of 2 ground-truth frames have no row"));
 
-  const nlohmann::json summary = nlohmann::json::parse(testing::ReadTextFile(dir_ / "out" / "summary.json"));
+  const nlohmann::json summary =
+      nlohmann::json::parse(testing::ReadTextFile(dir_ / "out" / "summary.json"));
   EXPECT_THAT(SummarySchemaErrors(summary), ::testing::IsEmpty());
   ASSERT_TRUE(summary["confidence"].is_object()) << summary.dump();
   EXPECT_DOUBLE_EQ(summary["confidence"]["auc"].get<double>(), 0.75);
@@ -356,7 +359,8 @@ TEST_F(VerbEvalTest, ConfidenceAndStatsGiveSchemaValidOutputs) {
 
 TEST_F(VerbEvalTest, WithoutConfidenceOrStatsTheirEntriesAreNull) {
   ASSERT_EQ(RunVerb(RunEval, EvalArgs()), 0);
-  const nlohmann::json summary = nlohmann::json::parse(testing::ReadTextFile(dir_ / "out" / "summary.json"));
+  const nlohmann::json summary =
+      nlohmann::json::parse(testing::ReadTextFile(dir_ / "out" / "summary.json"));
   EXPECT_THAT(SummarySchemaErrors(summary), ::testing::IsEmpty());
   EXPECT_TRUE(summary["confidence"].is_null());
   EXPECT_TRUE(summary["filters"].is_null());

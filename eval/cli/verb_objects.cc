@@ -1,6 +1,6 @@
-// `rio10 objects`: object instance re-localization scores (SPEC section 8) of a prediction file
-// against 3RScan.json-style annotations: DIR/summary.json, summary.txt, report.html,
-// instances.txt.
+// `rio10 objects`: object instance re-localization scores (docs/METRICS.md#object-re-localization)
+// of a prediction file against 3RScan.json-style annotations: DIR/summary.json, summary.txt,
+// report.html, instances.txt.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
@@ -47,7 +47,8 @@ void AddObjectsOptions(CLI::App& app, ObjectScoringRequest& request, std::string
 
 int RunObjects(int argc, char** argv) {
   CLI::App app{
-      "Score object instance re-localization (SPEC section 8): for every rigid change of every "
+      "Score object instance re-localization (docs/METRICS.md#object-re-localization): for every "
+      "rigid change of every "
       "re-scan in 3RScan.json, the predicted transform of that reference instance is compared "
       "with the truth, symmetry-aware (k-fold or rotational about the object's vertical axis) "
       "and look-alike-aware (the ambiguity groups). Reports recall at (0.1 m, 10 deg) and "

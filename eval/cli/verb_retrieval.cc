@@ -1,5 +1,5 @@
-// `rio10 retrieval`: scene retrieval top-k accuracy (SPEC section 7) of scene graphs:
-// DIR/summary.json, summary.txt, ranks.txt, report.html.
+// `rio10 retrieval`: scene retrieval top-k accuracy (docs/METRICS.md#scene-retrieval) of scene
+// graphs: DIR/summary.json, summary.txt, ranks.txt, report.html.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
@@ -54,7 +54,8 @@ void AddRetrievalOptions(CLI::App& app, RetrievalScoringRequest& request,
 
 int RunRetrieval(int argc, char** argv) {
   CLI::App app{
-      "Score scene retrieval (SPEC section 7, thesis Ch. 7): each query graph ranks the pool of "
+      "Score scene retrieval (docs/METRICS.md#scene-retrieval, thesis Ch. 7): each query graph "
+      "ranks the pool of "
       "reference-scan graphs by the Jaccard or Szymkiewicz-Simpson similarity of their "
       "multisets (objects as (label, count) pairs; optionally also (subject, object) label "
       "edges and (subject, predicate, object) triples). 3D-3D queries are re-scan graphs; "

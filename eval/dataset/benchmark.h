@@ -1,7 +1,7 @@
 // The benchmark definition: which sequences train, validate and test per scene, and the
-// intrinsics of every sequence. The official RIO10 files (SPEC section 1, shipped in
-// eval/dataset/benchmark_data/ and compiled into the binary) or a dataset's own metadata.json and
-// intrinsics.txt (the synthetic world writes both).
+// intrinsics of every sequence. The official RIO10 files (docs/FORMATS.md#dataset-layout, shipped
+// in eval/dataset/benchmark_data/ and compiled into the binary) or a dataset's own metadata.json
+// and intrinsics.txt (the synthetic world writes both).
 #pragma once
 
 #include <filesystem>
@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "eval/formats/frame_id.h"
-#include "metrics/camera.h"
 #include "metrics/base/expected.h"
+#include "metrics/camera.h"
 
 namespace rio10 {
 

@@ -13,7 +13,7 @@ TEST(Benchmark, OfficialSplitHasTheRio10Sequences) {
   EXPECT_EQ(official.scenes().size(), 10u);
   EXPECT_EQ(official.Sequences(Split::kTrain).size(), 10u);
   EXPECT_EQ(official.Sequences(Split::kVal).size(), 10u);
-  EXPECT_EQ(official.Sequences(Split::kTest).size(), 54u);  // SPEC section 1
+  EXPECT_EQ(official.Sequences(Split::kTest).size(), 54u);  // docs/FORMATS.md#dataset-layout
   EXPECT_EQ(official.SplitOf(SequenceId{6, 12}), Split::kTest);
   EXPECT_EQ(official.SplitOf(SequenceId{6, 2}), Split::kVal);
   EXPECT_FALSE(official.SplitOf(SequenceId{6, 13}));

@@ -1,4 +1,4 @@
-// A RIO10 dataset unpacked on disk (SPEC section 2):
+// A RIO10 dataset unpacked on disk (docs/FORMATS.md#dataset-layout):
 //   ROOT/seqXX/seqXX_YY/frame-NNNNNN.{color.jpg,pose.txt,rendered.depth.png}
 //   ROOT/semantics/seqXX_YY/frame-NNNNNN.instances.png, ROOT/semantics/seqXX_YY/instances.txt
 //   ROOT/models/seqXX_YY/{mesh.obj,mesh.refined.mtl,mesh.refined_0.png,labels.ply}
@@ -12,9 +12,9 @@
 
 #include "eval/dataset/benchmark.h"
 #include "eval/formats/frame_id.h"
-#include "metrics/camera.h"
 #include "metrics/base/expected.h"
 #include "metrics/base/image.h"
+#include "metrics/camera.h"
 
 namespace rio10 {
 

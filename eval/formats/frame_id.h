@@ -1,4 +1,4 @@
-// Sequence and frame identifiers of the RIO10 layout (SPEC section 2):
+// Sequence and frame identifiers of the RIO10 layout (docs/FORMATS.md#dataset-layout):
 // sequence `seqXX_YY` (scene XX, scan YY; scan 01 trains, 02 validates, 03+ test) and
 // frame `seqXX_YY/frame-NNNNNN` (six-digit index).
 #pragma once

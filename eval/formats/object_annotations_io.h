@@ -1,4 +1,4 @@
-// Object-change annotations in the 3RScan.json format (SPEC section 8):
+// Object-change annotations in the 3RScan.json format (docs/METRICS.md#object-re-localization):
 //   [{"reference": scan id, "type": split,
 //     "ambiguity": [[{"instance_source": 34, "instance_target": 35, "transform": [16]}, ...]],
 //     "scans": [{"reference": rescan id, "transform": [16],

@@ -1,7 +1,7 @@
-// Object re-localization predictions (SPEC section 8; docs/FORMATS.md "Object predictions",
-// schemas/object_predictions.schema.json): per re-scan, per reference instance, the rigid
-// transform that moves the instance from the reference scan into the re-scan (the convention
-// of 3RScan.json's rigid "transform"), metres.
+// Object re-localization predictions (docs/METRICS.md#object-re-localization; docs/FORMATS.md
+// "Object predictions", schemas/object_predictions.schema.json): per re-scan, per reference
+// instance, the rigid transform that moves the instance from the reference scan into the re-scan
+// (the convention of 3RScan.json's rigid "transform"), metres.
 //
 // Text form, one prediction per line, any run of spaces/tabs, '#' comments:
 //   rescan_id instance_id qw qx qy qz tx ty tz          (9 columns)
@@ -10,8 +10,8 @@
 //   {"scans": [{"rescan": id, "instances": [{"instance": 35, "transform": [16 numbers]},
 //              {"instance": 36, "quaternion": [qw, qx, qy, qz], "translation": [tx, ty, tz]},
 //              {"instance": 37, "transform": null}]}]}          (null: not predicted)
-// Line-level rules as for pose files (SPEC section 3): every problem is collected with its line
-// number (JSON: its JSON path), the offending text truncated to 120 characters, a message
+// Line-level rules as for pose files (docs/FORMATS.md#pose-files): every problem is collected with
+// its line number (JSON: its JSON path), the offending text truncated to 120 characters, a message
 // quoting the value and a hint; NaN/Inf -> not predicted (counted); quaternion norm off 1 by
 // more than 1e-3 -> normalised with a warning, < 0.5 or > 2 -> error; a 4x4 whose last row is
 // not 0 0 0 1 or whose rotation is not orthonormal (1e-3) -> error; the same (rescan, instance)

@@ -1,5 +1,5 @@
 // Numbers as the official stats.txt prints them: Python's `str(round(x, ndigits))`
-// (SPEC section 5): round half to even on the exact binary value, then the shortest repr that
+// (docs/METRICS.md): round half to even on the exact binary value, then the shortest repr that
 // reads back to the rounded double ("1.0", "11.319", "0.5", "-0.0", "1e+16", "nan", "inf").
 #pragma once
 

@@ -1,4 +1,4 @@
-// Scene graphs in the 3DSSG format (SPEC section 7):
+// Scene graphs in the 3DSSG format (docs/METRICS.md#scene-retrieval):
 //   objects.json       {"scans": [{"scan": id, "objects": [{"id": "1", "label": "floor", ...}]}]}
 //   relationships.json {"scans": [{"scan": id, "relationships": [[subject_id, object_id,
 //                                   predicate_id, "predicate name"], ...]}]}

@@ -1,4 +1,4 @@
-// Reader for stats.txt (SPEC section 5): the per-frame scene-change and difficulty statistics
+// Reader for stats.txt (docs/METRICS.md): the per-frame scene-change and difficulty statistics
 // the challenge filters and change correlation of `rio10 eval` / `rio10 filters` use.
 //   frame	NSSD	NCCOEFF	SemanticChange	GeometricChange	VoL	Context	PoseNovelity
 //   seq02_02/frame-000000	0.123	0.81	0.05	11.319	40.5	3.2	120.0
@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "eval/formats/frame_id.h"
-#include "metrics/challenge_filters.h"
 #include "metrics/base/expected.h"
+#include "metrics/challenge_filters.h"
 
 namespace rio10 {
 

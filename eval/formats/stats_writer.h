@@ -1,4 +1,4 @@
-// Writer of stats.txt (SPEC section 5), resumable: the reader is eval/formats/stats_table.h.
+// Writer of stats.txt (docs/METRICS.md), resumable: the reader is eval/formats/stats_table.h.
 //   frame	NSSD	NCCOEFF	SemanticChange	GeometricChange	VoL	Context	PoseNovelity
 //   seq02_02/frame-000000	0.123	0.81	0.05	11.319	40.5	3.2	120.0
 // Values as Python's str(round(x, 3)) (eval/formats/python_round.h), tab separated, '\n' line ends.
@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "eval/formats/frame_id.h"
-#include "metrics/challenge_filters.h"
 #include "metrics/base/expected.h"
+#include "metrics/challenge_filters.h"
 
 namespace rio10 {
 

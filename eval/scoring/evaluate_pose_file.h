@@ -1,4 +1,4 @@
-// `rio10 eval` as one library call (SPEC sections 4-5): reads a prediction file, prints its
+// `rio10 eval` as one library call (docs/METRICS.md): reads a prediction file, prints its
 // problems, scores it against the split (eval/scoring/evaluate.h) and writes DIR/errors.txt,
 // summary.json, summary.txt, report.html.
 #pragma once

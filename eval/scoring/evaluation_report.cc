@@ -75,7 +75,7 @@ json SummarySection(const json& summary) {
                        ", non-finite (not predicted): " + Get(frames, "non_finite").dump() +
                        ", outside the split (ignored): " + Get(frames, "ignored_unknown").dump() +
                        ". Every fraction divides by the number of ground-truth frames; medians "
-                       "are over predicted frames (SPEC section 4, thesis Tbl. 8.1).";
+                       "are over predicted frames (docs/METRICS.md, thesis Tbl. 8.1).";
   return {{"title", "Summary"},
           {"text", counts},
           {"table", MetricsTable(summary, "per_scene", "scene")}};
@@ -105,7 +105,7 @@ json FiltersSection(const json& summary, const json& filters) {
   }
   return {{"title", "Challenge filters"},
           {"text",
-           "Fraction of each subset's frames with DCRE < 0.15 (SPEC section 5, thesis "
+           "Fraction of each subset's frames with DCRE < 0.15 (docs/METRICS.md, thesis "
            "Tbl. 8.3 and 8.4); empty subsets have no score."},
           {"table", {{"columns", json::array({"filter", "frames", "e_f(0.15)"})}, {"rows", rows}}},
           {"chart",

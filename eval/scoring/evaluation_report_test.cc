@@ -71,7 +71,7 @@ TEST(EvaluationReport, HasEveryTableAndChartOfTheSummary) {
   EXPECT_EQ(document["title"], "RIO10 camera re-localization: pred.txt");
   EXPECT_EQ(document["subtitle"], "split val");
 
-  // Summary: "all" row (N frames) then one row per scene, the columns of SPEC 4.
+  // Summary: "all" row (N frames) then one row per scene, the columns of docs/METRICS.md.
   const json* summary = Section(document, "Summary");
   ASSERT_NE(summary, nullptr);
   const json& table = (*summary)["table"];
@@ -89,7 +89,7 @@ TEST(EvaluationReport, HasEveryTableAndChartOfTheSummary) {
   ASSERT_EQ((*per_sequence)["table"]["rows"].size(), 2u);  // no "all" row here
   EXPECT_EQ((*per_sequence)["table"]["rows"][0][0], "seq01_02");
 
-  // The cumulative curves over the SPEC 4 ranges.
+  // The cumulative curves over the docs/METRICS.md ranges.
   for (const auto& [title, x_max, y_last] :
        {std::tuple{"Translation error", 0.5, 0.75}, std::tuple{"Rotation error", 20.0, 0.5},
         std::tuple{"DCRE", 0.25, 0.75}}) {

@@ -1,7 +1,8 @@
-// Object label -> category for the per-category table of `rio10 objects` (SPEC section 8:
-// seating, tables, items, beds/sofas, cushions, appliances, structures). The mapping is the
-// editable text file eval/scoring/object_categories.txt (`label<TAB>category`, '#'
-// comments), compiled in as the default; `--categories FILE` replaces it.
+// Object label -> category for the per-category table of `rio10 objects`
+// (docs/METRICS.md#object-re-localization: seating, tables, items, beds/sofas, cushions,
+// appliances, structures). The mapping is the editable text file eval/scoring/object_categories.txt
+// (`label<TAB>category`, '#' comments), compiled in as the default; `--categories FILE` replaces
+// it.
 #pragma once
 
 #include <filesystem>

@@ -1,6 +1,7 @@
-// Instance centres for the object re-localization error (SPEC section 8): the point in the
-// reference scan, metres, whose displacement is the translation error. 3RScan.json gives no
-// centres, so they come either from a centres file or from the reference scan's labels.ply.
+// Instance centres for the object re-localization error (docs/METRICS.md#object-re-localization):
+// the point in the reference scan, metres, whose displacement is the translation error. 3RScan.json
+// gives no centres, so they come either from a centres file or from the reference scan's
+// labels.ply.
 //   Centres file: one `scan_id instance_id cx cy cz` per line (reference-scan coordinates,
 //   metres), any run of spaces/tabs, '#' comments; errors name the file, line and value.
 //   labels.ply: the centre of the axis-aligned bounding box of the vertices whose objectId is

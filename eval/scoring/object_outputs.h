@@ -1,6 +1,6 @@
-// `rio10 objects` as one library call (SPEC section 8): its inputs (annotations, predictions,
-// instance centres, labels, categories) read from the paths given, the scores of
-// eval/scoring/object_relocalization.h, and the outputs DIR/summary.json, summary.txt,
+// `rio10 objects` as one library call (docs/METRICS.md#object-re-localization): its inputs
+// (annotations, predictions, instance centres, labels, categories) read from the paths given, the
+// scores of eval/scoring/object_relocalization.h, and the outputs DIR/summary.json, summary.txt,
 // instances.txt, report.html (eval/scoring/object_report.h).
 #pragma once
 

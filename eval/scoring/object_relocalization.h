@@ -1,8 +1,8 @@
-// Object instance re-localization scoring (SPEC section 8, thesis Sec. 9.4.2): every rigid
-// change of every re-scan in 3RScan.json is one instance to re-localize; the prediction for
-// (re-scan, reference instance) is scored with the symmetry- and look-alike-aware error of
-// metrics/object_pose_error.h; recall at (0.1 m, 10 deg) and (0.2 m, 20 deg) (strictly below
-// both), mean errors of the recalled, per category.
+// Object instance re-localization scoring (docs/METRICS.md#object-re-localization, thesis
+// Sec. 9.4.2): every rigid change of every re-scan in 3RScan.json is one instance to re-localize;
+// the prediction for (re-scan, reference instance) is scored with the symmetry- and
+// look-alike-aware error of metrics/object_pose_error.h; recall at (0.1 m, 10 deg) and (0.2 m, 20
+// deg) (strictly below both), mean errors of the recalled, per category.
 //
 // Valid truths of instance r in a re-scan: its own rigid transform T_r, and for every
 // look-alike s (ambiguity links, any chain, either direction) with alignment A (r onto s in the
@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "eval/formats/object_annotations_io.h"
+#include "eval/formats/object_predictions_io.h"
 #include "eval/scoring/object_categories.h"
 #include "eval/scoring/object_centers.h"
-#include "eval/formats/object_predictions_io.h"
 #include "metrics/base/expected.h"
 #include "metrics/object_pose_error.h"
 

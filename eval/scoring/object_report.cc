@@ -114,7 +114,7 @@ json ObjectSummaryJson(const ObjectEvaluation& evaluation, const json& options) 
 }
 
 std::string FormatObjectSummaryText(const ObjectEvaluation& evaluation) {
-  std::string out = "Object instance re-localization (SPEC section 8)\n";
+  std::string out = "Object instance re-localization (docs/METRICS.md#object-re-localization)\n";
   char buffer[256];
   std::snprintf(buffer, sizeof buffer,
                 "instances %zu in %zu re-scans of %zu scenes; predicted %zu, not predicted %zu "

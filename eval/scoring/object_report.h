@@ -1,6 +1,6 @@
-// Outputs of `rio10 objects` (SPEC section 8): summary.json (schemas/objects_summary.schema.json),
-// summary.txt, the report document for report.html (eval/scoring/report_html.h) and instances.txt
-// (one line per evaluated instance).
+// Outputs of `rio10 objects` (docs/METRICS.md#object-re-localization): summary.json
+// (schemas/objects_summary.schema.json), summary.txt, the report document for report.html
+// (eval/scoring/report_html.h) and instances.txt (one line per evaluated instance).
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,8 +1,8 @@
-// `rio10 render` as one library call (SPEC section 6): the frames to render (names, intrinsics,
-// camera-to-world poses) from a pose file or a sequence folder, the mesh with its labels, then
-// render/render_frames.h writes OUT/<frame id>.rendered.*.
-// Here, not in eval/dataset/, because the frames are render/'s FrameToRender and
-// eval/dataset/ does not link render/.
+// `rio10 render` as one library call (docs/FORMATS.md#meshes-and-rendered-views): the frames to
+// render (names, intrinsics, camera-to-world poses) from a pose file or a sequence folder, the mesh
+// with its labels, then render/render_frames.h writes OUT/<frame id>.rendered.*. Here, not in
+// eval/dataset/, because the frames are render/'s FrameToRender and eval/dataset/ does not link
+// render/.
 #pragma once
 
 #include <cstddef>

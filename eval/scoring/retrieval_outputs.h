@@ -1,5 +1,5 @@
-// `rio10 retrieval` as one library call (SPEC section 7): scene graphs and scan roles read from
-// the paths given, the scores of eval/scoring/retrieval_queries.h, and the outputs
+// `rio10 retrieval` as one library call (docs/METRICS.md#scene-retrieval): scene graphs and scan
+// roles read from the paths given, the scores of eval/scoring/retrieval_queries.h, and the outputs
 // DIR/summary.json, summary.txt, ranks.txt, report.html (eval/scoring/retrieval_report.h).
 #pragma once
 

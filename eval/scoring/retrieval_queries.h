@@ -1,5 +1,5 @@
-// Scene retrieval (SPEC section 7, thesis Ch. 7): every query graph ranks the pool of
-// reference-scan graphs by graph similarity (metrics/scene_graph_similarity.h); the rank of its
+// Scene retrieval (docs/METRICS.md#scene-retrieval, thesis Ch. 7): every query graph ranks the pool
+// of reference-scan graphs by graph similarity (metrics/scene_graph_similarity.h); the rank of its
 // true reference is pessimistic on ties (metrics/retrieval_ranking.h).
 //   3D-3D: a query is a re-scan's whole graph.
 //   2D-3D: a query is one frame of a re-scan: the nodes whose instance ids appear in

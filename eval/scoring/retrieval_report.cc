@@ -176,7 +176,7 @@ std::string FormatRetrievalSummaryText(const RetrievalEvaluation& evaluation,
                                        const RetrievalOptions& options) {
   char buffer[512];
   std::snprintf(buffer, sizeof buffer,
-                "Scene retrieval (SPEC section 7): %s\n"
+                "Scene retrieval (docs/METRICS.md#scene-retrieval): %s\n"
                 "queries %zu against a pool of %zu reference graphs (references from %s)\n"
                 "top-1 %.4f   top-3 %.4f   top-5 %.4f   (ties counted pessimistically)\n"
                 "skipped re-scans: %zu without a graph, %zu whose reference has no graph, %zu "

@@ -1,4 +1,4 @@
-// Outputs of `rio10 retrieval` (SPEC section 7): summary.json
+// Outputs of `rio10 retrieval` (docs/METRICS.md#scene-retrieval): summary.json
 // (schemas/retrieval_summary.schema.json), summary.txt, ranks.txt (`query truth rank
 // best_match score`, score = the best match's similarity) and the report.html document.
 #pragma once

@@ -51,7 +51,7 @@ struct ImageView {
   }
 };
 
-// Depth in millimetres, 0 = no surface (SPEC section 2).
+// Depth in millimetres, 0 = no surface (docs/FORMATS.md#dataset-layout).
 using DepthImage = Image<std::uint16_t>;
 using DepthView = ImageView<std::uint16_t>;
 // Instance id per pixel, 0 = none.

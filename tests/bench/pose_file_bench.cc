@@ -1,6 +1,7 @@
-// Pose file parsing at the size of the full RIO10 test split (165,744 lines, SPEC section 1):
-// ParsePoseFile from memory, ReadPoseFile from disk (plain and gzip), and, side by side, a
-// straightforward std::istringstream parser as the baseline. Figures in docs/PERFORMANCE.md.
+// Pose file parsing at the size of the full RIO10 test split (165,744 lines,
+// docs/FORMATS.md#dataset-layout): ParsePoseFile from memory, ReadPoseFile from disk (plain and
+// gzip), and, side by side, a straightforward std::istringstream parser as the baseline. Figures in
+// docs/PERFORMANCE.md.
 #include <benchmark/benchmark.h>
 #include <zlib.h>
 

@@ -106,7 +106,7 @@ function valPrediction(gtText, offsetM) {
     .join('\n') + '\n';
 }
 
-// stats.txt for the val frames (SPEC section 5) with values that put frames into several
+// stats.txt for the val frames (docs/METRICS.md) with values that put frames into several
 // challenge filters, so the server's results carry the per-filter breakdown.
 function statsFor(gtText) {
   const frames = gtText

@@ -174,7 +174,7 @@ async function renderBoard(split, container) {
       'rio10-note',
       `${count} ${count === 1 ? 'entry' : 'entries'} on the ${split} split: the best public, scored ` +
         'submission per user and method, ranked by e_a(0.05m,5deg). Columns after the metrics: ' +
-        'e_f(0.15) over the frames of each challenge filter (SPEC section 5). Click a column ' +
+        'e_f(0.15) over the frames of each challenge filter (thresholds: docs/METRICS.md of the rio10 repository). Click a column ' +
         'header to sort.',
     ),
   );

@@ -202,7 +202,7 @@ export function simpleTable(columns, rows, numericFrom = 1) {
   return wrapper;
 }
 
-// The summary metrics of summary.json "metrics" (SPEC section 4), in leaderboard order.
+// The summary metrics of summary.json "metrics" (docs/METRICS.md), in leaderboard order.
 export const METRICS = [
   { key: 'e_a_0.05m_5deg', label: 'e_a(0.05m,5deg)', higherIsBetter: true },
   { key: 'e_f_0.05', label: 'e_f(0.05)', higherIsBetter: true },
