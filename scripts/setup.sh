@@ -14,7 +14,7 @@ RIO10_APT_PACKAGES=(
   libcli11-dev libqhull-dev libsodium-dev libtinyobjloader-dev libnanoflann-dev libzstd-dev
   liblz4-dev libxxhash-dev
   libspng-dev libdeflate-dev zlib1g-dev libpng-dev sqlite3
-  nodejs npm chromium
+  nodejs npm chromium nginx
 )
 
 rio10_log() { printf '[rio10 setup] %s\n' "$*" >&2; }
