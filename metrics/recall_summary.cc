@@ -80,7 +80,8 @@ Curve CumulativeCurve(std::span<const FrameScore> frames, CurveQuantity quantity
   return curve;
 }
 
-std::optional<PrecisionRecall> PrecisionRecallByConfidence(std::span<const FrameScore> frames) {
+std::optional<PrecisionRecall> PrecisionRecallByConfidence(std::span<const FrameScore> frames,
+                                                           std::size_t min_frames_per_step) {
   std::vector<const FrameScore*> scored;
   for (const FrameScore& f : frames) {
     if (f.predicted && f.confidence) scored.push_back(&f);
@@ -89,21 +90,34 @@ std::optional<PrecisionRecall> PrecisionRecallByConfidence(std::span<const Frame
   std::stable_sort(scored.begin(), scored.end(), [](const FrameScore* a, const FrameScore* b) {
     return *a->confidence > *b->confidence;
   });
+  // The accepted counts of the points: ties share one threshold, so a point comes only after
+  // the last of equal confidences, and only once the bucket since the previous one is full.
+  const std::size_t bucket = std::max<std::size_t>(min_frames_per_step, 1);
+  std::vector<std::size_t> cuts;
+  for (std::size_t i = 0; i < scored.size(); ++i) {
+    if (i + 1 < scored.size() && *scored[i + 1]->confidence == *scored[i]->confidence) continue;
+    if (i + 1 - (cuts.empty() ? 0 : cuts.back()) >= bucket) cuts.push_back(i + 1);
+  }
+  if (cuts.empty()) {
+    cuts.push_back(scored.size());
+  } else {
+    cuts.back() = scored.size();  // a short last bucket joins the one before
+  }
   PrecisionRecall pr;
   pr.precision.push_back(1.0);
   pr.recall.push_back(0.0);
+  pr.accepted.push_back(0);
   const double n = static_cast<double>(frames.size());
-  std::size_t correct = 0;
-  for (std::size_t i = 0; i < scored.size(); ++i) {
-    correct += PoseCorrect(*scored[i]);
-    // Ties share one threshold: emit a point only after the last of equal confidences.
-    if (i + 1 < scored.size() && *scored[i + 1]->confidence == *scored[i]->confidence) continue;
-    const double accepted = static_cast<double>(i + 1);
+  std::size_t correct = 0, counted = 0;
+  for (const std::size_t cut : cuts) {
+    for (; counted < cut; ++counted) correct += PoseCorrect(*scored[counted]);
+    const double accepted = static_cast<double>(cut);
     const double precision = correct / accepted;
     const double recall = accepted / n;
     pr.auc += (recall - pr.recall.back()) * precision;
     pr.precision.push_back(precision);
     pr.recall.push_back(recall);
+    pr.accepted.push_back(cut);
   }
   return pr;
 }

@@ -59,16 +59,23 @@ inline constexpr double kCurveMaxDcre = 0.25;
 
 // Precision/recall by confidence, as the Map-free benchmark computes it (Arnold et al., ECCV
 // 2022, benchmark/utils precision_recall): predictions sorted by confidence descending; at
-// each distinct confidence threshold, precision = correct / accepted and recall = accepted / N
-// (N ground-truth frames, so missing predictions lower recall). A prediction is correct when
-// dt < 0.05 m and dr < 5 deg (the pose criterion of Map-free, with RIO10's e_a thresholds).
+// each threshold, precision = correct / accepted and recall = accepted / N (N ground-truth
+// frames, so missing predictions lower recall). A prediction is correct when dt < 0.05 m and
+// dr < 5 deg (the pose criterion of Map-free, with RIO10's e_a thresholds).
 // Points are in increasing recall and start at (recall 0, precision 1); auc is the step area
 // sum (recall_i - recall_{i-1}) * precision_i. nullopt when no predicted frame has a confidence.
+// With min_frames_per_step = 1 there is one point per distinct confidence. A larger value
+// buckets the curve for publication: a point only after the last of equal confidences and
+// once at least that many frames were accepted since the previous point; a last bucket
+// smaller than that joins the one before. So each step between points spans >= that many
+// frames whenever that many frames have a confidence (fewer: a single step over all of them).
 struct PrecisionRecall {
   std::vector<double> precision;
   std::vector<double> recall;
+  std::vector<std::size_t> accepted;  // frames accepted at each point (0 at the start)
   double auc = 0;
 };
-std::optional<PrecisionRecall> PrecisionRecallByConfidence(std::span<const FrameScore> frames);
+std::optional<PrecisionRecall> PrecisionRecallByConfidence(std::span<const FrameScore> frames,
+                                                           std::size_t min_frames_per_step = 1);
 
 }  // namespace rio10

@@ -99,6 +99,61 @@ TEST(PrecisionRecall, TinyHandExample) {
   EXPECT_NEAR(pr->auc, 0.2 * 1.0 + 0.4 * (2.0 / 3) + 0.2 * 0.75, 1e-15);
 }
 
+// `count` predicted frames with confidences count, count - 1, ..., 1; frame i correct when
+// i % 3 != 0.
+std::vector<FrameScore> RankedFrames(std::size_t count) {
+  std::vector<FrameScore> frames;
+  for (std::size_t i = 0; i < count; ++i) {
+    frames.push_back(i % 3 != 0 ? Predicted(0.01, 1, 0.01) : Predicted(1.0, 1, 0.5));
+    frames.back().confidence = static_cast<double>(count - i);
+  }
+  return frames;
+}
+
+TEST(PrecisionRecall, OneFramePerStepByDefault) {
+  const std::vector<FrameScore> frames = RankedFrames(250);
+  const auto pr = PrecisionRecallByConfidence(frames);
+  ASSERT_TRUE(pr);
+  ASSERT_EQ(pr->accepted.size(), 251u);
+  for (std::size_t k = 0; k < pr->accepted.size(); ++k) EXPECT_EQ(pr->accepted[k], k);
+  const auto same = PrecisionRecallByConfidence(frames, 1);
+  EXPECT_EQ(same->precision, pr->precision);
+  EXPECT_EQ(same->auc, pr->auc);
+}
+
+TEST(PrecisionRecall, BucketsSpanAtLeastTheMinimumAndTheShortLastOneJoins) {
+  const std::vector<FrameScore> frames = RankedFrames(250);
+  const auto pr = PrecisionRecallByConfidence(frames, 100);
+  ASSERT_TRUE(pr);
+  // Cuts at 100 and 200; the last 50 frames join the second bucket.
+  EXPECT_EQ(pr->accepted, (std::vector<std::size_t>{0, 100, 250}));
+  // Frames 0..99 hold 66 correct ones (i % 3 != 0), all 250 hold 166.
+  EXPECT_DOUBLE_EQ(pr->precision[1], 66.0 / 100);
+  EXPECT_DOUBLE_EQ(pr->recall[1], 0.4);
+  EXPECT_DOUBLE_EQ(pr->precision[2], 166.0 / 250);
+  EXPECT_DOUBLE_EQ(pr->recall[2], 1.0);
+  EXPECT_NEAR(pr->auc, 0.4 * 0.66 + 0.6 * (166.0 / 250), 1e-15);
+}
+
+TEST(PrecisionRecall, BucketsNeverSplitTiedConfidences) {
+  // 90 frames at confidence 3, 30 at 2 (a run that crosses 100), 150 at 1.
+  std::vector<FrameScore> frames;
+  for (std::size_t i = 0; i < 270; ++i) {
+    frames.push_back(Predicted(0.01, 1, 0.01));
+    frames.back().confidence = i < 90 ? 3.0 : i < 120 ? 2.0 : 1.0;
+  }
+  const auto pr = PrecisionRecallByConfidence(frames, 100);
+  ASSERT_TRUE(pr);
+  EXPECT_EQ(pr->accepted, (std::vector<std::size_t>{0, 120, 270}));
+}
+
+TEST(PrecisionRecall, FewerScoredFramesThanTheMinimumGiveOneStep) {
+  const std::vector<FrameScore> frames = RankedFrames(40);
+  const auto pr = PrecisionRecallByConfidence(frames, 100);
+  ASSERT_TRUE(pr);
+  EXPECT_EQ(pr->accepted, (std::vector<std::size_t>{0, 40}));
+}
+
 TEST(PrecisionRecall, NoConfidenceGivesNothing) {
   const std::vector<FrameScore> frames = {Predicted(0.01, 1, 0.01)};
   EXPECT_FALSE(PrecisionRecallByConfidence(frames));

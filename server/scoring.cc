@@ -30,6 +30,7 @@ Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config) {
         options.split = test ? Split::kTest : Split::kVal;
         if (test) {
           options.ground_truth_file = config.hidden_gt_dir / "test_gt.txt";
+          options.release = config.test_release;
         } else if (std::filesystem::is_regular_file(config.hidden_gt_dir / "val_gt.txt")) {
           options.ground_truth_file = config.hidden_gt_dir / "val_gt.txt";
         }

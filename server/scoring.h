@@ -1,7 +1,9 @@
 // The Scorer of the leaderboard: parses a stored upload and runs eval/scoring/evaluate.h against
 // the dataset and the hidden ground truth (docs/FORMATS.md). The stored errors text is errors.txt
 // byte for byte (eval/formats/errors_file.h); test per-frame errors are dropped here and never
-// stored; failure messages of test jobs never quote the hidden files.
+// stored; test summaries are public releases (eval/scoring/public_release.h: no statistic over
+// fewer than 100 frames, bucketed precision/recall); failure messages of test jobs never quote
+// the hidden files.
 #pragma once
 
 #include <filesystem>
@@ -17,7 +19,8 @@ struct ScoringConfig {
   std::filesystem::path data_root;
   std::filesystem::path hidden_gt_dir;  // test_gt.txt, optional val_gt.txt and stats.txt
   int threads_per_job = 1;
-  bool quiet = false;  // no log of the full failure messages on stderr
+  PublicRelease test_release;  // what a test summary may publish (tests use small worlds)
+  bool quiet = false;          // no log of the full failure messages on stderr
 };
 
 // Opens the dataset once; the returned Scorer is thread-safe.

@@ -14,6 +14,7 @@
 #include "eval/dataset/dataset.h"
 #include "eval/formats/errors_file.h"
 #include "eval/formats/pose_file.h"
+#include "eval/scoring/public_release.h"
 #include "metrics/base/expected.h"
 
 namespace rio10 {
@@ -30,6 +31,9 @@ struct EvaluateOptions {
   int threads = 0;                                       // 0 = all cores
   bool quiet = true;                                     // no progress line
   int curve_samples = 251;  // points of each cumulative curve (x = 0 .. max, inclusive)
+  // Set by the leaderboard for test jobs: the summary withholds what could reveal a frame's
+  // outcome (public_release.h). nullopt: full resolution, every point (`rio10 eval`).
+  std::optional<PublicRelease> release;
 };
 
 struct EvaluationResult {

@@ -29,18 +29,25 @@ json MetricsTable(const json& summary, const char* list_key, const char* name_ke
   json columns = json::array({name_key, "frames"});
   for (const auto& [key, label] : MetricColumns()) columns.push_back(label);
   json rows = json::array();
-  auto add_row = [&](const json& name, const json& frames, const json& metrics) {
+  // A public release's withheld values read "withheld" (schemas/summary.schema.json).
+  auto add_row = [&](const json& name, const json& frames, const json& metrics,
+                     const json& withheld) {
     json row = json::array({name, frames});
-    for (const auto& [key, label] : MetricColumns()) row.push_back(Get(metrics, key.c_str()));
+    const json reasons = Get(metrics, "withheld");
+    for (const auto& [key, label] : MetricColumns()) {
+      const bool hidden = withheld.is_string() || Get(reasons, key.c_str()).is_string();
+      row.push_back(hidden ? json("withheld") : Get(metrics, key.c_str()));
+    }
     rows.push_back(row);
   };
   if (std::string(list_key) == "per_scene") {
-    add_row("all", Get(Get(summary, "frames"), "ground_truth"), Get(summary, "metrics"));
+    add_row("all", Get(Get(summary, "frames"), "ground_truth"), Get(summary, "metrics"), nullptr);
   }
   const json list = Get(summary, list_key);
   if (list.is_array()) {
     for (const json& entry : list) {
-      add_row(Get(entry, name_key), Get(entry, "frames"), Get(entry, "metrics"));
+      add_row(Get(entry, name_key), Get(entry, "frames"), Get(entry, "metrics"),
+              Get(entry, "withheld"));
     }
   }
   return {{"columns", columns}, {"rows", rows}};
@@ -82,6 +89,10 @@ json SummarySection(const json& summary) {
 }
 
 json ConfidenceSection(const json& summary, const json& confidence) {
+  if (const json withheld = Get(confidence, "withheld"); withheld.is_string()) {
+    return {{"title", "Precision / recall by confidence"},
+            {"text", "Withheld (" + withheld.get<std::string>() + ")."}};
+  }
   json chart = FractionLineChart(
       "recall", "precision",
       json::array({Series(Get(summary, "prediction_file"), Get(confidence, "recall"),
