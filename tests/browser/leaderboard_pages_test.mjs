@@ -536,3 +536,43 @@ test('--no-web serves only the API; --web without built pages is refused', async
     (error) => error.status === 2 && /no pages\/leaderboard\.html/.test(error.stderr),
   );
 });
+
+test('method page of a test submission: what the public release withholds reads "withheld (...)"', async () => {
+  // The synthetic test split is small (fewer than 100 frames): the scene row, the medians, the
+  // curves and the precision/recall curve are all withheld; the overall fractions are the score.
+  const testGt = readFileSync(join(work, 'world.hidden', 'test_gt.txt'), 'utf8');
+  const withConfidence = valPrediction(testGt, 0.01)
+    .trim()
+    .split('\n')
+    .map((line, i) => `${line} ${i + 1}`)
+    .join('\n');
+  const accepted = await upload({ method: 'Test release', split: 'test', public: 'true' }, `${withConfidence}\n`);
+  assert.equal(accepted.status, 202, JSON.stringify(accepted.json));
+  const scored = await waitScored(accepted.json.id);
+  assert.equal(scored.status, 'finished', JSON.stringify(scored.reason));
+  const anonymous = await apiCall('GET', `/api/v1/submissions/${accepted.json.id}`, { bearer: null });
+  assert.equal(anonymous.json.summary.release.min_frames, 100);
+  assert.equal(anonymous.json.summary.confidence.withheld, 'fewer than 100 frames with a confidence');
+
+  const { page, seen } = await openPage();
+  await goto(page, `/method/${accepted.json.id}`);
+  await page.screenshot({ path: join(shotDir, 'method_page_test_release.png'), fullPage: true });
+  await assertClean(page, seen);
+  const rows = await page.$$eval('table.rio10-metrics tbody tr', (trs) =>
+    trs.map((tr) => [...tr.cells].map((td) => [td.textContent, td.colSpan])),
+  );
+  assert.equal(rows.length, 2, JSON.stringify(rows));
+  const [all, scene] = rows;
+  assert.equal(all[0][0], 'all');
+  assert.match(all[2][0], /^[0-9.]+$/, JSON.stringify(all));  // e_a(0.05m,5deg)
+  assert.equal(all[5][0], 'withheld');  // median dt, its reason in the note below
+  assert.equal(scene.length, 3, JSON.stringify(scene));
+  assert.deepEqual(scene[2], ['withheld (fewer than 100 frames)', 8]);
+  const notes = await page.$$eval('.rio10-withheld', (n) => n.map((p) => p.textContent));
+  assert.deepEqual(notes, [
+    'median dt (m), median dr (deg): withheld (fewer than 100 predicted frames).',
+    'Cumulative curves withheld (fewer than 100 predicted frames).',
+    'Precision / recall by confidence withheld (fewer than 100 frames with a confidence).',
+  ]);
+  await page.close();
+});

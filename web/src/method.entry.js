@@ -1,6 +1,8 @@
 // The method page (`/method/ID`): one submission from GET /api/v1/submissions/ID: its
-// metadata, status, summary and per-scene metrics, the cumulative DCRE, dt and dr curves and
-// the per-filter e_f(0.15) bars, drawn with the chart code of report.html (charts.js).
+// metadata, status, summary and per-scene metrics, the cumulative DCRE, dt and dr curves,
+// precision/recall by confidence and the per-filter e_f(0.15) bars, drawn with the chart code
+// of report.html (charts.js). A test submission is a public release: what it withholds (a
+// null with a `withheld` reason, schemas/summary.schema.json) reads "withheld (REASON)".
 import { renderChart } from './charts.js';
 import { formatCell } from './format.js';
 import {
@@ -29,21 +31,44 @@ function submissionId() {
   return match ? match[1] : null;
 }
 
-function metricsRow(name, frames, metrics) {
-  const row = [name, frames === undefined || frames === null ? '' : String(frames)];
+function withheldText(reason) {
+  return `withheld (${typeof reason === 'string' && reason !== '' ? reason : 'too few frames'})`;
+}
+
+// Cells of one table row: [text, colSpan, title]; a withheld row is one cell over every
+// metric, a withheld metric reads "withheld" with its reason in the title and in `notes`
+// (reason -> metric labels).
+function metricsRow(name, frames, metrics, withheld, notes) {
+  const row = [[name, 1], [frames === undefined || frames === null ? '' : String(frames), 1]];
+  if (typeof withheld === 'string') {
+    row.push([withheldText(withheld), METRICS.length]);
+    return row;
+  }
+  const object = metrics && typeof metrics === 'object' ? metrics : {};
+  const reasons = object.withheld && typeof object.withheld === 'object' ? object.withheld : {};
   for (const m of METRICS) {
-    row.push(formatCell(metrics && typeof metrics === 'object' ? metrics[m.key] : null));
+    if (reasons[m.key] === undefined) {
+      row.push([formatCell(object[m.key]), 1]);
+      continue;
+    }
+    const text = withheldText(reasons[m.key]);
+    if (!notes.has(text)) notes.set(text, new Set());
+    notes.get(text).add(m.label);
+    row.push(['withheld', 1, text]);
   }
   return row;
 }
 
 function metricsTable(submission) {
   const summary = submission.summary && typeof submission.summary === 'object' ? submission.summary : {};
+  const notes = new Map();
   const rows = [
-    metricsRow('all', summary.frames ? summary.frames.ground_truth : null, submission.metrics),
+    metricsRow('all', summary.frames ? summary.frames.ground_truth : null, submission.metrics, undefined, notes),
   ];
   for (const scene of Array.isArray(submission.per_scene) ? submission.per_scene : []) {
-    if (scene && typeof scene === 'object') rows.push(metricsRow(String(scene.scene ?? ''), scene.frames, scene.metrics));
+    if (scene && typeof scene === 'object') {
+      rows.push(metricsRow(String(scene.scene ?? ''), scene.frames, scene.metrics, scene.withheld, notes));
+    }
   }
   const columns = ['scene', 'frames', ...METRICS.map((m) => m.label)];
   const wrapper = element('div', 'rio10-table-wrapper');
@@ -57,13 +82,19 @@ function metricsTable(submission) {
   const body = table.createTBody();
   for (const row of rows) {
     const tr = body.insertRow();
-    row.forEach((text, c) => {
+    row.forEach(([text, span, title], c) => {
       const td = tr.insertCell();
       td.textContent = text;
-      if (c > 0) td.className = text === 'N/A' ? 'num na' : 'num';
+      td.colSpan = span;
+      if (title) td.title = title;
+      if (text.startsWith('withheld')) td.className = 'withheld';
+      else if (c > 0) td.className = text === 'N/A' ? 'num na' : 'num';
     });
   }
   wrapper.appendChild(table);
+  for (const [text, labels] of notes) {
+    wrapper.appendChild(element('p', 'rio10-note rio10-withheld', `${[...labels].join(', ')}: ${text}.`));
+  }
   return wrapper;
 }
 
@@ -86,6 +117,8 @@ function renderCharts(submission, container) {
   // Attached before drawing: a responsive chart takes its size from the laid-out container.
   const charts = element('div', 'rio10-charts');
   container.appendChild(charts);
+  const notes = [];
+  if (typeof curves.withheld === 'string') notes.push(`Cumulative curves ${withheldText(curves.withheld)}.`);
   for (const c of CURVES) {
     const curve = curves[c.key];
     if (!curve || !Array.isArray(curve.x) || !Array.isArray(curve.y)) continue;
@@ -104,8 +137,34 @@ function renderCharts(submission, container) {
       charts,
     );
   }
+  const summary = submission.summary && typeof submission.summary === 'object' ? submission.summary : {};
+  const confidence = summary.confidence && typeof summary.confidence === 'object' ? summary.confidence : null;
+  if (confidence && Array.isArray(confidence.recall) && Array.isArray(confidence.precision)) {
+    const step = Number.isInteger(confidence.min_frames_per_step)
+      ? `, one point per bucket of at least ${confidence.min_frames_per_step} frames`
+      : '';
+    chartSection(
+      `Precision / recall by confidence${step}`,
+      {
+        kind: 'line',
+        x_label: 'recall',
+        y_label: 'precision',
+        x_min: 0,
+        x_max: 1,
+        y_min: 0,
+        y_max: 1,
+        series: [{ name, x: confidence.recall, y: confidence.precision }],
+      },
+      charts,
+    );
+  } else if (confidence && typeof confidence.withheld === 'string') {
+    notes.push(`Precision / recall by confidence ${withheldText(confidence.withheld)}.`);
+  }
   if (Array.isArray(submission.filters) && submission.filters.length > 0) {
     const filters = submission.filters.filter((f) => f && typeof f === 'object');
+    for (const f of filters) {
+      if (typeof f.withheld === 'string') notes.push(`Filter ${String(f.name ?? '')}: ${withheldText(f.withheld)}.`);
+    }
     chartSection(
       'Challenge filters: e_f(0.15)',
       {
@@ -120,6 +179,7 @@ function renderCharts(submission, container) {
       charts,
     );
   }
+  for (const note of notes) container.insertBefore(element('p', 'rio10-note rio10-withheld', note), charts);
   if (charts.childElementCount === 0) {
     charts.replaceWith(element('p', 'rio10-note', 'No curves in this result.'));
     return;
