@@ -576,3 +576,25 @@ test('method page of a test submission: what the public release withholds reads 
   ]);
   await page.close();
 });
+
+test('method page of a val submission with confidences draws precision / recall', async () => {
+  const valGt = readFileSync(join(work, 'world.hidden', 'val_gt.txt'), 'utf8');
+  const withConfidence = valPrediction(valGt, 0.02)
+    .trim()
+    .split('\n')
+    .map((line, i) => `${line} ${i % 5}`)
+    .join('\n');
+  const accepted = await upload({ method: 'With confidence', split: 'val' }, `${withConfidence}\n`);
+  assert.equal(accepted.status, 202, JSON.stringify(accepted.json));
+  assert.equal((await waitScored(accepted.json.id)).status, 'finished');
+  const { page, seen } = await openPage();
+  await goto(page, `/method/${accepted.json.id}`);
+  await assertClean(page, seen);
+  const headings = await page.$$eval('.rio10-chart-section h2', (h) => h.map((n) => n.textContent));
+  assert.ok(headings.includes('Precision / recall by confidence'), headings.join('|'));
+  assert.equal(await page.$$eval('.rio10-withheld', (n) => n.length), 0);
+  const ink = await canvasInk(page);
+  assert.equal(ink.length, headings.length);
+  for (const chart of ink) assert.ok(chart.drawn > 0.01, JSON.stringify(chart));
+  await page.close();
+});
