@@ -62,3 +62,7 @@ rio10_fuzz_target(depth_store rio10_dataset)
 rio10_fuzz_target(images rio10_dataset)
 rio10_fuzz_target(obj_mesh rio10_render)
 rio10_fuzz_target(ply_mesh rio10_render)
+# The whole server from memory: the route table on httplib's parser (memory_server.h).
+add_library(rio10_fuzz_server STATIC memory_server.cc)
+target_link_libraries(rio10_fuzz_server PUBLIC rio10_fuzz_support rio10_server rio10_testing)
+rio10_fuzz_target(server_request rio10_fuzz_server)

@@ -7,6 +7,10 @@ reproducers of tests/fuzz/known/.
 SYNTH_ROOT is a tiny synthetic world (`rio10 synth --out ROOT --scenes 1 --rescans 2 --frames 3
 --width 32`), STORE_DIR holds val.store and train_zstd.store packed from it with
 `rio10 pack-depth` (lz4 and --codec zstd). Everything else is written here by hand.
+
+  tests/fuzz/make_seeds.py --server-requests
+
+writes only corpus/server_request/ (HTTP connections; they need no synthetic world).
 """
 import gzip
 import json
@@ -357,7 +361,133 @@ def ply_meshes():
           ascii_body.split("3 0")[0].replace("200 100 50", "nan 100 50", 1) + "3 0 1 2\n")
 
 
+def http(method, target, headers=(), body=b"", version="HTTP/1.1", length=True):
+    """One request; a Content-Length is added for a body unless `length` is False."""
+    if isinstance(body, str):
+        body = body.encode("utf-8")
+    head = "%s %s %s\r\n" % (method, target, version) + "Host: rio10\r\n"
+    head += "".join("%s: %s\r\n" % h for h in headers)
+    if length and (body or method in ("POST", "PATCH")):
+        head += "Content-Length: %d\r\n" % len(body)
+    return head.encode("utf-8") + b"\r\n" + body
+
+
+def multipart(boundary, parts):
+    """A multipart/form-data body from (name, filename or None, bytes) parts."""
+    out = b""
+    for name, filename, data in parts:
+        if isinstance(data, str):
+            data = data.encode("utf-8")
+        disposition = 'form-data; name="%s"' % name
+        if filename is not None:
+            disposition += '; filename="%s"' % filename
+        out += ("--%s\r\nContent-Disposition: %s\r\n" % (boundary, disposition)).encode()
+        if filename is not None:
+            out += b"Content-Type: text/plain\r\n"
+        out += b"\r\n" + data + b"\r\n"
+    return out + ("--%s--\r\n" % boundary).encode()
+
+
+def chunked(data, size):
+    out = b""
+    for i in range(0, len(data), size):
+        piece = data[i:i + size]
+        out += b"%x\r\n" % len(piece) + piece + b"\r\n"
+    return out + b"0\r\n\r\n"
+
+
+def server_requests():
+    """Connections for server_request_fuzz.cc: the fixture of tests/fuzz/memory_server.h (the
+    dataset of tests/testing/test_world.h, users ann and ben, submissions 1 to 3)."""
+    def poses(seq, x):
+        return "".join("%s/frame-%06d 1 0 0 0 %.3f 0.25 1\n" % (seq, i, x + 0.5 * i)
+                       for i in range(4))
+    val = poses("seq01_02", 0.02)
+    ann = ("Authorization", "Bearer @ANN_TOKEN@")
+    ben = ("Authorization", "Bearer @BEN_TOKEN@")
+    session = ("Cookie", "theme=dark; rio10_session=@SESSION@")
+    csrf = ("X-CSRF-Token", "@CSRF@")
+    anon_csrf = "ab" * 32
+    name = "server_request"
+    seed(name, "board.http",
+         http("GET", "/api/v1/leaderboard?split=val&sort=e_f_0.05", [("Accept-Encoding", "gzip")]) +
+         http("GET", "/api/v1/leaderboard") +
+         http("GET", "/api/v1/leaderboard?split=tset&sort=nope&sort=e_f_0.05"))
+    boundary = "rio10-boundary-7"
+    form = multipart(boundary, [
+        ("split", None, "val"), ("method", None, "fuzz method"),
+        ("description", None, "d\u00e9j\u00e0 vu"), ("public", None, "yes"),
+        ("paper_url", None, "https://example.org/paper"), ("code_url", None, ""),
+        ("file", "poses.txt", val)])
+    seed(name, "upload_multipart.http",
+         http("POST", "/api/v1/submissions",
+              [ann, ("Content-Type", "multipart/form-data; boundary=" + boundary),
+               ("Expect", "100-continue")], form))
+    seed(name, "upload_duplicate_field_cookie.http",
+         http("POST", "/api/v1/submissions",
+              [session, ("Content-Type", "multipart/form-data; boundary=" + boundary)],
+              multipart(boundary, [("split", None, "val"), ("split", None, "test"),
+                                   ("csrf_token", None, "x"), ("file", "p.txt", val)])))
+    seed(name, "upload_chunked_query.http",
+         http("POST", "/api/v1/submissions?split=test&method=m%20x&public=0&file_name=p.txt.gz",
+              [ben, ("Transfer-Encoding", "chunked"), ("Content-Type", "text/plain")],
+              chunked(gzip.compress(poses("seq01_03", 1.0).encode(), mtime=0), 40),
+              length=False))
+    seed(name, "upload_content_encoding_gzip.http",
+         http("POST", "/api/v1/submissions?split=val&method=gz",
+              [ann, ("Content-Encoding", "gzip"), ("Content-Type", "text/plain")],
+              gzip.compress(gzip.compress(val.encode(), mtime=0), mtime=0)))
+    seed(name, "session_patch_delete.http",
+         http("GET", "/api/v1/session", [session]) +
+         http("GET", "/api/v1/submissions", [session]) +
+         http("PATCH", "/api/v1/submissions/1", [session, csrf,
+              ("Content-Type", "application/json")],
+              '{"method": "ann-val", "public": true, "paper_url": "http://a.b/c"}') +
+         http("DELETE", "/api/v1/submissions/999", [session, csrf]))
+    seed(name, "login_form.http",
+         http("GET", "/api/v1/session") +
+         http("POST", "/api/v1/login",
+              [("Cookie", "rio10_csrf=" + anon_csrf),
+               ("Content-Type", "application/x-www-form-urlencoded")],
+              "name=ann&password=wrong+horse&csrf_token=" + anon_csrf))
+    seed(name, "login_json.http",
+         http("POST", "/api/v1/login",
+              [("Cookie", "rio10_csrf=" + anon_csrf), ("Content-Type", "application/json")],
+              json.dumps({"name": "ann", "password": "correct horse",
+                          "csrf_token": anon_csrf})) +
+         http("POST", "/api/v1/logout", [session, csrf, ("Content-Length", "0")]))
+    seed(name, "submissions_errors.http",
+         http("GET", "/api/v1/submissions/1/errors?format=txt") +
+         http("GET", "/api/v1/submissions/1") +
+         http("GET", "/api/v1/submissions/3/errors", [ben]) +
+         http("GET", "/api/v1/submissions/2/errors", [ann]))
+    seed(name, "pages.http",
+         http("GET", "/", [("Accept-Encoding", "gzip, br")]) +
+         http("GET", "/method/1") +
+         http("GET", "/static/app.js", [("Accept-Encoding", "gzip")]) +
+         http("HEAD", "/static/app.css", [("Range", "bytes=0-3,5-")]))
+    seed(name, "health_metrics.http",
+         http("GET", "/healthz", [("Connection", "Keep-Alive")], version="HTTP/1.0") +
+         http("GET", "/metrics") +
+         http("OPTIONS", "*") +
+         http("GET", "/nope%zz?a=%ff&&=b", [("Connection", "close")]))
+    seed(name, "bad_auth_framing.http",
+         http("GET", "/api/v1/submissions", [("Authorization", "Basic YW5uOng=")]) +
+         http("GET", "/api/v1/submissions", [("Authorization", "Bearer rio10_00")]) +
+         http("POST", "/api/v1/login", [("Content-Length", "5"),
+              ("Transfer-Encoding", "chunked")], b"0\r\n\r\n", length=False) +
+         http("POST", "/api/v1/logout", [session], length=False))
+    # A JSON login whose name is a number: nlohmann's value() throws type_error, a 500.
+    known(name, "login_json_name_number.http",
+          http("POST", "/api/v1/login",
+               [("Cookie", "rio10_csrf=" + anon_csrf), ("Content-Type", "application/json")],
+               json.dumps({"name": 1, "password": "x", "csrf_token": anon_csrf})))
+
+
 def main():
+    if sys.argv[1:] == ["--server-requests"]:
+        server_requests()  # needs no synthetic world
+        return
     if len(sys.argv) != 3:
         sys.exit(__doc__)
     synth, store_dir = sys.argv[1], sys.argv[2]
@@ -375,6 +505,7 @@ def main():
     images(synth)
     obj_meshes()
     ply_meshes()
+    server_requests()
 
 
 if __name__ == "__main__":
