@@ -83,16 +83,23 @@ class BufferConnection : public httplib::Stream {
   std::string written_;
 };
 
-// The status of the final answer in `bytes`, after any interim 1xx answers; 0 if none.
-int FinalStatus(std::string_view bytes) {
+// The bytes written for one request, split into interim 1xx answers and the final answer.
+Answer SplitAnswer(std::string written) {
   constexpr std::string_view kPrefix = "HTTP/1.1 ";
-  while (bytes.substr(0, kPrefix.size()) == kPrefix && bytes.size() >= kPrefix.size() + 3) {
-    const int status = std::atoi(std::string(bytes.substr(kPrefix.size(), 3)).c_str());
-    const std::size_t end = bytes.find("\r\n\r\n");
-    if (status >= 200 || end == std::string_view::npos) return status;
-    bytes.remove_prefix(end + 4);
+  Answer answer;
+  std::size_t at = 0;
+  for (;;) {
+    const std::string_view rest = std::string_view(written).substr(at);
+    if (rest.substr(0, kPrefix.size()) != kPrefix || rest.size() < kPrefix.size() + 3) break;
+    answer.status = std::atoi(std::string(rest.substr(kPrefix.size(), 3)).c_str());
+    const std::size_t end = rest.find("\r\n\r\n");
+    if (answer.status >= 200 || end == std::string_view::npos) break;
+    at += end + 4;
+    answer.status = 0;
   }
-  return 0;
+  answer.interim = written.substr(0, at);
+  answer.bytes = written.substr(at);
+  return answer;
 }
 
 struct Fixture {
@@ -123,10 +130,8 @@ std::vector<Answer> Serve(InMemoryHttp& http, std::string_view connection, int m
   for (int i = 0; i < max_requests && !client.exhausted(); ++i) {
     bool closed = false;
     const bool kept = http.ServeOne(client, i + 1 == max_requests, closed);
-    Answer answer;
-    answer.bytes = client.TakeWritten();
-    answer.status = FinalStatus(answer.bytes);
-    if (!answer.bytes.empty()) answers.push_back(std::move(answer));
+    Answer answer = SplitAnswer(client.TakeWritten());
+    if (!answer.bytes.empty() || !answer.interim.empty()) answers.push_back(std::move(answer));
     if (!kept || closed) break;
   }
   return answers;

@@ -14,11 +14,12 @@
 
 namespace rio10::fuzz {
 
-// One answer of the server: the bytes written for one request (an interim
-// "HTTP/1.1 100 Continue" included) and its final status line's code.
+// What the server wrote for one request: interim answers ("HTTP/1.1 100 Continue"), then the
+// final answer and its status code.
 struct Answer {
-  std::string bytes;
-  int status = 0;  // 0: nothing was written (the connection ended before a request line)
+  std::string interim;
+  std::string bytes;  // the final answer: status line, headers, body
+  int status = 0;     // 0: no final answer (the connection ended before a request line)
 };
 
 // The secrets of the fixture: inputs name them by placeholder (see ExpandSecrets).

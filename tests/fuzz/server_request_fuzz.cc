@@ -43,7 +43,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string connection =
       rio10::fuzz::ExpandSecrets(rio10::fuzz::AsText(data, size), rio10::fuzz::FixtureSecrets());
   for (const rio10::fuzz::Answer& answer : rio10::fuzz::ServeConnection(connection, kMaxRequests)) {
-    if (show) std::fprintf(stderr, "%.300s\n\n", answer.bytes.c_str());
+    if (show) std::fprintf(stderr, "%s%.300s\n\n", answer.interim.c_str(), answer.bytes.c_str());
     if (answer.status >= 500 && answer.status != 503) Finding("a 5xx answer", answer);
     if (answer.status >= 400 && !HasJsonBody(answer.bytes))
       Finding("an error without JSON", answer);
