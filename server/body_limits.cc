@@ -1,5 +1,7 @@
 #include "server/body_limits.h"
 
+#include <strings.h>
+
 #include <string>
 
 #include "server/http_answers.h"
@@ -22,14 +24,47 @@ bool IsUploadRoute(const httplib::Request& req) {
   return req.method == "POST" && req.path == "/api/v1/submissions";
 }
 
+namespace {
+
+// Methods whose body httplib 0.11 reads (its expect_content); any other method's body would be
+// parsed as the next request.
+bool HasBodyMethod(const httplib::Request& req) {
+  return req.method == "POST" || req.method == "PUT" || req.method == "PATCH" ||
+         req.method == "DELETE" || req.method == "PRI";
+}
+
+// The framing of the body when one reading of it is not certain: both framing headers (RFC
+// 9112 6.3: a request smuggling vector), a repeated header, a coding httplib does not decode
+// ("Chunked" it does, "gzip, chunked" it does not), a body where httplib reads none.
+bool RefuseFraming(const httplib::Request& req, httplib::Response& res) {
+  const std::size_t lengths = req.get_header_value_count("Content-Length");
+  const std::size_t codings = req.get_header_value_count("Transfer-Encoding");
+  if (lengths > 0 && codings > 0) {
+    return Refuse(res, 400, "bad_framing",
+                  "Content-Length and Transfer-Encoding together are ambiguous: send one");
+  }
+  if (lengths > 1) return Refuse(res, 400, "bad_framing", "Content-Length is sent more than once");
+  if (codings > 1 || (codings == 1 && strcasecmp(req.get_header_value("Transfer-Encoding").c_str(),
+                                                 "chunked") != 0)) {
+    return Refuse(res, 501, "unsupported_transfer_encoding",
+                  "the only Transfer-Encoding understood is `chunked` (once)");
+  }
+  if (HasBodyMethod(req)) return false;
+  if (codings == 1 || (lengths == 1 && ParseId(req.get_header_value("Content-Length")) != 0)) {
+    return Refuse(res, 400, "bad_framing", "a " + req.method + " request has no body");
+  }
+  return false;
+}
+
+}  // namespace
+
 bool RefuseBody(const httplib::Request& req, httplib::Response& res, const BodyLimits& limits) {
-  const bool body_method = req.method == "POST" || req.method == "PUT" || req.method == "PATCH" ||
-                           req.method == "DELETE";
-  if (!body_method) return false;
+  if (RefuseFraming(req, res)) return true;
+  if (!HasBodyMethod(req)) return false;
   const bool upload = IsUploadRoute(req);
   const std::size_t cap = upload ? limits.upload_bytes : limits.small_bytes;
-  const std::string length = req.get_header_value("Content-Length");
-  if (!length.empty()) {
+  if (req.has_header("Content-Length")) {
+    const std::string length = req.get_header_value("Content-Length");
     const std::optional<std::int64_t> bytes = ParseId(length);
     if (!bytes) return Refuse(res, 400, "bad_content_length", "Content-Length is not a number");
     if (static_cast<std::uint64_t>(*bytes) <= cap) return false;
@@ -37,12 +72,12 @@ bool RefuseBody(const httplib::Request& req, httplib::Response& res, const BodyL
                   "the request body has " + length + " bytes; the limit is " + std::to_string(cap) +
                       (upload ? " (gzip the file: it is accepted)" : ""));
   }
-  if (req.get_header_value("Transfer-Encoding").find("chunked") != std::string::npos) {
-    if (upload) return false;  // counted while reading (ReadUploadBody)
+  if (req.has_header("Transfer-Encoding")) {  // chunked (RefuseFraming)
+    if (upload) return false;                 // counted while reading (ReadUploadBody)
     return Refuse(res, 411, "length_required",
                   "send a Content-Length header (chunked bodies are accepted only for uploads)");
   }
-  if (req.method == "DELETE") return false;  // no body expected (RFC 9110)
+  if (req.method == "DELETE") return false;  // httplib reads no body (RFC 9110: none expected)
   return Refuse(res, 411, "length_required", "send a Content-Length header (0 for an empty body)");
 }
 
@@ -130,7 +165,10 @@ std::optional<UploadRequest> ReadUploadBody(const httplib::Request& req, httplib
       file.append(data, n);
       return true;
     });
-    for (const auto& [key, value] : req.params) upload.fields[key] = value;
+    // The query holds the fields; never the CSRF token (it would end up in logs and history).
+    for (const auto& [key, value] : req.params) {
+      if (key != "csrf_token") upload.fields[key] = value;
+    }
     if (req.has_param("file_name")) upload.file_name = req.get_param_value("file_name");
   }
   if (counter.over()) {

@@ -1,8 +1,8 @@
-// Body limits (docs/API.md, "Limits"). cpp-httplib 0.11 enforces its payload limit only when a
-// Content-Length is sent, so the server checks every body itself: before routing (the declared
-// length; non-upload routes refuse chunked or length-less bodies) and while reading an upload
-// (counted bytes, whatever the framing). A refusal closes the connection so an unread body is
-// never parsed as a request.
+// Body framing and limits (docs/API.md, "Limits"). cpp-httplib 0.11 enforces its payload limit
+// only when a Content-Length is sent, so the server checks every body itself: before routing
+// (one unambiguous framing; the declared length; non-upload routes refuse chunked or
+// length-less bodies) and while reading an upload (counted bytes, whatever the framing). A
+// refusal closes the connection so an unread body is never parsed as a request.
 #pragma once
 
 #include <cstddef>
@@ -25,8 +25,8 @@ struct BodyLimits {
 
 bool IsUploadRoute(const httplib::Request& req);
 
-// Before routing: true, with the answer (400, 411 or 413) set, when the declared body is
-// refused.
+// Before routing: true, with the answer (400, 411, 413 or 501) set, when the body's framing or
+// declared size is refused.
 bool RefuseBody(const httplib::Request& req, httplib::Response& res, const BodyLimits& limits);
 
 // The upload's file and fields (multipart form, or raw body + query parameters), counting

@@ -3,8 +3,11 @@
 // route_table.cc and the *_routes.cc files.
 #include "server/leaderboard_server.h"
 
+#include <sys/socket.h>
+
 #include "eval/dataset/ground_truth.h"
 #include "eval/formats/pose_file.h"
+#include "server/http_server.h"
 #include "server/routes.h"
 #include "server/server_state.h"
 #include "submissions/leaderboard_db.h"
@@ -84,7 +87,9 @@ void ConfigureHttp(const ServerOptions& options, httplib::Server& http) {
   http.set_payload_max_length(options.max_upload_bytes);
 }
 
-Expected<int> Bind(const ServerOptions& options, httplib::Server& http) {
+// The bound port, listening with a backlog of SOMAXCONN (httplib 0.11 listens with 5, and a
+// burst of connections beyond it was reset: http_server.h).
+Expected<int> BindPort(const ServerOptions& options, HttpServer& http) {
   if (options.port == 0) {
     const int port = http.bind_to_any_port(options.host);
     if (port <= 0) return Error{"cannot bind to " + options.host + " (any port)"};
@@ -95,6 +100,15 @@ Expected<int> Bind(const ServerOptions& options, httplib::Server& http) {
                  " (in use? try --port 0 for any free port)"};
   }
   return options.port;
+}
+
+Expected<int> Bind(const ServerOptions& options, HttpServer& http) {
+  Expected<int> port = BindPort(options, http);
+  if (port.ok() && !http.RaiseListenBacklog()) {
+    return Error{"cannot listen on " + options.host + " with a backlog of " +
+                 std::to_string(SOMAXCONN)};
+  }
+  return port;
 }
 
 Expected<std::unique_ptr<WorkerPool>> StartWorkers(const ServerOptions& options, Scorer scorer) {
@@ -113,7 +127,7 @@ Expected<std::unique_ptr<WorkerPool>> StartWorkers(const ServerOptions& options,
 
 struct LeaderboardServer::Impl {
   ServerState state;
-  httplib::Server http;
+  HttpServer http;
   int bound_port = 0;
 };
 
@@ -124,8 +138,7 @@ Expected<std::unique_ptr<LeaderboardServer>> LeaderboardServer::Start(const Serv
   Impl& impl = *server->impl_;
   ServerState& state = impl.state;
   state.options = options;
-  state.login_limiter =
-      std::make_unique<LoginLimiter>(options.login_failures_per_window, options.login_window_s);
+  state.login_limiter = std::make_unique<LoginLimiter>(options.login);
   if (Status opened = OpenData(options, state); !opened.ok()) return opened.error();
   ConfigureHttp(options, impl.http);
   AddRoutes(impl.http, state);

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "metrics/base/expected.h"
+#include "server/login_limiter.h"
 #include "server/worker_pool.h"
 #include "submissions/job_queue.h"
 
@@ -38,8 +39,7 @@ struct ServerOptions {
   int read_timeout_s = 30;
   int write_timeout_s = 30;
   int keep_alive_max_count = 100;
-  int login_failures_per_window = 5;  // per account name and per remote address
-  int login_window_s = 900;
+  LoginLimits login;  // failed sign-ins per account name and per address, password checks
   std::int64_t session_lifetime_s = 7 * 24 * 3600;
   bool secure_cookies = false;   // add `Secure` (behind HTTPS)
   int debug_score_delay_ms = 0;  // tests: slow scoring down

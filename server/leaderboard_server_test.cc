@@ -5,12 +5,20 @@
 #include "server/leaderboard_server.h"
 
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <condition_variable>
+#include <cstring>
+#include <functional>
+#include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <thread>
@@ -54,8 +62,8 @@ Expected<JobResult> FakeScorer(const ClaimedJob& job, const std::string& content
   return result;
 }
 
-// Sends raw bytes and returns the whole answer (for framings httplib's client will not make).
-std::string RawRequest(int port, const std::string& bytes) {
+// A connected socket to the server, or -1.
+int ConnectLoopback(int port, int receive_timeout_s) {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
@@ -63,26 +71,65 @@ std::string RawRequest(int port, const std::string& bytes) {
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
     close(fd);
-    return "";
+    return -1;
   }
-  timeval timeout{5, 0};
+  timeval timeout{receive_timeout_s, 0};
   setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof(timeout));
+  return fd;
+}
+
+// True once `answer` holds a status line, headers and the body its Content-Length declares.
+bool HasWholeAnswer(const std::string& answer) {
+  const std::size_t blank = answer.find("\r\n\r\n");
+  if (blank == std::string::npos) return false;
+  const std::size_t at = answer.find("Content-Length: ");
+  return at != std::string::npos && at < blank &&
+         answer.size() >= blank + 4 + std::stoul(answer.substr(at + 16));
+}
+
+// Sends raw bytes and returns the whole answer (for framings httplib's client will not make).
+std::string RawRequest(int port, const std::string& bytes) {
+  const int fd = ConnectLoopback(port, 5);
+  if (fd < 0) return "";
   (void)send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL);
   std::string answer;
   char buffer[4096];
-  while (true) {
+  while (!HasWholeAnswer(answer)) {  // the server may keep the connection open
     const ssize_t n = recv(fd, buffer, sizeof(buffer), 0);
     if (n <= 0) break;
     answer.append(buffer, static_cast<std::size_t>(n));
-    if (answer.find("\r\n\r\n") != std::string::npos) {
-      // Stop once the declared body is in (the server may keep the connection open).
-      const std::size_t head_end = answer.find("\r\n\r\n") + 4;
-      const std::size_t at = answer.find("Content-Length: ");
-      if (at != std::string::npos && at < head_end) {
-        const std::size_t length = std::stoul(answer.substr(at + 16));
-        if (answer.size() >= head_end + length) break;
-      }
+  }
+  close(fd);
+  return answer;
+}
+
+// What the server sent on one connection until it closed it (or stayed silent for 3 s).
+struct RawAnswer {
+  std::string bytes;
+  bool closed = false;  // the server ended the connection (EOF or reset), no timeout
+};
+
+// Sends `first`; with `then`, waits for the first answer and sends `then` on the same
+// connection. Reads everything until the server closes the connection.
+RawAnswer RawExchange(int port, const std::string& first, const std::string& then = "") {
+  RawAnswer answer;
+  const int fd = ConnectLoopback(port, 3);  // below the 5 s keep-alive: silence is "kept open"
+  if (fd < 0) return answer;
+  (void)send(fd, first.data(), first.size(), MSG_NOSIGNAL);
+  bool sent_then = then.empty();
+  char buffer[4096];
+  while (true) {
+    if (!sent_then && HasWholeAnswer(answer.bytes)) {
+      (void)send(fd, then.data(), then.size(), MSG_NOSIGNAL);
+      sent_then = true;
     }
+    const ssize_t n = recv(fd, buffer, sizeof(buffer), 0);
+    if (n > 0) {
+      answer.bytes.append(buffer, static_cast<std::size_t>(n));
+      continue;
+    }
+    answer.closed = n == 0 || errno == ECONNRESET || errno == EPIPE;
+    break;
   }
   close(fd);
   return answer;
@@ -90,7 +137,10 @@ std::string RawRequest(int port, const std::string& bytes) {
 
 class ServerTest : public ::testing::Test {
  protected:
-  void StartServer(int scoring_workers, SubmissionLimits limits = {3, 10}) {
+  // `adjust` changes the options before the start; without `run` the socket listens but
+  // nothing accepts until RunServer().
+  void StartServer(int scoring_workers, SubmissionLimits limits = {3, 10},
+                   const std::function<void(ServerOptions&)>& adjust = nullptr, bool run = true) {
     world_ = testing::WriteTestWorld(dir_.path());
     ServerOptions options;
     options.data_root = world_.data;
@@ -103,8 +153,9 @@ class ServerTest : public ::testing::Test {
     options.limits = limits;
     options.max_upload_bytes = 200'000;
     options.max_decompressed_bytes = 1'000'000;
-    options.login_failures_per_window = 3;
+    options.login.max_failures = 3;
     options.quiet = true;
+    if (adjust) adjust(options);
     {
       Expected<sqlite::Database> db = OpenLeaderboardDatabase(options.db_path);
       ASSERT_TRUE(db.ok()) << db.message();
@@ -116,12 +167,23 @@ class ServerTest : public ::testing::Test {
         LeaderboardServer::Start(options, FakeScorer);
     ASSERT_TRUE(server.ok()) << server.message();
     server_ = std::move(*server);
-    thread_ = std::thread([this] { server_->Run(); });
     client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
     client_->set_read_timeout(10, 0);
+    if (run) RunServer();
+  }
+  void RunServer() {
+    thread_ = std::thread([this] { server_->Run(); });
     for (int i = 0; i < 100 && !client_->Get("/healthz"); ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
+  }
+  // The pre-login CSRF cookie ("rio10_csrf=...") and its token.
+  std::pair<std::string, std::string> PreLoginCsrf() {
+    auto session = client_->Get("/api/v1/session");
+    if (!session) return {};
+    const std::string set_cookie = session->get_header_value("Set-Cookie");
+    return {set_cookie.substr(0, set_cookie.find(';')),
+            Json::parse(session->body)["csrf_token"].get<std::string>()};
   }
   void TearDown() override {
     if (server_) server_->Stop();
@@ -420,23 +482,41 @@ TEST_F(ServerTest, HealthAndPrometheusMetrics) {
 }
 
 // docs/API.md: an Authorization header that is not a valid token gets 401 `invalid_token`,
-// never anonymous treatment, on every route (the session route answered anonymously before)
-// and with the same message.
+// never anonymous treatment, on every route (the session route answered anonymously before,
+// the board, the login, /healthz and the pages did until the check moved before routing) and
+// with the same message. server/route_probe_test.cc sends it to every route of the probe.
 TEST_F(ServerTest, ABadTokenIsRefusedAlikeOnEveryRoute) {
   StartServer(0);
-  const httplib::Headers bad = Bearer("rio10_" + std::string(64, '0'));
   std::set<std::string> messages;
-  for (const char* path : {"/api/v1/session", "/api/v1/submissions", "/api/v1/submissions/1",
-                           "/api/v1/submissions/1/errors"}) {
-    auto res = client_->Get(path, bad);
+  const auto expect_refused = [&](const httplib::Result& res, const std::string& what) {
+    SCOPED_TRACE(what);
     ExpectError(res, 401, "invalid_token");
-    messages.insert(Json::parse(res->body)["error"]["message"].get<std::string>());
+    if (res) messages.insert(Json::parse(res->body)["error"]["message"].get<std::string>());
+  };
+  const std::vector<httplib::Headers> bad = {
+      Bearer("rio10_" + std::string(64, '0')),
+      {{"Authorization", "Basic YW5uOng="}},
+      {{"Authorization", "Bearer"}},
+      {{"Authorization", "Bearer " + ann_ + "x"}},
+      {{"Authorization", "Bearer " + ann_}, {"Authorization", "Bearer " + ben_}}};
+  for (const httplib::Headers& headers : bad) {
+    for (const char* path : {"/api/v1/session", "/api/v1/submissions", "/api/v1/submissions/1",
+                             "/api/v1/submissions/1/errors", "/api/v1/leaderboard", "/healthz",
+                             "/metrics", "/", "/login", "/static/app.js", "/nothing"}) {
+      expect_refused(client_->Get(path, headers), std::string("GET ") + path);
+    }
+    expect_refused(client_->Post("/api/v1/logout", headers, "", "text/plain"), "logout");
+    expect_refused(client_->Post("/api/v1/login", headers, "{}", "application/json"), "login");
+    expect_refused(Upload("", ValFile(0.5), "val", "M"), "upload with an empty token");
   }
-  ExpectError(client_->Post("/api/v1/logout", bad, "", "text/plain"), 401, "invalid_token");
   EXPECT_EQ(messages.size(), 1u) << "one message for one refusal";
   auto anonymous = client_->Get("/api/v1/session");
   ASSERT_TRUE(anonymous);
   EXPECT_EQ(anonymous->status, 200);
+  // The scheme is case-insensitive (RFC 9110 11.1).
+  auto lower = client_->Get("/api/v1/submissions", {{"Authorization", "bearer " + ann_}});
+  ASSERT_TRUE(lower);
+  EXPECT_EQ(lower->status, 200) << lower->body;
 }
 
 // The hidden ground truth is read at start with the rules of `rio10 eval`: a broken val_gt.txt
@@ -556,6 +636,241 @@ TEST_F(ServerTest, MetricsLabelsAreOnlyKnownMethods) {
   EXPECT_EQ(metrics->body.find("evil"), std::string::npos) << metrics->body;
   EXPECT_EQ(metrics->body.find("FOO"), std::string::npos) << metrics->body;
   EXPECT_NE(metrics->body.find("method=\"GET\""), std::string::npos) << metrics->body;
+}
+
+// The finding: 38 of 40 parallel wrong passwords were checked against a limit of 5 (each
+// check holds 64 MiB). An attempt now takes its slot before the check: 5 answers 401 (checked),
+// the other 35 are 429 at once, and then the right password is refused too.
+TEST_F(ServerTest, ParallelWrongPasswordsAreCheckedAtMostTheLimit) {
+  StartServer(0, {3, 10}, [](ServerOptions& options) {
+    options.http_threads = 48;
+    options.login.max_failures = 5;
+    options.login.max_checks_in_flight = 64;  // only the per-key limit applies here
+  });
+  const auto [cookie, csrf] = PreLoginCsrf();
+  const auto body = [&csrf = csrf](const std::string& password) {
+    return Json{{"name", "ann"}, {"password", password}, {"csrf_token", csrf}}.dump();
+  };
+  constexpr int kParallel = 40;
+  std::vector<int> statuses(kParallel, 0);
+  std::mutex mutex;
+  std::condition_variable go;
+  int ready = 0;
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kParallel; ++i) {
+    threads.emplace_back([&, i] {
+      httplib::Client client("127.0.0.1", server_->port());
+      client.set_read_timeout(60, 0);
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        ++ready;
+        go.notify_all();
+        go.wait(lock, [&] { return ready == kParallel; });
+      }
+      auto res = client.Post("/api/v1/login", {{"Cookie", cookie}}, body("wrong password"),
+                             "application/json");
+      statuses[i] = res ? res->status : -1;
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  std::map<int, int> count;
+  for (const int status : statuses) ++count[status];
+  EXPECT_EQ(count[401], 5) << "password checks beyond the limit";
+  EXPECT_EQ(count[429], kParallel - 5);
+  auto right = client_->Post("/api/v1/login", {{"Cookie", cookie}}, body("correct horse"),
+                             "application/json");
+  ExpectError(right, 429, "too_many_login_attempts");
+  EXPECT_FALSE(right->get_header_value("Retry-After").empty());
+}
+
+// The finding: Content-Length with Transfer-Encoding was accepted, and httplib read the
+// chunked body (64 KiB of chunks on a route capped at 64 KiB passed as "10 bytes"). Every
+// framing that httplib would read differently from what was checked is refused and closes.
+TEST_F(ServerTest, AmbiguousBodyFramingIsRefused) {
+  StartServer(0);
+  const std::string chunk(100'000, 'x');
+  const std::string chunked = "186a0\r\n" + chunk + "\r\n0\r\n\r\n";
+  const std::string auth = "Authorization: Bearer " + ann_ + "\r\n";
+  const struct {
+    std::string request;
+    std::string status;
+    std::string code;
+  } cases[] = {
+      {"POST /api/v1/login HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+       "Content-Length: 10\r\nTransfer-Encoding: chunked\r\n\r\n" +
+           chunked,
+       "400", "bad_framing"},
+      // httplib decodes "Chunked" as chunked: it counts as chunked here too.
+      {"DELETE /api/v1/submissions/1 HTTP/1.1\r\nHost: x\r\n" + auth +
+           "Transfer-Encoding: Chunked\r\n\r\n" + chunked,
+       "411", "length_required"},
+      {"PATCH /api/v1/submissions/1 HTTP/1.1\r\nHost: x\r\n" + auth +
+           "Transfer-Encoding: gzip, chunked\r\n\r\n" + chunked,
+       "501", "unsupported_transfer_encoding"},
+      {"POST /api/v1/login HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\nContent-Length: 2\r\n"
+       "\r\n{}",
+       "400", "bad_framing"},
+      // httplib reads a PRI body until the connection ends, without a limit.
+      {"PRI / HTTP/1.1\r\nHost: x\r\n\r\n" + chunk, "411", "length_required"},
+      // A GET body is never read by httplib: it would be the next request.
+      {"GET /healthz HTTP/1.1\r\nHost: x\r\nContent-Length: 34\r\n\r\n"
+       "GET /metrics HTTP/1.1\r\nHost: x\r\n\r\n",
+       "400", "bad_framing"},
+  };
+  for (const auto& [request, status, code] : cases) {
+    const RawAnswer answer = RawExchange(server_->port(), request);
+    SCOPED_TRACE(request.substr(0, 120));
+    EXPECT_EQ(answer.bytes.rfind("HTTP/1.1 " + status, 0), 0u) << answer.bytes;
+    EXPECT_NE(answer.bytes.find("\"" + code + "\""), std::string::npos) << answer.bytes;
+    EXPECT_NE(answer.bytes.find("Connection: close"), std::string::npos) << answer.bytes;
+    EXPECT_EQ(answer.bytes.find("HTTP/1.1", 1), std::string::npos) << "one answer only";
+    EXPECT_TRUE(answer.closed);
+  }
+  // Chunked uploads stay accepted (counted against the upload limit while read).
+  const std::string file = ValFile(0.5);
+  char size[16];
+  std::snprintf(size, sizeof(size), "%zx", file.size());
+  const RawAnswer upload = RawExchange(
+      server_->port(), "POST /api/v1/submissions?method=Chunked&split=val HTTP/1.1\r\nHost: x\r\n" +
+                           auth + "Connection: close\r\nTransfer-Encoding: chunked\r\n\r\n" + size +
+                           "\r\n" + file + "\r\n0\r\n\r\n");
+  EXPECT_EQ(upload.bytes.rfind("HTTP/1.1 202", 0), 0u) << upload.bytes;
+}
+
+// The finding: after a 411 or 413 the connection stayed open, so the unread body (here a
+// request sent after the answer) was parsed and answered as a request of its own. Now the
+// refusal says `Connection: close`, the server closes, and the next read is EOF.
+TEST_F(ServerTest, ARefusedRequestClosesItsConnection) {
+  StartServer(0);
+  const std::string smuggled = "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n";
+  const struct {
+    std::string request;
+    std::string status;
+  } cases[] = {
+      {"POST /api/v1/login HTTP/1.1\r\nHost: x\r\nContent-Length: 100000\r\n\r\n", "413"},
+      {"POST /api/v1/login HTTP/1.1\r\nHost: x\r\n\r\n", "411"},
+      // httplib's own refusal of a request it cannot parse.
+      {"FOO /healthz HTTP/1.1\r\nHost: x\r\n\r\n", "400"},
+      // The upload route refuses an anonymous caller before reading its body.
+      {"POST /api/v1/submissions HTTP/1.1\r\nHost: x\r\nContent-Length: " +
+           std::to_string(smuggled.size()) + "\r\n\r\n",
+       "401"},
+  };
+  for (const auto& [request, status] : cases) {
+    const RawAnswer answer = RawExchange(server_->port(), request, smuggled);
+    SCOPED_TRACE(request.substr(0, 60));
+    EXPECT_EQ(answer.bytes.rfind("HTTP/1.1 " + status, 0), 0u) << answer.bytes;
+    EXPECT_NE(answer.bytes.find("Connection: close"), std::string::npos) << answer.bytes;
+    EXPECT_EQ(answer.bytes.find("Keep-Alive"), std::string::npos) << answer.bytes;
+    EXPECT_EQ(answer.bytes.find("HTTP/1.1 200"), std::string::npos) << "the body was answered";
+    EXPECT_TRUE(answer.closed) << "the connection stayed open";
+  }
+  // Keep-alive still works for answers that do not close, pipelined or not.
+  const std::string last = "GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n";
+  for (const RawAnswer& two : {RawExchange(server_->port(), smuggled, last),
+                               RawExchange(server_->port(), smuggled + last)}) {
+    EXPECT_EQ(two.bytes.rfind("HTTP/1.1 200", 0), 0u) << two.bytes;
+    EXPECT_NE(two.bytes.find("HTTP/1.1 200", 1), std::string::npos) << two.bytes;
+    EXPECT_TRUE(two.closed);
+  }
+}
+
+// The finding: the CSRF token was accepted in the query string (httplib mixes the query into
+// a form's parameters), where it ends up in logs, history and Referer headers. Only the
+// X-CSRF-Token header and a body field count.
+TEST_F(ServerTest, TheCsrfTokenIsNeverTakenFromTheQueryString) {
+  StartServer(0);
+  const auto [cookie, csrf] = PreLoginCsrf();
+  const httplib::Headers with_cookie = {{"Cookie", cookie}};
+  const std::string form = "application/x-www-form-urlencoded";
+  ExpectError(client_->Post("/api/v1/login?csrf_token=" + csrf, with_cookie,
+                            "name=ann&password=correct+horse", form),
+              403, "csrf_failed");
+  ExpectError(client_->Post("/api/v1/login?csrf_token=" + csrf + "&name=ann&password=correct+horse",
+                            with_cookie, "", form),
+              403, "csrf_failed");
+  auto in_body = client_->Post("/api/v1/login", with_cookie,
+                               "name=ann&password=correct+horse&csrf_token=" + csrf, form);
+  ASSERT_TRUE(in_body);
+  ASSERT_EQ(in_body->status, 200) << in_body->body;
+  // A form login has its fields in the body only: a name in the query is not read.
+  ExpectError(client_->Post("/api/v1/login?name=ann", with_cookie,
+                            "password=correct+horse&csrf_token=" + csrf, form),
+              401, "bad_credentials");
+  // The raw-body upload takes its fields from the query, but never the session's token.
+  const std::string set_cookie = in_body->get_header_value("Set-Cookie");
+  const httplib::Headers session = {{"Cookie", set_cookie.substr(0, set_cookie.find(';'))}};
+  const std::string session_csrf = Json::parse(in_body->body)["csrf_token"];
+  ExpectError(client_->Post("/api/v1/submissions?method=Q&split=val&csrf_token=" + session_csrf,
+                            session, ValFile(0.5), "text/plain"),
+              403, "csrf_failed");
+  httplib::Headers with_header = session;
+  with_header.emplace("X-CSRF-Token", session_csrf);
+  auto accepted = client_->Post("/api/v1/submissions?method=Q&split=val", with_header, ValFile(0.5),
+                                "text/plain");
+  ASSERT_TRUE(accepted);
+  EXPECT_EQ(accepted->status, 202) << accepted->body;
+}
+
+// The finding: httplib 0.11 listens with a backlog of 5, and connections beyond it were reset
+// (50 parallel uploads). The socket is listened again with SOMAXCONN: 200 connections made
+// while nothing accepts all complete their handshake, and each is served once the server runs
+// (with 2 HTTP threads).
+TEST_F(ServerTest, TheListenBacklogHoldsABurstOfConnections) {
+  StartServer(
+      0, {3, 10}, [](ServerOptions& options) { options.http_threads = 2; },
+      /*run=*/false);
+  constexpr int kConnections = 200;
+  std::vector<pollfd> pending;
+  for (int i = 0; i < kConnections; ++i) {
+    const int fd = socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK, 0);
+    ASSERT_GE(fd, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<std::uint16_t>(server_->port()));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    const int rc = connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr));
+    ASSERT_TRUE(rc == 0 || errno == EINPROGRESS) << std::strerror(errno);
+    pending.push_back(pollfd{fd, POLLOUT, 0});
+  }
+  // A handshake into the accept queue is immediate on loopback; a SYN the full queue dropped
+  // is retried only after 1 s, 3 s, ... (5 s here is a bound, not a measurement).
+  std::vector<int> connected;
+  for (int round = 0; round < 50 && !pending.empty(); ++round) {
+    ASSERT_GE(poll(pending.data(), pending.size(), 100), 0);
+    for (auto it = pending.begin(); it != pending.end();) {
+      if (it->revents == 0) {
+        ++it;
+        continue;
+      }
+      int error = 0;
+      socklen_t length = sizeof(error);
+      getsockopt(it->fd, SOL_SOCKET, SO_ERROR, &error, &length);
+      EXPECT_EQ(error, 0) << std::strerror(error);  // ECONNRESET, ECONNREFUSED
+      if (error == 0) connected.push_back(it->fd);
+      if (error != 0) close(it->fd);
+      it = pending.erase(it);
+    }
+  }
+  EXPECT_EQ(connected.size(), static_cast<std::size_t>(kConnections));
+  for (const pollfd& still : pending) close(still.fd);
+  const std::string request = "GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n";
+  for (const int fd : connected) {
+    fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+    ASSERT_EQ(send(fd, request.data(), request.size(), MSG_NOSIGNAL),
+              static_cast<ssize_t>(request.size()));
+  }
+  RunServer();
+  int served = 0;
+  for (const int fd : connected) {
+    timeval timeout{30, 0};
+    setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof(timeout));
+    char buffer[64] = {};
+    const ssize_t n = recv(fd, buffer, sizeof(buffer) - 1, MSG_WAITALL);
+    if (n > 0 && std::string(buffer).rfind("HTTP/1.1 200", 0) == 0) ++served;
+    close(fd);
+  }
+  EXPECT_EQ(served, kConnections);
 }
 
 }  // namespace

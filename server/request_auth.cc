@@ -1,5 +1,7 @@
 #include "server/request_auth.h"
 
+#include <strings.h>
+
 #include "server/http_answers.h"
 #include "server/http_request.h"
 #include "server/unix_time.h"
@@ -17,11 +19,22 @@ struct Identity {
   bool bad_token = false;
 };
 
-Expected<Identity> Identify(const httplib::Request& req, sqlite::Database& db) {
+// The user of a `Bearer` token (the scheme is case-insensitive, RFC 9110 11.1); nullopt for
+// anything else: another scheme, no token, a repeated header, a mistyped or revoked token.
+Expected<std::optional<User>> TokenUser(const httplib::Request& req, sqlite::Database& db) {
+  if (req.get_header_value_count("Authorization") != 1) return std::optional<User>();
   const std::string authorization = req.get_header_value("Authorization");
-  if (!authorization.empty()) {
-    if (authorization.rfind("Bearer ", 0) != 0) return Identity{std::nullopt, true};
-    Expected<std::optional<User>> user = AuthenticateToken(db, authorization.substr(7));
+  constexpr std::string_view kScheme = "bearer ";
+  if (authorization.size() <= kScheme.size() ||
+      strncasecmp(authorization.c_str(), kScheme.data(), kScheme.size()) != 0) {
+    return std::optional<User>();
+  }
+  return AuthenticateToken(db, std::string_view(authorization).substr(kScheme.size()));
+}
+
+Expected<Identity> Identify(const httplib::Request& req, sqlite::Database& db) {
+  if (req.has_header("Authorization")) {
+    Expected<std::optional<User>> user = TokenUser(req, db);
     if (!user.ok()) return user.error();
     if (!user->has_value()) return Identity{std::nullopt, true};
     return Identity{Caller{**user, false, ""}, false};
@@ -42,17 +55,19 @@ AuthOutcome Refuse(httplib::Response& res, int status, std::string_view code,
   return AuthOutcome{std::nullopt, true};
 }
 
+AuthOutcome RefuseInvalidToken(httplib::Response& res) {
+  return Refuse(res, 401, "invalid_token",
+                "the API token is not valid (revoked, mistyped or the account is disabled); "
+                "send `Authorization: Bearer rio10_...` with the token `rio10 admin` printed");
+}
+
 }  // namespace
 
 AuthOutcome Authenticate(const httplib::Request& req, httplib::Response& res, sqlite::Database& db,
                          Access access, std::string_view form_csrf) {
   Expected<Identity> identity = Identify(req, db);
   if (DatabaseFailed(res, identity)) return AuthOutcome{std::nullopt, true};
-  if (identity->bad_token) {
-    return Refuse(res, 401, "invalid_token",
-                  "the API token is not valid (revoked, mistyped or the account is disabled); "
-                  "send `Authorization: Bearer rio10_...` with the token `rio10 admin` printed");
-  }
+  if (identity->bad_token) return RefuseInvalidToken(res);
   std::optional<Caller>& caller = identity->caller;
   if (access == Access::kAnyone) return AuthOutcome{std::move(caller), false};
   if (!caller) {
@@ -68,6 +83,16 @@ AuthOutcome Authenticate(const httplib::Request& req, httplib::Response& res, sq
     }
   }
   return AuthOutcome{std::move(caller), false};
+}
+
+bool RefuseInvalidAuthorization(const httplib::Request& req, httplib::Response& res,
+                                sqlite::Database& db) {
+  if (!req.has_header("Authorization")) return false;
+  const Expected<std::optional<User>> user = TokenUser(req, db);
+  if (DatabaseFailed(res, user)) return true;
+  if (user->has_value()) return false;
+  RefuseInvalidToken(res);
+  return true;
 }
 
 std::string CookieFlags(std::int64_t max_age_s, bool secure) {

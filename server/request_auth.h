@@ -42,6 +42,13 @@ struct AuthOutcome {
 AuthOutcome Authenticate(const httplib::Request& req, httplib::Response& res, sqlite::Database& db,
                          Access access, std::string_view form_csrf = {});
 
+// Before routing, so routes that do not authenticate (the board, /healthz, the pages, the
+// login) refuse it too: true, with the 401 `invalid_token` (or 503) set, when an Authorization
+// header is present and names no valid token (another scheme, no token, repeated, mistyped,
+// revoked; httplib drops a header with an empty value).
+bool RefuseInvalidAuthorization(const httplib::Request& req, httplib::Response& res,
+                                sqlite::Database& db);
+
 // "; Path=/; HttpOnly; SameSite=Strict; Max-Age=N" (+ "; Secure").
 std::string CookieFlags(std::int64_t max_age_s, bool secure);
 

@@ -119,6 +119,9 @@ class RouteProbeTest : public ::testing::Test {
     if (who == "ann") return {{"Authorization", "Bearer " + ann_}};
     if (who == "ben") return {{"Authorization", "Bearer " + ben_}};
     if (who == "ann-cookie") return {{"Cookie", session_cookie_}};
+    // Not a valid token: refused on every route, never anonymous (docs/API.md).
+    if (who == "bad-token") return {{"Authorization", "Bearer rio10_" + std::string(64, 'f')}};
+    if (who == "bad-scheme") return {{"Authorization", "Basic YW5uOmNvcnJlY3QgaG9yc2U="}};
     return {};
   }
 
@@ -287,7 +290,8 @@ TEST_F(RouteProbeTest, NoRouteRevealsTestGroundTruthOrTestPerFrameErrors) {
     session_csrf_ = Json::parse(login->body)["csrf_token"];
   }
 
-  const std::vector<std::string> who = {"anonymous", "ben", "ann", "ann-cookie"};
+  const std::vector<std::string> who = {"anonymous",  "ben",       "ann",
+                                        "ann-cookie", "bad-token", "bad-scheme"};
   std::vector<std::string> paths = {"/api/v1/submissions",
                                     "/api/v1/session",
                                     "/healthz",
@@ -343,12 +347,41 @@ TEST_F(RouteProbeTest, NoRouteRevealsTestGroundTruthOrTestPerFrameErrors) {
   }
   Record("DELETE as ann",
          client_->Delete("/api/v1/submissions/" + std::to_string(test_private), As("ann")));
+  for (const char* identity : {"bad-token", "bad-scheme"}) {
+    const std::string as = std::string(" as ") + identity;
+    Record("POST /api/v1/submissions" + as,
+           client_->Post("/api/v1/submissions", As(identity),
+                         httplib::MultipartFormDataItems{{"file", val_file, "v.txt", "text/plain"},
+                                                         {"method", "Bad", "", ""}}));
+    Record("POST /api/v1/login" + as,
+           client_->Post("/api/v1/login", As(identity), "{}", "application/json"));
+    Record("POST /api/v1/logout" + as,
+           client_->Post("/api/v1/logout", As(identity), "", "application/json"));
+    Record("DELETE /api/v1/submissions/" + std::to_string(val_public) + as,
+           client_->Delete("/api/v1/submissions/" + std::to_string(val_public), As(identity)));
+  }
   {
     httplib::Headers headers = As("ann-cookie");
     headers.emplace("X-CSRF-Token", session_csrf_);
     Record("POST /api/v1/logout as ann-cookie",
            client_->Post("/api/v1/logout", headers, "", "application/json"));
   }
+  // Every route, and every path that matches none, refuses an Authorization header that is
+  // not a valid token (the board, the login, /healthz and the pages treated it as anonymous).
+  int refused = 0;
+  for (const Answer& answer : answers_) {
+    const bool bad =
+        answer.label.ends_with(" as bad-token") || answer.label.ends_with(" as bad-scheme");
+    if (!bad) continue;
+    ++refused;
+    const Json body = Json::parse(answer.body, nullptr, false);
+    const bool invalid_token = answer.status == 401 && body.is_object() && body.contains("error") &&
+                               body["error"].is_object() &&
+                               body["error"].value("code", "") == "invalid_token";
+    EXPECT_TRUE(invalid_token) << answer.label << ": " << answer.status << " "
+                               << answer.body.substr(0, 200);
+  }
+  EXPECT_GE(refused, 2 * static_cast<int>(paths.size()) + 2 * 4 + 2 * 4);
 
   // Sanity: the probe saw real content (the test summaries, the val errors, pages).
   std::set<std::string> statuses;

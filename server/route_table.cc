@@ -1,12 +1,15 @@
-// Every route of the server, plus what applies to all of them: the body limits before
-// routing, the security headers after, JSON error bodies for httplib's own errors, the
-// exception handler (500) and the request counter of /metrics.
+// Every route of the server, plus what applies to all of them: the body framing and limits
+// and the Authorization header before routing, the security headers and the connection's end
+// after, JSON error bodies for httplib's own errors, the exception handler (500) and the
+// request counter of /metrics.
 #include <cstdio>
 #include <exception>
 #include <string>
 
 #include "server/body_limits.h"
 #include "server/http_answers.h"
+#include "server/http_server.h"
+#include "server/request_auth.h"
 #include "server/routes.h"
 #include "server/server_state.h"
 
@@ -15,16 +18,32 @@
 namespace rio10 {
 namespace {
 
+// Before any route: an Authorization header that names no valid token is a 401 wherever it is
+// sent, never an anonymous request (docs/API.md, "Authentication"). The refusal closes the
+// connection, since a body was not read.
+bool RefuseBadAuthorization(ServerState& state, const httplib::Request& req,
+                            httplib::Response& res) {
+  if (!req.has_header("Authorization")) return false;
+  std::optional<DbPool::Lease> db = state.Db(res);
+  const bool refused = !db || RefuseInvalidAuthorization(req, res, **db);
+  if (refused) res.set_header("Connection", "close");
+  return refused;
+}
+
 httplib::Server::HandlerResponse AnswerHttpError(const httplib::Request& req,
                                                  httplib::Response& res) {
   if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
   if (res.status == 404) {
     SendError(res, 404, "not_found", "no route " + req.method + " " + req.path);
-  } else if (res.status == 413) {
+    return httplib::Server::HandlerResponse::Handled;
+  }
+  if (res.status == 413) {
     SendError(res, 413, "payload_too_large", "the request body is too large");
   } else {
     SendError(res, res.status, "http_error", "HTTP " + std::to_string(res.status));
   }
+  // httplib refused the request itself (malformed, too long): what follows is not trusted.
+  res.set_header("Connection", "close");
   return httplib::Server::HandlerResponse::Handled;
 }
 
@@ -41,12 +60,14 @@ std::string WhatOf(const std::exception_ptr& ep) {
 void AddSharedHandlers(httplib::Server& http, ServerState& state) {
   http.set_pre_routing_handler([&state](const httplib::Request& req, httplib::Response& res) {
     const BodyLimits limits{state.options.max_upload_bytes, state.options.max_small_body_bytes};
-    return RefuseBody(req, res, limits) ? httplib::Server::HandlerResponse::Handled
-                                        : httplib::Server::HandlerResponse::Unhandled;
+    return RefuseBody(req, res, limits) || RefuseBadAuthorization(state, req, res)
+               ? httplib::Server::HandlerResponse::Handled
+               : httplib::Server::HandlerResponse::Unhandled;
   });
   http.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
     res.set_header("X-Content-Type-Options", "nosniff");
     res.set_header("Referrer-Policy", "no-referrer");
+    HttpServer::EndConnectionIfClosing(res);
   });
   http.set_error_handler(httplib::Server::HandlerWithResponse(AnswerHttpError));
   http.set_exception_handler([&state](const httplib::Request& req, httplib::Response& res,

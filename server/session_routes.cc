@@ -1,8 +1,9 @@
 // Web sessions (docs/API.md, "Sessions"): GET /api/v1/session, POST /api/v1/login (CSRF
 // double submit, the LoginLimiter), POST /api/v1/logout.
-#include <algorithm>
 #include <string>
+#include <vector>
 
+#include "server/accounts.h"
 #include "server/http_answers.h"
 #include "server/http_request.h"
 #include "server/request_auth.h"
@@ -47,22 +48,45 @@ struct LoginForm {
   std::string csrf;
 };
 
+// The fields from the body only (JSON or a urlencoded form) and the X-CSRF-Token header:
+// httplib mixes the query string into the form's parameters, and a token or password in a
+// URL ends up in logs, history and Referer headers.
 LoginForm LoginFormOf(const httplib::Request& req) {
   LoginForm form;
-  if (req.get_header_value("Content-Type").rfind("application/json", 0) == 0) {
+  const std::string type = req.get_header_value("Content-Type");
+  if (type.rfind("application/json", 0) == 0) {
     const Json body = Json::parse(req.body, nullptr, false);
     if (body.is_object()) {
       form.name = body.value("name", "");
       form.password = body.value("password", "");
       form.csrf = body.value("csrf_token", "");
     }
-  } else {
-    form.name = req.get_param_value("name");
-    form.password = req.get_param_value("password");
-    form.csrf = req.get_param_value("csrf_token");
+  } else if (type.rfind("application/x-www-form-urlencoded", 0) == 0) {
+    httplib::Params fields;
+    httplib::detail::parse_query_text(req.body, fields);
+    const auto field = [&fields](const char* name) {
+      const auto found = fields.find(name);
+      return found == fields.end() ? std::string() : found->second;
+    };
+    form.name = field("name");
+    form.password = field("password");
+    form.csrf = field("csrf_token");
   }
   if (form.csrf.empty()) form.csrf = req.get_header_value("X-CSRF-Token");
   return form;
+}
+
+void SendLoginRefusal(httplib::Response& res, const LoginLimiter::Admission& admission) {
+  const std::string wait = std::to_string(admission.retry_after_s);
+  res.set_header("Retry-After", wait);
+  if (admission.busy) {
+    SendError(res, 503, "server_busy",
+              "too many sign-ins are being checked right now; try again in " + wait + " s");
+  } else {
+    SendError(res, 429, "too_many_login_attempts",
+              "too many sign-ins (failed or in progress) for this name or address; try again in " +
+                  wait + " s");
+  }
 }
 
 void Login(ServerState& state, const httplib::Request& req, httplib::Response& res) {
@@ -75,28 +99,29 @@ void Login(ServerState& state, const httplib::Request& req, httplib::Response& r
     return;
   }
   const std::int64_t now = NowSeconds();
-  const std::string name_key = "name:" + form.name;
-  const std::string addr_key = "addr:" + req.remote_addr;
-  LoginLimiter& limiter = *state.login_limiter;
-  const std::int64_t wait =
-      std::max(limiter.BlockedFor(name_key, now), limiter.BlockedFor(addr_key, now));
-  if (wait > 0) {
-    res.set_header("Retry-After", std::to_string(wait));
-    SendError(res, 429, "too_many_login_attempts",
-              "too many failed sign-ins; try again in " + std::to_string(wait) + " s");
+  // No account has a name outside the rules (a public rule: telling it reveals nothing), so
+  // such a name costs no password check and no key of its own: only the address counts it.
+  const bool possible_name = IsValidUserName(form.name);
+  std::vector<std::string> keys = {"addr:" + req.remote_addr};
+  if (possible_name) keys.insert(keys.begin(), "name:" + form.name);  // the account first
+  LoginLimiter::Admission admission = state.login_limiter->Admit(keys, now);
+  if (!admission.attempt) {
+    SendLoginRefusal(res, admission);
     return;
   }
+  LoginLimiter::Attempt& attempt = *admission.attempt;
   std::optional<DbPool::Lease> db = state.Db(res);
   if (!db) return;
-  const Expected<std::optional<User>> user = VerifyPassword(**db, form.name, form.password);
+  const Expected<std::optional<User>> user = possible_name
+                                                 ? VerifyPassword(**db, form.name, form.password)
+                                                 : Expected<std::optional<User>>(std::nullopt);
   if (DatabaseFailed(res, user)) return;
   if (!user->has_value()) {
-    limiter.RecordFailure(name_key, now);
-    limiter.RecordFailure(addr_key, now);
+    attempt.Failed(now);
     SendError(res, 401, "bad_credentials", "wrong user name or password");
     return;
   }
-  limiter.Clear(name_key);
+  attempt.Succeeded();
   const Expected<Session> session =
       CreateSession(**db, **user, now, state.options.session_lifetime_s);
   if (DatabaseFailed(res, session)) return;

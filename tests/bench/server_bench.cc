@@ -87,8 +87,8 @@ Percentiles Summarise(std::vector<double> values) {
 }
 
 // `connections` keep-alive clients GET `path` for `seconds`; latencies in ms. Each client
-// connects and makes one unmeasured request first (a burst of 64 connects overflows
-// httplib's listen backlog of 5, which costs 1-3 s SYN retransmits: not the steady state).
+// connects and makes one unmeasured request first (connecting is not the steady state; with
+// httplib's listen backlog of 5 a burst of 64 connects cost 1-3 s SYN retransmits).
 std::vector<double> ReadLoad(int port, const std::string& path, int connections, double seconds,
                              std::atomic<int>* failures) {
   std::mutex mutex;
