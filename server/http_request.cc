@@ -37,4 +37,16 @@ bool AcceptsGzip(const httplib::Request& req) {
   return req.get_header_value("Accept-Encoding").find("gzip") != std::string::npos;
 }
 
+std::string ClientAddress(const httplib::Request& req, bool behind_proxy) {
+  const bool from_this_host = req.remote_addr == "127.0.0.1" || req.remote_addr == "::1" ||
+                              req.remote_addr == "::ffff:127.0.0.1";
+  if (!behind_proxy || !from_this_host) return req.remote_addr;
+  const std::string forwarded = req.get_header_value("X-Real-IP");
+  // The address nginx writes; anything else (empty, a list, a huge value) keeps the peer's.
+  const bool plausible =
+      !forwarded.empty() && forwarded.size() <= 45 &&
+      forwarded.find_first_not_of("0123456789abcdefABCDEF.:") == std::string::npos;
+  return plausible ? forwarded : req.remote_addr;
+}
+
 }  // namespace rio10

@@ -42,6 +42,7 @@ struct ServerOptions {
   LoginLimits login;  // failed sign-ins per account name and per address, password checks
   std::int64_t session_lifetime_s = 7 * 24 * 3600;
   bool secure_cookies = false;   // add `Secure` (behind HTTPS)
+  bool behind_proxy = false;     // client address from a loopback proxy's X-Real-IP
   int debug_score_delay_ms = 0;  // tests: slow scoring down
   bool quiet = false;
 };

@@ -683,6 +683,54 @@ TEST_F(ServerTest, ParallelWrongPasswordsAreCheckedAtMostTheLimit) {
   EXPECT_FALSE(right->get_header_value("Retry-After").empty());
 }
 
+// Behind nginx every connection comes from 127.0.0.1: with --behind-proxy the sign-in limit
+// per address counts the X-Real-IP of each client, and without it the header is ignored (a
+// client reaching the server directly must not pick its address). Returns the status of a
+// second client's first wrong password after the first client used up its address' limit.
+class ProxyAddressTest : public ServerTest {
+ protected:
+  int SecondClientAfterTheFirstIsBlocked(bool behind_proxy) {
+    StartServer(0, {3, 10}, [behind_proxy](ServerOptions& options) {
+      options.behind_proxy = behind_proxy;
+      options.login.max_failures = 3;
+    });
+    const auto [cookie, csrf] = PreLoginCsrf();
+    const auto login = [&, &cookie = cookie, &csrf = csrf](const std::string& name,
+                                                           const std::string& address) {
+      const std::string body =
+          Json{{"name", name}, {"password", "wrong password"}, {"csrf_token", csrf}}.dump();
+      return client_->Post("/api/v1/login", {{"Cookie", cookie}, {"X-Real-IP", address}}, body,
+                           "application/json");
+    };
+    // Other names each time, so that only the address key reaches its limit.
+    for (const char* name : {"nobody1", "nobody2", "nobody3"}) {
+      ExpectError(login(name, "203.0.113.7"), 401, "bad_credentials");
+    }
+    ExpectError(login("nobody4", "203.0.113.7"), 429, "too_many_login_attempts");
+    const auto other = login("nobody5", "198.51.100.9");
+    return other ? other->status : -1;
+  }
+};
+
+TEST_F(ProxyAddressTest, BehindAProxyTheSignInLimitCountsEachClient) {
+  EXPECT_EQ(SecondClientAfterTheFirstIsBlocked(true), 401);
+}
+
+TEST_F(ProxyAddressTest, WithoutTheFlagXRealIpIsIgnored) {
+  EXPECT_EQ(SecondClientAfterTheFirstIsBlocked(false), 429);
+}
+
+// The fuzzer's finding: a JSON member of another type made nlohmann's value() throw (500).
+TEST_F(ServerTest, ALoginFieldThatIsNotAStringIsA400) {
+  StartServer(0);
+  const auto [cookie, csrf] = PreLoginCsrf();
+  auto res = client_->Post("/api/v1/login", {{"Cookie", cookie}},
+                           Json{{"name", 12}, {"password", "x"}, {"csrf_token", csrf}}.dump(),
+                           "application/json");
+  ExpectError(res, 400, "bad_field");
+  EXPECT_NE(res->body.find("`name` must be a JSON string"), std::string::npos) << res->body;
+}
+
 // The finding: Content-Length with Transfer-Encoding was accepted, and httplib read the
 // chunked body (64 KiB of chunks on a route capped at 64 KiB passed as "10 bytes"). Every
 // framing that httplib would read differently from what was checked is refused and closes.

@@ -46,6 +46,7 @@ struct LoginForm {
   std::string name;
   std::string password;
   std::string csrf;
+  std::string bad_field;  // a JSON member that is not a string
 };
 
 // The fields from the body only (JSON or a urlencoded form) and the X-CSRF-Token header:
@@ -57,9 +58,15 @@ LoginForm LoginFormOf(const httplib::Request& req) {
   if (type.rfind("application/json", 0) == 0) {
     const Json body = Json::parse(req.body, nullptr, false);
     if (body.is_object()) {
-      form.name = body.value("name", "");
-      form.password = body.value("password", "");
-      form.csrf = body.value("csrf_token", "");
+      const auto text = [&body, &form](const char* key) {
+        const auto found = body.find(key);
+        if (found == body.end()) return std::string();
+        if (!found->is_string()) form.bad_field = key;
+        return found->is_string() ? found->get<std::string>() : std::string();
+      };
+      form.name = text("name");
+      form.password = text("password");
+      form.csrf = text("csrf_token");
     }
   } else if (type.rfind("application/x-www-form-urlencoded", 0) == 0) {
     httplib::Params fields;
@@ -91,6 +98,10 @@ void SendLoginRefusal(httplib::Response& res, const LoginLimiter::Admission& adm
 
 void Login(ServerState& state, const httplib::Request& req, httplib::Response& res) {
   const LoginForm form = LoginFormOf(req);
+  if (!form.bad_field.empty()) {
+    SendError(res, 400, "bad_field", "`" + form.bad_field + "` must be a JSON string");
+    return;
+  }
   const auto cookies = ParseCookies(req);
   const auto expected = cookies.find(kAnonCsrfCookie);
   if (expected == cookies.end() || !SecretsEqual(expected->second, form.csrf)) {
@@ -102,7 +113,7 @@ void Login(ServerState& state, const httplib::Request& req, httplib::Response& r
   // No account has a name outside the rules (a public rule: telling it reveals nothing), so
   // such a name costs no password check and no key of its own: only the address counts it.
   const bool possible_name = IsValidUserName(form.name);
-  std::vector<std::string> keys = {"addr:" + req.remote_addr};
+  std::vector<std::string> keys = {"addr:" + ClientAddress(req, state.options.behind_proxy)};
   if (possible_name) keys.insert(keys.begin(), "name:" + form.name);  // the account first
   LoginLimiter::Admission admission = state.login_limiter->Admit(keys, now);
   if (!admission.attempt) {

@@ -61,6 +61,15 @@ std::string Fixed(const std::optional<double>& value, int decimals) {
   return buffer;
 }
 
+// Medians with 4 significant digits (the official plot script's precision): fixed decimals
+// would print every millimetre-level method as 0.00.
+std::string Significant(const std::optional<double>& value) {
+  if (!value) return "-";
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%#.4g", *value);
+  return buffer;
+}
+
 std::string Pad(std::string text, std::size_t width) {
   if (text.size() < width) text.append(width - text.size(), ' ');
   return text;
@@ -75,12 +84,12 @@ std::string TableRow(const std::string& label, const SummaryMetrics& m, std::siz
   std::string median = "withheld";
   if (!ValuesWithheld(m.predicted, min_frames)) {
     median = "(";
-    median += Fixed(m.median_dt_m, 2);
+    median += Significant(m.median_dt_m);
     median += ", ";
-    median += Fixed(m.median_dr_deg, 2);
+    median += Significant(m.median_dr_deg);
     median += ")";
   }
-  row += Pad(median, 16);
+  row += Pad(median, 22);
   row += Pad(Fixed(m.e_f_005, 3), 10);
   row += Pad(Fixed(m.e_f_015, 3), 10);
   row += Pad(Fixed(m.not_available, 3), 8);
@@ -99,7 +108,7 @@ std::string WithheldRow(const std::string& label, std::size_t frames, const std:
 }
 
 std::string TableHeader() {
-  return Pad("", 14) + Pad("frames", 8) + Pad("e_a", 10) + Pad("median", 16) + Pad("e_f(.05)", 10) +
+  return Pad("", 14) + Pad("frames", 8) + Pad("e_a", 10) + Pad("median", 22) + Pad("e_f(.05)", 10) +
          Pad("e_f(.15)", 10) + Pad("N/A", 8) + Pad("out_a", 10) + "out_f\n";
 }
 
@@ -133,8 +142,11 @@ void AddOverall(const std::vector<PoseRecord>& truth, const std::vector<FrameSco
   text += " (" + std::to_string(unscored.non_finite) + " non-finite, " +
           std::to_string(unscored.ignored) + " outside the split ignored)\n\n";
   text +=
-      "e_a = e_a(0.05m,5deg); median = (dt m, dr deg) over predicted frames;\n"
-      "out_a = outlier_a(0.5m,25deg); out_f = outlier_f(0.5); fractions over all frames\n\n";
+      "e_a = Pose(0.05 m, 5 deg), frames with dt < 0.05 m and dr < 5 deg; median = (dt m, dr "
+      "deg)\nover predicted frames; e_f(.05), e_f(.15) = DCRE(0.05), DCRE(0.15), frames with "
+      "DCRE below\n0.05 / 0.15; N/A = frames not predicted; out_a = Outlier(0.5 m, 25 deg), dt >= "
+      "0.5 m or\ndr >= 25 deg; out_f = Outlier(0.5), DCRE >= 0.5. Fractions over all frames; "
+      "definitions:\ndocs/METRICS.md\n\n";
   if (options.release) {
     text += "Public release: no statistic over fewer than " + std::to_string(min_frames) +
             " frames, precision/recall in buckets of at least that many frames\n\n";

@@ -80,6 +80,10 @@ void AddServeOptions(CLI::App& app, ServerOptions& options, ServeArguments& args
                  "claims before a job that keeps crashing its worker is failed")
       ->capture_default_str();
   app.add_flag("--secure-cookies", options.secure_cookies, "mark cookies Secure (behind HTTPS)");
+  app.add_flag("--behind-proxy", options.behind_proxy,
+               "a reverse proxy on this host forwards every request (server/deploy/nginx): take "
+               "the client address of requests from 127.0.0.1 from their X-Real-IP header, so "
+               "the per-address sign-in limit counts each client, not the proxy");
   app.add_option("--debug-score-delay-ms", options.debug_score_delay_ms,
                  "testing only: hold every job this long before scoring");
   app.add_flag("--quiet", options.quiet, "no log lines");

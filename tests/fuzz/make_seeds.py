@@ -477,8 +477,8 @@ def server_requests():
          http("POST", "/api/v1/login", [("Content-Length", "5"),
               ("Transfer-Encoding", "chunked")], b"0\r\n\r\n", length=False) +
          http("POST", "/api/v1/logout", [session], length=False))
-    # A JSON login whose name is a number: nlohmann's value() throws type_error, a 500.
-    known(name, "login_json_name_number.http",
+    # A JSON login whose name is a number: value() threw type_error, a 500 (fixed: a 400).
+    fixed(name, "login_json_name_number.http",
           http("POST", "/api/v1/login",
                [("Cookie", "rio10_csrf=" + anon_csrf), ("Content-Type", "application/json")],
                json.dumps({"name": 1, "password": "x", "csrf_token": anon_csrf})))
