@@ -37,22 +37,39 @@ Expected<Mesh> ReadObjMesh(const std::filesystem::path& obj_path);
 // here; use ReadPlyLabels to require them).
 Expected<Mesh> ReadPlyMesh(const std::filesystem::path& ply_path, const PlyLabelNames& labels = {});
 
-// Per-vertex ids of a labels.ply: positions plus the two id properties, which must exist.
-// Faces are not kept, but the whole body is read, so a truncated file is an error.
+// A labels.ply: positions, the two id properties (which must exist) and its faces
+// (fan-triangulated; empty when the file has none). The whole body is read, so a truncated
+// file or a face with an index out of range is an error.
 struct VertexLabels {
   std::vector<Eigen::Vector3f> positions;  // world metres
   std::vector<std::uint16_t> instance_ids;
   std::vector<std::uint16_t> class_ids;
+  std::vector<Eigen::Vector3i> triangles;  // vertex indices into positions
 };
 Expected<VertexLabels> ReadPlyLabels(const std::filesystem::path& ply_path,
                                      const PlyLabelNames& labels = {});
 
-// Gives every vertex of `mesh` the ids of the nearest labelled vertex (nanoflann k-d tree).
-// RIO10's mesh.obj and labels.ply describe the same surface but their vertex lists are not
-// guaranteed to share order or count, so matching is by position; a vertex farther than
-// `max_distance_m` from every labelled vertex gets id 0. Returns the number of such vertices.
+// Gives `mesh` the ids of `labels` under the one label rule of the rendered views (SPEC
+// section 6, as the 3RScan renderer does): instance and class ids come from the labels
+// mesh's own triangles, a ray hit taking the id of the hit triangle's corner with the
+// largest barycentric weight (render/render_scene.h). With faces in `labels`:
+//   - the same surface as `mesh` (same vertex count, the same triangles, every vertex within
+//     kSameSurfaceToleranceM): the ids are copied vertex by vertex, so one ray cast gives
+//     depth, colour and ids;
+//   - another surface: mesh.labels_mesh holds the labels mesh (and mesh's per-vertex ids are
+//     cleared); the ids come from a second ray cast against its triangles.
+// Without faces (a point list): every mesh vertex takes the ids of the nearest labelled
+// vertex (nanoflann k-d tree); among equidistant ones (coincident vertices where a wall meets
+// the floor) the smallest labels.ply vertex index wins, so the result does not depend on the
+// search order. A vertex farther than `max_distance_m` from every labelled vertex gets id 0.
+// Returns the number of such vertices (0 with faces).
 Expected<std::size_t> AttachLabels(Mesh& mesh, const VertexLabels& labels,
                                    double max_distance_m = 0.02);
+inline constexpr double kSameSurfaceToleranceM = 1e-5;
+
+// The number of faces a PLY file declares, from its header alone (0 without a face element):
+// which case of AttachLabels a labels.ply gets, without reading its body.
+Expected<std::size_t> PlyFaceCount(const std::filesystem::path& ply_path);
 
 // ReadObjMesh or ReadPlyMesh by extension (.obj / .ply, case-insensitive).
 Expected<Mesh> ReadMesh(const std::filesystem::path& path, const PlyLabelNames& labels = {});

@@ -109,10 +109,9 @@ class PlyAsciiReader {
   std::string bad_token_;
 };
 
-// What to keep from the vertex and face elements. Elements that are not kept are still read
-// through, so a truncated body is an error even when only the vertices are wanted.
+// What to keep from the vertex element (faces are always kept). Other elements are still
+// read through, so a truncated body is an error.
 struct PlyWanted {
-  bool faces = true;
   std::string instance_name, class_name;
   bool require_labels = false;
 };
@@ -320,7 +319,7 @@ Status ReadPlyBody(Reader& reader, const PlyHeader& header, const PlyWanted& wan
     if (element.name == "vertex") {
       saw_vertex = true;
       slots = VertexSlots(element, wanted, file, data);
-    } else if (element.name == "face" && wanted.faces) {
+    } else if (element.name == "face") {
       slots = FaceSlots(element, file, data);
     }
     if (!slots.ok()) return slots.error();
@@ -371,7 +370,6 @@ Expected<Mesh> ReadPlyMesh(const fs::path& ply_path, const PlyLabelNames& labels
 
 Expected<VertexLabels> ReadPlyLabels(const fs::path& ply_path, const PlyLabelNames& labels) {
   PlyWanted wanted;
-  wanted.faces = false;
   wanted.instance_name = labels.instance;
   wanted.class_name = labels.class_id;
   wanted.require_labels = true;
@@ -381,6 +379,7 @@ Expected<VertexLabels> ReadPlyLabels(const fs::path& ply_path, const PlyLabelNam
   out.positions = std::move(data->positions);
   out.instance_ids = std::move(data->instance_ids);
   out.class_ids = std::move(data->class_ids);
+  out.triangles = std::move(data->triangles);
   return out;
 }
 

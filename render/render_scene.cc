@@ -87,6 +87,20 @@ Expected<RenderScene> RenderScene::Create(Mesh&& mesh) {
     return Error{"RenderScene: invalid mesh: " + why};
   }
   auto impl = std::make_unique<RenderSceneState>();
+  if (mesh.labels_mesh != nullptr) {
+    const Mesh& labels = *mesh.labels_mesh;
+    if (labels.labels_mesh != nullptr) {
+      return Error{"RenderScene: invalid mesh: its labels mesh has a labels mesh of its own"};
+    }
+    if (labels.vertex_instance_ids.empty() && labels.vertex_class_ids.empty()) {
+      return Error{"RenderScene: invalid mesh: its labels mesh has no instance or class ids"};
+    }
+    Expected<RenderScene> labels_scene = Create(labels);
+    if (!labels_scene.ok()) {
+      return Error{"RenderScene: labels mesh: " + labels_scene.message()};
+    }
+    impl->labels_scene = std::make_unique<RenderScene>(std::move(*labels_scene));
+  }
   impl->mesh = std::move(mesh);
   if (Status built = impl->Build(); !built.ok()) return built.error();
   return RenderScene(std::move(impl));
@@ -118,7 +132,9 @@ RenderedFrame RenderScene::Render(const Intrinsics& intrinsics, const Pose& worl
   const bool has_instances = !mesh.vertex_instance_ids.empty();
   const bool has_classes = !mesh.vertex_class_ids.empty();
   const bool want_depth = options.depth, want_color = options.color;
-  const bool want_ids = options.instances && (has_instances || has_classes);
+  const RenderScene* labels_scene = impl_->labels_scene.get();
+  const bool want_ids =
+      options.instances && labels_scene == nullptr && (has_instances || has_classes);
   auto shade = [&](int col, int row, const Hit& hit) {
     const std::size_t p = static_cast<std::size_t>(row) * w + col;
     const std::uint16_t depth = DepthMm(hit.t);
@@ -149,7 +165,18 @@ RenderedFrame RenderScene::Render(const Intrinsics& intrinsics, const Pose& worl
       if (has_classes) frame.class_ids.pixels[p] = mesh.vertex_class_ids[vertex];
     }
   };
-  ray_trace::Trace(impl_->scene, cam, ray_trace::PixelRect{0, 0, w, h}, options.ray_mode, shade);
+  if (want_depth || want_color || want_ids) {
+    ray_trace::Trace(impl_->scene, cam, ray_trace::PixelRect{0, 0, w, h}, options.ray_mode, shade);
+  }
+  if (options.instances && labels_scene != nullptr) {
+    // The ids from the labels mesh's own triangles: a second ray cast, ids only.
+    RenderOptions ids_only = options;
+    ids_only.depth = false;
+    ids_only.color = false;
+    RenderedFrame ids = labels_scene->Render(intrinsics, world_from_cam, ids_only);
+    frame.instance_ids = std::move(ids.instance_ids);
+    frame.class_ids = std::move(ids.class_ids);
+  }
   return frame;
 }
 

@@ -28,8 +28,11 @@ struct RenderOptions {
   // Texture (bilinear, clamped at the edges) when the mesh has UVs, else interpolated vertex
   // colour, else mid-grey (128) for a hit; black for a miss.
   bool color = false;
-  // Instance and class ids from the mesh's per-vertex ids: the id of the hit triangle's corner
-  // with the largest barycentric weight (the nearest vertex; ties go to the first corner).
+  // Instance and class ids, one rule for render, stats and synth (SPEC section 6): rendered
+  // from the labels mesh's own triangles and per-vertex ids, a hit taking the id of the hit
+  // triangle's corner with the largest barycentric weight (ties go to the first corner,
+  // ray_trace::NearestCorner). The labels mesh is mesh.labels_mesh when set (a second ray
+  // cast, ids only), else this mesh with its per-vertex ids (render/mesh_io.h AttachLabels).
   bool instances = false;
   RayMode ray_mode = RayMode::kPackets16;
 };
@@ -79,8 +82,9 @@ class RenderScene {
                        const RenderOptions& options = {}) const;
   // Per-instance visibility table (visible pixels, box, truncation, occlusion), sorted by
   // instance id; lists the instances with at least one visible pixel. Empty when the mesh has
-  // no instance ids. Uses options.near_m/far_m/ray_mode only. `frame`, when given, must be a
-  // Render() of the same camera with instances on (saves rendering it again).
+  // no instance ids. With mesh.labels_mesh, all of it is measured on the labels mesh. Uses
+  // options.near_m/far_m/ray_mode only. `frame`, when given, must be a Render() of the same camera
+  // with instances on (saves rendering it again).
   std::vector<InstanceVisibility> Visibility(const Intrinsics& intrinsics,
                                              const Pose& world_from_cam,
                                              const RenderOptions& options = {},

@@ -1,12 +1,14 @@
 // The state behind RenderScene (render/render_scene.h): the mesh, the Embree device, the scene
-// of the whole mesh and one scene per instance id. Shared by render_scene.cc (Create, Render)
-// and visibility.cc (Visibility); built in render_scene_state.cc.
+// of the whole mesh, one scene per instance id, and the scene of the labels mesh when the ids
+// live on other triangles. Shared by render_scene.cc (Create, Render) and visibility.cc
+// (Visibility); built in render_scene_state.cc.
 #pragma once
 
 #include <embree3/rtcore.h>
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -32,6 +34,8 @@ struct RenderSceneState {
   std::vector<float> vertex_buffer;    // x y z per vertex plus padding for Embree's loads
   std::vector<unsigned> index_buffer;  // 3 per triangle
   std::vector<std::vector<unsigned>> instance_index_buffers;
+  // The ids' own scene when mesh.labels_mesh is set (render and visibility of ids use it).
+  std::unique_ptr<RenderScene> labels_scene;
   std::mutex error_mutex;
   std::string error;  // first error Embree reported (the callback must not throw)
 

@@ -128,6 +128,9 @@ std::vector<InstanceVisibility> RenderScene::Visibility(const Intrinsics& intrin
                                                         const Pose& world_from_cam,
                                                         const RenderOptions& options,
                                                         const RenderedFrame* frame) const {
+  if (impl_->labels_scene != nullptr) {
+    return impl_->labels_scene->Visibility(intrinsics, world_from_cam, options, frame);
+  }
   std::vector<InstanceVisibility> table;
   if (impl_->mesh.vertex_instance_ids.empty()) return table;
   const int w = intrinsics.width_px, h = intrinsics.height_px;
