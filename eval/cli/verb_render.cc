@@ -8,6 +8,7 @@
 
 #include "eval/cli/verbs.h"
 #include "eval/scoring/render_jobs.h"
+#include "render/mesh_io.h"
 
 namespace rio10 {
 namespace {
@@ -43,7 +44,9 @@ void AddRenderOptions(CLI::App& app, RenderJob& job, RenderArguments& args) {
   app.add_option("--mesh", job.mesh_path, "mesh.obj (with its MTL and texture) or a .ply")
       ->required();
   app.add_option("--labels", job.labels_path,
-                 "labels.ply whose per-vertex ids are transferred to the mesh by nearest vertex");
+                 "labels.ply: instance and class ids are rendered from its own triangles (the "
+                 "corner with the largest barycentric weight); a labels.ply without faces gives "
+                 "each mesh vertex the ids of the nearest labels vertex (ties: smallest index)");
   app.add_option("--instance-property", job.label_names.instance,
                  "labels.ply vertex property holding the instance id")
       ->capture_default_str();
@@ -52,7 +55,8 @@ void AddRenderOptions(CLI::App& app, RenderJob& job, RenderArguments& args) {
                  "RIO27)")
       ->capture_default_str();
   app.add_option("--max-label-distance", job.max_label_distance_m,
-                 "metres: mesh vertices farther from every labels.ply vertex get id 0")
+                 "metres, for a labels.ply without faces: mesh vertices farther from every "
+                 "labels.ply vertex get id 0")
       ->capture_default_str();
   auto* poses_opt = app.add_option("--poses", args.poses_path,
                                    "pose file (frame_id qw qx qy qz tx ty tz, camera-to-world)");
@@ -124,6 +128,22 @@ std::optional<std::string> FinishRenderJob(const RenderArguments& args, RenderJo
   return std::nullopt;
 }
 
+// Where the ids come from, for the summary line; a labels.ply without faces is also noted on
+// stderr (its ids are a transfer by position, not the labelled triangles).
+std::string DescribeLabelRule(const std::string& labels_path) {
+  if (labels_path.empty()) return {};
+  Expected<std::size_t> faces = PlyFaceCount(labels_path);
+  if (!faces.ok()) return {};  // the render reports the unreadable file
+  if (*faces > 0) {
+    return "; ids from the " + std::to_string(*faces) + " faces of " + labels_path;
+  }
+  std::fprintf(stderr,
+               "rio10 render: %s has no faces: each mesh vertex takes the ids of the nearest "
+               "labels vertex (ties: the smallest vertex index), not of labelled triangles\n",
+               labels_path.c_str());
+  return "; ids by nearest vertex of " + labels_path + " (no faces)";
+}
+
 }  // namespace
 
 int RunRender(int argc, char** argv) {
@@ -145,15 +165,16 @@ int RunRender(int argc, char** argv) {
     std::fprintf(stderr, "rio10 render: %s\n", bad->c_str());
     return 2;
   }
+  const std::string label_rule = DescribeLabelRule(job.labels_path);
   Expected<RenderJobReport> report = RunRenderJob(job);
   if (!report.ok()) {
     std::fprintf(stderr, "rio10 render: %s\n", report.message().c_str());
     return 1;
   }
   if (!job.quiet) {
-    std::printf("rendered %zu frames (%zu files) of %s (%zu triangles) to %s in %.1f s\n",
+    std::printf("rendered %zu frames (%zu files) of %s (%zu triangles) to %s in %.1f s%s\n",
                 report->summary.frames, report->summary.files, job.mesh_path.c_str(),
-                report->triangles, job.out_dir.c_str(), report->seconds);
+                report->triangles, job.out_dir.c_str(), report->seconds, label_rule.c_str());
   }
   return 0;
 }

@@ -2,14 +2,16 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "eval/dataset/dataset.h"
 #include "eval/cli/verbs.h"
+#include "eval/dataset/dataset.h"
+#include "eval/synth/synth_dataset.h"
 #include "render/mesh_io.h"
 #include "render/render_scene.h"
 #include "tests/testing/fixture_files.h"
@@ -85,7 +87,7 @@ TEST(VerbRender, PoseFileWithLabelsAndIntrinsics) {
   Expected<InstanceImage> ids =
       ReadInstancePng(dir / "out" / "seq01_02" / "frame-000007.rendered.instances.png");
   ASSERT_TRUE(ids.ok()) << ids.message();
-  EXPECT_EQ(ids->at(5, 110), 3);  // low left: nearest vertex is (-4, 4, -3), id 3
+  EXPECT_EQ(ids->at(5, 110), 3);  // low left: the heaviest corner is (-4, 4, -3), id 3
   EXPECT_EQ(ids->at(95, 60), 0);  // right half: no instance
   EXPECT_TRUE(
       std::filesystem::exists(dir / "out" / "seq01_02" / "frame-000007.rendered.visibility.txt"));
@@ -194,6 +196,84 @@ TEST(VerbRender, BrokenInputsNameFileLineAndValue) {
   EXPECT_EQ(pose_code, 1);
   EXPECT_THAT(pose_err, HasSubstr("bad.txt:1: error: column 7 (ty) \"x\" is not a number"));
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+TEST(VerbRender, LabelsWithoutFacesAreNotedAndGoByNearestVertex) {
+  testing::TempDir dir;
+  ASSERT_TRUE(WriteObj(Wall(), dir / "model", "mesh").ok());
+  Mesh points = Wall();  // the wall's vertices as a point list, instance 3 on the left
+  points.triangles.clear();
+  points.vertex_instance_ids = {3, 0, 0, 3, 0, 0};
+  points.vertex_class_ids = {8, 0, 0, 8, 0, 0};
+  ASSERT_TRUE(WritePly(points, dir / "model" / "points.ply", true).ok());
+  const Pose pose = LookAlongY();
+  std::ofstream(dir / "poses.txt")
+      << "seq01_02/frame-000007 " << pose.rotation.w() << " " << pose.rotation.x() << " "
+      << pose.rotation.y() << " " << pose.rotation.z() << " 0 0 1\n";
+  auto [code, err] = RunVerbCapturing(
+      {"--mesh", (dir / "model" / "mesh.obj").string(), "--labels",
+       (dir / "model" / "points.ply").string(), "--poses", (dir / "poses.txt").string(),
+       "--intrinsics", "100,100,50,60", "--width", "100", "--height", "120", "--out",
+       (dir / "out").string(), "--what", "instances", "--quiet"});
+  EXPECT_EQ(code, 0) << err;
+  EXPECT_THAT(err, HasSubstr("points.ply has no faces: each mesh vertex takes the ids of the "
+                             "nearest labels vertex (ties: the smallest vertex index)"));
+  Expected<InstanceImage> ids =
+      ReadInstancePng(dir / "out" / "seq01_02" / "frame-000007.rendered.instances.png");
+  ASSERT_TRUE(ids.ok()) << ids.message();
+  EXPECT_EQ(ids->at(5, 110), 3);
+  EXPECT_EQ(ids->at(95, 60), 0);
+}
+
+// The synthetic world's own instance images are renders of the triangles of the labels.ply it
+// writes (ids by the corner with the largest barycentric weight); `rio10 render` of the same
+// poses from mesh.obj and labels.ply must give them pixel for pixel. The surfaces are the same,
+// so render traces one scene built from the same vertices and triangles: not even a tie on an
+// exact triangle edge can come out differently (measured: 0 pixels differ, so the bound is 0).
+// The nearest-vertex transfer this replaced differed wherever a wall meets the floor.
+TEST(VerbRender, SynthWorldInstancesEqualItsOwnImages) {
+  testing::TempDir dir;
+  SynthOptions synth;
+  synth.root = dir / "world";
+  synth.scenes = 1;
+  synth.rescans = 2;
+  synth.frames = 12;
+  synth.width_px = 270;
+  synth.height_px = 480;
+  synth.quiet = true;
+  ASSERT_TRUE(GenerateSynthDataset(synth));
+  const Intrinsics k = SynthIntrinsics().ScaledTo(synth.width_px, synth.height_px);
+  char intrinsics[128];
+  std::snprintf(intrinsics, sizeof(intrinsics), "%.17g,%.17g,%.17g,%.17g", k.fx, k.fy, k.cx, k.cy);
+  const auto dataset = Dataset::Open(synth.root);
+  ASSERT_TRUE(dataset) << dataset.message();
+  std::size_t pixels = 0, differ = 0, labelled = 0;
+  for (const char* sequence : {"seq01_01", "seq01_02"}) {
+    const auto model = synth.root / "models" / sequence;
+    ASSERT_EQ(RunVerb({"--mesh", (model / "mesh.obj").string(), "--labels",
+                       (model / "labels.ply").string(), "--sequence",
+                       (synth.root / "seq01" / sequence).string(), "--intrinsics", intrinsics,
+                       "--width", "270", "--height", "480", "--what", "instances", "--out",
+                       (dir / "out").string(), "--quiet"}),
+              0);
+    const auto frames = dataset->ListFrames(*ParseSequenceId(sequence));
+    ASSERT_TRUE(frames) << frames.message();
+    ASSERT_EQ(frames->size(), 12u);
+    for (const FrameId& frame : *frames) {
+      const auto own = ReadInstancePng(dataset->InstancesPath(frame));
+      const auto rendered =
+          ReadInstancePng(dir / "out" / (frame.ToString() + ".rendered.instances.png"));
+      ASSERT_TRUE(own && rendered) << frame.ToString();
+      ASSERT_EQ(own->pixels.size(), rendered->pixels.size());
+      for (std::size_t p = 0; p < own->pixels.size(); ++p) {
+        differ += own->pixels[p] != rendered->pixels[p];
+        labelled += own->pixels[p] != 0;
+      }
+      pixels += own->pixels.size();
+    }
+  }
+  EXPECT_GT(labelled, pixels / 2);
+  EXPECT_EQ(differ, 0u) << "of " << pixels << " pixels";
 }
 
 }  // namespace
