@@ -48,8 +48,9 @@ Expected<ChangeStats> ComputeFrameStats(const StatsSceneInputs& scene,
                                         const StatsFrameInputs& frame,
                                         PoseNoveltyStats* novelty_stats = nullptr);
 
-// A sequence's mesh for the change renders: models/seqXX_YY/mesh.obj (texture) with the
-// instance ids of models/seqXX_YY/labels.ply attached by position (render/mesh_io.h).
+// A sequence's mesh for the change renders: models/seqXX_YY/mesh.obj (texture) with the ids of
+// models/seqXX_YY/labels.ply by the label rule of render/mesh_io.h AttachLabels (rendered from
+// labels.ply's own triangles; one ray cast when both are the same surface).
 Expected<Mesh> LoadSequenceMesh(const Dataset& dataset, SequenceId sequence);
 
 struct StatsOptions {

@@ -156,7 +156,8 @@ struct ScanFrameOutput {
   bool public_poses = true;  // pose.txt and instances.png (not for test scans)
 };
 
-// Frames, rendered in parallel; the first error wins.
+// Frames, rendered in parallel; the first error wins. The instance images are the label rule
+// of render/mesh_io.h AttachLabels on the surface written as both mesh.obj and labels.ply.
 Status WriteScanFrames(const RenderScene& render_scene, const SynthScan& state,
                        const std::vector<SynthFrame>& trajectory, const ScanFrameOutput& out,
                        const Intrinsics& camera, int jpeg_quality, Progress& progress) {
