@@ -126,7 +126,8 @@ Expected<RenderScene> LoadLabelledScene(const RenderJob& job) {
                    job.labels_path.c_str());
     }
   }
-  if ((job.outputs.instances || job.outputs.visibility) && mesh->vertex_instance_ids.empty()) {
+  if ((job.outputs.instances || job.outputs.visibility) && mesh->vertex_instance_ids.empty() &&
+      mesh->labels_mesh == nullptr) {
     std::fprintf(stderr,
                  "rio10 render: %s has no instance ids (pass --labels labels.ply): instance "
                  "images are all 0 and visibility tables empty\n",

@@ -20,8 +20,9 @@
 namespace rio10 {
 
 struct RenderJob {
-  std::filesystem::path mesh_path;    // mesh.obj (with MTL and texture) or .ply
-  std::filesystem::path labels_path;  // optional labels.ply, ids by nearest vertex
+  std::filesystem::path mesh_path;  // mesh.obj (with MTL and texture) or .ply
+  std::filesystem::path
+      labels_path;  // optional labels.ply: ids from its triangles (render/mesh_io.h)
   PlyLabelNames label_names;
   double max_label_distance_m = 0.02;  // farther mesh vertices get id 0
   // Exactly one of the two: a pose file (frame_id qw qx qy qz tx ty tz, camera-to-world) or a
