@@ -1,4 +1,4 @@
-// The camera re-localization summary of SPEC section 4 (thesis Tbl. 8.1) over N ground-truth
+// The camera re-localization summary of docs/METRICS.md (thesis Tbl. 8.1) over N ground-truth
 // frames, its cumulative curves, and precision/recall by confidence (Map-free style).
 // Missing predictions count as failures: every fraction divides by N.
 #pragma once
@@ -19,7 +19,7 @@ struct FrameScore {
   std::optional<double> confidence;  // >= 0 when the prediction file had a confidence column
 };
 
-// Thresholds of the table (strict "<" for successes, ">=" for outliers, as SPEC 4).
+// Thresholds of the table (strict "<" for successes, ">=" for outliers, as docs/METRICS.md).
 inline constexpr double kSuccessDtM = 0.05;
 inline constexpr double kSuccessDrDeg = 5.0;
 inline constexpr double kOutlierDtM = 0.5;
@@ -52,7 +52,7 @@ struct Curve {
 enum class CurveQuantity { kDtM, kDrDeg, kDcre };
 Curve CumulativeCurve(std::span<const FrameScore> frames, CurveQuantity quantity, double x_max,
                       int samples);
-// SPEC 4 ranges: dt on [0, 0.5] m, dr on [0, 20] deg, DCRE on [0, 0.25].
+// docs/METRICS.md ranges: dt on [0, 0.5] m, dr on [0, 20] deg, DCRE on [0, 0.25].
 inline constexpr double kCurveMaxDtM = 0.5;
 inline constexpr double kCurveMaxDrDeg = 20.0;
 inline constexpr double kCurveMaxDcre = 0.25;

@@ -1,7 +1,7 @@
-// Image files the renderer writes (SPEC sections 2 and 6): 16-bit grey PNG for depth (mm) and
-// instance/class ids, 8-bit colour as JPG or PNG. Files are written to a temporary sibling and
-// renamed into place (nothing half-written). The PNG encoder (OpenCV) was chosen by measurement
-// (tests/bench/render_bench.cc, docs/PERFORMANCE.md "Renderer").
+// Image files the renderer writes (docs/FORMATS.md#meshes-and-rendered-views): 16-bit grey PNG for
+// depth (mm) and instance/class ids, 8-bit colour as JPG or PNG. Files are written to a temporary
+// sibling and renamed into place (nothing half-written). The PNG encoder (OpenCV) was chosen by
+// measurement (tests/bench/render_bench.cc, docs/PERFORMANCE.md "Renderer").
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// Reading and writing the scan meshes of the RIO10 layout (SPEC section 2):
+// Reading and writing the scan meshes of the RIO10 layout (docs/FORMATS.md#dataset-layout):
 //   models/seqXX_YY/mesh.obj + mesh.refined.mtl + mesh.refined_0.png   textured mesh
 //   models/seqXX_YY/labels.ply    same surface, per-vertex ids as custom PLY properties
 // Coordinates are world metres, +Z up. Every error names the file and says what is malformed.
@@ -49,10 +49,10 @@ struct VertexLabels {
 Expected<VertexLabels> ReadPlyLabels(const std::filesystem::path& ply_path,
                                      const PlyLabelNames& labels = {});
 
-// Gives `mesh` the ids of `labels` under the one label rule of the rendered views (SPEC
-// section 6, as the 3RScan renderer does): instance and class ids come from the labels
-// mesh's own triangles, a ray hit taking the id of the hit triangle's corner with the
-// largest barycentric weight (render/render_scene.h). With faces in `labels`:
+// Gives `mesh` the ids of `labels` under the one label rule of the rendered views
+// (docs/FORMATS.md#meshes-and-rendered-views, as the 3RScan renderer does): instance and class ids
+// come from the labels mesh's own triangles, a ray hit taking the id of the hit triangle's corner
+// with the largest barycentric weight (render/render_scene.h). With faces in `labels`:
 //   - the same surface as `mesh` (same vertex count, the same triangles, every vertex within
 //     kSameSurfaceToleranceM): the ids are copied vertex by vertex, so one ray cast gives
 //     depth, colour and ids;

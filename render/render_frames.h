@@ -1,4 +1,4 @@
-// Renders many frames of one mesh to files (SPEC section 6 names):
+// Renders many frames of one mesh to files (names: docs/FORMATS.md#meshes-and-rendered-views):
 //   DIR/<name>.rendered.depth.png        16-bit, camera z in mm, 0 = no surface
 //   DIR/<name>.rendered.color.jpg|png    8-bit RGB (texture or vertex colour)
 //   DIR/<name>.rendered.instances.png    16-bit instance ids, 0 = none
@@ -15,8 +15,8 @@
 #include <string_view>
 #include <vector>
 
-#include "metrics/camera.h"
 #include "metrics/base/expected.h"
+#include "metrics/camera.h"
 #include "render/render_scene.h"
 
 namespace rio10 {

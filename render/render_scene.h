@@ -1,7 +1,7 @@
-// Ray-cast views of one mesh (SPEC section 6): one Embree device and scene per mesh, committed
-// once at construction; Render() is const and safe to call from many threads at once.
-// Camera: metrics/camera.h (x right, y down, looks along +z; integer pixel convention shared
-// with DCRE). Embree types stay in the .cc (pimpl).
+// Ray-cast views of one mesh (docs/FORMATS.md#meshes-and-rendered-views): one Embree device and
+// scene per mesh, committed once at construction; Render() is const and safe to call from many
+// threads at once. Camera: metrics/camera.h (x right, y down, looks along +z; integer pixel
+// convention shared with DCRE). Embree types stay in the .cc (pimpl).
 #pragma once
 
 #include <cstdint>
@@ -28,11 +28,12 @@ struct RenderOptions {
   // Texture (bilinear, clamped at the edges) when the mesh has UVs, else interpolated vertex
   // colour, else mid-grey (128) for a hit; black for a miss.
   bool color = false;
-  // Instance and class ids, one rule for render, stats and synth (SPEC section 6): rendered
-  // from the labels mesh's own triangles and per-vertex ids, a hit taking the id of the hit
-  // triangle's corner with the largest barycentric weight (ties go to the first corner,
-  // ray_trace::NearestCorner). The labels mesh is mesh.labels_mesh when set (a second ray
-  // cast, ids only), else this mesh with its per-vertex ids (render/mesh_io.h AttachLabels).
+  // Instance and class ids, one rule for render, stats and synth
+  // (docs/FORMATS.md#meshes-and-rendered-views): rendered from the labels mesh's own triangles and
+  // per-vertex ids, a hit taking the id of the hit triangle's corner with the largest barycentric
+  // weight (ties go to the first corner, ray_trace::NearestCorner). The labels mesh is
+  // mesh.labels_mesh when set (a second ray cast, ids only), else this mesh with its per-vertex ids
+  // (render/mesh_io.h AttachLabels).
   bool instances = false;
   RayMode ray_mode = RayMode::kPackets16;
 };

@@ -181,7 +181,7 @@ TEST(RenderScene, SphereDepthMatchesClosedFormWithin1mm) {
 }
 
 TEST(RenderScene, DcreOfOwnRenderedDepthIsZero) {
-  // SPEC section 4 with metrics/dcre.h: the rendered depth evaluated against its own pose.
+  // DCRE (metrics/dcre.h): the rendered depth evaluated against its own pose.
   auto scene = RenderScene::Create(BoxRoom({-2, -3, 0}, {2.5f, 3.5f, 2.6f}));
   ASSERT_TRUE(scene.ok()) << scene.message();
   const Pose pose = LookingPose({0.3, -0.5, 1.2}, 30, -10, 5);

@@ -14,6 +14,11 @@ if(RIO10_BUILD_TESTS)
   set_tests_properties(e2e/demo_test PROPERTIES
     ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR};RIO10_EXE=$<TARGET_FILE:rio10>;RIO10_CHROMIUM=/usr/bin/chromium"
     LABELS "e2e;browser" TIMEOUT 900)
+  # No text points to a document the repository does not contain (docs/METRICS.md instead).
+  add_test(NAME docs/self_contained_test
+           COMMAND ${RIO10_NODE} --test ${PROJECT_SOURCE_DIR}/tests/docs/self_contained_test.mjs)
+  set_tests_properties(docs/self_contained_test PROPERTIES
+    ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 60)
   # The production setup: `rio10 serve` behind Debian's nginx with server/deploy/nginx/rio10.conf,
   # under slow-header, header-flood, per-address and slow-body attacks (docs/SECURITY.md).
   add_test(NAME e2e/nginx_proxy_test COMMAND ${RIO10_NODE} --test ${PROJECT_SOURCE_DIR}/tests/e2e/nginx_proxy_test.mjs)

@@ -1,4 +1,4 @@
-// Camera re-localization scoring of one prediction file against a split (SPEC sections 4, 5):
+// Camera re-localization scoring of one prediction file against a split (docs/METRICS.md):
 // per-frame dt, dr, DCRE; the summary table; curves; per-scene/sequence tables; confidence
 // curves; challenge filters and change correlation when stats are given.
 // The same function serves `rio10 eval` and the leaderboard workers.
@@ -27,7 +27,7 @@ struct EvaluateOptions {
   std::optional<std::filesystem::path> intrinsics_file;  // default: the dataset's / official
   std::optional<std::filesystem::path> stats_file;       // stats.txt: enables filters
   std::optional<std::filesystem::path> depth_store;      // from `rio10 pack-depth`
-  bool behind_camera_counts_as_failure = false;          // SPEC 4: off = official arithmetic
+  bool behind_camera_counts_as_failure = false;          // off = the official arithmetic
   int threads = 0;                                       // 0 = all cores
   bool quiet = true;                                     // no progress line
   int curve_samples = 251;  // points of each cumulative curve (x = 0 .. max, inclusive)

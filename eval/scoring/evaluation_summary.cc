@@ -293,7 +293,7 @@ FramesWithStats FindFramesWithStats(const std::vector<PoseRecord>& truth,
   return frames;
 }
 
-// The challenge filters in families of disjoint subsets of the frames with stats (SPEC 5's
+// The challenge filters in families of disjoint subsets of the frames with stats (docs/METRICS.md,
 // conditions): a withheld member must not be the family's frames minus the others.
 std::vector<Withholding> WithheldFilters(const std::vector<FilterScore>& scores,
                                          std::size_t frames_with_stats, std::size_t min_frames) {
@@ -321,9 +321,10 @@ void AddChallengeFilters(const FramesWithStats& frames, std::size_t min_frames,
                          EvaluationSummary& out) {
   out.json["filters"] = json::array();
   std::string& text = out.text;
-  text += "\nChallenge filters (SPEC 5, thesis Tbl. 8.3/8.4): e_f(0.15) over each subset, " +
-          std::to_string(frames.stats.size()) + " frames with stats\n" + Pad("filter", 18) +
-          Pad("frames", 8) + "e_f(.15)\n";
+  text +=
+      "\nChallenge filters (docs/METRICS.md, thesis Tbl. 8.3/8.4): e_f(0.15) over each subset, " +
+      std::to_string(frames.stats.size()) + " frames with stats\n" + Pad("filter", 18) +
+      Pad("frames", 8) + "e_f(.15)\n";
   const std::vector<FilterScore> scores = ScoreChallengeFilters(frames.stats, frames.dcre);
   const std::vector<Withholding> withheld =
       WithheldFilters(scores, frames.stats.size(), min_frames);

@@ -227,5 +227,20 @@ TEST(TrialAttack, IgnoredFrameExamplesAreNotReleased) {
   EXPECT_TRUE(released["frames"]["ignored_examples"].empty());
 }
 
+// Millimetre-level medians: with 2 fixed decimals every such method read "(0.00, 0.11)".
+TEST(SummaryText, MediansHaveFourSignificantDigits) {
+  Trial trial = MakeTrial();
+  for (FrameScore& score : trial.scores) {
+    score.dt_m = 0.0031;
+    score.dr_deg = 0.1134;
+  }
+  const EvaluationSummary summary = Summarize(trial, std::nullopt);
+  EXPECT_NE(summary.text.find("(0.003100, 0.1134)"), std::string::npos) << summary.text;
+  EXPECT_DOUBLE_EQ(summary.json["metrics"]["median_dt_m"].get<double>(), 0.0031);
+  // Large errors keep 4 significant digits too, without an exponent.
+  for (FrameScore& score : trial.scores) score.dr_deg = 122.41;
+  EXPECT_NE(Summarize(trial, std::nullopt).text.find("(0.003100, 122.4)"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace rio10

@@ -1,4 +1,4 @@
-// `rio10 stats`: regenerates stats.txt (SPEC section 5) for the frames of validation/test
+// `rio10 stats`: regenerates stats.txt (docs/METRICS.md) for the frames of validation/test
 // sequences of a dataset on disk (eval/dataset/dataset.h). Per query frame with pose P:
 //   renders of the scan's own mesh M_s (ROOT/models/seqXX_YY) and of the reference mesh M_0
 //   (the scene's training sequence), same P and K, at the size of the frame's rendered depth
@@ -58,8 +58,8 @@ struct StatsOptions {
   // "val", "test" (every sequence of that split), "train", or sequence ids "seqXX_YY".
   std::vector<std::string> selection;
   std::filesystem::path out_path;
-  // Pose file (SPEC section 3, camera-to-world) with the query poses, for sequences whose
-  // pose.txt files are hidden (the test split); else the frames' pose.txt files are used.
+  // Pose file (docs/FORMATS.md#pose-files, camera-to-world) with the query poses, for sequences
+  // whose pose.txt files are hidden (the test split); else the frames' pose.txt files are used.
   std::optional<std::filesystem::path> ground_truth;
   int jobs = 0;  // threads; 0 = all cores
   bool quiet = false;

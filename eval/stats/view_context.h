@@ -1,13 +1,13 @@
-// Context of stats.txt (SPEC section 5): the volume in m^3 of the convex hull of the frame's
+// Context of stats.txt (docs/METRICS.md): the volume in m^3 of the convex hull of the frame's
 // rendered depth back-projected to 3D plus the camera centre (how much of the scene the view
 // covers). The hull is Qhull's (libqhull_r).
 #pragma once
 
 #include <cstddef>
 
-#include "metrics/camera.h"
 #include "metrics/base/expected.h"
 #include "metrics/base/image.h"
+#include "metrics/camera.h"
 
 namespace rio10 {
 

@@ -1,10 +1,12 @@
 // Annotation files of the synthetic world, derived from its geometry (docs/SYNTHETIC.md):
-//   3RScan.json (SPEC section 8): per scene the reference scan (the training sequence) and its
+//   3RScan.json (docs/METRICS.md#object-re-localization): per scene the reference scan (the
+//   training sequence) and its
 //     re-scans with the rigid changes (instance ids, symmetry code of metrics/object_symmetry.h,
 //     16-number COLUMN-MAJOR transform moving the instance from the reference into the re-scan),
 //     removed and nonrigid instance ids, and the look-alike ambiguity groups; extra per-scan
 //     fields "type" (split) and "added" (instances absent from the reference).
-//   objects.json / relationships.json (3DSSG, SPEC section 7), one entry per scan. Predicates:
+//   objects.json / relationships.json (3DSSG, docs/METRICS.md#scene-retrieval), one entry per scan.
+//   Predicates:
 //     support (standing on, lying on, hanging on, attached to) from how objects rest;
 //     proximity (left, right, front, behind) between nearby objects in the canonical view of a
 //     viewer standing at the room's y = 0 wall looking along +Y (x to the right);

@@ -1,6 +1,6 @@
 // The synthetic world is difficult the way RIO10 is (docs/SYNTHETIC.md, "Camera paths"): the
 // validation frames of a small world, at full image size (VoL depends on it), cover every
-// challenge filter of SPEC section 5 with a few frames at least, and most frames have the
+// challenge filter of docs/METRICS.md with a few frames at least, and most frames have the
 // hand-held Context of real RIO10 (in [0.2, 8] m^3).
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <map>
 #include <string>
 
-#include "eval/stats/stats_pipeline.h"
 #include "eval/formats/stats_table.h"
+#include "eval/stats/stats_pipeline.h"
 #include "eval/synth/synth_dataset.h"
 #include "metrics/challenge_filters.h"
 #include "tests/testing/temp_dir.h"

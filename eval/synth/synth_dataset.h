@@ -1,11 +1,12 @@
-// Writes a complete synthetic RIO10 world (docs/SYNTHETIC.md) in the layout of SPEC section 2:
+// Writes a complete synthetic RIO10 world (docs/SYNTHETIC.md) in the layout of
+// docs/FORMATS.md#dataset-layout:
 //   ROOT/seqXX/seqXX_YY/frame-NNNNNN.{color.jpg, rendered.depth.png, pose.txt (train/val)}
 //   ROOT/semantics/seqXX_YY/{frame-NNNNNN.instances.png (train/val), instances.txt}
 //   ROOT/models/seqXX_YY/{mesh.obj, mesh.refined.mtl, mesh.refined_0.png, labels.ply}
 //   ROOT/metadata.json, ROOT/intrinsics.txt, ROOT/3RScan.json, ROOT/objects.json,
 //   ROOT/relationships.json, ROOT/synth.json (the generation options)
 // and the ground truth a server owner holds, outside ROOT:
-//   HIDDEN/test_gt.txt (test poses, SPEC 3 pose file), HIDDEN/val_gt.txt (also public in ROOT).
+//   HIDDEN/test_gt.txt (test poses, a pose file), HIDDEN/val_gt.txt (also public in ROOT).
 // Scan 01 of a scene trains, 02 validates, 03.. test. Deterministic for the options (the
 // output bytes depend only on them, not on the thread count).
 #pragma once
@@ -14,8 +15,8 @@
 #include <cstdint>
 #include <filesystem>
 
-#include "metrics/camera.h"
 #include "metrics/base/expected.h"
+#include "metrics/camera.h"
 
 namespace rio10 {
 

@@ -21,7 +21,7 @@
 
 namespace rio10 {
 
-// How an object rests on its support (3DSSG support predicates, SPEC section 7).
+// How an object rests on its support (3DSSG support predicates, docs/METRICS.md#scene-retrieval).
 enum class SynthSupport { kNone, kStandingOn, kLyingOn, kHangingOn, kAttachedTo };
 
 struct SynthObject {
