@@ -40,6 +40,8 @@ void SendIntakeOutcome(const IntakeOutcome& outcome, httplib::Response& res) {
       return SendError(res, 413, "decompressed_too_large", outcome.message);
     case IntakeVerdict::kBadGzip:
       return SendError(res, 422, "bad_gzip", outcome.message);
+    case IntakeVerdict::kTooManyLines:
+      return SendError(res, 413, "too_many_lines", outcome.message);
     case IntakeVerdict::kValidationFailed:
       return SendError(
           res, 422, "validation_failed", outcome.message,
@@ -80,6 +82,7 @@ void PostSubmission(ServerState& state, const httplib::Request& req, httplib::Re
   state.counters.AddValidateMicroseconds(outcome.validate_time.count());
   if (outcome.verdict == IntakeVerdict::kAccepted) state.counters.CountUpload(true);
   if (outcome.verdict == IntakeVerdict::kBadGzip ||
+      outcome.verdict == IntakeVerdict::kTooManyLines ||
       outcome.verdict == IntakeVerdict::kValidationFailed) {
     state.counters.CountUpload(false);
   }

@@ -151,13 +151,21 @@ IntakeOutcome TakeUpload(sqlite::Database& db, UploadRequest request, const Inta
   const DecodedUpload decoded = DecodeUpload(*request.file, context.max_decompressed_bytes);
   request.file.reset();  // the compressed bytes are no longer needed
   if (decoded.failure == DecodeFailure::kTooLarge) {
-    return Refusal(IntakeVerdict::kDecompressedTooLarge, decoded.message);
+    return Refusal(IntakeVerdict::kDecompressedTooLarge,
+                   request.file_name + ": " + decoded.message);
   }
-  if (decoded.failure == DecodeFailure::kCorrupt) {
+  if (decoded.failure != DecodeFailure::kNone) {  // corrupt, or a gzip file inside the gzip file
     return Refusal(IntakeVerdict::kBadGzip, request.file_name + ": " + decoded.message);
   }
-  const ValidationReport report = Validate(decoded.text, request.file_name,
-                                           split == "test" ? Split::kTest : Split::kVal, context);
+  const Split split_id = split == "test" ? Split::kTest : Split::kVal;
+  // Before any per-line allocation: memory follows the split's size, not the file's.
+  const std::size_t split_frames =
+      (split_id == Split::kTest ? context.test_frames : context.val_frames)->size();
+  if (Status lines = CheckPoseFileLines(decoded.text, request.file_name, split_frames);
+      !lines.ok()) {
+    return Refusal(IntakeVerdict::kTooManyLines, lines.message());
+  }
+  const ValidationReport report = Validate(decoded.text, request.file_name, split_id, context);
   IntakeOutcome validated;
   validated.validate_time = std::chrono::duration_cast<std::chrono::microseconds>(
       std::chrono::steady_clock::now() - started);

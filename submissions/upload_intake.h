@@ -58,7 +58,8 @@ enum class IntakeVerdict {
   kBadSplit,              // `split` is not val or test
   kBadField,              // a metadata field breaks its rule
   kDecompressedTooLarge,  // gzip expands beyond max_decompressed_bytes
-  kBadGzip,               // truncated or corrupt gzip
+  kBadGzip,               // truncated or corrupt gzip, or a gzip file inside the gzip file
+  kTooManyLines,          // far more lines than the split has frames (MaxPoseFileLines)
   kValidationFailed,      // the pose file cannot be scored: `validation` says why
   kStoreUnavailable,      // the upload folder failed
   kDailyQuotaExceeded,    // test submissions of the UTC day used up: `retry_after_s`

@@ -1,7 +1,7 @@
 // TakeUpload on real inputs without HTTP: a real SQLite file and store in a temp dir, the
 // split frames of a tiny dataset on disk, real pose files (plain and gzip).
-#include "metrics/base/gzip.h"
 #include "submissions/upload_intake.h"
+#include "metrics/base/gzip.h"
 
 #include <gtest/gtest.h>
 
@@ -135,6 +135,53 @@ TEST_F(UploadIntakeTest, CorruptOrOversizedGzipIsRefused) {
   EXPECT_EQ(Take(Gzip(testing::ValPrediction(world_, 0.0))).verdict,
             IntakeVerdict::kDecompressedTooLarge);
   EXPECT_EQ(StoredObjects(), 0u);
+}
+
+// Replays the nested-gzip finding: a 4 KB upload of gzip(gzip(text)) passed the text cap on the
+// outer layer and the parser inflated the inner layer (up to 1 GiB) and accepted it.
+TEST_F(UploadIntakeTest, AGzipFileInsideTheGzipFileIsRefusedNamingTheFile) {
+  context_.max_decompressed_bytes = 1u << 20;
+  const std::string text = testing::ValPrediction(world_, 0.0) + std::string(8u << 20, '\n');
+  const std::string nested = Gzip(Gzip(text, 9), 9);
+  ASSERT_LT(nested.size(), 4096u);
+  const IntakeOutcome outcome = Take(nested);
+  EXPECT_EQ(outcome.verdict, IntakeVerdict::kBadGzip) << outcome.message;
+  EXPECT_EQ(outcome.message.rfind("pred.txt: a gzip file inside a gzip file", 0), 0u)
+      << outcome.message;
+  EXPECT_EQ(StoredObjects(), 0u);
+  EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions"), 0);
+}
+
+// Replays "a 255 KB gzip of newlines reserves about 28 GB" and "a gzip of 7.3 M unique lines
+// takes 1.7 GB to validate": far more lines than the split has frames are refused after
+// decoding, before parsing, with the count and the limit.
+TEST_F(UploadIntakeTest, FarMoreLinesThanTheSplitHasFramesAreRefusedBeforeParsing) {
+  const std::size_t limit = MaxPoseFileLines(val_frames_.size());
+  const IntakeOutcome newlines = Take(Gzip(std::string(64u << 20, '\n'), 9));
+  ASSERT_EQ(newlines.verdict, IntakeVerdict::kTooManyLines) << newlines.message;
+  EXPECT_EQ(newlines.message.rfind("pred.txt has 67108864 lines, more than the " +
+                                       std::to_string(limit) + " allowed for a split of " +
+                                       std::to_string(val_frames_.size()) + " frames",
+                                   0),
+            0u)
+      << newlines.message;
+  EXPECT_TRUE(newlines.validation.is_null());  // not parsed
+  std::string unique;
+  for (std::size_t i = 0; i <= limit; ++i) {
+    unique += FrameId{SequenceId{1, 2}, static_cast<int>(i)}.ToString() + " 1 0 0 0 0 0 0\n";
+  }
+  EXPECT_EQ(Take(Gzip(unique)).verdict, IntakeVerdict::kTooManyLines);
+  // The same file one line shorter is within the bound: validated (unknown frames ignored).
+  unique.resize(unique.rfind('\n', unique.size() - 2) + 1);
+  const IntakeOutcome at_limit = Take(Gzip(unique));
+  EXPECT_NE(at_limit.verdict, IntakeVerdict::kTooManyLines) << at_limit.message;
+  EXPECT_FALSE(at_limit.validation.is_null());
+  // The test split has its own bound.
+  const std::string test_file =
+      testing::TestPrediction(world_) + std::string(MaxPoseFileLines(test_frames_.size()), '\n');
+  EXPECT_EQ(Take(test_file, {{"method", "Mine"}, {"split", "test"}}).verdict,
+            IntakeVerdict::kTooManyLines);
+  EXPECT_EQ(StoredObjects(), 1u);  // only the file within the bound
 }
 
 TEST_F(UploadIntakeTest, AnUnusableFileGetsTheReportAndNothingIsStored) {

@@ -93,6 +93,10 @@ DecodedUpload DecodeUpload(std::string_view bytes, std::size_t max_decompressed_
       out.failure = DecodeFailure::kCorrupt;
       out.message = "the gzip data is corrupt: " + inflated.zlib_message;
       break;
+    case GunzipFailure::kNested:
+      out.failure = DecodeFailure::kNested;
+      out.message = GunzipFailureMessage(inflated, max_decompressed_bytes);
+      break;
   }
   return out;
 }

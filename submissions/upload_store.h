@@ -31,7 +31,12 @@ class UploadStore {
   std::filesystem::path root_;
 };
 
-enum class DecodeFailure { kNone, kTooLarge, kCorrupt };
+enum class DecodeFailure {
+  kNone,
+  kTooLarge,  // the text exceeds max_decompressed_bytes
+  kCorrupt,   // truncated or corrupt gzip
+  kNested,    // a gzip file inside the gzip file (one layer is decoded, metrics/base/gzip.h)
+};
 
 struct DecodedUpload {
   std::string text;  // the file as text (decompressed when gzip)
@@ -40,8 +45,9 @@ struct DecodedUpload {
   std::string message;  // for failures: what is wrong, with the limit
 };
 
-// Plain text is passed through; gzip (magic 1f 8b, several members allowed) is inflated. Stops
-// with kTooLarge as soon as the output would exceed max_decompressed_bytes (zip bombs).
+// Plain text is passed through; gzip (magic 1f 8b, several members allowed) is inflated, one
+// layer only. Stops with kTooLarge as soon as the output would exceed max_decompressed_bytes
+// (zip bombs), with kNested as soon as the output is gzip again. The text is never gzip.
 DecodedUpload DecodeUpload(std::string_view bytes, std::size_t max_decompressed_bytes);
 
 }  // namespace rio10

@@ -80,5 +80,14 @@ TEST(DecodeUpload, TruncatedOrCorruptGzipIsReported) {
   EXPECT_EQ(corrupt.message, "the gzip data is corrupt: incorrect length check");
 }
 
+TEST(DecodeUpload, AGzipFileInsideTheGzipFileIsRefused) {
+  const std::string nested = Gzip(Gzip("seq01_02/frame-000000 1 0 0 0 0 0 0\n", 9), 9);
+  const DecodedUpload decoded = DecodeUpload(nested, 1000);
+  EXPECT_EQ(decoded.failure, DecodeFailure::kNested);
+  EXPECT_TRUE(decoded.text.empty());
+  EXPECT_NE(decoded.message.find("a gzip file inside a gzip file"), std::string::npos)
+      << decoded.message;
+}
+
 }  // namespace
 }  // namespace rio10

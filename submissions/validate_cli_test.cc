@@ -18,6 +18,7 @@
 
 #include "eval/dataset/benchmark.h"
 #include "eval/formats/pose_file.h"
+#include "metrics/base/gzip.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
@@ -159,6 +160,31 @@ TEST_F(ValidateCli, GzipPredictionIsRead) {
   const CliRun run =
       RunRio10(dir_.path(), "validate --split val --ground-truth GT.txt PRED.txt.gz");
   EXPECT_EQ(run.exit_code, 0) << run.output << run.errors;
+}
+
+// Replays the finding on `rio10 validate`: a gzip of far more unique lines than the split has
+// frames (here 81,001 for a split of 40,000) is refused after decoding, before parsing, with
+// the count and the limit; a gzip file inside a gzip file is refused naming the file.
+TEST_F(ValidateCli, FarMoreLinesThanTheSplitHasFramesOrNestedGzipAreRefused) {
+  std::string text = Join(truth_);  // 40,001 lines
+  for (int i = 0; i < 41000; ++i) {
+    text += FrameId{SequenceId{1, 3}, i}.ToString() + " 1 0 0 0 0 0 0\n";
+  }
+  testing::WriteTextFile(dir_ / "PRED.txt.gz", Gzip(text));
+  CliRun run = RunRio10(dir_.path(), "validate --split val --ground-truth GT.txt PRED.txt.gz");
+  EXPECT_EQ(run.exit_code, 1) << run.output << run.errors;
+  EXPECT_THAT(run.errors, HasSubstr("rio10 validate: PRED.txt.gz has 81001 lines, more than the "
+                                    "81000 allowed for a split of 40000 frames"));
+  EXPECT_EQ(run.output, "");
+  text.resize(text.rfind('\n', text.size() - 2) + 1);  // at the limit: validated
+  testing::WriteTextFile(dir_ / "PRED.txt.gz", Gzip(text));
+  run = RunRio10(dir_.path(), "validate --split val --ground-truth GT.txt PRED.txt.gz");
+  EXPECT_EQ(run.exit_code, 0) << run.output << run.errors;
+
+  testing::WriteTextFile(dir_ / "NESTED.gz", Gzip(Gzip(Join(truth_))));
+  run = RunRio10(dir_.path(), "validate --split val --ground-truth GT.txt NESTED.gz");
+  EXPECT_EQ(run.exit_code, 1) << run.output << run.errors;
+  EXPECT_THAT(run.errors, HasSubstr("rio10 validate: NESTED.gz: a gzip file inside a gzip file"));
 }
 
 TEST_F(ValidateCli, EveryPlantedDefectIsListedWithItsLine) {

@@ -46,9 +46,10 @@ Expected<ValidationReport> ValidatePredictionFile(const ValidationRequest& reque
           ? ReferenceFromDataset(*request.dataset, request.split)
           : ReferenceFromGroundTruthFile(request.ground_truth, request.split);
   if (!reference) return reference.error();
-  Expected<PoseFile> predictions =
-      ReadPoseFile(request.predictions.string(), request.parse_options);
-  if (!predictions) return predictions.error();  // unreadable or broken gzip
+  PoseFileOptions parse_options = request.parse_options;
+  if (!parse_options.split_frames) parse_options.split_frames = reference->split_frames.size();
+  Expected<PoseFile> predictions = ReadPoseFile(request.predictions.string(), parse_options);
+  if (!predictions) return predictions.error();  // unreadable, broken gzip, too many lines
   predictions->name = request.predictions.string();
   if (request.dataset != nullptr) {
     reference->ground_truth = SampleGroundTruth(*request.dataset, *predictions);

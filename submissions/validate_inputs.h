@@ -38,10 +38,12 @@ struct ValidationRequest {
   std::filesystem::path ground_truth;  // a ground-truth pose file, or
   const Dataset* dataset = nullptr;    // an open dataset (exactly one of the two)
   std::filesystem::path predictions;   // the pose file to check (.gz accepted)
-  PoseFileOptions parse_options;
+  PoseFileOptions parse_options;       // split_frames: the split's frames when not set
 };
 
-// Fails only when an input cannot be read; a bad pose file is a report that is not usable.
+// Fails when an input cannot be read, or the pose file has far more lines than the split has
+// frames (MaxPoseFileLines, checked before parsing); a bad pose file is a report that is not
+// usable.
 Expected<ValidationReport> ValidatePredictionFile(const ValidationRequest& request);
 
 }  // namespace rio10

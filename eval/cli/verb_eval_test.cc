@@ -12,6 +12,7 @@
 
 #include "eval/cli/verbs.h"
 #include "eval/dataset/dataset.h"
+#include "metrics/base/gzip.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
@@ -201,6 +202,25 @@ TEST_F(VerbEvalTest, ParseProblemsAreReportedByLine) {
   EXPECT_NE(err.find("pred.txt:2: error:"), std::string::npos) << err;
 }
 
+// The line bound of a split and the one gzip layer apply to `rio10 eval` as to uploads: a gzip
+// of many newlines and a gzip file inside a gzip file are refused before parsing.
+TEST_F(VerbEvalTest, FarMoreLinesThanTheSplitHasFramesOrNestedGzipAreRefused) {
+  testing::WriteTextFile(dir_ / "pred.txt", Gzip(std::string(1u << 20, '\n'), 9));
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(RunVerb(RunEval, EvalArgs()), 1);
+  std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_THAT(err, ::testing::HasSubstr((dir_ / "pred.txt").string() +
+                                        " has 1048576 lines, more than the 1004 allowed for a "
+                                        "split of 2 frames"));
+  testing::WriteTextFile(dir_ / "pred.txt", Gzip(Gzip("seq01_02/frame-000000 1 0 0 0 0 0 0\n")));
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(RunVerb(RunEval, EvalArgs()), 1);
+  err = ::testing::internal::GetCapturedStderr();
+  EXPECT_THAT(
+      err, ::testing::HasSubstr((dir_ / "pred.txt").string() + ": a gzip file inside a gzip file"));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "errors.txt"));
+}
+
 TEST_F(VerbEvalTest, BadArgumentsExitTwo) {
   std::vector<std::string> args = EvalArgs();
   args[4] = "train";
@@ -256,7 +276,8 @@ TEST_F(VerbEvalTest, FiltersAndPackDepth) {
   args.push_back("--depth-store");
   args.push_back((dir_ / "val.depth").string());
   EXPECT_EQ(RunVerb(RunEval, args), 0);
-  EXPECT_EQ(testing::ReadTextFile(dir_ / "out" / "errors.txt").substr(0, 27), "seq01_02/frame-000000 0 0 0");
+  EXPECT_EQ(testing::ReadTextFile(dir_ / "out" / "errors.txt").substr(0, 27),
+            "seq01_02/frame-000000 0 0 0");
 }
 
 TEST_F(VerbEvalTest, FiltersScoreTheSplitOfTheErrorsFile) {
@@ -300,7 +321,8 @@ TEST_F(VerbEvalTest, FiltersScoreTheSplitOfTheErrorsFile) {
 TEST_F(VerbEvalTest, SchemaCheckerCatchesViolations) {
   // The checker below must fail on what the schema forbids, or the next tests prove nothing.
   ASSERT_EQ(RunVerb(RunEval, EvalArgs()), 0);
-  nlohmann::json summary = nlohmann::json::parse(testing::ReadTextFile(dir_ / "out" / "summary.json"));
+  nlohmann::json summary =
+      nlohmann::json::parse(testing::ReadTextFile(dir_ / "out" / "summary.json"));
   EXPECT_THAT(SummarySchemaErrors(summary), ::testing::IsEmpty());
   nlohmann::json broken = summary;
   broken["metrics"]["e_f_0.15"] = 1.5;
@@ -331,7 +353,8 @@ TEST_F(VerbEvalTest, ConfidenceAndStatsGiveSchemaValidOutputs) {
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_THAT(err, ::testing::HasSubstr("stats.txt: 1 of 2 ground-truth frames have no row"));
 
-  const nlohmann::json summary = nlohmann::json::parse(testing::ReadTextFile(dir_ / "out" / "summary.json"));
+  const nlohmann::json summary =
+      nlohmann::json::parse(testing::ReadTextFile(dir_ / "out" / "summary.json"));
   EXPECT_THAT(SummarySchemaErrors(summary), ::testing::IsEmpty());
   ASSERT_TRUE(summary["confidence"].is_object()) << summary.dump();
   EXPECT_DOUBLE_EQ(summary["confidence"]["auc"].get<double>(), 0.75);
@@ -356,7 +379,8 @@ TEST_F(VerbEvalTest, ConfidenceAndStatsGiveSchemaValidOutputs) {
 
 TEST_F(VerbEvalTest, WithoutConfidenceOrStatsTheirEntriesAreNull) {
   ASSERT_EQ(RunVerb(RunEval, EvalArgs()), 0);
-  const nlohmann::json summary = nlohmann::json::parse(testing::ReadTextFile(dir_ / "out" / "summary.json"));
+  const nlohmann::json summary =
+      nlohmann::json::parse(testing::ReadTextFile(dir_ / "out" / "summary.json"));
   EXPECT_THAT(SummarySchemaErrors(summary), ::testing::IsEmpty());
   EXPECT_TRUE(summary["confidence"].is_null());
   EXPECT_TRUE(summary["filters"].is_null());

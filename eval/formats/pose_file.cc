@@ -27,6 +27,11 @@ constexpr double kNormTolerance = 1e-3;     // SPEC 3: normalise with a warning 
 constexpr double kMinNorm = 0.5;            // SPEC 3: below / above is an error
 constexpr double kMaxNorm = 2.0;
 constexpr std::size_t kMaxColumns = 24;  // columns kept per line; more are only counted
+// Records reserved up front at most, above the largest split (165,744 test frames); growth
+// beyond is amortised. Reserving one per newline let a 255 KB gzip of newlines reserve 28 GB.
+constexpr std::size_t kMaxReservedRecords = std::size_t{1} << 18;
+constexpr std::size_t kLinesPerSplitFrame = 2;
+constexpr std::size_t kExtraLines = 1000;
 
 constexpr std::array<std::string_view, 9> kRio10Columns = {
     "frame_id", "qw", "qx", "qy", "qz", "tx", "ty", "tz", "confidence"};
@@ -96,6 +101,12 @@ std::string FrameIdHint(std::string_view token) {
          "frame- and 6 digits (zero-padded)";
 }
 
+// Physical lines as the parser counts them: a last line without a newline counts.
+std::size_t CountLines(std::string_view text) {
+  const auto newlines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+  return newlines + (!text.empty() && text.back() != '\n' ? 1 : 0);
+}
+
 class Parser {
  public:
   Parser(const PoseFileOptions& options, PoseFile* out)
@@ -105,10 +116,9 @@ class Parser {
   }
 
   void Parse(std::string_view text) {
-    const std::size_t newlines =
-        static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
-    out_->records.reserve(newlines + 1);
-    first_line_of_.reserve(newlines + 1);
+    const std::size_t expected = std::min(CountLines(text), kMaxReservedRecords);
+    out_->records.reserve(expected);
+    first_line_of_.reserve(expected);
     std::size_t position = 0;
     int line_number = 0;
     while (position < text.size()) {
@@ -457,6 +467,35 @@ std::size_t PoseFile::warning_count() const {
                            [](const PoseFileProblem& p) { return !p.is_error(); }));
 }
 
+std::size_t MaxPoseFileLines(std::size_t split_frames) {
+  return kLinesPerSplitFrame * split_frames + kExtraLines;
+}
+
+Status CheckPoseFileLines(std::string_view text, std::string_view name, std::size_t split_frames) {
+  const std::size_t lines = CountLines(text);
+  const std::size_t limit = MaxPoseFileLines(split_frames);
+  if (lines <= limit) return OkStatus();
+  return Error{std::string(name) + " has " + std::to_string(lines) + " lines, more than the " +
+               std::to_string(limit) + " allowed for a split of " + std::to_string(split_frames) +
+               " frames (" + std::to_string(kLinesPerSplitFrame) + " per frame + " +
+               std::to_string(kExtraLines) +
+               ", comment and blank lines included); refused before parsing: keep one line per "
+               "frame of the split"};
+}
+
+namespace {
+
+// Decoded text: the BOM, the encoding check, then the parser.
+PoseFile ParseText(std::string_view text, PoseFile file, const PoseFileOptions& options) {
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // UTF-8 BOM
+  if (!CheckEncoding(text, &file)) return file;
+  Parser parser(options, &file);
+  parser.Parse(text);
+  return file;
+}
+
+}  // namespace
+
 PoseFile ParsePoseFile(std::string_view contents, std::string_view name,
                        const PoseFileOptions& options) {
   PoseFile file;
@@ -474,11 +513,15 @@ PoseFile ParsePoseFile(std::string_view contents, std::string_view name,
     inflated = std::move(*text);
     contents = inflated;
   }
-  if (contents.starts_with("\xEF\xBB\xBF")) contents.remove_prefix(3);  // UTF-8 BOM
-  if (!CheckEncoding(contents, &file)) return file;
-  Parser parser(options, &file);
-  parser.Parse(contents);
-  return file;
+  if (options.split_frames) {
+    if (Status lines = CheckPoseFileLines(contents, name, *options.split_frames); !lines.ok()) {
+      file.problems.push_back(WholeFileError("too-many-lines", lines.message(),
+                                             "a pose file for a split holds one line per frame "
+                                             "of the split; remove the lines of other splits"));
+      return file;
+    }
+  }
+  return ParseText(contents, std::move(file), options);
 }
 
 Expected<PoseFile> ReadPoseFile(const fs::path& path, const PoseFileOptions& options) {
@@ -487,14 +530,23 @@ Expected<PoseFile> ReadPoseFile(const fs::path& path, const PoseFileOptions& opt
   if (!fs::exists(path, ec)) return Error{path.string() + ": file not found"};
   Expected<std::string> read = ReadFile(path);
   if (!read) return read.error();
-  const std::string& bytes = *read;
-  const std::string name = path.filename().string();
-  if (IsGzip(bytes)) {
-    auto text = GunzipNamed(bytes, path.string(), options.max_decompressed_bytes);
-    if (!text) return text.error();
-    return ParsePoseFile(*text, name, options);
+  std::string text = std::move(*read);
+  if (IsGzip(text)) {
+    Expected<std::string> inflated =
+        GunzipNamed(text, path.string(), options.max_decompressed_bytes);
+    if (!inflated) return inflated.error();
+    text = std::move(*inflated);
   }
-  return ParsePoseFile(bytes, name, options);
+  if (options.split_frames) {
+    if (Status lines = CheckPoseFileLines(text, path.string(), *options.split_frames);
+        !lines.ok()) {
+      return lines.error();
+    }
+  }
+  PoseFile file;
+  file.name = path.filename().string();
+  file.convention = options.convention;
+  return ParseText(text, std::move(file), options);
 }
 
 }  // namespace rio10

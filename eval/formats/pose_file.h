@@ -45,7 +45,8 @@ struct PoseFileProblem {
   // Stable machine-readable kind (also used in JSON reports), see docs/FORMATS.md:
   // column-count, bad-number, bad-frame-id, bad-confidence, quaternion-norm,
   // quaternion-normalised, duplicate-frame, non-finite, mixed-confidence, no-poses,
-  // bad-encoding, bad-compression; validation adds its own (submissions/validation.h).
+  // bad-encoding, bad-compression, too-many-lines; validation adds its own
+  // (submissions/validation.h).
   std::string code;
   int line = 0;         // 1-based; 0 for whole-file problems
   int other_line = 0;   // the first line of a duplicated frame, else 0
@@ -78,16 +79,31 @@ struct PoseFileOptions {
   std::size_t max_problems = 1000;  // problems kept in `problems`; the rest only counted
   // Refuse gzip input that inflates beyond this (a decompression bomb in an upload).
   std::size_t max_decompressed_bytes = std::size_t{1} << 30;
+  // The number of frames of the split the file is checked against, when known: a text with
+  // more than MaxPoseFileLines(*split_frames) lines is refused before any per-line work.
+  std::optional<std::size_t> split_frames;
 };
 
-// Parses file contents (plain text, or gzip recognised by its magic bytes; a UTF-8 BOM, CRLF
-// line ends and a missing final newline are accepted). Collects every problem instead of
-// stopping at the first. Never throws on bad input.
+// The most lines a pose file checked against a split of `split_frames` frames may have: two per
+// frame plus 1000. Every physical line counts, comment and blank lines too (each costs parsing
+// time; a header needs a few): a file for the split needs one line per frame, and memory and
+// time then follow the size of the split, not the size of the file.
+std::size_t MaxPoseFileLines(std::size_t split_frames);
+// Fails with "NAME has N lines, more than the M allowed ..." above MaxPoseFileLines; one pass
+// over the bytes, no allocation. Lines are counted like PoseFile::lines.
+Status CheckPoseFileLines(std::string_view text, std::string_view name, std::size_t split_frames);
+
+// Parses file contents (plain text, or gzip recognised by its magic bytes: one layer, a gzip
+// file inside it is refused; a UTF-8 BOM, CRLF line ends and a missing final newline are
+// accepted). Collects every problem instead of stopping at the first. Never throws on bad
+// input. Undecodable gzip is a `bad-compression` error, too many lines (`split_frames`) a
+// `too-many-lines` error, both without parsing.
 PoseFile ParsePoseFile(std::string_view contents, std::string_view name,
                        const PoseFileOptions& options = {});
-// Reads and parses a file; gzip input is recognised by its magic bytes. Fails only when the
-// file cannot be read or decompressed (parse problems are in the returned PoseFile, whose
-// `name` is the file name without its folder).
+// Reads and parses a file; gzip input is recognised by its magic bytes (one layer). Fails only
+// when the file cannot be read or decompressed, or has too many lines for `split_frames`
+// (parse problems are in the returned PoseFile, whose `name` is the file name without its
+// folder).
 Expected<PoseFile> ReadPoseFile(const std::filesystem::path& path,
                                 const PoseFileOptions& options = {});
 

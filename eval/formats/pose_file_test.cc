@@ -503,6 +503,57 @@ TEST(PoseFile, GzipBombIsRefused) {
   EXPECT_THAT(file.message(), HasSubstr("refused"));
 }
 
+// Replays the nested-gzip finding: gzip(gzip(text)) was inflated twice (once by ReadPoseFile or
+// the upload decoder, again by ParsePoseFile), so a cap on the first layer capped nothing.
+TEST(PoseFile, AGzipFileInsideAGzipFileIsRefusedNamingTheFile) {
+  TempDir dir;
+  const std::string text = std::string(kLine0) + kLine1;
+  WriteGzipFixture(dir / "pred.txt.gz", Gzip(text));
+  const auto file = ReadPoseFile(dir / "pred.txt.gz");
+  ASSERT_FALSE(file);
+  EXPECT_THAT(file.message(), HasSubstr((dir / "pred.txt.gz").string()));
+  EXPECT_THAT(file.message(), HasSubstr("a gzip file inside a gzip file"));
+  const PoseFile parsed = ParsePoseFile(Gzip(Gzip(text)), "upload.gz");
+  ASSERT_EQ(parsed.problems.size(), 1u);
+  EXPECT_EQ(parsed.problems[0].code, "bad-compression");
+  EXPECT_THAT(parsed.problems[0].message, HasSubstr("upload.gz: a gzip file inside a gzip file"));
+  EXPECT_TRUE(parsed.records.empty());
+}
+
+TEST(PoseFile, LinesAreBoundedByTheSplitBeforeParsing) {
+  EXPECT_EQ(MaxPoseFileLines(0), 1000u);
+  EXPECT_EQ(MaxPoseFileLines(40000), 81000u);
+  // Exactly at the bound: parsed. Blank and comment lines count like pose lines.
+  const std::string at_bound = std::string(kLine0) + std::string(1001, '\n');
+  PoseFileOptions options;
+  options.split_frames = 1;
+  EXPECT_TRUE(CheckPoseFileLines(at_bound, "p.txt", 1).ok());
+  EXPECT_FALSE(
+      CheckPoseFileLines(at_bound + "# a last line without newline counts", "p.txt", 1).ok());
+  const PoseFile parsed = ParsePoseFile(at_bound, "p.txt", options);
+  EXPECT_TRUE(parsed.usable());
+  EXPECT_EQ(parsed.lines, 1002u);
+  // One line more: refused with the count and the limit, nothing parsed.
+  const PoseFile refused = ParsePoseFile(at_bound + "\n", "p.txt", options);
+  ASSERT_EQ(refused.problems.size(), 1u);
+  EXPECT_EQ(refused.problems[0].code, "too-many-lines");
+  EXPECT_THAT(refused.problems[0].message,
+              HasSubstr("p.txt has 1003 lines, more than the 1002 allowed for a split of 1 "
+                        "frames (2 per frame + 1000, comment and blank lines included)"));
+  EXPECT_TRUE(refused.records.empty());
+  EXPECT_EQ(refused.lines, 0u);
+  // ReadPoseFile returns it as its error, after decoding gzip (a gzip of many newlines).
+  TempDir dir;
+  WriteTextFile(dir / "newlines.gz", Gzip(std::string(1u << 20, '\n'), 9));
+  options.split_frames = 100;
+  const auto read = ReadPoseFile(dir / "newlines.gz", options);
+  ASSERT_FALSE(read);
+  EXPECT_THAT(read.message(), HasSubstr("newlines.gz has 1048576 lines, more than the 1200 "
+                                        "allowed for a split of 100 frames"));
+  options.split_frames.reset();  // no split: no bound
+  EXPECT_TRUE(ReadPoseFile(dir / "newlines.gz", options).ok());
+}
+
 TEST(PoseFile, MissingFileAndFolderAreErrors) {
   TempDir dir;
   const auto missing = ReadPoseFile(dir / "nope.txt");

@@ -30,7 +30,14 @@ Expected<EvaluationResult> EvaluatePoseFileToFolder(const Dataset& dataset,
                                                     const PoseFileOptions& parse_options,
                                                     const EvaluateOptions& options,
                                                     const std::filesystem::path& out_dir) {
-  Expected<PoseFile> file = ReadPoseFile(predictions, parse_options);
+  PoseFileOptions bounded = parse_options;
+  if (!bounded.split_frames) {
+    // Far more lines than the split has frames are refused before parsing (MaxPoseFileLines);
+    // a split that cannot be listed is reported by Evaluate.
+    Expected<std::vector<FrameId>> frames = dataset.ListFrames(options.split);
+    if (frames.ok()) bounded.split_frames = frames->size();
+  }
+  Expected<PoseFile> file = ReadPoseFile(predictions, bounded);
   if (!file) return file.error();
   std::fputs(FormatPoseFileProblems(*file).c_str(), stderr);
   if (!file->usable()) {

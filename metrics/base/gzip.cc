@@ -53,6 +53,7 @@ Gunzipped Gunzip(std::string_view gzip, std::size_t max_bytes) {
   stream.avail_in = static_cast<uInt>(gzip.size());
   std::array<char, 1 << 16> chunk;
   int status = Z_OK;
+  bool magic_checked = false;
   while (true) {
     stream.next_out = reinterpret_cast<Bytef*>(chunk.data());
     stream.avail_out = static_cast<uInt>(chunk.size());
@@ -64,6 +65,13 @@ Gunzipped Gunzip(std::string_view gzip, std::size_t max_bytes) {
       return Failed(GunzipFailure::kTooLarge);
     }
     out.append(chunk.data(), produced);
+    if (!magic_checked && out.size() >= 2) {
+      magic_checked = true;
+      if (IsGzip(out)) {
+        inflateEnd(&stream);
+        return Failed(GunzipFailure::kNested);
+      }
+    }
     if (status == Z_STREAM_END) {
       if (stream.avail_in == 0) break;
       if (inflateReset(&stream) != Z_OK) break;  // the next gzip member
@@ -86,22 +94,28 @@ Gunzipped Gunzip(std::string_view gzip, std::size_t max_bytes) {
   return Failed(GunzipFailure::kCorrupt, std::move(zlib_message));
 }
 
-Expected<std::string> GunzipNamed(std::string_view gzip, std::string_view name,
-                                  std::size_t max_bytes) {
-  Gunzipped result = Gunzip(gzip, max_bytes);
-  const std::string label(name);
+std::string GunzipFailureMessage(const Gunzipped& result, std::size_t max_bytes) {
   switch (result.failure) {
     case GunzipFailure::kNone:
-      return std::move(result.bytes);
+      return {};
     case GunzipFailure::kTooLarge:
-      return Error{label + ": decompresses to more than " + std::to_string(max_bytes) +
-                   " bytes; refused"};
+      return "decompresses to more than " + std::to_string(max_bytes) + " bytes; refused";
     case GunzipFailure::kTruncated:
-      return Error{label + ": not a valid gzip file (truncated)"};
+      return "not a valid gzip file (truncated)";
+    case GunzipFailure::kNested:
+      return "a gzip file inside a gzip file; refused (one gzip layer is decoded): compress the "
+             "plain text once, or send it uncompressed";
     case GunzipFailure::kCorrupt:
       break;
   }
-  return Error{label + ": not a valid gzip file (" + result.zlib_message + ")"};
+  return "not a valid gzip file (" + result.zlib_message + ")";
+}
+
+Expected<std::string> GunzipNamed(std::string_view gzip, std::string_view name,
+                                  std::size_t max_bytes) {
+  Gunzipped result = Gunzip(gzip, max_bytes);
+  if (result.ok()) return std::move(result.bytes);
+  return Error{std::string(name) + ": " + GunzipFailureMessage(result, max_bytes)};
 }
 
 }  // namespace rio10

@@ -1,5 +1,7 @@
 // gzip in memory (RFC 1952 through zlib): the one deflate and inflate loop of every layer.
-// Inflation reads concatenated members and can stop at an output cap (zip bombs).
+// Inflation reads concatenated members, can stop at an output cap (zip bombs) and decodes
+// exactly one layer: an output that is gzip again is refused, never inflated a second time, so
+// the cap on the output bounds all the work (the rule of every reader: verbs, uploads, store).
 #pragma once
 
 #include <cstddef>
@@ -17,7 +19,13 @@ bool IsGzip(std::string_view bytes);
 // One gzip member at zlib `level` (0..9); empty when zlib fails.
 std::string Gzip(std::string_view bytes, int level = 6);
 
-enum class GunzipFailure { kNone, kTooLarge, kTruncated, kCorrupt };
+enum class GunzipFailure {
+  kNone,
+  kTooLarge,   // the output exceeds the cap
+  kTruncated,  // the input ends inside a member
+  kCorrupt,    // not deflate data, a bad checksum or length, junk after a member
+  kNested,     // the output starts with the gzip magic: a gzip file inside a gzip file
+};
 
 struct Gunzipped {
   std::string bytes;  // empty on failure
@@ -26,11 +34,16 @@ struct Gunzipped {
   bool ok() const { return failure == GunzipFailure::kNone; }
 };
 
-// Inflates every member; fails with kTooLarge as soon as the output exceeds `max_bytes`.
+// Inflates every member; fails with kTooLarge as soon as the output exceeds `max_bytes`, and
+// with kNested as soon as its first two bytes are the gzip magic.
 Gunzipped Gunzip(std::string_view gzip,
                  std::size_t max_bytes = std::numeric_limits<std::size_t>::max());
 
-// Gunzip with the failure as "NAME: ..." (refused above max_bytes, or not a valid gzip file).
+// What went wrong, for messages: "decompresses to more than MAX bytes; refused", "a gzip file
+// inside a gzip file; ...", "not a valid gzip file (...)"; empty when ok.
+std::string GunzipFailureMessage(const Gunzipped& result, std::size_t max_bytes);
+
+// Gunzip with the failure as "NAME: " + GunzipFailureMessage.
 Expected<std::string> GunzipNamed(std::string_view gzip, std::string_view name,
                                   std::size_t max_bytes);
 

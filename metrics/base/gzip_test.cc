@@ -53,5 +53,23 @@ TEST(GunzipNamed, MessagesNameTheFileAndTheLimit) {
             "pred.txt: not a valid gzip file (truncated)");
 }
 
+// Replays the nested-gzip finding: a 4 KB upload of gzip(gzip(newlines)) passed the cap on the
+// outer layer and was inflated again by the parser. One layer is decoded, never two.
+TEST(Gunzip, AGzipInsideAGzipIsRefusedWithoutInflatingTheInnerOne) {
+  const std::string inner = Gzip(std::string(16u << 20, '\n'), 9);
+  const std::string outer = Gzip(inner, 9);
+  ASSERT_LT(outer.size(), 4096u);
+  const Gunzipped nested = Gunzip(outer, 1u << 20);  // the inner file alone is under the cap
+  EXPECT_EQ(nested.failure, GunzipFailure::kNested);
+  EXPECT_TRUE(nested.bytes.empty());
+  EXPECT_EQ(GunzipNamed(outer, "pred.txt.gz", 1u << 20).message(),
+            "pred.txt.gz: a gzip file inside a gzip file; refused (one gzip layer is decoded): "
+            "compress the plain text once, or send it uncompressed");
+  // Also when the magic is split over two members, and a one-byte output is not a magic.
+  EXPECT_EQ(Gunzip(Gzip("\x1f") + Gzip("\x8b rest")).failure, GunzipFailure::kNested);
+  EXPECT_EQ(Gunzip(Gzip("\x1f")).bytes, "\x1f");
+  EXPECT_EQ(Gunzip(Gzip("\x8b\x1f text")).bytes, "\x8b\x1f text");
+}
+
 }  // namespace
 }  // namespace rio10
