@@ -55,7 +55,8 @@ Status OpenData(const ServerOptions& options, ServerState& state) {
     return db.error();
   }
   state.db_pool = std::make_unique<DbPool>(options.db_path);
-  Expected<UploadStore> store = UploadStore::Open(options.store_dir);
+  Expected<UploadStore> store =
+      UploadStore::Open(options.store_dir, options.max_decompressed_bytes);
   if (!store.ok()) return store.error();
   if (Status owned = KeepPrivate(options); !owned.ok()) return owned;
   state.store.emplace(std::move(*store));
@@ -105,6 +106,7 @@ Expected<std::unique_ptr<WorkerPool>> StartWorkers(const ServerOptions& options,
   pool.queue = options.queue;
   pool.role = "serve";
   pool.debug_score_delay_ms = options.debug_score_delay_ms;
+  pool.max_text_bytes = options.max_decompressed_bytes;
   pool.quiet = options.quiet;
   return WorkerPool::Start(pool, std::move(scorer));
 }

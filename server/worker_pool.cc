@@ -180,7 +180,7 @@ struct WorkerPool::Impl {
 
 Expected<std::unique_ptr<WorkerPool>> WorkerPool::Start(const WorkerPoolOptions& options,
                                                         Scorer scorer) {
-  Expected<UploadStore> store = UploadStore::Open(options.store_dir);
+  Expected<UploadStore> store = UploadStore::Open(options.store_dir, options.max_text_bytes);
   if (!store.ok()) return store.error();
   {
     Expected<sqlite::Database> db = OpenLeaderboardDatabase(options.db_path);

@@ -14,6 +14,7 @@
 #include "metrics/base/expected.h"
 #include "submissions/job_queue.h"
 #include "submissions/sqlite_db.h"
+#include "submissions/upload_store.h"
 
 namespace rio10 {
 
@@ -28,6 +29,8 @@ struct WorkerPoolOptions {
   int threads = 1;
   QueueOptions queue;
   int poll_interval_ms = 200;
+  // The cap on inflating a stored upload: the --max-text-mb it was validated under.
+  std::size_t max_text_bytes = kDefaultMaxUploadTextBytes;
   int debug_score_delay_ms = 0;  // tests: hold each job this long before scoring
   std::string role = "worker";   // part of the lease owner id
   bool quiet = false;            // no log lines on stderr

@@ -49,7 +49,7 @@ struct IntakeContext {
   const std::vector<PoseRecord>* val_ground_truth = nullptr;  // the "inverted poses" hint
   const UploadStore* store = nullptr;
   SubmissionLimits limits;
-  std::size_t max_decompressed_bytes = 256u << 20;
+  std::size_t max_decompressed_bytes = kDefaultMaxUploadTextBytes;
 };
 
 enum class IntakeVerdict {
@@ -79,8 +79,9 @@ struct IntakeOutcome {
   std::chrono::microseconds validate_time{0};  // decoding and validating
 };
 
-// Checks, decodes, validates, stores and enqueues. Nothing is stored and no quota is used
-// unless the verdict is kAccepted.
+// Checks, decodes (one gzip layer), bounds the lines by the split, validates, stores (gzip,
+// upload_store.h) and enqueues. Nothing is stored and no quota is used unless the verdict is
+// kAccepted.
 IntakeOutcome TakeUpload(sqlite::Database& db, UploadRequest request, const IntakeContext& context,
                          std::int64_t now_s);
 

@@ -9,6 +9,7 @@
 
 #include "eval/dataset/dataset.h"
 #include "submissions/crypto.h"
+#include "tests/testing/fixture_files.h"
 #include "tests/testing/leaderboard_fixture.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
@@ -102,11 +103,15 @@ TEST_F(UploadIntakeTest, AcceptsAUsableFileStoresItAndQueuesOneSubmission) {
   EXPECT_EQ(q.GetString(5), "https://a.org/p");
 }
 
-TEST_F(UploadIntakeTest, GzipIsDecodedAndTheDecompressedBytesAreStored) {
+TEST_F(UploadIntakeTest, GzipIsDecodedAndTheTextIsStoredCompressed) {
   const std::string text = testing::TestPrediction(world_);
   const IntakeOutcome outcome = Take(Gzip(text), {{"method", "Mine"}, {"split", "test"}});
   ASSERT_EQ(outcome.verdict, IntakeVerdict::kAccepted) << outcome.message;
   EXPECT_TRUE(store_->Contains(Sha256Hex(text)));
+  const std::string on_disk = testing::ReadTextFile(store_->PathOf(Sha256Hex(text)));
+  EXPECT_TRUE(IsGzip(on_disk));
+  EXPECT_LT(on_disk.size(), text.size());
+  EXPECT_EQ(*store_->Get(Sha256Hex(text)), text);
   EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions WHERE split = 'test'"), 1);
 }
 

@@ -1,7 +1,10 @@
-// Uploaded submission files on disk, addressed by the SHA-256 of their (decompressed) bytes:
-// STORE/objects/ab/abcdef...  (64 hex digits). Written to STORE/tmp first and renamed into
-// place, so a crash never leaves a half-written object; storing the same bytes twice is a
-// no-op. Also the gzip decoding of uploads with a cap on the decompressed size.
+// Uploaded submission files on disk, addressed by the SHA-256 of their decoded text:
+// STORE/objects/ab/abcdef...  (64 hex digits), holding the text gzip-compressed (one member).
+// Objects written before uploads were stored compressed hold the plain text under the same
+// name; Get reads both (the text of a pose file never starts with the gzip magic). Written to
+// STORE/tmp first and renamed into place, so a crash never leaves a half-written object;
+// storing the same text twice is a no-op. Also the gzip decoding of uploads with a cap on the
+// decompressed size.
 #pragma once
 
 #include <cstddef>
@@ -13,22 +16,29 @@
 
 namespace rio10 {
 
+// The default cap on the decoded text of an upload (`rio10 serve --max-text-mb`).
+inline constexpr std::size_t kDefaultMaxUploadTextBytes = std::size_t{256} << 20;
+
 class UploadStore {
  public:
-  // Creates ROOT/objects and ROOT/tmp when missing.
-  static Expected<UploadStore> Open(const std::filesystem::path& root);
+  // Creates ROOT/objects and ROOT/tmp when missing. Get inflates at most `max_text_bytes`.
+  static Expected<UploadStore> Open(const std::filesystem::path& root,
+                                    std::size_t max_text_bytes = kDefaultMaxUploadTextBytes);
 
-  // Stores the bytes and returns their digest.
-  Expected<std::string> Put(std::string_view contents) const;
-  // The bytes of a stored object; fails when it is missing or its digest does not match.
+  // Stores the text compressed and returns the digest of the text.
+  Expected<std::string> Put(std::string_view text) const;
+  // The text of a stored object, inflated (one gzip layer, at most max_text_bytes) or as stored
+  // by older versions; fails when it is missing, does not decode, or its digest does not match.
   Expected<std::string> Get(std::string_view sha256_hex) const;
   bool Contains(std::string_view sha256_hex) const;
   std::filesystem::path PathOf(std::string_view sha256_hex) const;
   const std::filesystem::path& root() const { return root_; }
 
  private:
-  explicit UploadStore(std::filesystem::path root) : root_(std::move(root)) {}
+  UploadStore(std::filesystem::path root, std::size_t max_text_bytes)
+      : root_(std::move(root)), max_text_bytes_(max_text_bytes) {}
   std::filesystem::path root_;
+  std::size_t max_text_bytes_;
 };
 
 enum class DecodeFailure {

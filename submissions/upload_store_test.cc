@@ -6,6 +6,7 @@
 
 #include "metrics/base/gzip.h"
 #include "submissions/crypto.h"
+#include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
@@ -41,6 +42,54 @@ TEST(UploadStore, DetectsCorruptionAndRejectsBadDigests) {
   EXPECT_FALSE(store->Get("../../etc/passwd").ok());
   EXPECT_FALSE(store->Contains("../../etc/passwd"));
   EXPECT_FALSE(store->Get(std::string(64, 'a')).ok());  // well-formed but missing
+}
+
+// The upload is stored compressed (it was stored as decompressed text, up to the text cap).
+TEST(UploadStore, StoresTheTextCompressedUnderTheDigestOfTheText) {
+  testing::TempDir dir;
+  Expected<UploadStore> store = UploadStore::Open(dir / "store");
+  ASSERT_TRUE(store.ok()) << store.message();
+  std::string text;
+  for (int i = 0; i < 5000; ++i) {
+    text += "seq01_02/frame-" + std::to_string(100000 + i) + " 0.5 0.5 0.5 0.5 1.25 -0.5 " +
+            std::to_string(i * 0.001) + "\n";
+  }
+  const std::string digest = *store->Put(text);
+  EXPECT_EQ(digest, Sha256Hex(text));
+  const std::string on_disk = testing::ReadTextFile(store->PathOf(digest));
+  EXPECT_TRUE(IsGzip(on_disk));
+  EXPECT_LT(on_disk.size(), text.size() / 3);
+  EXPECT_EQ(*store->Get(digest), text);
+}
+
+// Stores written before uploads were compressed hold the plain text: still read.
+TEST(UploadStore, ReadsPlainObjectsOfOlderStores) {
+  testing::TempDir dir;
+  Expected<UploadStore> store = UploadStore::Open(dir / "store");
+  ASSERT_TRUE(store.ok());
+  const std::string text = "seq01_02/frame-000000 1 0 0 0 0 0 0\n";
+  testing::WriteTextFile(store->PathOf(Sha256Hex(text)), text);
+  EXPECT_EQ(*store->Get(Sha256Hex(text)), text);
+  // An old object that is itself gzip (a nested upload accepted then) is never inflated.
+  const std::string gzip_text = Gzip(text);
+  testing::WriteTextFile(store->PathOf(Sha256Hex(gzip_text)), gzip_text);
+  Expected<std::string> nested = store->Get(Sha256Hex(gzip_text));
+  ASSERT_FALSE(nested.ok());
+  EXPECT_NE(nested.message().find("gzip file inside a gzip upload"), std::string::npos)
+      << nested.message();
+}
+
+// The worker inflates a stored object with the cap the upload was validated under.
+TEST(UploadStore, InflatesAtMostTheTextCap) {
+  testing::TempDir dir;
+  Expected<UploadStore> small = UploadStore::Open(dir / "store", 1000);
+  ASSERT_TRUE(small.ok());
+  const std::string digest = *small->Put(std::string(1001, '#'));
+  Expected<std::string> refused = small->Get(digest);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.message().find("decompresses to more than 1000 bytes"), std::string::npos)
+      << refused.message();
+  EXPECT_EQ(UploadStore::Open(dir / "store", 1001)->Get(digest)->size(), 1001u);
 }
 
 TEST(DecodeUpload, PassesPlainTextAndInflatesGzipIncludingMultipleMembers) {

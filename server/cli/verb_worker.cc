@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <mutex>
 
+#include "server/cli/verbs.h"
 #include "server/scoring.h"
 #include "server/signal_wait.h"
-#include "server/cli/verbs.h"
 #include "server/worker_pool.h"
 
 namespace rio10 {
@@ -39,6 +39,12 @@ int RunWorker(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--max-attempts", options.queue.max_attempts, "claims before a job is failed")
       ->capture_default_str();
+  std::size_t max_text_mb = kDefaultMaxUploadTextBytes >> 20;
+  app.add_option("--max-text-mb", max_text_mb,
+                 "largest decompressed upload to read from the store (MiB): the --max-text-mb "
+                 "of `rio10 serve`")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
   app.add_option("--debug-score-delay-ms", options.debug_score_delay_ms,
                  "testing only: hold every job this long before scoring");
   app.add_flag("--quiet", options.quiet, "no log lines");
@@ -47,6 +53,7 @@ int RunWorker(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  options.max_text_bytes = max_text_mb << 20;
   scoring.quiet = options.quiet;
   Expected<Scorer> scorer = MakeEvaluationScorer(scoring);
   if (!scorer.ok()) {
