@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -43,6 +44,8 @@ struct ServerOptions {
   std::int64_t session_lifetime_s = 7 * 24 * 3600;
   bool secure_cookies = false;   // add `Secure` (behind HTTPS)
   int debug_score_delay_ms = 0;  // tests: slow scoring down
+  // Tests: called with the user id while an upload holds its user's slot, before validation.
+  std::function<void(std::int64_t user_id)> debug_upload_hook;
   bool quiet = false;
 };
 

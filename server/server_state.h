@@ -1,6 +1,6 @@
 // What the routes of one LeaderboardServer share: its options, the database pool, the store,
-// the split frames, the caches, the login limiter and the counters. Filled by Start
-// (leaderboard_server.cc) and read-only afterwards except the thread-safe members.
+// the split frames, the caches, the login limiter, the counters and the upload slots. Filled by
+// Start (leaderboard_server.cc) and read-only afterwards except the thread-safe members.
 #pragma once
 
 #include <memory>
@@ -14,6 +14,7 @@
 #include "server/leaderboard_server.h"
 #include "server/login_limiter.h"
 #include "server/server_metrics.h"
+#include "server/upload_slots.h"
 #include "submissions/upload_intake.h"
 #include "submissions/upload_store.h"
 
@@ -36,6 +37,7 @@ struct ServerState {
   BoardCache board_cache;
   BundleCache bundle_cache;
   ServerCounters counters;
+  UploadSlots upload_slots;  // one upload per user at a time
 
   // A database connection, or nullopt with the 503 answer set.
   std::optional<DbPool::Lease> Db(httplib::Response& res);

@@ -17,6 +17,9 @@ namespace {
 
 using Json = nlohmann::json;
 
+// What a second upload of a user waits before trying again (validation takes seconds).
+constexpr std::int64_t kUploadInProgressRetryS = 5;
+
 void SendIntakeOutcome(const IntakeOutcome& outcome, httplib::Response& res) {
   switch (outcome.verdict) {
     case IntakeVerdict::kAccepted: {
@@ -67,9 +70,21 @@ void PostSubmission(ServerState& state, const httplib::Request& req, httplib::Re
   std::optional<DbPool::Lease> db = state.Db(res);
   if (!db) return;
   // Authenticate before reading the body (an anonymous client gets 401 at once).
-  if (Authenticate(req, res, **db, Access::kUser).refused) {
+  const AuthOutcome caller = Authenticate(req, res, **db, Access::kUser);
+  if (caller.refused) {
     res.set_header("Connection", "close");
     return;
+  }
+  // One upload per user at a time, taken before the body is read: a refused one costs nothing.
+  std::optional<UploadSlots::Slot> slot = state.upload_slots.TryTake(caller.caller->user.id);
+  if (!slot) {
+    res.set_header("Connection", "close");  // the body is not read
+    res.set_header("Retry-After", std::to_string(kUploadInProgressRetryS));
+    return SendError(res, 429, "upload_in_progress",
+                     "another upload of yours is being received or validated; send one upload "
+                     "at a time (retry in " +
+                         std::to_string(kUploadInProgressRetryS) + " s)",
+                     Json{{"retry_after_s", kUploadInProgressRetryS}});
   }
   const BodyLimits limits{state.options.max_upload_bytes, state.options.max_small_body_bytes};
   std::optional<UploadRequest> upload = ReadUploadBody(req, res, reader, limits);
@@ -78,6 +93,7 @@ void PostSubmission(ServerState& state, const httplib::Request& req, httplib::Re
       Authenticate(req, res, **db, Access::kUserWrite, upload->fields["csrf_token"]);
   if (auth.refused) return;
   upload->user_id = auth.caller->user.id;
+  if (state.options.debug_upload_hook) state.options.debug_upload_hook(upload->user_id);
   const IntakeOutcome outcome = TakeUpload(**db, std::move(*upload), state.Intake(), NowSeconds());
   state.counters.AddValidateMicroseconds(outcome.validate_time.count());
   if (outcome.verdict == IntakeVerdict::kAccepted) state.counters.CountUpload(true);
