@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,6 +45,8 @@ struct ServerOptions {
   bool secure_cookies = false;   // add `Secure` (behind HTTPS)
   bool behind_proxy = false;     // client address from a loopback proxy's X-Real-IP
   int debug_score_delay_ms = 0;  // tests: slow scoring down
+  // Tests: called with the user id while an upload holds its user's slot, before validation.
+  std::function<void(std::int64_t user_id)> debug_upload_hook;
   bool quiet = false;
 };
 

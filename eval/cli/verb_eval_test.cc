@@ -12,6 +12,7 @@
 
 #include "eval/cli/verbs.h"
 #include "eval/dataset/dataset.h"
+#include "metrics/base/gzip.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
@@ -199,6 +200,25 @@ TEST_F(VerbEvalTest, ParseProblemsAreReportedByLine) {
   EXPECT_EQ(RunVerb(RunEval, EvalArgs()), 1);
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_NE(err.find("pred.txt:2: error:"), std::string::npos) << err;
+}
+
+// The line bound of a split and the one gzip layer apply to `rio10 eval` as to uploads: a gzip
+// of many newlines and a gzip file inside a gzip file are refused before parsing.
+TEST_F(VerbEvalTest, FarMoreLinesThanTheSplitHasFramesOrNestedGzipAreRefused) {
+  testing::WriteTextFile(dir_ / "pred.txt", Gzip(std::string(1u << 20, '\n'), 9));
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(RunVerb(RunEval, EvalArgs()), 1);
+  std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_THAT(err, ::testing::HasSubstr((dir_ / "pred.txt").string() +
+                                        " has 1048576 lines, more than the 1004 allowed for a "
+                                        "split of 2 frames"));
+  testing::WriteTextFile(dir_ / "pred.txt", Gzip(Gzip("seq01_02/frame-000000 1 0 0 0 0 0 0\n")));
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(RunVerb(RunEval, EvalArgs()), 1);
+  err = ::testing::internal::GetCapturedStderr();
+  EXPECT_THAT(
+      err, ::testing::HasSubstr((dir_ / "pred.txt").string() + ": a gzip file inside a gzip file"));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "errors.txt"));
 }
 
 TEST_F(VerbEvalTest, BadArgumentsExitTwo) {
