@@ -180,13 +180,13 @@ TEST_F(UploadRouteTest, NestedGzipIs422AndFarMoreLinesThanTheSplitIs413) {
   EXPECT_THAT(body["error"]["message"].get<std::string>(),
               StartsWith("pred.txt: a gzip file inside a gzip file"));
 
-  const std::size_t frames = world_.val_frames.size();
+  const std::size_t frames = world_.val_frames.size() + world_.test_frames.size();
   const std::string newlines = Gzip(std::string(4u << 20, '\n'), 9);
   auto res = Upload(*client_, ann_, newlines);
   body = ErrorOf(res, 413, "too_many_lines");
   EXPECT_THAT(body["error"]["message"].get<std::string>(),
               StartsWith("pred.txt has 4194304 lines, more than the " +
-                         std::to_string(MaxPoseFileLines(frames)) + " allowed for a split of " +
+                         std::to_string(MaxPoseFileLines(frames)) + " allowed for " +
                          std::to_string(frames) + " frames"));
 
   std::string unique = ValFile(0.5);

@@ -158,9 +158,9 @@ IntakeOutcome TakeUpload(sqlite::Database& db, UploadRequest request, const Inta
     return Refusal(IntakeVerdict::kBadGzip, request.file_name + ": " + decoded.message);
   }
   const Split split_id = split == "test" ? Split::kTest : Split::kVal;
-  // Before any per-line allocation: memory follows the split's size, not the file's.
-  const std::size_t split_frames =
-      (split_id == Split::kTest ? context.test_frames : context.val_frames)->size();
+  // Before any per-line allocation: memory follows the benchmark's size, not the file's (both
+  // splits count: one file with the predictions of val and test is fine for either).
+  const std::size_t split_frames = context.test_frames->size() + context.val_frames->size();
   if (Status lines = CheckPoseFileLines(decoded.text, request.file_name, split_frames);
       !lines.ok()) {
     return Refusal(IntakeVerdict::kTooManyLines, lines.message());

@@ -161,14 +161,15 @@ TEST_F(UploadIntakeTest, AGzipFileInsideTheGzipFileIsRefusedNamingTheFile) {
 // takes 1.7 GB to validate": far more lines than the split has frames are refused after
 // decoding, before parsing, with the count and the limit.
 TEST_F(UploadIntakeTest, FarMoreLinesThanTheSplitHasFramesAreRefusedBeforeParsing) {
-  const std::size_t limit = MaxPoseFileLines(val_frames_.size());
+  const std::size_t frames = val_frames_.size() + test_frames_.size();  // both splits count
+  const std::size_t limit = MaxPoseFileLines(frames);
   const IntakeOutcome newlines = Take(Gzip(std::string(64u << 20, '\n'), 9));
   ASSERT_EQ(newlines.verdict, IntakeVerdict::kTooManyLines) << newlines.message;
-  EXPECT_EQ(newlines.message.rfind("pred.txt has 67108864 lines, more than the " +
-                                       std::to_string(limit) + " allowed for a split of " +
-                                       std::to_string(val_frames_.size()) + " frames",
-                                   0),
-            0u)
+  EXPECT_EQ(
+      newlines.message.rfind("pred.txt has 67108864 lines, more than the " + std::to_string(limit) +
+                                 " allowed for " + std::to_string(frames) + " frames",
+                             0),
+      0u)
       << newlines.message;
   EXPECT_TRUE(newlines.validation.is_null());  // not parsed
   std::string unique;
@@ -181,9 +182,9 @@ TEST_F(UploadIntakeTest, FarMoreLinesThanTheSplitHasFramesAreRefusedBeforeParsin
   const IntakeOutcome at_limit = Take(Gzip(unique));
   EXPECT_NE(at_limit.verdict, IntakeVerdict::kTooManyLines) << at_limit.message;
   EXPECT_FALSE(at_limit.validation.is_null());
-  // The test split has its own bound.
+  // The test split has the same bound: a file of both splits passes for either.
   const std::string test_file =
-      testing::TestPrediction(world_) + std::string(MaxPoseFileLines(test_frames_.size()), '\n');
+      testing::TestPrediction(world_) + std::string(MaxPoseFileLines(frames), '\n');
   EXPECT_EQ(Take(test_file, {{"method", "Mine"}, {"split", "test"}}).verdict,
             IntakeVerdict::kTooManyLines);
   EXPECT_EQ(StoredObjects(), 1u);  // only the file within the bound

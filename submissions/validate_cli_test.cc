@@ -174,7 +174,7 @@ TEST_F(ValidateCli, FarMoreLinesThanTheSplitHasFramesOrNestedGzipAreRefused) {
   CliRun run = RunRio10(dir_.path(), "validate --split val --ground-truth GT.txt PRED.txt.gz");
   EXPECT_EQ(run.exit_code, 1) << run.output << run.errors;
   EXPECT_THAT(run.errors, HasSubstr("rio10 validate: PRED.txt.gz has 81001 lines, more than the "
-                                    "81000 allowed for a split of 40000 frames"));
+                                    "81000 allowed for 40000 frames"));
   EXPECT_EQ(run.output, "");
   text.resize(text.rfind('\n', text.size() - 2) + 1);  // at the limit: validated
   testing::WriteTextFile(dir_ / "PRED.txt.gz", Gzip(text));

@@ -47,7 +47,17 @@ Expected<ValidationReport> ValidatePredictionFile(const ValidationRequest& reque
           : ReferenceFromGroundTruthFile(request.ground_truth, request.split);
   if (!reference) return reference.error();
   PoseFileOptions parse_options = request.parse_options;
-  if (!parse_options.split_frames) parse_options.split_frames = reference->split_frames.size();
+  if (!parse_options.split_frames) {
+    // The line bound counts both splits where the dataset lists them (a file of both is fine).
+    std::size_t frames = reference->split_frames.size();
+    if (request.dataset != nullptr) {
+      const Split other = request.split == Split::kVal ? Split::kTest : Split::kVal;
+      if (const auto listed = request.dataset->ListFrames(other); listed.ok()) {
+        frames += listed->size();
+      }
+    }
+    parse_options.split_frames = frames;
+  }
   Expected<PoseFile> predictions = ReadPoseFile(request.predictions.string(), parse_options);
   if (!predictions) return predictions.error();  // unreadable, broken gzip, too many lines
   predictions->name = request.predictions.string();

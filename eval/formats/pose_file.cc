@@ -476,11 +476,11 @@ Status CheckPoseFileLines(std::string_view text, std::string_view name, std::siz
   const std::size_t limit = MaxPoseFileLines(split_frames);
   if (lines <= limit) return OkStatus();
   return Error{std::string(name) + " has " + std::to_string(lines) + " lines, more than the " +
-               std::to_string(limit) + " allowed for a split of " + std::to_string(split_frames) +
+               std::to_string(limit) + " allowed for " + std::to_string(split_frames) +
                " frames (" + std::to_string(kLinesPerSplitFrame) + " per frame + " +
                std::to_string(kExtraLines) +
                ", comment and blank lines included); refused before parsing: keep one line per "
-               "frame of the split"};
+               "frame"};
 }
 
 namespace {

@@ -79,13 +79,14 @@ struct PoseFileOptions {
   std::size_t max_problems = 1000;  // problems kept in `problems`; the rest only counted
   // Refuse gzip input that inflates beyond this (a decompression bomb in an upload).
   std::size_t max_decompressed_bytes = std::size_t{1} << 30;
-  // The number of frames of the split the file is checked against, when known: a text with
-  // more than MaxPoseFileLines(*split_frames) lines is refused before any per-line work.
+  // The number of frames the file may predict, when known (the val and test frames of the
+  // benchmark, so that one file of both splits passes for either): a text with more than
+  // MaxPoseFileLines(*split_frames) lines is refused before any per-line work.
   std::optional<std::size_t> split_frames;
 };
 
-// The most lines a pose file checked against a split of `split_frames` frames may have: two per
-// frame plus 1000. Every physical line counts, comment and blank lines too (each costs parsing
+// The most lines a pose file that may predict `split_frames` frames may have: two per frame
+// plus 1000. Every physical line counts, comment and blank lines too (each costs parsing
 // time; a header needs a few): a file for the split needs one line per frame, and memory and
 // time then follow the size of the split, not the size of the file.
 std::size_t MaxPoseFileLines(std::size_t split_frames);

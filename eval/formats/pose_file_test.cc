@@ -538,8 +538,8 @@ TEST(PoseFile, LinesAreBoundedByTheSplitBeforeParsing) {
   ASSERT_EQ(refused.problems.size(), 1u);
   EXPECT_EQ(refused.problems[0].code, "too-many-lines");
   EXPECT_THAT(refused.problems[0].message,
-              HasSubstr("p.txt has 1003 lines, more than the 1002 allowed for a split of 1 "
-                        "frames (2 per frame + 1000, comment and blank lines included)"));
+              HasSubstr("p.txt has 1003 lines, more than the 1002 allowed for 1 frames "
+                        " (2 per frame + 1000, comment and blank lines included)"));
   EXPECT_TRUE(refused.records.empty());
   EXPECT_EQ(refused.lines, 0u);
   // ReadPoseFile returns it as its error, after decoding gzip (a gzip of many newlines).
@@ -549,7 +549,7 @@ TEST(PoseFile, LinesAreBoundedByTheSplitBeforeParsing) {
   const auto read = ReadPoseFile(dir / "newlines.gz", options);
   ASSERT_FALSE(read);
   EXPECT_THAT(read.message(), HasSubstr("newlines.gz has 1048576 lines, more than the 1200 "
-                                        "allowed for a split of 100 frames"));
+                                        "allowed for 100 frames"));
   options.split_frames.reset();  // no split: no bound
   EXPECT_TRUE(ReadPoseFile(dir / "newlines.gz", options).ok());
 }

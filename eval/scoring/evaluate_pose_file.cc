@@ -32,10 +32,15 @@ Expected<EvaluationResult> EvaluatePoseFileToFolder(const Dataset& dataset,
                                                     const std::filesystem::path& out_dir) {
   PoseFileOptions bounded = parse_options;
   if (!bounded.split_frames) {
-    // Far more lines than the split has frames are refused before parsing (MaxPoseFileLines);
-    // a split that cannot be listed is reported by Evaluate.
+    // Far more lines than the benchmark has frames (val and test: a file of both splits is
+    // fine) are refused before parsing (MaxPoseFileLines); a split that cannot be listed is
+    // reported by Evaluate.
     Expected<std::vector<FrameId>> frames = dataset.ListFrames(options.split);
-    if (frames.ok()) bounded.split_frames = frames->size();
+    const Split other = options.split == Split::kVal ? Split::kTest : Split::kVal;
+    Expected<std::vector<FrameId>> other_frames = dataset.ListFrames(other);
+    if (frames.ok()) {
+      bounded.split_frames = frames->size() + (other_frames.ok() ? other_frames->size() : 0);
+    }
   }
   Expected<PoseFile> file = ReadPoseFile(predictions, bounded);
   if (!file) return file.error();
