@@ -27,3 +27,13 @@ endif()
 if(RIO10_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
+if(RIO10_BUILD_PYTHON)
+  # Debian's interpreter first (python3-numpy, -matplotlib, -pytest install there), not one
+  # found earlier on PATH (pyenv, conda) that lacks them; -DPython_EXECUTABLE=... overrides.
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+endif()
