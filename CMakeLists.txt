@@ -13,11 +13,8 @@ add_compile_options(-Wall -Wextra -Werror)
 option(RIO10_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(RIO10_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
 # `import rio10` (eval/python/, docs/PYTHON.md): a pybind11 module over the same libraries.
+# Its shared object links the static libraries, so rio10_library builds them with -fPIC.
 option(RIO10_BUILD_PYTHON "Build the Python module rio10 into build/python" ON)
-if(RIO10_BUILD_PYTHON)
-  # The module links the static libraries into a shared object, so they are built with -fPIC.
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-endif()
 
 # In-tree fuzz targets (tests/fuzz). OFF: each target is built with a replay driver and
 # replays its corpus in CTest. ON (clang only): the whole project is compiled with libFuzzer

@@ -292,6 +292,8 @@ def filters(*, stats: PathLike, errors: Union[None, PathLike, Evaluation] = None
     (the list `--json` prints), ``table`` (its text), ``frames``, ``inferred_split``,
     ``unmeasured_frames``."""
     if isinstance(errors, Evaluation):
+        # The evaluated split, not one inferred from a temporary errors.txt.
+        split = split or errors.summary.get("split")
         with tempfile.TemporaryDirectory(prefix="rio10-") as folder:
             return filters(stats=stats, errors=errors.write_errors(
                 pathlib.Path(folder) / "errors.txt"), split=split)
@@ -332,11 +334,8 @@ def read_stats(path: PathLike, *, as_dataframe: Optional[bool] = None):
     raw = _core.read_stats(pathlib.Path(path))
     table = StatsTable(raw["frames"], raw["values"], tuple(raw["header"][1:]), raw["lines"])
     if as_dataframe is None:
-        try:
-            import pandas  # noqa: F401
-            as_dataframe = True
-        except ImportError:
-            as_dataframe = False
+        import importlib.util
+        as_dataframe = importlib.util.find_spec("pandas") is not None
     return table.to_dataframe() if as_dataframe else table
 
 

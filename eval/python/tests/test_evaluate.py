@@ -163,8 +163,9 @@ def test_filters_of_an_evaluation(world, stats, predicted, cli_eval):
     evaluation = rio10.evaluate(predicted.path, data=world, stats=stats)
     cli = run_cli("filters", "--stats", stats, "--errors", cli_eval / "errors.txt", "--json",
                   "--split", "val")
-    assert rio10.filters(stats=stats, errors=evaluation, split="val")["filters"] == \
-        json.loads(cli.stdout)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the evaluated split is used, none is inferred
+        assert rio10.filters(stats=stats, errors=evaluation)["filters"] == json.loads(cli.stdout)
 
 
 def test_read_stats_arrays(stats):
