@@ -1,6 +1,6 @@
-// What `rio10 validate` checks a pose file against (SPEC section 3): the frames of the split
-// and (some of) their ground-truth poses, from a ground-truth pose file or from a dataset, then
-// submissions/validation.h on the pose file read with the given options.
+// What `rio10 validate` checks a pose file against (docs/FORMATS.md#pose-files): the frames of the
+// split and (some of) their ground-truth poses, from a ground-truth pose file or from a dataset,
+// then submissions/validation.h on the pose file read with the given options.
 #pragma once
 
 #include <cstddef>

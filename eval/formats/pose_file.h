@@ -1,8 +1,9 @@
-// Pose files (SPEC section 3): the one I/O layer for submissions, predictions and ground truth.
+// Pose files (docs/FORMATS.md#pose-files): the one I/O layer for submissions, predictions and
+// ground truth.
 //   `frame_id qw qx qy qz tx ty tz [confidence]`, any run of spaces/tabs, '#' comments.
 // Lives in eval/ (below submissions/) because the offline evaluator reads the same files;
 // validation against a split and the user-facing report are in submissions/validation.h.
-// The rules and their messages are documented in docs/FORMATS.md, "Pose files".
+// The rules and their messages are documented in docs/FORMATS.md#pose-files.
 #pragma once
 
 #include <cstddef>
