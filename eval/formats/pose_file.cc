@@ -23,9 +23,8 @@ using Severity = PoseFileProblem::Severity;
 
 constexpr std::size_t kMaxTextChars = 120;  // offending line as quoted in a problem
 constexpr std::size_t kMaxQuoteChars = 40;  // one offending value as quoted in a message
-constexpr double kNormTolerance =
-    1e-3;  // docs/FORMATS.md#pose-files: normalise with a warning beyond this
-constexpr double kMinNorm = 0.5;  // docs/FORMATS.md#pose-files: below / above is an error
+constexpr double kNormTolerance = 1e-3;     // normalise with a warning beyond this
+constexpr double kMinNorm = 0.5;            // below / above is an error
 constexpr double kMaxNorm = 2.0;
 constexpr std::size_t kMaxColumns = 24;  // columns kept per line; more are only counted
 // Records reserved up front at most, above the largest split (165,744 test frames); growth
