@@ -30,10 +30,15 @@ bool RefuseBadAuthorization(ServerState& state, const httplib::Request& req,
   return refused;
 }
 
-httplib::Server::HandlerResponse AnswerHttpError(const httplib::Request& req,
+httplib::Server::HandlerResponse AnswerHttpError(const ServerState& state,
+                                                 const httplib::Request& req,
                                                  httplib::Response& res) {
   if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
   if (res.status == 404) {
+    // A browser gets a page it can navigate from; API clients the JSON error.
+    if (req.method == "GET" && SendNotFoundPage(state, req, res)) {
+      return httplib::Server::HandlerResponse::Handled;
+    }
     SendError(res, 404, "not_found", "no route " + req.method + " " + req.path);
     return httplib::Server::HandlerResponse::Handled;
   }
@@ -69,7 +74,10 @@ void AddSharedHandlers(httplib::Server& http, ServerState& state) {
     res.set_header("Referrer-Policy", "no-referrer");
     HttpServer::EndConnectionIfClosing(res);
   });
-  http.set_error_handler(httplib::Server::HandlerWithResponse(AnswerHttpError));
+  http.set_error_handler(httplib::Server::HandlerWithResponse(
+      [&state](const httplib::Request& req, httplib::Response& res) {
+        return AnswerHttpError(state, req, res);
+      }));
   http.set_exception_handler([&state](const httplib::Request& req, httplib::Response& res,
                                       std::exception_ptr ep) {
     if (!state.options.quiet) {

@@ -5,7 +5,9 @@
 
 namespace httplib {
 class Server;
-}
+struct Request;
+struct Response;
+}  // namespace httplib
 
 namespace rio10 {
 
@@ -17,6 +19,11 @@ void AddBoardRoutes(httplib::Server& http, ServerState& state);    // board_rout
 void AddSessionRoutes(httplib::Server& http, ServerState& state);  // session_routes.cc
 void AddPageRoutes(httplib::Server& http, ServerState& state);     // page_routes.cc
 void AddRoutes(httplib::Server& http, ServerState& state);         // route_table.cc
+
+// page_routes.cc: the HTML 404 page for a browser (Accept: text/html) outside /api/, when the
+// server has pages; false (nothing set) otherwise, and the JSON 404 applies.
+bool SendNotFoundPage(const ServerState& state, const httplib::Request& req,
+                      httplib::Response& res);
 
 // A handler `void F(ServerState&, const Request&, Response&)` as an httplib handler.
 template <typename Handler>

@@ -1,5 +1,6 @@
 #include "eval/scoring/evaluation_report.h"
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -8,17 +9,32 @@ using nlohmann::json;
 
 namespace {
 
-const std::vector<std::pair<std::string, std::string>>& MetricColumns() {
-  static const std::vector<std::pair<std::string, std::string>> kColumns = {
-      {"e_a_0.05m_5deg", "e_a(0.05m,5deg)"},
-      {"median_dt_m", "median dt (m)"},
-      {"median_dr_deg", "median dr (deg)"},
-      {"e_f_0.05", "e_f(0.05)"},
-      {"e_f_0.15", "e_f(0.15)"},
-      {"na", "N/A"},
-      {"outlier_a_0.5m_25deg", "outlier_a(0.5m,25deg)"},
-      {"outlier_f_0.5", "outlier_f(0.5)"}};
+// A summary metric as a report column: its key, the header (the name people know from the
+// thesis and the RIO10 leaderboard, then the summary's symbol) and its fixed decimals.
+struct MetricColumn {
+  const char* key;
+  const char* header;
+  int decimals;
+};
+
+const std::vector<MetricColumn>& MetricColumns() {
+  static const std::vector<MetricColumn> kColumns = {
+      {"e_a_0.05m_5deg", "Pose(0.05 m, 5 deg)\ne_a", 4},
+      {"median_dt_m", "median dt (m)", 3},
+      {"median_dr_deg", "median dr (deg)", 2},
+      {"e_f_0.05", "DCRE(0.05)\ne_f(0.05)", 4},
+      {"e_f_0.15", "DCRE(0.15)\ne_f(0.15)", 4},
+      {"na", "N/A", 4},
+      {"outlier_a_0.5m_25deg", "Outlier(0.5 m, 25 deg)\noutlier_a", 4},
+      {"outlier_f_0.5", "Outlier(0.5)\noutlier_f", 4}};
   return kColumns;
+}
+
+std::string Fixed4(const json& value) {
+  if (!value.is_number()) return "N/A";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4f", value.get<double>());
+  return text;
 }
 
 json Get(const json& object, const char* key) {
@@ -27,16 +43,20 @@ json Get(const json& object, const char* key) {
 
 json MetricsTable(const json& summary, const char* list_key, const char* name_key) {
   json columns = json::array({name_key, "frames"});
-  for (const auto& [key, label] : MetricColumns()) columns.push_back(label);
+  json decimals = json::array({nullptr, 0});
+  for (const MetricColumn& m : MetricColumns()) {
+    columns.push_back(m.header);
+    decimals.push_back(m.decimals);
+  }
   json rows = json::array();
   // A public release's withheld values read "withheld" (schemas/summary.schema.json).
   auto add_row = [&](const json& name, const json& frames, const json& metrics,
                      const json& withheld) {
     json row = json::array({name, frames});
     const json reasons = Get(metrics, "withheld");
-    for (const auto& [key, label] : MetricColumns()) {
-      const bool hidden = withheld.is_string() || Get(reasons, key.c_str()).is_string();
-      row.push_back(hidden ? json("withheld") : Get(metrics, key.c_str()));
+    for (const MetricColumn& m : MetricColumns()) {
+      const bool hidden = withheld.is_string() || Get(reasons, m.key).is_string();
+      row.push_back(hidden ? json("withheld") : Get(metrics, m.key));
     }
     rows.push_back(row);
   };
@@ -50,7 +70,7 @@ json MetricsTable(const json& summary, const char* list_key, const char* name_ke
               Get(entry, "withheld"));
     }
   }
-  return {{"columns", columns}, {"rows", rows}};
+  return {{"columns", columns}, {"decimals", decimals}, {"rows", rows}};
 }
 
 json Series(const json& name, const json& x, const json& y) {
@@ -71,18 +91,25 @@ json CurveSection(const json& summary, const char* key, const std::string& title
       json::array({Series(Get(summary, "prediction_file"), Get(curve, "x"), Get(curve, "y"))}));
   chart["x_min"] = 0;
   chart["x_max"] = x_max;
+  if (std::string(key) == "dcre") {
+    chart["x_markers"] = json::array(
+        {{{"x", 0.05}, {"label", "DCRE(0.05)"}}, {{"x", 0.15}, {"label", "DCRE(0.15)"}}});
+  }
   return {{"title", title}, {"chart", chart}};
 }
 
 json SummarySection(const json& summary) {
   const json frames = Get(summary, "frames");
-  std::string counts = "Ground-truth frames: " + Get(frames, "ground_truth").dump() +
-                       ", predicted: " + Get(frames, "predicted").dump() +
-                       ", missing (count as failures): " + Get(frames, "missing").dump() +
-                       ", non-finite (not predicted): " + Get(frames, "non_finite").dump() +
-                       ", outside the split (ignored): " + Get(frames, "ignored_unknown").dump() +
-                       ". Every fraction divides by the number of ground-truth frames; medians "
-                       "are over predicted frames (docs/METRICS.md, thesis Tbl. 8.1).";
+  std::string counts =
+      "Ground-truth frames: " + Get(frames, "ground_truth").dump() +
+      ", predicted: " + Get(frames, "predicted").dump() +
+      ", missing (count as failures): " + Get(frames, "missing").dump() +
+      ", non-finite (not predicted): " + Get(frames, "non_finite").dump() +
+      ", outside the split (ignored): " + Get(frames, "ignored_unknown").dump() +
+      ". Every fraction divides by the number of ground-truth frames; medians "
+      "are over predicted frames (docs/METRICS.md, thesis Tbl. 8.1). Pose(0.05 m, 5 deg): "
+      "dt < 0.05 m and dr < 5 deg; DCRE(x): DCRE < x; Outlier(0.5 m, 25 deg): "
+      "dt >= 0.5 m or dr >= 25 deg; Outlier(0.5): DCRE >= 0.5.";
   return {{"title", "Summary"},
           {"text", counts},
           {"table", MetricsTable(summary, "per_scene", "scene")}};
@@ -103,53 +130,86 @@ json ConfidenceSection(const json& summary, const json& confidence) {
           {"text",
            "Predictions sorted by confidence; correct = dt < 0.05 m and dr < 5 deg; "
            "recall over all ground-truth frames. Area under the curve: " +
-               Get(confidence, "auc").dump()},
+               Fixed4(Get(confidence, "auc")) + "."},
           {"chart", chart}};
 }
 
 json FiltersSection(const json& summary, const json& filters) {
-  json categories = json::array(), values = json::array(), rows = json::array();
+  json categories = json::array(), values = json::array(), notes = json::array(),
+       rows = json::array();
   for (const json& f : filters) {
+    const bool withheld = Get(f, "withheld").is_string();
     categories.push_back(Get(f, "name"));
     values.push_back(Get(f, "e_f_0.15"));
-    rows.push_back(json::array({Get(f, "name"), Get(f, "frames"), Get(f, "e_f_0.15")}));
+    notes.push_back(withheld                      ? json("withheld")
+                    : Get(f, "frames") == json(0) ? json("no frames")
+                                                  : json(nullptr));
+    rows.push_back(json::array(
+        {Get(f, "name"), Get(f, "frames"), withheld ? json("withheld") : Get(f, "e_f_0.15")}));
   }
   return {{"title", "Challenge filters"},
           {"text",
-           "Fraction of each subset's frames with DCRE < 0.15 (docs/METRICS.md, thesis "
-           "Tbl. 8.3 and 8.4); empty subsets have no score."},
-          {"table", {{"columns", json::array({"filter", "frames", "e_f(0.15)"})}, {"rows", rows}}},
+           "DCRE(0.15) (e_f(0.15)): the fraction of each subset's frames with DCRE < 0.15 "
+           "(docs/METRICS.md, thesis Tbl. 8.3 and 8.4); empty subsets have no score."},
+          {"table",
+           {{"columns", json::array({"filter", "frames", "DCRE(0.15)\ne_f(0.15)"})},
+            {"decimals", json::array({nullptr, 0, 4})},
+            {"rows", rows}}},
           {"chart",
            {{"kind", "bar"},
             {"x_label", "filter"},
-            {"y_label", "e_f(0.15)"},
+            {"y_label", "DCRE(0.15) (e_f(0.15))"},
             {"y_min", 0},
             {"y_max", 1},
+            {"value_decimals", 3},
             {"categories", categories},
-            {"series",
-             json::array({{{"name", Get(summary, "prediction_file")}, {"values", values}}})}}}};
+            {"series", json::array({{{"name", Get(summary, "prediction_file")},
+                                     {"values", values},
+                                     {"notes", notes}}})}}}};
 }
 
-// One change statistic's bins: e_f(0.15) per bin and its running average.
+// One change statistic's bins: DCRE(0.15) per bin with frames, and the average over the frames
+// of 10 neighbouring bins, which the chart code computes from each bin's frames (the summary's
+// running_average, the official numpy.convolve value, counts empty bins as 0).
 json CorrelationSection(const json& c) {
-  json x = json::array(), y = json::array();
-  const json bins = Get(c, "bins");
-  if (bins.is_array()) {
-    for (const json& b : bins) {
-      x.push_back(Get(b, "lo"));
-      y.push_back(Get(b, "e_f_0.15"));
+  json bins = json::array();
+  int withheld = 0;
+  if (const json list = Get(c, "bins"); list.is_array()) {
+    for (const json& b : list) {
+      if (Get(b, "withheld").is_string()) ++withheld;
+      bins.push_back({{"lo", Get(b, "lo")},
+                      {"hi", Get(b, "hi")},
+                      {"frames", Get(b, "frames")},
+                      {"value", Get(b, "e_f_0.15")}});
     }
   }
   const std::string statistic =
       Get(c, "statistic").is_string() ? c.at("statistic").get<std::string>() : "";
+  char step[32];
+  std::snprintf(step, sizeof step, "%g",
+                Get(c, "step").is_number() ? c.at("step").get<double>() : 0.0);
+  std::string text = "Frames binned by " + statistic + " into [lo, lo + " + step +
+                     ") (thesis Fig. 8.5, docs/METRICS.md). Points: DCRE(0.15) of each bin that "
+                     "has frames, at the bin centre. Dashed line: the average over the frames of "
+                     "10 neighbouring bins (each bin weighted by its frames; empty bins add "
+                     "nothing). summary.json's running_average is the official moving average, "
+                     "which counts empty bins as 0.";
+  if (withheld > 0) {
+    text.append(" ").append(std::to_string(withheld));
+    text.append(" bins are withheld (too few frames) and left out of the points and the average.");
+  }
   return {{"title", "Change correlation: " + statistic},
-          {"text", "Frames binned by " + statistic + " into [x, x + " + Get(c, "step").dump() +
-                       "); per bin the fraction with DCRE < 0.15, and its running average over "
-                       "10 bins (thesis Fig. 8.5)."},
-          {"chart", FractionLineChart(statistic, "fraction with DCRE < 0.15",
-                                      json::array({Series("per bin", x, y),
-                                                   Series("running average (10 bins)", x,
-                                                          Get(c, "running_average"))}))}};
+          {"text", text},
+          {"chart",
+           {{"kind", "binned"},
+            {"x_label", statistic == "GeometricChange" ? "GeometricChange (mm)" : statistic},
+            {"y_label", "DCRE(0.15) of the bin"},
+            {"y_min", 0},
+            {"y_max", 1},
+            {"window", 10},
+            {"point_name", "DCRE(0.15) per bin"},
+            {"average_name", "average over the frames of 10 bins"},
+            {"bins", bins}}}};
 }
 
 std::string StringOr(const json& summary, const char* key, const std::string& fallback) {

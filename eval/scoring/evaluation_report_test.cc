@@ -76,8 +76,11 @@ TEST(EvaluationReport, HasEveryTableAndChartOfTheSummary) {
   ASSERT_NE(summary, nullptr);
   const json& table = (*summary)["table"];
   EXPECT_EQ(table["columns"],
-            json({"scene", "frames", "e_a(0.05m,5deg)", "median dt (m)", "median dr (deg)",
-                  "e_f(0.05)", "e_f(0.15)", "N/A", "outlier_a(0.5m,25deg)", "outlier_f(0.5)"}));
+            json({"scene", "frames", "Pose(0.05 m, 5 deg)\ne_a", "median dt (m)", "median dr (deg)",
+                  "DCRE(0.05)\ne_f(0.05)", "DCRE(0.15)\ne_f(0.15)", "N/A",
+                  "Outlier(0.5 m, 25 deg)\noutlier_a", "Outlier(0.5)\noutlier_f"}));
+  // Fixed decimals per column: fractions 4, dt (m) 3, dr (deg) 2.
+  EXPECT_EQ(table["decimals"], json({nullptr, 0, 4, 3, 2, 4, 4, 4, 4, 4}));
   ASSERT_EQ(table["rows"].size(), 3u);
   EXPECT_EQ(table["rows"][0], json({"all", 4, 0.5, 0.02, 1.5, 0.4, 0.75, 0.25, 0.1, 0.05}));
   EXPECT_EQ(table["rows"][2][0], "seq02");
@@ -99,13 +102,18 @@ TEST(EvaluationReport, HasEveryTableAndChartOfTheSummary) {
     EXPECT_EQ(chart["kind"], "line");
     EXPECT_EQ(chart["x_max"], x_max);
     EXPECT_EQ(chart["series"][0]["y"].back(), y_last) << title;
+    // The DCRE curve marks the two thresholds of the summary's DCRE(x) fractions.
+    EXPECT_EQ(chart.contains("x_markers"), std::string(title) == "DCRE") << title;
   }
+  EXPECT_EQ((*Section(document, "DCRE"))["chart"]["x_markers"],
+            json({{{"x", 0.05}, {"label", "DCRE(0.05)"}}, {{"x", 0.15}, {"label", "DCRE(0.15)"}}}));
 
   const json* pr = Section(document, "Precision / recall by confidence");
   ASSERT_NE(pr, nullptr);
   EXPECT_EQ((*pr)["chart"]["series"][0]["x"], json({0.0, 0.5, 1.0}));  // recall on x
   EXPECT_EQ((*pr)["chart"]["series"][0]["y"], json({1.0, 1.0, 0.5}));
-  EXPECT_NE((*pr)["text"].get<std::string>().find("Area under the curve: 0.75"), std::string::npos);
+  EXPECT_NE((*pr)["text"].get<std::string>().find("Area under the curve: 0.7500."),
+            std::string::npos);
 
   const json* filters = Section(document, "Challenge filters");
   ASSERT_NE(filters, nullptr);
@@ -113,15 +121,38 @@ TEST(EvaluationReport, HasEveryTableAndChartOfTheSummary) {
   ASSERT_EQ((*filters)["chart"]["categories"].size(), 9u);
   EXPECT_EQ((*filters)["chart"]["categories"][0], "well-textured");
   EXPECT_TRUE((*filters)["chart"]["series"][0]["values"][1].is_null());  // empty subset
+  EXPECT_EQ((*filters)["chart"]["series"][0]["notes"][1], "no frames");  // its bar label
+  EXPECT_TRUE((*filters)["chart"]["series"][0]["notes"][0].is_null());   // the value itself
   EXPECT_EQ((*filters)["table"]["rows"][1], json({"texture-less", 0, nullptr}));
 
+  // The bins with their frames: the chart code draws points where a bin has frames and the
+  // average over frames; the official running_average (empty bins as 0) is not drawn.
   const json* correlation = Section(document, "Change correlation: NSSD");
   ASSERT_NE(correlation, nullptr);
-  const json& series = (*correlation)["chart"]["series"];
-  ASSERT_EQ(series.size(), 2u);
-  EXPECT_EQ(series[0]["x"], json({0.0, 0.5}));
-  EXPECT_EQ(series[0]["y"], json({1.0, nullptr}));  // empty bin: a gap
-  EXPECT_EQ(series[1]["y"], json({0.1, 0.1}));
+  const json& chart = (*correlation)["chart"];
+  EXPECT_EQ(chart["kind"], "binned");
+  EXPECT_EQ(chart["window"], 10);
+  EXPECT_EQ(chart["bins"], json({{{"lo", 0.0}, {"hi", 0.5}, {"frames", 3}, {"value", 1.0}},
+                                 {{"lo", 0.5}, {"hi", 1.0}, {"frames", 0}, {"value", nullptr}}}));
+  EXPECT_FALSE(chart.contains("series"));
+  const std::string caption = (*correlation)["text"];
+  EXPECT_NE(caption.find("[lo, lo + 0.5)"), std::string::npos) << caption;
+  EXPECT_NE(caption.find("average over the frames of 10 neighbouring bins"), std::string::npos)
+      << caption;
+}
+
+TEST(EvaluationReport, WithheldFilterScoresAndBinsAreNamed) {
+  json summary = FullSummary();
+  summary["filters"][2]["e_f_0.15"] = nullptr;
+  summary["filters"][2]["withheld"] = "fewer than 100 frames";
+  summary["change_correlation"][0]["bins"][0]["e_f_0.15"] = nullptr;
+  summary["change_correlation"][0]["bins"][0]["withheld"] = "fewer than 100 frames";
+  const json document = EvaluationReportDocument(summary);
+  const json& filters = *Section(document, "Challenge filters");
+  EXPECT_EQ(filters["table"]["rows"][2][2], "withheld");
+  EXPECT_EQ(filters["chart"]["series"][0]["notes"][2], "withheld");
+  const std::string caption = (*Section(document, "Change correlation: NSSD"))["text"];
+  EXPECT_NE(caption.find("1 bins are withheld"), std::string::npos) << caption;
 }
 
 TEST(EvaluationReport, WithoutConfidenceOrStatsThoseSectionsAreLeftOut) {

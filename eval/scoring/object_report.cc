@@ -19,7 +19,7 @@ std::string Fixed(double value, const char* format) {
 
 std::string ThresholdName(const RecallThreshold& t) {
   char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "(%gm, %gdeg)", t.translation_m, t.rotation_deg);
+  std::snprintf(buffer, sizeof buffer, "(%g m, %g deg)", t.translation_m, t.rotation_deg);
   return buffer;
 }
 
@@ -55,9 +55,9 @@ json TableRow(const ObjectRecallRow& row) {
 json TableColumns(const ObjectEvaluation& evaluation, const std::string& first) {
   json columns = {first, "instances", "predicted"};
   for (const RecallThreshold& t : evaluation.thresholds) {
-    columns.push_back("recall " + ThresholdName(t) + " [%]");
-    columns.push_back("MRE [deg]");
-    columns.push_back("MTE [m]");
+    columns.push_back("recall " + ThresholdName(t) + " (%)");
+    columns.push_back("MRE (deg)");
+    columns.push_back("MTE (m)");
   }
   return columns;
 }
@@ -204,7 +204,7 @@ json ObjectReportDocument(const ObjectEvaluation& evaluation, const std::string&
                 {{"title", "Cumulative translation error"},
                  {"chart",
                   {{"kind", "line"},
-                   {"x_label", "translation error [m]"},
+                   {"x_label", "translation error (m)"},
                    {"y_label", "fraction of instances below"},
                    {"x_min", 0},
                    {"x_max", 0.5},
@@ -216,7 +216,7 @@ json ObjectReportDocument(const ObjectEvaluation& evaluation, const std::string&
                 {{"title", "Cumulative rotation error"},
                  {"chart",
                   {{"kind", "line"},
-                   {"x_label", "rotation error [deg]"},
+                   {"x_label", "rotation error (deg)"},
                    {"y_label", "fraction of instances below"},
                    {"x_min", 0},
                    {"x_max", 45},

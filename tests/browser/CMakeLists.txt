@@ -16,5 +16,12 @@ set_target_properties(write_report_fixture PROPERTIES RUNTIME_OUTPUT_DIRECTORY
 add_test(NAME browser/report_page_test
          COMMAND ${RIO10_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/report_page_test.mjs)
 set_tests_properties(browser/report_page_test PROPERTIES
-  ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR};RIO10_BINARY_DIR=${PROJECT_BINARY_DIR};RIO10_WRITE_REPORT_FIXTURE=$<TARGET_FILE:write_report_fixture>;RIO10_CHROMIUM=/usr/bin/chromium"
+  ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR};RIO10_BINARY_DIR=${PROJECT_BINARY_DIR};RIO10_WRITE_REPORT_FIXTURE=$<TARGET_FILE:write_report_fixture>;RIO10_EXE=$<TARGET_FILE:rio10>;RIO10_CHROMIUM=/usr/bin/chromium"
   LABELS browser TIMEOUT 300)
+
+# The pages' pure code under node (no browser): the change-correlation average over frames,
+# fixed decimals per column, the leaderboard CSV.
+add_test(NAME web/page_code_test
+         COMMAND ${RIO10_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/page_code_test.mjs)
+set_tests_properties(web/page_code_test PROPERTIES
+  ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS web TIMEOUT 60)

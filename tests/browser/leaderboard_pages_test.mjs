@@ -140,8 +140,7 @@ async function openPage() {
     dialog.dismiss().catch(() => {});
   });
   page.on('response', (response) => {
-    // The browser's own favicon probe is not a request of the pages.
-    if (new URL(response.url()).pathname === '/favicon.ico') return;
+    // The browser's own favicon probe included: the server has one.
     if (response.status() >= 400) seen.httpErrors.push(`${response.status()} ${new URL(response.url()).pathname}`);
   });
   await page.addInitScript(() => {
@@ -222,7 +221,8 @@ before(async () => {
   const db = join(work, 'board.sqlite');
   run(['synth', '--out', world, '--hidden-gt', hidden, '--scenes', '1', '--frames', '20', '--width', '96', '--quiet']);
   const valGt = readFileSync(join(hidden, 'val_gt.txt'), 'utf8');
-  writeFileSync(join(hidden, 'stats.txt'), statsFor(valGt));
+  // Statistics for the val and the test frames: the small test split's filter scores are withheld.
+  writeFileSync(join(hidden, 'stats.txt'), statsFor(valGt + readFileSync(join(hidden, 'test_gt.txt'), 'utf8')));
   token = run(['admin', '--db', db, 'add-user', 'alice']).trim();
   run(['admin', '--db', db, 'set-password', 'alice'], `${PASSWORD}\n`);
   // Without RIO10_WEB_DIR no --web: the default (web/ next to the executable, written by the
@@ -380,10 +380,18 @@ test('method page: literal texts, no javascript: link, drawn curves and filter b
     'Cumulative DCRE',
     'Cumulative Translation error',
     'Cumulative Rotation error',
-    'Challenge filters: e_f(0.15)',
+    'Challenge filters: DCRE(0.15)',
+    'Change correlation: SemanticChange',
+    'Change correlation: GeometricChange',
+    'Change correlation: NSSD',
+    'Change correlation: NCCOEFF',
   ]);
+  // Summary table: the "all" row has formatted metrics.
+  const first = await page.$$eval('table.rio10-metrics tbody tr:first-child td', (tds) => tds.map((t) => t.textContent));
+  assert.equal(first[0], 'all');
+  assert.ok(first.slice(2).every((t) => t === 'N/A' || /^-?[0-9.e-]+$/.test(t)), first.join('|'));
   const ink = await canvasInk(page);
-  assert.equal(ink.length, 4);
+  assert.equal(ink.length, 8);
   for (const chart of ink) {
     assert.ok(chart.width > 300 && chart.height > 200, JSON.stringify(chart));
     assert.ok(chart.drawn > 0.01 && chart.colours > 10, JSON.stringify(chart));
@@ -400,11 +408,19 @@ test('method page: literal texts, no javascript: link, drawn curves and filter b
       return n;
     }),
   );
-  for (const n of seriesPixels) assert.ok(n > 50, `series pixels per chart: ${seriesPixels}`);
-  // Summary table: the "all" row has formatted metrics.
-  const first = await page.$$eval('table.rio10-metrics tbody tr:first-child td', (tds) => tds.map((t) => t.textContent));
-  assert.equal(first[0], 'all');
-  assert.ok(first.slice(2).every((t) => t === 'N/A' || /^-?[0-9.e-]+$/.test(t)), first.join('|'));
+  // The curves and the bars (the change-correlation charts have a few points only).
+  for (const n of seriesPixels.slice(0, 4)) assert.ok(n > 50, `series pixels per chart: ${seriesPixels}`);
+  // Per sequence: one row per sequence of the summary, the same columns as the summary table.
+  const api = (await apiCall('GET', `/api/v1/submissions/${ids.injected}`)).json;
+  const sequences = await page.$$eval('table.rio10-sequences tbody tr', (trs) => trs.map((tr) => tr.cells[0].textContent));
+  assert.deepEqual(sequences, api.per_sequence.map((s) => s.sequence));
+  assert.ok(sequences.length > 0);
+  // Known names beside the symbols in the headers; fixed decimals (4 for fractions).
+  const head = await page.$$eval('table.rio10-metrics thead th', (ths) => ths.map((th) => th.innerText.replace(/\s+/g, ' ')));
+  assert.equal(head[2], 'Pose(0.05 m, 5 deg) e_a');
+  assert.equal(head[4], 'DCRE(0.15) e_f(0.15)');
+  assert.equal(head[8], 'Outlier(0.5 m, 25 deg) outlier_a');
+  assert.match(first[2], /^[01]\.\d{4}$/);
   await page.close();
 });
 
@@ -569,20 +585,52 @@ test('method page of a test submission: what the public release withholds reads 
   assert.equal(scene.length, 3, JSON.stringify(scene));
   assert.deepEqual(scene[2], ['withheld (fewer than 100 frames)', 8]);
   const notes = await page.$$eval('.rio10-withheld', (n) => n.map((p) => p.textContent));
-  assert.deepEqual(notes, [
+  assert.deepEqual(notes.slice(0, 3), [
     'median dt (m), median dr (deg): withheld (fewer than 100 predicted frames).',
     'Cumulative curves withheld (fewer than 100 predicted frames).',
     'Precision / recall by confidence withheld (fewer than 100 frames with a confidence).',
   ]);
+  // Withheld filters in one note per reason; change-correlation charts without a published
+  // bin are not drawn, a note says why.
+  assert.ok(notes.includes(`Challenge filters withheld (fewer than 100 frames): ${anonymous.json.filters.filter((f) => f.withheld).map((f) => f.name).join(', ')}.`), JSON.stringify(notes));
+  assert.ok(notes.some((n) => /^Change correlation SemanticChange: \d+ bins? withheld \(fewer than 100 frames\), none published: no chart\.$/.test(n)), JSON.stringify(notes));
+  const chartTitles = await page.$$eval('.rio10-chart-section h2', (h) => h.map((n) => n.textContent));
+  assert.ok(!chartTitles.some((t) => t.startsWith('Change correlation')), JSON.stringify(chartTitles));
+  // The per-sequence rows of a small test split are withheld too.
+  const sequences = await page.$$eval('table.rio10-sequences tbody tr', (trs) => trs.map((tr) => tr.cells[2]?.textContent));
+  assert.ok(sequences.length > 0 && sequences.every((t) => t === 'withheld (fewer than 100 frames)'), JSON.stringify(sequences));
+
+  // The leaderboard says "withheld" (not N/A) for the withheld medians and filter scores.
+  await goto(page, '/?split=test');
+  await assertClean(page, seen);
+  const board = await page.evaluate((id) => {
+    const keys = [...document.querySelectorAll('table.rio10-leaderboard thead th')].map((th) => th.dataset.key);
+    const row = document.querySelector(`table.rio10-leaderboard tbody tr[data-id="${id}"]`);
+    return Object.fromEntries(keys.map((k, i) => [k, [row.cells[i].textContent, row.cells[i].title]]));
+  }, String(accepted.json.id));
+  assert.deepEqual(board['metric:median_dt_m'], ['withheld', 'withheld (fewer than 100 predicted frames)']);
+  assert.deepEqual(board['metric:median_dr_deg'], ['withheld', 'withheld (fewer than 100 predicted frames)']);
+  assert.match(board['metric:e_a_0.05m_5deg'][0], /^[01]\.\d{4}$/);
+  // Filters over fewer than 100 frames are withheld; empty ones have no score (N/A).
+  const filters = anonymous.json.filters;
+  assert.ok(filters.some((f) => typeof f.withheld === 'string'), JSON.stringify(filters));
+  for (const f of filters) {
+    const [text, title] = board[`filter:${f.name}`];
+    if (typeof f.withheld === 'string') assert.deepEqual([text, title], ['withheld', `withheld (${f.withheld})`], f.name);
+    else assert.equal(text, 'N/A', f.name);
+  }
+  await page.screenshot({ path: join(shotDir, 'leaderboard_test_split.png'), fullPage: true });
   await page.close();
 });
 
 test('method page of a val submission with confidences draws precision / recall', async () => {
   const valGt = readFileSync(join(work, 'world.hidden', 'val_gt.txt'), 'utf8');
+  // Two frames left out: the upload's validation report warns about them.
   const withConfidence = valPrediction(valGt, 0.02)
     .trim()
     .split('\n')
     .map((line, i) => `${line} ${i % 5}`)
+    .slice(2)
     .join('\n');
   const accepted = await upload({ method: 'With confidence', split: 'val' }, `${withConfidence}\n`);
   assert.equal(accepted.status, 202, JSON.stringify(accepted.json));
@@ -596,5 +644,114 @@ test('method page of a val submission with confidences draws precision / recall'
   const ink = await canvasInk(page);
   assert.equal(ink.length, headings.length);
   for (const chart of ink) assert.ok(chart.drawn > 0.01, JSON.stringify(chart));
+  // Signed in as its owner: the validation report of the upload with its warnings.
+  assert.match(await page.textContent('.rio10-validation h2'), /^Validation of the upload: [1-9]\d* warnings?$/);
+  const severities = await page.$$eval('.rio10-validation table.rio10-problems tbody tr', (trs) =>
+    trs.map((tr) => tr.cells[1].textContent),
+  );
+  assert.ok(severities.length > 0 && severities.every((s) => s === 'warning'), JSON.stringify(severities));
+  assert.match(await page.textContent('.rio10-validation .rio10-validation-summary'), /2 missing/);
+  await page.screenshot({ path: join(shotDir, 'method_page_owner.png'), fullPage: true });
+  await page.close();
+});
+
+test('leaderboard at 1280 px: every column reachable, the method column stays in view', async () => {
+  const { page, seen } = await openPage();
+  await page.setViewportSize({ width: 1280, height: 800 });
+  await goto(page, '/?split=val');
+  await assertClean(page, seen);
+  const layout = await page.evaluate(() => {
+    const wrapper = document.querySelector('.rio10-board .rio10-table-wrapper');
+    const box = wrapper.getBoundingClientRect();
+    const visible = (node) => {
+      const r = node.getBoundingClientRect();
+      const x = r.left + Math.min(r.width / 2, 20);
+      const y = r.top + r.height / 2;
+      const inside = r.left >= box.left - 1 && r.right <= box.right + 1 && r.right <= window.innerWidth && r.bottom <= window.innerHeight;
+      const hit = document.elementFromPoint(x, y);
+      return inside && hit !== null && node.contains(hit);
+    };
+    const unreachable = [];
+    for (const th of wrapper.querySelectorAll('thead th')) {
+      th.scrollIntoView({ block: 'nearest', inline: 'nearest' });
+      if (!visible(th)) unreachable.push(th.dataset.key);
+    }
+    wrapper.scrollLeft = wrapper.scrollWidth;
+    const methodCells = [...wrapper.querySelectorAll('tbody td.rio10-sticky')];
+    return {
+      overflows: wrapper.scrollWidth > wrapper.clientWidth,
+      scrolled: wrapper.scrollLeft,
+      columns: wrapper.querySelectorAll('thead th').length,
+      unreachable,
+      methodVisible: methodCells.map(visible),
+      methodHeadVisible: visible(wrapper.querySelector('thead th[data-key="method"]')),
+      scrollbarOnScreen: box.bottom <= window.innerHeight,
+    };
+  });
+  assert.deepEqual(layout.unreachable, [], JSON.stringify(layout));
+  assert.ok(layout.columns >= 3 + 8 + 9 + 3, JSON.stringify(layout));
+  assert.ok(layout.overflows && layout.scrolled > 0, `the table fits at 1280 px: ${JSON.stringify(layout)}`);
+  assert.ok(layout.methodVisible.length > 0 && layout.methodVisible.every((v) => v), JSON.stringify(layout));
+  assert.ok(layout.methodHeadVisible && layout.scrollbarOnScreen, JSON.stringify(layout));
+  await page.screenshot({ path: join(shotDir, 'leaderboard_1280_scrolled.png') });
+  // Wide screens: the table is not capped at a reading width.
+  await page.setViewportSize({ width: 2400, height: 900 });
+  const width = await page.$eval('.rio10-board .rio10-table-wrapper', (w) => w.getBoundingClientRect().width);
+  assert.ok(width > 2200, `table box ${width} px wide at 2400 px`);
+  await page.close();
+});
+
+test('leaderboard downloads: CSV and JSON of the board shown', async () => {
+  const { page, seen } = await openPage();
+  await goto(page, '/?split=val');
+  const board = (await apiCall('GET', '/api/v1/leaderboard?split=val', { bearer: null })).json;
+  const fetchDownload = async (label) => {
+    const [download] = await Promise.all([page.waitForEvent('download'), page.click(`button.rio10-download >> text="${label}"`)]);
+    return { name: download.suggestedFilename(), text: readFileSync(await download.path(), 'utf8') };
+  };
+  const csv = await fetchDownload('CSV');
+  assert.equal(csv.name, 'rio10-leaderboard-val.csv');
+  const lines = csv.text.trimEnd().split('\r\n');
+  assert.equal(lines.length, 1 + board.entries.length);
+  const header = lines[0].split(',');
+  assert.deepEqual(header.slice(0, 5), ['rank', 'id', 'method', 'user', 'e_a_0.05m_5deg']);
+  assert.ok(header.includes('e_f_0.15:well-textured'), lines[0]);
+  assert.equal(header.at(-1), 'created_at');
+  assert.ok(lines[1].startsWith(`1,${board.entries[0].id},${INJECTED},alice,${board.entries[0].metrics['e_a_0.05m_5deg']},`), lines[1]);
+  // The javascript: URL is data here, as the API has it.
+  assert.ok(lines[1].includes(`,${JS_URL},https://example.org/code,`), lines[1]);
+  const json = await fetchDownload('JSON');
+  assert.equal(json.name, 'rio10-leaderboard-val.json');
+  assert.deepEqual(JSON.parse(json.text).entries.map((e) => e.id), board.entries.map((e) => e.id));
+  await assertClean(page, seen);
+  await page.close();
+});
+
+test('an unknown address: a page for browsers, JSON for API clients; a favicon', async () => {
+  const html = await fetch(`${base}/no/such/page`, { headers: { Accept: 'text/html,application/xhtml+xml' } });
+  assert.equal(html.status, 404);
+  assert.match(html.headers.get('content-type'), /^text\/html/);
+  assert.match(html.headers.get('content-security-policy'), /default-src 'none'/);
+  const api = await fetch(`${base}/api/v1/nothing`, { headers: { Accept: 'text/html' } });
+  assert.equal(api.status, 404);
+  assert.equal((await api.json()).error.code, 'not_found');
+  const plain = await fetch(`${base}/no/such/page`);
+  assert.equal(plain.status, 404);
+  assert.equal((await plain.json()).error.code, 'not_found');
+  for (const path of ['/favicon.ico', '/favicon.svg']) {
+    const icon = await fetch(base + path);
+    assert.equal(icon.status, 200, path);
+    assert.equal(icon.headers.get('content-type'), 'image/svg+xml', path);
+    assert.match(await icon.text(), /^<svg /, path);
+  }
+
+  const { page, seen } = await openPage();
+  const response = await goto(page, '/no/such/page?x=<b>1</b>');
+  assert.equal(response.status(), 404);
+  assert.equal(await page.textContent('h1'), 'Page not found');
+  assert.equal(await page.textContent('.rio10-asked'), '/no/such/page?x=%3Cb%3E1%3C/b%3E');
+  assert.equal(await page.getAttribute('header .rio10-brand', 'href'), '/');
+  await page.screenshot({ path: join(shotDir, 'not_found_page.png'), fullPage: true });
+  await assertClean(page, seen, ['404 /no/such/page']);
   await page.close();
 });

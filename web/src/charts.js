@@ -4,10 +4,19 @@
 //
 //   line: {kind: "line", title?, x_label?, y_label?, x_min?, x_max?, y_min?, y_max?,
 //          series: [{name, x: [numbers], y: [numbers or null], color?}]}
-//   bar:  {kind: "bar", title?, x_label?, y_label?, y_min?, y_max?, categories: [strings],
-//          series: [{name, values: [numbers or null], color?}]}
+//          x_markers?: [{x, label}]}  (dashed vertical lines, e.g. the DCRE thresholds)
+//   bar:  {kind: "bar", title?, x_label?, y_label?, y_min?, y_max?, value_decimals?,
+//          categories: [strings], series: [{name, values: [numbers or null], notes?, color?}]}
+//         Every bar is labelled with its value (fixed decimals), a null one with its note or N/A.
+//   binned: {kind: "binned", title?, x_label?, y_label?, x_min?, x_max?, y_min?, y_max?, window?,
+//          bins: [{lo, hi, frames, value: number or null}], point_name?, average_name?}
+//         A point per bin that has frames and a value (at the bin centre), and a line: the
+//         average over the frames of `window` neighbouring bins (each bin weighted by its frame
+//         count, bins without frames or value add nothing). The x axis spans the bins with frames.
 // Without y_min/y_max, a y axis whose values all lie in [0, 1] is drawn as 0..1 (fractions);
 // an x axis without bounds fits the data.
+import { frameWeightedAverage } from './binning.js';
+import { formatFixed } from './format.js';
 import {
   BarController,
   BarElement,
@@ -36,6 +45,8 @@ Chart.register(
   Title,
   Tooltip,
 );
+// Drawn by the plugins below: vertical marker lines and bar value labels.
+const MARKER_COLOR = '#5f6368';
 Chart.defaults.font.family =
   'system-ui, -apple-system, "Segoe UI", Roboto, "DejaVu Sans", Arial, sans-serif';
 Chart.defaults.color = '#333';
@@ -141,6 +152,7 @@ function lineConfig(spec) {
   return {
     type: 'line',
     data: { datasets },
+    plugins: [markerPlugin(markerList(spec))],
     options: {
       scales: {
         x: {
@@ -166,6 +178,97 @@ function lineConfig(spec) {
   };
 }
 
+function markerList(spec) {
+  if (spec.x_markers === undefined || spec.x_markers === null) return [];
+  if (!Array.isArray(spec.x_markers)) throw new ChartSpecError('"x_markers" must be a list');
+  return spec.x_markers.map((m, index) => {
+    if (m === null || typeof m !== 'object' || !isFiniteNumber(m.x)) {
+      throw new ChartSpecError(`x_markers ${index + 1}: needs a number "x"`);
+    }
+    return { x: m.x, label: optionalString(m, 'label') };
+  });
+}
+
+// Dashed vertical lines across the plot area, labelled at the top.
+function markerPlugin(markers) {
+  return {
+    id: 'rio10Markers',
+    afterDatasetsDraw(chart) {
+      const { ctx, chartArea, scales } = chart;
+      ctx.save();
+      ctx.strokeStyle = MARKER_COLOR;
+      ctx.fillStyle = MARKER_COLOR;
+      ctx.lineWidth = 1;
+      ctx.setLineDash([5, 4]);
+      ctx.font = `12px ${Chart.defaults.font.family}`;
+      ctx.textAlign = 'left';
+      ctx.textBaseline = 'top';
+      markers.forEach((m, i) => {
+        const x = scales.x.getPixelForValue(m.x);
+        if (!(x >= chartArea.left && x <= chartArea.right)) return;
+        ctx.beginPath();
+        ctx.moveTo(x, chartArea.top);
+        ctx.lineTo(x, chartArea.bottom);
+        ctx.stroke();
+        if (m.label !== '') ctx.fillText(m.label, x + 4, chartArea.top + 4 + 16 * i);
+      });
+      ctx.restore();
+    },
+  };
+}
+
+// The value of every bar (a zero bar is otherwise invisible): inside the top of a tall bar in
+// white, above a short one; a null bar's note (or N/A) written upwards from the axis, so it
+// fits a narrow category.
+const BAR_LABEL_INSIDE_PX = 20;
+
+function barLabelPlugin(decimals, notes) {
+  return {
+    id: 'rio10BarLabels',
+    afterDatasetsDraw(chart) {
+      const { ctx, chartArea } = chart;
+      ctx.save();
+      ctx.font = `12px ${Chart.defaults.font.family}`;
+      chart.data.datasets.forEach((dataset, d) => {
+        const meta = chart.getDatasetMeta(d);
+        if (meta.hidden) return;
+        meta.data.forEach((bar, i) => {
+          const value = dataset.data[i];
+          if (value === null) {
+            ctx.save();
+            ctx.translate(bar.x, chartArea.bottom - 4);
+            ctx.rotate(-Math.PI / 2);
+            ctx.fillStyle = MARKER_COLOR;
+            ctx.textAlign = 'left';
+            ctx.textBaseline = 'middle';
+            ctx.fillText(notes[d][i] ?? 'N/A', 0, 0);
+            ctx.restore();
+            return;
+          }
+          const text = formatFixed(value, decimals);
+          const inside = bar.base - bar.y >= BAR_LABEL_INSIDE_PX + (ctx.measureText(text).width > bar.width - 2 ? 20 : 0);
+          ctx.fillStyle = inside ? '#fff' : '#1d1d1f';
+          if (ctx.measureText(text).width <= bar.width - 2) {
+            ctx.textAlign = 'center';
+            ctx.textBaseline = inside ? 'top' : 'bottom';
+            ctx.fillText(text, bar.x, inside ? bar.y + 3 : bar.y - 2);
+            return;
+          }
+          // Narrow bars: the label runs upwards (inside from the top, or above the bar).
+          ctx.save();
+          ctx.translate(bar.x, inside ? bar.y + 3 : bar.y - 2);
+          ctx.rotate(-Math.PI / 2);
+          ctx.textAlign = inside ? 'right' : 'left';
+          ctx.textBaseline = 'middle';
+          ctx.fillText(text, 0, 0);
+          ctx.restore();
+        });
+      });
+      ctx.restore();
+    },
+  };
+}
+
 function barConfig(spec) {
   if (!Array.isArray(spec.categories)) throw new ChartSpecError('"categories" must be a list');
   const labels = spec.categories.map((c) => String(c));
@@ -177,9 +280,13 @@ function barConfig(spec) {
         `series "${s.name}": ${s.values.length} values for ${labels.length} categories`,
       );
     }
+    if (s.notes !== undefined && !Array.isArray(s.notes)) {
+      throw new ChartSpecError(`series "${s.name}": "notes" must be a list`);
+    }
     return {
       label: s.name,
       data: s.values.map(numberOrNull),
+      notes: Array.isArray(s.notes) ? s.notes.map((n) => (n === null || n === undefined ? undefined : String(n))) : [],
       backgroundColor: s.color,
       borderColor: s.color,
       borderWidth: 1,
@@ -187,9 +294,13 @@ function barConfig(spec) {
   });
   const values = datasets.flatMap((d) => d.data);
   const bounds = axisBounds(spec, 'y', values);
+  const decimals = optionalNumber(spec, 'value_decimals') ?? 3;
+  const notes = datasets.map((d) => d.notes);
+  for (const d of datasets) delete d.notes;
   return {
     type: 'bar',
     data: { labels, datasets },
+    plugins: [barLabelPlugin(decimals, notes)],
     options: {
       scales: {
         x: { type: 'category', title: axisTitle(optionalString(spec, 'x_label')) },
@@ -205,13 +316,82 @@ function barConfig(spec) {
   };
 }
 
+function binList(spec) {
+  if (!Array.isArray(spec.bins)) throw new ChartSpecError('"bins" must be a list');
+  return spec.bins.map((b, index) => {
+    if (b === null || typeof b !== 'object' || !isFiniteNumber(b.lo) || !isFiniteNumber(b.hi)) {
+      throw new ChartSpecError(`bin ${index + 1}: needs numbers "lo" and "hi"`);
+    }
+    const frames = isFiniteNumber(b.frames) && b.frames > 0 ? b.frames : 0;
+    return { lo: b.lo, hi: b.hi, frames, value: numberOrNull(b.value) };
+  });
+}
+
+function binnedConfig(spec) {
+  const bins = binList(spec);
+  const window = optionalNumber(spec, 'window') ?? 10;
+  if (!Number.isInteger(window) || window < 1) throw new ChartSpecError('"window" must be a positive integer');
+  const average = frameWeightedAverage(bins, window);
+  const centre = (b) => (b.lo + b.hi) / 2;
+  const points = bins.filter((b) => b.frames > 0 && b.value !== null).map((b) => ({ x: centre(b), y: b.value }));
+  const line = bins.map((b, i) => ({ x: centre(b), y: average[i] }));
+  const filled = bins.filter((b) => b.frames > 0);
+  const x = {
+    min: optionalNumber(spec, 'x_min') ?? (filled.length > 0 ? Math.min(...filled.map((b) => b.lo)) : undefined),
+    max: optionalNumber(spec, 'x_max') ?? (filled.length > 0 ? Math.max(...filled.map((b) => b.hi)) : undefined),
+  };
+  // Trim the line to the drawn x range so it does not run along the axis outside it.
+  const shown = line.filter((p) => (x.min === undefined || p.x >= x.min) && (x.max === undefined || p.x <= x.max));
+  const datasets = [
+    {
+      label: optionalString(spec, 'point_name') || 'per bin',
+      data: points,
+      parsing: false,
+      showLine: false,
+      borderColor: PALETTE[0],
+      backgroundColor: PALETTE[0],
+      pointRadius: 3,
+      pointHoverRadius: 5,
+      clip: false,  // points at y = 1 are drawn whole
+    },
+    {
+      label: optionalString(spec, 'average_name') || `average over the frames of ${window} bins`,
+      data: shown,
+      parsing: false,
+      borderColor: PALETTE[1],
+      backgroundColor: PALETTE[1],
+      borderWidth: 2,
+      borderDash: [6, 4],
+      pointStyle: 'line',
+      pointRadius: 0,
+      pointHoverRadius: 3,
+      spanGaps: false,
+    },
+  ];
+  const ys = [...points.map((p) => p.y), ...shown.map((p) => p.y)];
+  return {
+    type: 'line',
+    data: { datasets },
+    options: {
+      scales: {
+        // The bounds are the data's, not round numbers: no tick label at them.
+        x: { type: 'linear', ...x, ticks: { includeBounds: false }, title: axisTitle(optionalString(spec, 'x_label')) },
+        y: { type: 'linear', ...axisBounds(spec, 'y', ys), title: axisTitle(optionalString(spec, 'y_label')) },
+      },
+      interaction: { mode: 'nearest', axis: 'x', intersect: false },
+      plugins: { legend: { labels: { usePointStyle: true, boxWidth: 16, boxHeight: 6 } } },
+    },
+  };
+}
+
 // Builds the Chart.js configuration of a chart spec; throws ChartSpecError naming the problem.
 export function chartConfig(spec) {
   if (spec === null || typeof spec !== 'object') throw new ChartSpecError('a chart must be an object');
   let config;
   if (spec.kind === 'line') config = lineConfig(spec);
   else if (spec.kind === 'bar') config = barConfig(spec);
-  else throw new ChartSpecError(`unknown chart kind ${JSON.stringify(spec.kind)} (line or bar)`);
+  else if (spec.kind === 'binned') config = binnedConfig(spec);
+  else throw new ChartSpecError(`unknown chart kind ${JSON.stringify(spec.kind)} (line, bar or binned)`);
   const title = optionalString(spec, 'title');
   Object.assign(config.options, {
     animation: false,
@@ -219,7 +399,7 @@ export function chartConfig(spec) {
   });
   Object.assign(config.options.plugins ?? (config.options.plugins = {}), {
     title: { display: title !== '', text: title, font: { size: 15, weight: 'bold' } },
-    legend: { display: config.data.datasets.length > 0, position: 'top' },
+    legend: { display: config.data.datasets.length > 0, position: 'top', ...config.options.plugins?.legend },
     tooltip: { enabled: true },
   });
   return config;

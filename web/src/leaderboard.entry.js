@@ -1,8 +1,24 @@
 // The leaderboard page (`/`): GET /api/v1/leaderboard?split=val|test as a sortable table with
-// the summary metrics, one e_f(0.15) column per challenge filter, links to the method page,
-// the paper and the code. The split is in the page URL (?split=val), test by default.
+// the summary metrics, one DCRE(0.15) column per challenge filter, links to the method page,
+// the paper and the code, and the board as CSV or JSON. The split is in the page URL
+// (?split=val), test by default. The table scrolls inside its box (both scroll bars in view)
+// with the header row and the method column kept in view.
+import { boardCsv, downloadButton } from './board_download.js';
 import { formatCell } from './format.js';
-import { api, element, externalLink, formatTime, main, problem, renderHeader, start } from './site.js';
+import {
+  METRICS,
+  METRICS_DOC,
+  api,
+  element,
+  externalLink,
+  formatTime,
+  main,
+  metricHeading,
+  problem,
+  renderHeader,
+  start,
+  withheldReason,
+} from './site.js';
 import './site.css';
 
 const SPLITS = ['test', 'val'];
@@ -23,14 +39,18 @@ function filterNames(entries) {
   return names;
 }
 
-function filterValue(entry, name) {
+function filterOf(entry, name) {
   if (!Array.isArray(entry.filters)) return null;
-  const found = entry.filters.find((f) => f && f.name === name);
+  return entry.filters.find((f) => f && f.name === name) ?? null;
+}
+
+function filterValue(entry, name) {
+  const found = filterOf(entry, name);
   return found && typeof found['e_f_0.15'] === 'number' ? found['e_f_0.15'] : null;
 }
 
-// Column: {key, label, title?, value(entry) -> number|string|null, cell(entry) -> Node|string,
-// numeric, descFirst}.
+// Column: {key, label, symbol?, title?, value(entry) -> number|string|null, cell(entry) ->
+// Node|string, withheld(entry) -> reason|null, decimals, numeric, descFirst}.
 function columns(board) {
   const list = [
     { key: 'rank', label: '#', numeric: true, descFirst: false, value: (e) => e.rank },
@@ -48,23 +68,30 @@ function columns(board) {
     { key: 'user', label: 'User', value: (e) => String(e.user ?? '') },
   ];
   for (const metric of Array.isArray(board.metrics) ? board.metrics : []) {
+    const known = METRICS.find((m) => m.key === metric.key);
     list.push({
       key: `metric:${metric.key}`,
-      label: String(metric.label ?? metric.key),
+      label: known ? known.label : String(metric.label ?? metric.key),
+      symbol: known ? known.symbol : undefined,
       title: `${metric.key} (${metric.higher_is_better ? 'higher' : 'lower'} is better)`,
       numeric: true,
+      decimals: known ? known.decimals : undefined,
       descFirst: metric.higher_is_better === true,
       value: (e) => (e.metrics && typeof e.metrics[metric.key] === 'number' ? e.metrics[metric.key] : null),
+      withheld: (e) => withheldReason(e.metrics, metric.key),
     });
   }
   for (const name of filterNames(board.entries)) {
     list.push({
       key: `filter:${name}`,
       label: name,
-      title: `e_f(0.15) over the frames of the "${name}" challenge filter (higher is better)`,
+      symbol: 'DCRE(0.15)',
+      title: `DCRE(0.15) (e_f(0.15)) over the frames of the "${name}" challenge filter (higher is better)`,
       numeric: true,
+      decimals: 4,
       descFirst: true,
       value: (e) => filterValue(e, name),
+      withheld: (e) => withheldReason(filterOf(e, name), undefined),
     });
   }
   list.push(
@@ -108,7 +135,9 @@ function renderTable(board, container) {
     const th = element('th', column.numeric ? 'num' : '');
     th.scope = 'col';
     th.dataset.key = column.key;
-    const button = element('button', '', column.label);
+    if (column.key === 'method') th.classList.add('rio10-sticky');
+    const button = element('button');
+    button.append(metricHeading(column.label, column.symbol));
     button.type = 'button';
     if (column.title) button.title = column.title;
     button.addEventListener('click', () => {
@@ -143,12 +172,20 @@ function renderTable(board, container) {
           else td.textContent = content;
         } else {
           const value = c.value(entry);
-          td.textContent = c.numeric ? formatCell(value) : String(value ?? '');
-          if (typeof value === 'number' && td.textContent !== String(value)) td.title = String(value);
-          if (value === null || value === undefined) td.classList.add('na');
+          const reason = value === null && c.withheld ? c.withheld(entry) : null;
+          if (reason !== null) {
+            td.textContent = 'withheld';
+            td.title = `withheld (${reason})`;
+            td.classList.add('withheld');
+          } else {
+            td.textContent = c.numeric ? formatCell(value, c.decimals) : String(value ?? '');
+            if (typeof value === 'number' && td.textContent !== String(value)) td.title = String(value);
+            if (value === null || value === undefined) td.classList.add('na');
+          }
         }
         if (c.numeric) td.classList.add('num');
         if (c.wrap) td.classList.add('wrap');
+        if (c.key === 'method') td.classList.add('rio10-sticky');
       }
     }
   }
@@ -173,20 +210,32 @@ async function renderBoard(split, container) {
       'p',
       'rio10-note',
       `${count} ${count === 1 ? 'entry' : 'entries'} on the ${split} split: the best public, scored ` +
-        'submission per user and method, ranked by e_a(0.05m,5deg). Columns after the metrics: ' +
-        'e_f(0.15) over the frames of each challenge filter (thresholds: docs/METRICS.md of the rio10 repository). Click a column ' +
-        'header to sort.',
+        'submission per user and method, ranked by Pose(0.05 m, 5 deg) (e_a: the fraction of frames ' +
+        'within 0.05 m and 5 deg). Columns after the metrics: DCRE(0.15) over the frames of each ' +
+        `challenge filter (metrics and thresholds: ${METRICS_DOC}). "withheld": a test value over ` +
+        'too few frames (hover for the reason). Click a column header to sort.',
     ),
   );
   if (count === 0) {
     container.appendChild(element('p', '', 'No public scored submissions yet.'));
     return;
   }
+  const downloads = element('p', 'rio10-downloads', 'Download this board: ');
+  downloads.append(
+    downloadButton('CSV', `rio10-leaderboard-${split}.csv`, 'text/csv', () => boardCsv(board)),
+    ', ',
+    downloadButton('JSON', `rio10-leaderboard-${split}.json`, 'application/json', () => `${JSON.stringify(board, null, 1)}\n`),
+    ' (the answer of ',
+    element('code', '', `GET /api/v1/leaderboard?split=${split}`),
+    ').',
+  );
+  container.appendChild(downloads);
   renderTable(board, container);
 }
 
 start(async () => {
   const root = main();
+  root.classList.add('rio10-wide');
   const header = renderHeader('/');
   root.appendChild(element('h1', '', 'RIO10 camera re-localization leaderboard'));
   const switcher = element('div', 'rio10-switch');

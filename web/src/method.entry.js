@@ -1,12 +1,17 @@
 // The method page (`/method/ID`): one submission from GET /api/v1/submissions/ID: its
-// metadata, status, summary and per-scene metrics, the cumulative DCRE, dt and dr curves,
-// precision/recall by confidence and the per-filter e_f(0.15) bars, drawn with the chart code
-// of report.html (charts.js). A test submission is a public release: what it withholds (a
-// null with a `withheld` reason, schemas/summary.schema.json) reads "withheld (REASON)".
+// metadata, status, summary, per-scene and per-sequence metrics, the cumulative DCRE, dt and
+// dr curves, precision/recall by confidence, the per-filter DCRE(0.15) bars and the
+// change-correlation charts, drawn with the chart code of report.html (charts.js), and for its
+// owner the validation report of the upload (warnings). A test submission is a public release:
+// what it withholds (a null with a `withheld` reason, schemas/summary.schema.json) reads
+// "withheld (REASON)".
 import { renderChart } from './charts.js';
 import { formatCell } from './format.js';
+import { renderValidation } from './validation_view.js';
 import {
   METRICS,
+  METRICS_DOC,
+  metricHeading,
   api,
   element,
   externalLink,
@@ -21,7 +26,16 @@ import './site.css';
 
 // Same axes as the offline report (eval/scoring/evaluation_report.cc).
 const CURVES = [
-  { key: 'dcre', title: 'DCRE', x_label: 'DCRE', x_max: 0.25 },
+  {
+    key: 'dcre',
+    title: 'DCRE',
+    x_label: 'DCRE',
+    x_max: 0.25,
+    x_markers: [
+      { x: 0.05, label: 'DCRE(0.05)' },
+      { x: 0.15, label: 'DCRE(0.15)' },
+    ],
+  },
   { key: 'dt_m', title: 'Translation error', x_label: 'dt (m)', x_max: 0.5 },
   { key: 'dr_deg', title: 'Rotation error', x_label: 'dr (deg)', x_max: 20 },
 ];
@@ -48,7 +62,7 @@ function metricsRow(name, frames, metrics, withheld, notes) {
   const reasons = object.withheld && typeof object.withheld === 'object' ? object.withheld : {};
   for (const m of METRICS) {
     if (reasons[m.key] === undefined) {
-      row.push([formatCell(object[m.key]), 1]);
+      row.push([formatCell(object[m.key], m.decimals), 1, typeof object[m.key] === 'number' ? String(object[m.key]) : undefined]);
       continue;
     }
     const text = withheldText(reasons[m.key]);
@@ -59,23 +73,27 @@ function metricsRow(name, frames, metrics, withheld, notes) {
   return row;
 }
 
-function metricsTable(submission) {
+// The summary table ("all" plus one row per scene) or the per-sequence table.
+function metricsTable(submission, listKey) {
   const summary = submission.summary && typeof submission.summary === 'object' ? submission.summary : {};
   const notes = new Map();
-  const rows = [
-    metricsRow('all', summary.frames ? summary.frames.ground_truth : null, submission.metrics, undefined, notes),
-  ];
-  for (const scene of Array.isArray(submission.per_scene) ? submission.per_scene : []) {
-    if (scene && typeof scene === 'object') {
-      rows.push(metricsRow(String(scene.scene ?? ''), scene.frames, scene.metrics, scene.withheld, notes));
+  const nameKey = listKey === 'per_scene' ? 'scene' : 'sequence';
+  const rows = [];
+  if (listKey === 'per_scene') {
+    rows.push(metricsRow('all', summary.frames ? summary.frames.ground_truth : null, submission.metrics, undefined, notes));
+  }
+  for (const item of Array.isArray(submission[listKey]) ? submission[listKey] : []) {
+    if (item && typeof item === 'object') {
+      rows.push(metricsRow(String(item[nameKey] ?? ''), item.frames, item.metrics, item.withheld, notes));
     }
   }
-  const columns = ['scene', 'frames', ...METRICS.map((m) => m.label)];
   const wrapper = element('div', 'rio10-table-wrapper');
-  const table = element('table', 'rio10-table rio10-metrics');
+  const table = element('table', `rio10-table ${listKey === 'per_scene' ? 'rio10-metrics' : 'rio10-sequences'}`);
   const head = table.createTHead().insertRow();
-  columns.forEach((name, c) => {
-    const th = element('th', c > 0 ? 'num' : '', name);
+  const headings = [[nameKey], ['frames'], ...METRICS.map((m) => [m.label, m.symbol])];
+  headings.forEach(([label, symbol], c) => {
+    const th = element('th', c > 0 ? 'num' : '');
+    th.appendChild(metricHeading(label, symbol));
     th.scope = 'col';
     head.appendChild(th);
   });
@@ -99,7 +117,7 @@ function metricsTable(submission) {
 }
 
 function chartSection(title, spec, charts) {
-  const section = element('section', 'rio10-chart-section');
+  const section = element('section', `rio10-chart-section rio10-${spec.kind}`);
   section.appendChild(element('h2', '', title));
   try {
     renderChart(section, spec);
@@ -132,6 +150,7 @@ function renderCharts(submission, container) {
         x_max: c.x_max,
         y_min: 0,
         y_max: 1,
+        x_markers: c.x_markers,
         series: [{ name, x: curve.x, y: curve.y }],
       },
       charts,
@@ -162,24 +181,74 @@ function renderCharts(submission, container) {
   }
   if (Array.isArray(submission.filters) && submission.filters.length > 0) {
     const filters = submission.filters.filter((f) => f && typeof f === 'object');
+    const byReason = new Map();
     for (const f of filters) {
-      if (typeof f.withheld === 'string') notes.push(`Filter ${String(f.name ?? '')}: ${withheldText(f.withheld)}.`);
+      if (typeof f.withheld !== 'string') continue;
+      if (!byReason.has(f.withheld)) byReason.set(f.withheld, []);
+      byReason.get(f.withheld).push(String(f.name ?? ''));
     }
+    for (const [reason, names] of byReason) notes.push(`Challenge filters ${withheldText(reason)}: ${names.join(', ')}.`);
     chartSection(
-      'Challenge filters: e_f(0.15)',
+      'Challenge filters: DCRE(0.15)',
       {
         kind: 'bar',
         x_label: 'filter',
-        y_label: 'e_f(0.15)',
+        y_label: 'DCRE(0.15) (e_f(0.15))',
         y_min: 0,
         y_max: 1,
+        value_decimals: 3,
         categories: filters.map((f) => String(f.name ?? '')),
-        series: [{ name, values: filters.map((f) => (typeof f['e_f_0.15'] === 'number' ? f['e_f_0.15'] : null)) }],
+        series: [
+          {
+            name,
+            values: filters.map((f) => (typeof f['e_f_0.15'] === 'number' ? f['e_f_0.15'] : null)),
+            notes: filters.map((f) => (typeof f.withheld === 'string' ? 'withheld' : f.frames === 0 ? 'no frames' : null)),
+          },
+        ],
       },
       charts,
     );
   }
+  const correlation = Array.isArray(summary.change_correlation) ? summary.change_correlation : [];
+  for (const c of correlation) {
+    if (!c || typeof c !== 'object' || !Array.isArray(c.bins)) continue;
+    const statistic = String(c.statistic ?? '');
+    const bins = c.bins.filter((b) => b && typeof b === 'object');
+    const withheld = bins.filter((b) => typeof b.withheld === 'string');
+    const published = bins.filter((b) => b.frames > 0 && typeof b['e_f_0.15'] === 'number').length;
+    if (withheld.length > 0) {
+      const reasons = [...new Set(withheld.map((b) => b.withheld))].join('; ');
+      notes.push(
+        `Change correlation ${statistic}: ${withheld.length} ${withheld.length === 1 ? 'bin' : 'bins'} withheld (${reasons})` +
+          (published === 0 ? ', none published: no chart.' : '.'),
+      );
+    }
+    if (published === 0) continue;
+    chartSection(
+      `Change correlation: ${statistic}`,
+      {
+        kind: 'binned',
+        x_label: statistic === 'GeometricChange' ? 'GeometricChange (mm)' : statistic,
+        y_label: 'DCRE(0.15) of the bin',
+        y_min: 0,
+        y_max: 1,
+        window: 10,
+        bins: bins.map((b) => ({ lo: b.lo, hi: b.hi, frames: b.frames, value: b['e_f_0.15'] })),
+      },
+      charts,
+    );
+  }
+  const captions = [];
+  if (charts.querySelector('.rio10-binned')) {
+    captions.push(
+      'Change correlation (thesis Fig. 8.5): frames binned by each statistic; a point per bin with ' +
+        'frames (its DCRE(0.15)), the dashed line the average over the frames of 10 neighbouring ' +
+        "bins (empty bins add nothing; summary.json's running_average is the official moving " +
+        'average, which counts empty bins as 0).',
+    );
+  }
   for (const note of notes) container.insertBefore(element('p', 'rio10-note rio10-withheld', note), charts);
+  for (const caption of captions) container.appendChild(element('p', 'rio10-note rio10-caption', caption));
   if (charts.childElementCount === 0) {
     charts.replaceWith(element('p', 'rio10-note', 'No curves in this result.'));
     return;
@@ -189,6 +258,19 @@ function renderCharts(submission, container) {
       element('p', 'rio10-note', 'No challenge-filter breakdown: the server has no stats.txt for this split.'),
     );
   }
+}
+
+// The owner sees the validation report of the upload: its warnings (missing frames, which
+// count as failures, normalised quaternions, ignored frames) are what to check first.
+function renderOwnerValidation(submission, root) {
+  const report = submission.validation;
+  if (!report || typeof report !== 'object') return;
+  const section = element('section', 'rio10-validation');
+  const warnings = Number.isInteger(report.warnings) ? report.warnings : 0;
+  section.appendChild(element('h2', '', `Validation of the upload: ${warnings} ${warnings === 1 ? 'warning' : 'warnings'}`));
+  section.appendChild(element('p', 'rio10-note', 'Only you see this (the report of rio10 validate for the uploaded file).'));
+  renderValidation(report, submission.validation_text, section);
+  root.appendChild(section);
 }
 
 function renderSubmission(submission, root) {
@@ -228,8 +310,22 @@ function renderSubmission(submission, root) {
     return;
   }
   root.appendChild(element('h2', '', 'Summary'));
-  root.appendChild(metricsTable(submission));
+  root.appendChild(
+    element(
+      'p',
+      'rio10-note',
+      'Fractions over all ground-truth frames; medians over predicted frames. Pose(0.05 m, 5 deg): ' +
+        'within 0.05 m and 5 deg; DCRE(x): dense correspondence re-projection error below x; ' +
+        `Outlier: at least 0.5 m or 25 deg, DCRE at least 0.5 (${METRICS_DOC}).`,
+    ),
+  );
+  root.appendChild(metricsTable(submission, 'per_scene'));
+  if (Array.isArray(submission.per_sequence) && submission.per_sequence.length > 0) {
+    root.appendChild(element('h2', '', 'Per sequence'));
+    root.appendChild(metricsTable(submission, 'per_sequence'));
+  }
   renderCharts(submission, root);
+  renderOwnerValidation(submission, root);
   if (submission.errors_available === true) {
     const errors = element('a', '', 'per-frame errors (JSON)');
     errors.href = `/api/v1/submissions/${encodeURIComponent(submission.id)}/errors`;

@@ -88,12 +88,12 @@ function renderList(list, container, notice, reload) {
     container.appendChild(p);
     return false;
   }
-  const columns = ['#', 'method', 'split', 'file', 'submitted', 'status', 'e_a(0.05m,5deg)', 'visibility', ''];
+  const columns = ['#', 'method', 'split', 'file', 'submitted', 'status', 'Pose(0.05 m, 5 deg)', 'visibility', ''];
   const wrapper = element('div', 'rio10-table-wrapper');
   const table = element('table', 'rio10-table rio10-mine');
   const head = table.createTHead().insertRow();
   for (const name of columns) {
-    const th = element('th', name === '#' || name.startsWith('e_a') ? 'num' : '', name);
+    const th = element('th', name === '#' || name.startsWith('Pose') ? 'num' : '', name);
     th.scope = 'col';
     head.appendChild(th);
   }
@@ -114,7 +114,7 @@ function renderList(list, container, notice, reload) {
       text(s.file_name),
       formatTime(s.created_at),
       statusCell(s),
-      s.status === 'finished' ? formatCell(metric) : '',
+      s.status === 'finished' ? formatCell(metric, 4) : '',
       visibilityControl(s, notice),
       deleteControl(s, notice, reload),
     ];

@@ -2,7 +2,7 @@
 // <script type="application/json" id="rio10-report"> and draws its sections (text, tables,
 // charts). Every string from the document goes in through textContent, never as markup.
 import { renderChart } from './charts.js';
-import { formatCell, isNumericCell } from './format.js';
+import { columnDecimals, formatCell, isNumericCell } from './format.js';
 import './report.css';
 
 function element(tag, className, text) {
@@ -36,6 +36,17 @@ function renderTable(table) {
       head.appendChild(th);
     }
   }
+  // One number of decimals per column: table.decimals[c] when given, else from its numbers.
+  const given = Array.isArray(table.decimals) ? table.decimals : [];
+  const decimals = [];
+  for (let c = 0; c < width; ++c) {
+    const fixed = given[c];
+    decimals.push(
+      Number.isInteger(fixed) && fixed >= 0 && fixed <= 12
+        ? fixed
+        : columnDecimals(table.rows.map((r) => (Array.isArray(r) ? r[c] : c === 0 ? r : undefined))),
+    );
+  }
   const body = node.createTBody();
   for (const row of table.rows) {
     const cells = Array.isArray(row) ? row : [row];
@@ -43,10 +54,11 @@ function renderTable(table) {
     for (let c = 0; c < width; ++c) {
       const value = cells[c];
       const td = tr.insertCell();
-      td.textContent = c < cells.length ? formatCell(value) : '';
+      td.textContent = c < cells.length ? formatCell(value, Number.isInteger(value) && decimals[c] === 0 ? undefined : decimals[c]) : '';
       if (typeof value === 'number' && td.textContent !== String(value)) td.title = String(value);
       if (c < cells.length && c > 0 && isNumericCell(value)) td.className = 'num';
       if (value === null) td.classList.add('na');
+      if (value === 'withheld') td.classList.add('withheld');
     }
   }
   wrapper.appendChild(node);

@@ -202,14 +202,35 @@ export function simpleTable(columns, rows, numericFrom = 1) {
   return wrapper;
 }
 
-// The summary metrics of summary.json "metrics" (docs/METRICS.md), in leaderboard order.
+// The summary metrics of summary.json "metrics" (docs/METRICS.md), in leaderboard order:
+// `label` is the name people know from the thesis and the RIO10 leaderboard, `symbol` the
+// summary's own, `decimals` the fixed decimals of its column.
 export const METRICS = [
-  { key: 'e_a_0.05m_5deg', label: 'e_a(0.05m,5deg)', higherIsBetter: true },
-  { key: 'e_f_0.05', label: 'e_f(0.05)', higherIsBetter: true },
-  { key: 'e_f_0.15', label: 'e_f(0.15)', higherIsBetter: true },
-  { key: 'median_dt_m', label: 'median dt (m)', higherIsBetter: false },
-  { key: 'median_dr_deg', label: 'median dr (deg)', higherIsBetter: false },
-  { key: 'na', label: 'N/A', higherIsBetter: false },
-  { key: 'outlier_a_0.5m_25deg', label: 'outlier_a(0.5m,25deg)', higherIsBetter: false },
-  { key: 'outlier_f_0.5', label: 'outlier_f(0.5)', higherIsBetter: false },
+  { key: 'e_a_0.05m_5deg', label: 'Pose(0.05 m, 5 deg)', symbol: 'e_a', decimals: 4, higherIsBetter: true },
+  { key: 'e_f_0.05', label: 'DCRE(0.05)', symbol: 'e_f(0.05)', decimals: 4, higherIsBetter: true },
+  { key: 'e_f_0.15', label: 'DCRE(0.15)', symbol: 'e_f(0.15)', decimals: 4, higherIsBetter: true },
+  { key: 'median_dt_m', label: 'median dt (m)', symbol: 'dt', decimals: 3, higherIsBetter: false },
+  { key: 'median_dr_deg', label: 'median dr (deg)', symbol: 'dr', decimals: 2, higherIsBetter: false },
+  { key: 'na', label: 'N/A', symbol: 'na', decimals: 4, higherIsBetter: false },
+  { key: 'outlier_a_0.5m_25deg', label: 'Outlier(0.5 m, 25 deg)', symbol: 'outlier_a', decimals: 4, higherIsBetter: false },
+  { key: 'outlier_f_0.5', label: 'Outlier(0.5)', symbol: 'outlier_f', decimals: 4, higherIsBetter: false },
 ];
+
+// Where the metrics are defined, for the pages' notes.
+export const METRICS_DOC = 'docs/METRICS.md of the rio10 repository';
+
+// A header cell's content: the known name and, smaller below, the summary's symbol.
+export function metricHeading(label, symbol) {
+  const box = document.createDocumentFragment();
+  box.append(element('span', 'rio10-head-name', label));
+  if (symbol && symbol !== label) box.append(element('span', 'rio10-head-symbol', symbol));
+  return box;
+}
+
+// The reason a null value is withheld (a public release), or null.
+export function withheldReason(container, key) {
+  const reasons = container && typeof container === 'object' ? container.withheld : undefined;
+  if (typeof reasons === 'string') return reasons;
+  if (reasons && typeof reasons === 'object' && typeof reasons[key] === 'string') return reasons[key];
+  return null;
+}
