@@ -640,6 +640,9 @@ test('method page of a val submission with confidences draws precision / recall'
   await assertClean(page, seen);
   const headings = await page.$$eval('.rio10-chart-section h2', (h) => h.map((n) => n.textContent));
   assert.ok(headings.includes('Precision / recall by confidence'), headings.join('|'));
+  // The area under the curve with fixed decimals.
+  const captions = await page.$$eval('.rio10-caption', (n) => n.map((p) => p.textContent));
+  assert.ok(captions.some((c) => /^Precision \/ recall: area under the curve [01]\.\d{4} /.test(c)), JSON.stringify(captions));
   assert.equal(await page.$$eval('.rio10-withheld', (n) => n.length), 0);
   const ink = await canvasInk(page);
   assert.equal(ink.length, headings.length);

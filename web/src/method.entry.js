@@ -6,7 +6,7 @@
 // what it withholds (a null with a `withheld` reason, schemas/summary.schema.json) reads
 // "withheld (REASON)".
 import { renderChart } from './charts.js';
-import { formatCell } from './format.js';
+import { formatCell, formatFixed } from './format.js';
 import { renderValidation } from './validation_view.js';
 import {
   METRICS,
@@ -136,6 +136,7 @@ function renderCharts(submission, container) {
   const charts = element('div', 'rio10-charts');
   container.appendChild(charts);
   const notes = [];
+  const captions = [];
   if (typeof curves.withheld === 'string') notes.push(`Cumulative curves ${withheldText(curves.withheld)}.`);
   for (const c of CURVES) {
     const curve = curves[c.key];
@@ -176,6 +177,12 @@ function renderCharts(submission, container) {
       },
       charts,
     );
+    if (typeof confidence.auc === 'number') {
+      captions.push(
+        `Precision / recall: area under the curve ${formatFixed(confidence.auc, 4)} (predictions sorted by ` +
+          'confidence; correct = dt < 0.05 m and dr < 5 deg; recall over all ground-truth frames).',
+      );
+    }
   } else if (confidence && typeof confidence.withheld === 'string') {
     notes.push(`Precision / recall by confidence ${withheldText(confidence.withheld)}.`);
   }
@@ -238,7 +245,6 @@ function renderCharts(submission, container) {
       charts,
     );
   }
-  const captions = [];
   if (charts.querySelector('.rio10-binned')) {
     captions.push(
       'Change correlation (thesis Fig. 8.5): frames binned by each statistic; a point per bin with ' +
