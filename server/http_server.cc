@@ -152,6 +152,13 @@ void LingeringClose(int fd) {
 
 }  // namespace
 
+HttpServer::HttpServer() {
+  set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
+}
+
 bool HttpServer::RaiseListenBacklog() { return ::listen(svr_sock_, SOMAXCONN) == 0; }
 
 void HttpServer::EndConnectionIfClosing(httplib::Response& res) {

@@ -10,6 +10,10 @@
 //    process_request) and ends after an answer that says `Connection: close`; what the client
 //    still sends is read and dropped for a moment (until a 100 ms pause, at most 1 s or
 //    1 MiB), so it gets the answer rather than a reset.
+//  - Owning the port: 0.11 sets SO_REUSEPORT on the listening socket, so a second server bound
+//    to a port in use and the kernel spread connections between the two. Here the socket gets
+//    SO_REUSEADDR only (a restart may bind at once beside old TIME_WAIT connections), and a
+//    port another process listens on is refused (EADDRINUSE).
 #pragma once
 
 #include "server/http.h"
@@ -18,6 +22,7 @@ namespace rio10 {
 
 class HttpServer : public httplib::Server {
  public:
+  HttpServer();
   // After bind_to_port or bind_to_any_port; false when listen() fails.
   bool RaiseListenBacklog();
   // For the post-routing handler, which sees every answer: one with `Connection: close` ends

@@ -5,6 +5,9 @@
 
 #include <sys/socket.h>
 
+#include <cerrno>
+#include <cstring>
+
 #include "eval/dataset/ground_truth.h"
 #include "eval/formats/pose_file.h"
 #include "server/http_server.h"
@@ -95,9 +98,17 @@ Expected<int> BindPort(const ServerOptions& options, HttpServer& http) {
     if (port <= 0) return Error{"cannot bind to " + options.host + " (any port)"};
     return port;
   }
+  errno = 0;
   if (!http.bind_to_port(options.host, options.port)) {
-    return Error{"cannot listen on " + options.host + ":" + std::to_string(options.port) +
-                 " (in use? try --port 0 for any free port)"};
+    const std::string where = options.host + ":" + std::to_string(options.port);
+    if (errno == EADDRINUSE) {
+      return Error{"port " + std::to_string(options.port) + " on " + options.host +
+                   " is already in use by another process (another `rio10 serve`?): stop it, "
+                   "or pass another --port (--port 0 picks a free one)"};
+    }
+    return Error{"cannot listen on " + where + ": " +
+                 (errno != 0 ? std::string(std::strerror(errno)) : std::string("bind failed")) +
+                 " (--port 0 picks a free port)"};
   }
   return options.port;
 }

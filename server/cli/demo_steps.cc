@@ -7,9 +7,11 @@
 #include "eval/formats/object_annotations_io.h"
 #include "server/http.h"
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -18,6 +20,7 @@
 #include "metrics/base/file_io.h"
 #include "server/accounts.h"
 #include "server/cli/verbs.h"
+#include "server/signal_wait.h"
 #include "submissions/leaderboard_db.h"
 
 extern char** environ;
@@ -27,10 +30,23 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The `rio10 serve` child while it runs (0 before and after), for the signal thread: a SIGTERM,
+// SIGHUP or Ctrl-C to the demo stops it rather than leaving it an orphan.
+std::atomic<pid_t> running_server{0};
+std::atomic<int> stop_signal{0};
+
+// The command line of a step as printed: the value of --token is not (logs are kept).
+std::string PrintedCommand(const std::vector<std::string>& args) {
+  std::string line = "rio10";
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    line += " " + (i > 0 && args[i - 1] == "--token" ? std::string("<token>") : args[i]);
+  }
+  return line;
+}
+
 // Runs a verb in-process with the given arguments after printing the command line.
 int RunStep(int (*verb)(int, char**), std::vector<std::string> args) {
-  std::string line = "rio10";
-  for (const std::string& arg : args) line += " " + arg;
+  const std::string line = PrintedCommand(args);
   std::fprintf(stderr, "\n[demo] %s\n", line.c_str());
   std::vector<char*> argv;
   for (std::string& arg : args) argv.push_back(arg.data());
@@ -147,13 +163,23 @@ Expected<pid_t> StartDemoServer(const DemoPaths& paths, const DemoOptions& optio
   std::vector<char*> serve_argv;
   for (std::string& arg : serve_args) serve_argv.push_back(arg.data());
   serve_argv.push_back(nullptr);
+  // The child starts with no signal blocked (the demo blocks the stop signals for its waiter).
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attributes, &none);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
   pid_t server_pid = 0;
-  if (::posix_spawn(&server_pid, exe, nullptr, nullptr, serve_argv.data(), environ) != 0) {
-    return Error{"cannot start rio10 serve"};
-  }
+  const int spawned =
+      ::posix_spawn(&server_pid, exe, nullptr, &attributes, serve_argv.data(), environ);
+  posix_spawnattr_destroy(&attributes);
+  if (spawned != 0) return Error{"cannot start rio10 serve"};
+  running_server = server_pid;
   if (!WaitForHealthy(options.host, options.port, server_pid)) {
     ::kill(server_pid, SIGTERM);
     ::waitpid(server_pid, nullptr, 0);
+    running_server = 0;
     return Error{"the leaderboard did not come up at http://" + options.host + ":" +
                  std::to_string(options.port) + " (port in use? try --port)"};
   }
@@ -161,7 +187,62 @@ Expected<pid_t> StartDemoServer(const DemoPaths& paths, const DemoOptions& optio
 }
 
 void PrintReports(const std::vector<fs::path>& reports) {
+  std::printf("Offline reports:\n");
   for (const fs::path& report : reports) std::printf("  file://%s\n", report.c_str());
+}
+
+std::string MetricText(const nlohmann::json& value) {
+  if (!value.is_number()) return "-";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", value.get<double>());
+  return text;
+}
+
+// The board of `split` as the leaderboard page shows it: rank, method, user, the metrics.
+void PrintLeaderboardTable(const std::string& host, int port, const std::string& split) {
+  httplib::Client client(host, port);
+  client.set_read_timeout(30, 0);
+  const httplib::Result res = client.Get("/api/v1/leaderboard?split=" + split);
+  const nlohmann::json board =
+      res && res->status == 200 ? nlohmann::json::parse(res->body, nullptr, false) : nullptr;
+  if (!board.is_object() || !board["metrics"].is_array() || !board["entries"].is_array()) {
+    std::printf("\n%s leaderboard: not available (%s)\n", split.c_str(),
+                res ? ("HTTP " + std::to_string(res->status)).c_str()
+                    : httplib::to_string(res.error()).c_str());
+    return;
+  }
+  std::printf("\n%s leaderboard:\n%-4s %-22s %-10s", split.c_str(), "rank", "method", "user");
+  for (const nlohmann::json& metric : board["metrics"]) {
+    std::printf(" %16s", metric.value("label", metric.value("key", "?")).c_str());
+  }
+  std::printf("\n");
+  for (const nlohmann::json& entry : board["entries"]) {
+    std::printf("%-4d %-22s %-10s", entry.value("rank", 0), entry.value("method", "?").c_str(),
+                entry.value("user", "?").c_str());
+    for (const nlohmann::json& metric : board["metrics"]) {
+      const std::string key = metric.value("key", "");
+      const nlohmann::json& metrics = entry["metrics"];
+      std::printf(
+          " %16s",
+          MetricText(metrics.is_object() && metrics.contains(key) ? metrics[key] : nlohmann::json())
+              .c_str());
+    }
+    std::printf("\n");
+  }
+  if (board["entries"].empty()) std::printf("(no finished public submission yet)\n");
+}
+
+// The signal thread: stop the leaderboard child if it runs (the main thread then returns),
+// else end the demo at once, as the signal would have.
+void OnDemoSignal(int signal) {
+  stop_signal = signal;
+  const pid_t server = running_server.load();
+  if (server > 0) {
+    ::kill(server, SIGTERM);
+    return;
+  }
+  std::fflush(stdout);
+  std::_Exit(128 + signal);
 }
 
 }  // namespace
@@ -279,23 +360,35 @@ Status ServeDemoLeaderboard(const DemoPaths& paths, const DemoOptions& options,
   if (!server_pid) return server_pid.error();
   const std::string url = "http://" + options.host + ":" + std::to_string(options.port);
   const int failures = SubmitDemoBaselines(paths, url, *token);
+  if (stop_signal == 0) {
+    for (const std::string split : {"val", "test"}) {
+      PrintLeaderboardTable(options.host, options.port, split);
+    }
+  }
   std::printf("\nLeaderboard: %s/   (API: %s/api/v1/leaderboard?split=val)\n", url.c_str(),
               url.c_str());
-  std::printf("Offline reports:\n");
   PrintReports(reports);
   if (options.exit_after_submit) {
     ::kill(*server_pid, SIGTERM);
-  } else {
-    std::printf("The leaderboard runs until Ctrl-C.\n");
-    std::fflush(stdout);
+  } else if (stop_signal == 0) {
+    std::printf("The leaderboard runs until Ctrl-C (or SIGTERM, SIGHUP).\n");
   }
+  std::fflush(stdout);
   int status = 0;
   ::waitpid(*server_pid, &status, 0);
+  running_server = 0;
+  if (stop_signal != 0) {
+    std::fprintf(stderr, "[demo] stopped the leaderboard (signal %d)\n", stop_signal.load());
+    if (options.exit_after_submit) return Error{"stopped by a signal before the end"};
+    return OkStatus();
+  }
   if (failures > 0) return Error{std::to_string(failures) + " baseline submission(s) failed"};
   return OkStatus();
 }
 
 Status RunDemoPipeline(const DemoOptions& options) {
+  SignalWaiter signals;  // before any step starts a thread: they all inherit the blocked mask
+  signals.Start(std::function<void(int)>(OnDemoSignal));
   const DemoPaths paths(options.dir);
   std::error_code ec;
   fs::create_directories(paths.predictions, ec);
@@ -308,9 +401,11 @@ Status RunDemoPipeline(const DemoOptions& options) {
   Expected<std::vector<fs::path>> more = ScoreDemoRetrievalAndObjects(paths);
   if (!more) return more.error();
   reports->insert(reports->end(), more->begin(), more->end());
-  std::printf("\nOffline reports:\n");
-  PrintReports(*reports);
-  if (options.no_serve) return OkStatus();
+  if (options.no_serve) {
+    std::printf("\n");
+    PrintReports(*reports);
+    return OkStatus();
+  }
   return ServeDemoLeaderboard(paths, options, *reports);
 }
 

@@ -40,7 +40,7 @@ Expected<std::vector<std::filesystem::path>> ScoreDemoBaselines(const DemoPaths&
 // 5. Scene retrieval (3D-3D, 2D-3D) and the "nothing moved" object baseline; their pages.
 Expected<std::vector<std::filesystem::path>> ScoreDemoRetrievalAndObjects(const DemoPaths& paths);
 // 6. `rio10 serve` as a child process, the baselines submitted; waits for it unless
-// exit_after_submit. `reports` are listed again below the leaderboard address.
+// exit_after_submit. Prints the val and test boards, the address and `reports` (once).
 Status ServeDemoLeaderboard(const DemoPaths& paths, const DemoOptions& options,
                             const std::vector<std::filesystem::path>& reports);
 

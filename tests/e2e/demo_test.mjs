@@ -59,6 +59,17 @@ test('the demo prints where to look: the leaderboard URL and every offline repor
     assert.ok(reports.some((r) => r.endsWith(`${folder}/report.html`)), `${folder} in ${stdout}`);
   }
   for (const report of reports) assert.ok(existsSync(report), report);
+  assert.equal(stdout.split('Offline reports:').length, 2, 'the report list is printed once');
+});
+
+test('--exit-after-submit prints the leaderboard tables, and the log shows no API token', () => {
+  const { stdout, stderr } = first;
+  assert.match(stdout, /val leaderboard:\nrank +method +user .*\n1 +baseline-(pnp|retrieval) +baselines /);
+  assert.match(stdout, /test leaderboard:\n/);
+  const token = readFileSync(join(work, 'demo', 'baselines-token.txt'), 'utf8').trim();
+  assert.ok(token.length > 10);
+  assert.ok(!stdout.includes(token) && !stderr.includes(token), 'the token is not in the log');
+  assert.match(stderr, /--token <token>/);
 });
 
 test('the challenge breakdown is computed from the regenerated stats', () => {
