@@ -1,6 +1,6 @@
 # Parsing and validating uploaded pose files, storage, the scoring job queue.
 rio10_library(submissions DEPS rio10_dataset rio10_formats nlohmann_json::nlohmann_json
-              SQLite::SQLite3 PkgConfig::SODIUM CLI11::CLI11)
+              SQLite::SQLite3 PkgConfig::SODIUM rio10_cli_grammar CLI11::CLI11)
 
 # The SQL migrations are schemas/migrations/NNNN_name.sql, the only copy: compiled in at build
 # time (cmake/EmbedFile.cmake), listed in a generated table read by leaderboard_db.cc.

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "eval/cli_grammar/cli_grammar.h"
 #include "submissions/validate_inputs.h"
 #include "submissions/verbs.h"
 
@@ -13,16 +14,13 @@ namespace rio10 {
 namespace {
 
 struct ValidateArguments {
-  std::string split_name, ground_truth_path, data_root, prediction_path;
-  std::string convention_name{PoseConventionName(PoseConvention::kCameraToWorld)};
-  bool json = false;
+  std::string split_name, ground_truth_path, data_root, prediction_path, convention_name;
+  bool json = false, quiet = false;
   std::size_t max_problems = 100;
 };
 
 void AddValidateOptions(CLI::App& app, ValidateArguments& args) {
-  app.add_option("--split", args.split_name, "the evaluated split: val or test")
-      ->required()
-      ->check(CLI::IsMember({"val", "test"}));
+  cli::AddSplit(app, args.split_name, {"val", "test"}, "the evaluated split");
   auto* gt_option = app.add_option(
       "--ground-truth", args.ground_truth_path,
       "a ground-truth pose file (camera-to-world, like the official GT_RIO10.txt; .gz accepted): "
@@ -35,21 +33,14 @@ void AddValidateOptions(CLI::App& app, ValidateArguments& args) {
       "split's sequence folders; the inverted-poses hint uses a sample of their pose.txt files "
       "when present (val)");
   gt_option->excludes(data_option);
-  app.add_option("--convention", args.convention_name,
-                 "how PRED's poses are written: camera-to-world (RIO10, default), "
-                 "world-to-camera (same 8 columns, inverted on reading) or kapture "
-                 "(trajectories.txt `timestamp, device_id, qw, qx, qy, qz, tx, ty, tz`, "
-                 "world-to-camera; device_id = sequence id such as seq02_03, timestamp = frame "
-                 "index)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"camera-to-world", "world-to-camera", "kapture"}));
-  app.add_flag("--json", args.json,
-               "print the report as JSON (schemas/validation_report.schema.json) instead of text");
+  cli::AddConvention(app, args.convention_name);
+  cli::AddJson(app, args.json, "the report (schemas/validation_report.schema.json)");
+  cli::AddQuiet(app, args.quiet);
   app.add_option("--max-problems", args.max_problems,
                  "problems listed at most (the rest are counted)")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
-  app.add_option("PRED", args.prediction_path, "the pose file to check (.gz accepted)")->required();
+  cli::AddPoseFile(app, args.prediction_path, "the pose file to check (.gz accepted)");
 }
 
 bool FileExists(const std::string& path, const char* what) {
@@ -73,26 +64,22 @@ int RunValidate(int argc, char** argv) {
       "rio10 validate"};
   ValidateArguments args;
   AddValidateOptions(app, args);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   if (args.ground_truth_path.empty() == args.data_root.empty()) {
     std::fprintf(stderr,
                  "rio10 validate: give exactly one of --ground-truth FILE or --data ROOT\n");
-    return 2;
+    return cli::kExitUsage;
   }
-  if (!FileExists(args.prediction_path, "PRED")) return 2;
+  if (!FileExists(args.prediction_path, "PRED")) return cli::kExitUsage;
   if (!args.ground_truth_path.empty() && !FileExists(args.ground_truth_path, "--ground-truth")) {
-    return 2;
+    return cli::kExitUsage;
   }
   std::optional<Dataset> dataset;
   if (!args.data_root.empty()) {
     auto opened = Dataset::Open(args.data_root);
     if (!opened) {
       std::fprintf(stderr, "rio10 validate: %s\n", opened.message().c_str());
-      return 2;
+      return cli::DatasetOpenExitCode(args.data_root);
     }
     dataset = std::move(*opened);
   }
@@ -106,16 +93,16 @@ int RunValidate(int argc, char** argv) {
   const Expected<ValidationReport> report = ValidatePredictionFile(request);
   if (!report) {
     std::fprintf(stderr, "rio10 validate: %s\n", report.message().c_str());
-    return 1;
+    return cli::kExitFailed;
   }
   if (args.json) {
     const std::string text = ValidationReportToJson(*report).dump(
         2, ' ', false, nlohmann::json::error_handler_t::replace);
     std::printf("%s\n", text.c_str());
-  } else {
+  } else if (!args.quiet) {
     std::fputs(FormatValidationText(*report).c_str(), stdout);
   }
-  return report->usable ? 0 : 1;
+  return report->usable ? cli::kExitOk : cli::kExitFailed;
 }
 
 }  // namespace rio10

@@ -2,25 +2,27 @@
 // are in docs/METRICS.md).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "eval/cli/verbs.h"
+#include "eval/cli_grammar/cli_grammar.h"
 #include "eval/scoring/evaluate_pose_file.h"
 
 namespace rio10 {
 namespace {
 
 struct EvalArguments {
-  std::string root, split_name = "val", prediction, out, convention_name = "camera-to-world";
+  std::string root, split_name, prediction, out, convention_name;
   std::string ground_truth, intrinsics, stats, depth_store;
+  bool json = false;
 };
 
 void AddEvalOptions(CLI::App& app, EvalArguments& args, EvaluateOptions& options) {
   app.add_option("--data", args.root, "dataset ROOT (seqXX/seqXX_YY/frame-NNNNNN.*)")
       ->required()
       ->check(CLI::ExistingDirectory);
-  app.add_option("--split", args.split_name, "split to evaluate: val or test")
-      ->capture_default_str();
+  cli::AddSplit(app, args.split_name, {"val", "test"}, "split to evaluate");
   app.add_option("--ground-truth", args.ground_truth,
                  "ground-truth pose file (e.g. the official GT_RIO10.txt); default: the "
                  "per-frame pose.txt files of ROOT")
@@ -35,17 +37,15 @@ void AddEvalOptions(CLI::App& app, EvalArguments& args, EvaluateOptions& options
   app.add_option("--depth-store", args.depth_store,
                  "depth store from `rio10 pack-depth` instead of the depth PNGs")
       ->check(CLI::ExistingFile);
-  app.add_option("--convention", args.convention_name,
-                 "pose convention of PRED: camera-to-world, world-to-camera or kapture")
-      ->capture_default_str();
+  cli::AddConvention(app, args.convention_name);
   app.add_flag("--behind-camera-fails", options.behind_camera_counts_as_failure,
                "count points behind the predicted camera (X'z <= 0) as DCRE 1 (default: the "
                "official arithmetic)");
-  app.add_option("--jobs", options.threads, "threads (0 = all cores)")->capture_default_str();
-  app.add_flag("--quiet", options.quiet, "no progress line and no table on stdout");
+  cli::AddJobs(app, options.threads);
+  cli::AddQuiet(app, options.quiet);
+  cli::AddJson(app, args.json, "DIR/summary.json (schemas/summary.schema.json)");
   app.add_option("--out", args.out, "output folder DIR (created)")->required();
-  app.add_option("predictions", args.prediction, "prediction file PRED.txt (gzip accepted)")
-      ->required()
+  cli::AddPoseFile(app, args.prediction, "the prediction pose file (.gz accepted)")
       ->check(CLI::ExistingFile);
 }
 
@@ -63,26 +63,10 @@ int RunEval(int argc, char** argv) {
   EvalArguments args;
   EvaluateOptions options;
   AddEvalOptions(app, args, options);
-  options.quiet = false;
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  const auto split = ParseSplit(args.split_name);
-  if (!split || *split == Split::kTrain) {
-    std::fprintf(stderr, "rio10 eval: --split must be val or test, not '%s'\n",
-                 args.split_name.c_str());
-    return 2;
-  }
+  if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   PoseFileOptions parse_options;
-  const auto convention = ParsePoseConvention(args.convention_name);
-  if (!convention) {
-    std::fprintf(stderr, "rio10 eval: unknown --convention '%s'\n", args.convention_name.c_str());
-    return 2;
-  }
-  parse_options.convention = *convention;
-  options.split = *split;
+  parse_options.convention = *ParsePoseConvention(args.convention_name);
+  options.split = *ParseSplit(args.split_name);
   if (!args.ground_truth.empty()) options.ground_truth_file = args.ground_truth;
   if (!args.intrinsics.empty()) options.intrinsics_file = args.intrinsics;
   if (!args.stats.empty()) options.stats_file = args.stats;
@@ -93,13 +77,14 @@ int RunEval(int argc, char** argv) {
                         : Expected<EvaluationResult>(dataset.error());
   if (!result) {
     std::fprintf(stderr, "rio10 eval: %s\n", result.message().c_str());
-    return 1;
+    return cli::kExitFailed;
   }
+  if (args.json) return cli::PrintResultFile("eval", args.out + "/summary.json");
   if (!options.quiet) {
     std::fputs(result->summary_text.c_str(), stdout);
     std::printf("\nwrote %s/{errors.txt,summary.json,summary.txt,report.html}\n", args.out.c_str());
   }
-  return 0;
+  return cli::kExitOk;
 }
 
 }  // namespace rio10

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "eval/cli/verbs.h"
+#include "eval/cli_grammar/cli_grammar.h"
 #include "eval/scoring/filter_scores.h"
 
 namespace rio10 {
@@ -13,7 +14,7 @@ namespace {
 
 struct FiltersArguments {
   std::string stats_path, errors_path, split_name;
-  bool as_json = false;
+  bool as_json = false, quiet = false;
 };
 
 void AddFiltersOptions(CLI::App& app, FiltersArguments& args) {
@@ -26,8 +27,10 @@ void AddFiltersOptions(CLI::App& app, FiltersArguments& args) {
   app.add_option("--split", args.split_name,
                  "only frames of this split of the official benchmark (val or test); default: "
                  "with --errors the split of its frames (when they are of one split), else "
-                 "every row of stats.txt");
-  app.add_flag("--json", args.as_json, "print a JSON array instead of a table");
+                 "every row of stats.txt")
+      ->check(CLI::IsMember({"val", "test"}));
+  cli::AddJson(app, args.as_json, "the filters (an array)");
+  cli::AddQuiet(app, args.quiet);
 }
 
 }  // namespace
@@ -43,30 +46,23 @@ int RunFilters(int argc, char** argv) {
       "rio10 filters"};
   FiltersArguments args;
   AddFiltersOptions(app, args);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   std::optional<Split> split;
-  if (!args.split_name.empty() && !(split = ParseSplit(args.split_name))) {
-    std::fprintf(stderr, "rio10 filters: unknown --split '%s'\n", args.split_name.c_str());
-    return 2;
-  }
+  if (!args.split_name.empty()) split = ParseSplit(args.split_name);
   const Expected<FilterScoring> scoring =
       ScoreFiltersOfFiles(args.stats_path, args.errors_path, split);
   if (!scoring) {
     std::fprintf(stderr, "rio10 filters: %s\n", scoring.message().c_str());
-    return 1;
+    return cli::kExitFailed;
   }
-  if (scoring->inferred_split) {
+  if (scoring->inferred_split && !args.quiet) {
     std::fprintf(stderr,
                  "rio10 filters: scoring the rows of the %s split (the split of %s's frames; "
                  "--split to choose)\n",
                  std::string(SplitName(*scoring->inferred_split)).c_str(),
                  args.errors_path.c_str());
   }
-  if (scoring->unmeasured_frames > 0) {
+  if (scoring->unmeasured_frames > 0 && !args.quiet) {
     std::fprintf(stderr,
                  "rio10 filters: %zu frames of %s have DCRE -1 (the official evaluator's mark for "
                  "a frame without a depth map): counted as failures\n",
@@ -74,10 +70,10 @@ int RunFilters(int argc, char** argv) {
   }
   if (args.as_json) {
     std::printf("%s\n", FilterScoresJson(*scoring).dump(1).c_str());
-  } else {
+  } else if (!args.quiet) {
     std::fputs(FormatFilterTable(*scoring).c_str(), stdout);
   }
-  return 0;
+  return cli::kExitOk;
 }
 
 }  // namespace rio10

@@ -6,12 +6,14 @@
 #include <string>
 
 #include "eval/cli/verbs.h"
+#include "eval/cli_grammar/cli_grammar.h"
 #include "eval/scoring/object_outputs.h"
 
 namespace rio10 {
 namespace {
 
-void AddObjectsOptions(CLI::App& app, ObjectScoringRequest& request, std::string& scene_type) {
+void AddObjectsOptions(CLI::App& app, ObjectScoringRequest& request, std::string& scene_type,
+                       bool& json) {
   app.add_option("--annotations", request.annotations, "3RScan.json with the true rigid changes")
       ->required()
       ->check(CLI::ExistingFile);
@@ -38,9 +40,11 @@ void AddObjectsOptions(CLI::App& app, ObjectScoringRequest& request, std::string
   app.add_option("--type", scene_type,
                  "evaluate only scenes whose \"type\" is this (e.g. validation, test)");
   app.add_option("--max-problems", request.max_problems, "prediction-file problems to list")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}))
       ->capture_default_str();
   app.add_option("--out", request.out_dir, "output folder DIR (created)")->required();
-  app.add_flag("--quiet", request.quiet, "print nothing but errors");
+  cli::AddQuiet(app, request.quiet);
+  cli::AddJson(app, json, "DIR/summary.json");
 }
 
 }  // namespace
@@ -57,26 +61,24 @@ int RunObjects(int argc, char** argv) {
       "rio10 objects"};
   ObjectScoringRequest request;
   std::string scene_type;
-  AddObjectsOptions(app, request, scene_type);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  bool json = false;
+  AddObjectsOptions(app, request, scene_type, json);
+  if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   if (request.centers.empty() && request.data_root.empty()) {
     std::fprintf(stderr,
                  "rio10 objects: the instance centres are needed: pass --centers FILE or "
                  "--data ROOT (with models/<reference>/labels.ply)\n");
-    return 2;
+    return cli::kExitUsage;
   }
   if (!scene_type.empty()) request.options.scene_type = scene_type;
   const Expected<std::string> summary = ScoreObjectsToFolder(request);
   if (!summary) {
     std::fprintf(stderr, "rio10 objects: %s\n", summary.message().c_str());
-    return 1;
+    return cli::kExitFailed;
   }
+  if (json) return cli::PrintResultFile("objects", request.out_dir / "summary.json");
   if (!request.quiet) std::printf("%s\nwrote %s\n", summary->c_str(), request.out_dir.c_str());
-  return 0;
+  return cli::kExitOk;
 }
 
 }  // namespace rio10

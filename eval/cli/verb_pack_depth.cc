@@ -2,10 +2,11 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <string>
 
-#include "eval/cli/dataset_exit_code.h"
 #include "eval/cli/verbs.h"
+#include "eval/cli_grammar/cli_grammar.h"
 #include "eval/dataset/depth_store.h"
 
 namespace rio10 {
@@ -19,11 +20,10 @@ int RunPackDepth(int argc, char** argv) {
       "FILE` reads a 540x960 frame in ~0.25 ms (~0.45 ms with zstd; ~2.5 ms from the PNG). "
       "Stores of format version 1 (zstd over raw uint16) must be re-packed.",
       "rio10 pack-depth"};
-  std::string root, split_name = "val", out, codec_name = "lz4";
+  std::string root, split_name, out, codec_name = "lz4";
   PackDepthOptions options;
-  options.quiet = false;
   app.add_option("--data", root, "dataset ROOT")->required();
-  app.add_option("--split", split_name, "split: train, val or test")->capture_default_str();
+  cli::AddSplit(app, split_name, {"train", "val", "test"}, "the split whose depth maps are packed");
   app.add_option("--out", out, "store file to write (replaced atomically)")->required();
   app.add_option("--codec", codec_name,
                  "lz4 (fastest to decode) or zstd (~10% fewer bytes than the default on "
@@ -32,35 +32,27 @@ int RunPackDepth(int argc, char** argv) {
       ->check(CLI::IsMember({"lz4", "zstd"}));
   app.add_option("--level", options.codec.level,
                  "lz4: 0 = fast (packs ~2x faster, ~2x the bytes on rendered depth, reads "
-                 "~1.3x slower), 3..12 = LZ4HC (default 4); zstd: 1..19 (default 1)");
-  app.add_option("--jobs", options.threads, "threads (0 = all cores)")->capture_default_str();
-  app.add_flag("--quiet", options.quiet, "no progress line and no summary");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  const auto split = ParseSplit(split_name);
-  if (!split) {
-    std::fprintf(stderr, "rio10 pack-depth: unknown --split '%s'\n", split_name.c_str());
-    return 2;
-  }
-  options.split = *split;
+                 "~1.3x slower), 3..12 = LZ4HC (default 4); zstd: 1..19 (default 1)")
+      ->check(CLI::Range(0, 19));
+  cli::AddJobs(app, options.threads);
+  cli::AddQuiet(app, options.quiet);
+  if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
+  options.split = *ParseSplit(split_name);
   options.codec.codec = *ParseDepthCodec(codec_name);
   if (auto why = CheckDepthCodecLevel(options.codec)) {
     std::fprintf(stderr, "rio10 pack-depth: --level: %s\n", why->c_str());
-    return 2;
+    return cli::kExitUsage;
   }
   auto dataset = Dataset::Open(root);
   if (!dataset) {
     std::fprintf(stderr, "rio10 pack-depth: %s\n", dataset.message().c_str());
-    return DatasetOpenExitCode(root);
+    return cli::DatasetOpenExitCode(root);
   }
   const auto start = std::chrono::steady_clock::now();
   auto stats = PackDepthStore(*dataset, options, out);
   if (!stats) {
     std::fprintf(stderr, "rio10 pack-depth: %s\n", stats.message().c_str());
-    return 1;
+    return cli::kExitFailed;
   }
   if (!options.quiet) {
     const double seconds =

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "eval/cli/verbs.h"
+#include "eval/cli_grammar/cli_grammar.h"
 #include "eval/scoring/render_jobs.h"
 
 namespace rio10 {
@@ -53,6 +54,7 @@ void AddRenderOptions(CLI::App& app, RenderJob& job, RenderArguments& args) {
       ->capture_default_str();
   app.add_option("--max-label-distance", job.max_label_distance_m,
                  "metres: mesh vertices farther from every labels.ply vertex get id 0")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   auto* poses_opt = app.add_option("--poses", args.poses_path,
                                    "pose file (frame_id qw qx qy qz tx ty tz, camera-to-world)");
@@ -67,17 +69,25 @@ void AddRenderOptions(CLI::App& app, RenderJob& job, RenderArguments& args) {
       "seqXX_YY: official intrinsics of that sequence (scaled to --width); also names the "
       "frames of --sequence. Without --intrinsics and --sequence-id each pose-file frame uses "
       "its own sequence's official intrinsics");
-  app.add_option("--width", job.width_px, "image width in pixels")->capture_default_str();
-  app.add_option("--height", job.height_px, "image height in pixels")->capture_default_str();
+  app.add_option("--width", job.width_px, "image width in pixels")
+      ->check(CLI::Range(1, 16384))
+      ->capture_default_str();
+  app.add_option("--height", job.height_px, "image height in pixels")
+      ->check(CLI::Range(1, 16384))
+      ->capture_default_str();
   app.add_option("--out", job.out_dir, "output folder (created)")->required();
   app.add_option("--what", args.what, "comma-separated outputs: depth,color,instances,visibility")
       ->capture_default_str();
-  app.add_option("--color-format", args.color_format, "jpg or png")->capture_default_str();
+  app.add_option("--color-format", args.color_format, "colour image format")
+      ->check(CLI::IsMember({"jpg", "png"}))
+      ->capture_default_str();
   app.add_option("--near", job.options.near_m, "metres: closer surfaces are ignored")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--far", job.options.far_m, "metres: farther surfaces are no surface (depth 0)")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_flag("--quiet", job.quiet, "no progress line");
+  cli::AddQuiet(app, job.quiet);
 }
 
 // Checks the arguments and fills the rest of `job`; the message of a bad argument (exit 2).

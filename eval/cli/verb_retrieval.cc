@@ -5,6 +5,7 @@
 #include <string>
 
 #include "eval/cli/verbs.h"
+#include "eval/cli_grammar/cli_grammar.h"
 #include "eval/scoring/retrieval_outputs.h"
 #include "eval/scoring/retrieval_report.h"
 
@@ -14,6 +15,7 @@ namespace {
 // --queries, --similarity, --parts as typed (checked against the library's names).
 struct RetrievalOptionNames {
   std::string queries = "rescans", similarity = "jaccard", parts = "graph";
+  bool json = false;
 };
 
 void AddRetrievalOptions(CLI::App& app, RetrievalScoringRequest& request,
@@ -47,7 +49,8 @@ void AddRetrievalOptions(CLI::App& app, RetrievalScoringRequest& request,
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--out", request.out_dir, "output folder DIR (created)")->required();
-  app.add_flag("--quiet", request.options.quiet, "no progress line, print nothing but errors");
+  cli::AddQuiet(app, request.options.quiet);
+  cli::AddJson(app, names.json, "DIR/summary.json");
 }
 
 }  // namespace
@@ -67,23 +70,20 @@ int RunRetrieval(int argc, char** argv) {
   RetrievalScoringRequest request;
   RetrievalOptionNames names;
   AddRetrievalOptions(app, request, names);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   request.options.queries = *ParseRetrievalQueries(names.queries);
   request.options.similarity = *ParseSetSimilarity(names.similarity);
   request.options.parts = *ParseGraphParts(names.parts);
   if (request.options.queries == RetrievalQueries::kFrames && request.frames_root.empty()) {
     std::fprintf(stderr, "rio10 retrieval: --queries frames needs --frames ROOT\n");
-    return 2;
+    return cli::kExitUsage;
   }
   const Expected<std::string> summary = ScoreRetrievalToFolder(request);
   if (!summary) {
     std::fprintf(stderr, "rio10 retrieval: %s\n", summary.message().c_str());
-    return 1;
+    return cli::kExitFailed;
   }
+  if (names.json) return cli::PrintResultFile("retrieval", request.out_dir / "summary.json");
   if (!request.options.quiet) {
     std::printf("%swrote %s\n", summary->c_str(), request.out_dir.c_str());
   }

@@ -6,8 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "eval/stats/stats_pipeline.h"
 #include "eval/cli/verbs.h"
+#include "eval/cli_grammar/cli_grammar.h"
+#include "eval/stats/stats_pipeline.h"
 
 namespace rio10 {
 
@@ -37,8 +38,8 @@ int RunStats(int argc, char** argv) {
                  "pose file (SPEC section 3, camera-to-world) with the query poses, for test "
                  "sequences whose pose.txt files are hidden; frames it lacks use pose.txt")
       ->check(CLI::ExistingFile);
-  app.add_option("--jobs", options.jobs, "threads (0 = all cores)")->capture_default_str();
-  app.add_flag("--quiet", options.quiet, "no progress line or summary");
+  cli::AddJobs(app, options.jobs);
+  cli::AddQuiet(app, options.quiet);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

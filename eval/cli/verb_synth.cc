@@ -3,8 +3,9 @@
 #include <chrono>
 #include <cstdio>
 
-#include "eval/synth/synth_dataset.h"
 #include "eval/cli/verbs.h"
+#include "eval/cli_grammar/cli_grammar.h"
+#include "eval/synth/synth_dataset.h"
 
 namespace rio10 {
 
@@ -25,22 +26,30 @@ int RunSynth(int argc, char** argv) {
       "folder for the hidden ground truth (test_gt.txt, val_gt.txt); default ROOT.hidden "
       "next to ROOT");
   app.add_option("--scenes", options.scenes, "number of rooms (scenes seq01, seq02, ...)")
+      ->check(CLI::Range(1, 99))
       ->capture_default_str();
   app.add_option("--rescans", options.rescans,
-                 "re-scans per scene: one validation scan and RESCANS-1 test scans (>= 2)")
+                 "re-scans per scene: one validation scan and RESCANS-1 test scans")
+      ->check(CLI::Range(2, 98))
       ->capture_default_str();
-  app.add_option("--frames", options.frames, "frames per sequence")->capture_default_str();
+  app.add_option("--frames", options.frames, "frames per sequence")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   app.add_option("--seed", options.seed, "random seed; the same seed gives the same bytes")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--width", options.width_px,
                  "image width in pixels; intrinsics.txt stays for 540 px wide images and readers "
                  "scale by width/540")
+      ->check(CLI::Range(16, 4096))
       ->capture_default_str();
-  app.add_option("--height", options.height_px, "image height in pixels (default: width * 16 / 9)");
-  app.add_option("--jpeg-quality", options.jpeg_quality, "colour JPEG quality 1..100")
+  app.add_option("--height", options.height_px, "image height in pixels (default: width * 16 / 9)")
+      ->check(CLI::Range(16, 4096));
+  app.add_option("--jpeg-quality", options.jpeg_quality, "colour JPEG quality")
+      ->check(CLI::Range(1, 100))
       ->capture_default_str();
   app.add_flag("--force", options.overwrite, "replace an earlier synthetic world in ROOT");
-  app.add_flag("--quiet", options.quiet, "no progress line");
+  cli::AddQuiet(app, options.quiet);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,9 +4,12 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "eval/cli/verbs.h"
+#include "eval/cli_grammar/cli_grammar.h"
 #include "server/cli/verbs.h"
 #include "submissions/verbs.h"
 
@@ -58,6 +61,8 @@ void PrintUsage(std::FILE* out) {
   std::fprintf(out,
                "rio10: evaluation toolkit for the RIO10 indoor camera re-localization benchmark\n\n"
                "Usage: rio10 VERB [options]    (rio10 VERB --help for the options of a verb)\n\n"
+               "Every verb: --help, --quiet (errors only); exit code 0 done, 1 an input is "
+               "unusable or\nthe work failed, 2 a bad command line (docs/CLI.md).\n\n"
                "Verbs:\n");
   for (const Verb& verb : kVerbs) {
     std::fprintf(out, "  %-12.*s %.*s\n", static_cast<int>(verb.name.size()), verb.name.data(),
@@ -91,7 +96,15 @@ int main(int argc, char** argv) {
   for (const Verb& verb : kVerbs) {
     if (verb.name == argv[1]) return RunGuarded(verb, argc - 1, argv + 1);
   }
-  std::fprintf(stderr, "rio10: unknown verb '%s'\n\n", argv[1]);
+  std::vector<std::string_view> names;
+  for (const Verb& verb : kVerbs) names.push_back(verb.name);
+  const std::string closest = rio10::cli::ClosestName(argv[1], names);
+  if (!closest.empty()) {
+    std::fprintf(stderr, "rio10: unknown verb '%s'; did you mean '%s'?\n\n", argv[1],
+                 closest.c_str());
+  } else {
+    std::fprintf(stderr, "rio10: unknown verb '%s'\n\n", argv[1]);
+  }
   PrintUsage(stderr);
-  return 2;
+  return rio10::cli::kExitUsage;
 }

@@ -4,7 +4,9 @@
 // starts the leaderboard service with the baselines as entries (server/cli/demo_steps.h).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <optional>
 
+#include "eval/cli_grammar/cli_grammar.h"
 #include "server/cli/demo_steps.h"
 #include "server/cli/verbs.h"
 
@@ -15,14 +17,20 @@ void AddDemoOptions(CLI::App& app, DemoOptions& options) {
   app.add_option("--dir", options.dir,
                  "working folder for the world, predictions, reports, database")
       ->capture_default_str();
-  app.add_option("--scenes", options.scenes, "synthetic rooms to generate")->capture_default_str();
-  app.add_option("--frames", options.frames, "frames per sequence")->capture_default_str();
+  app.add_option("--scenes", options.scenes, "synthetic rooms to generate")
+      ->check(CLI::Range(1, 99))
+      ->capture_default_str();
+  app.add_option("--frames", options.frames, "frames per sequence")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   app.add_option("--host", options.host, "leaderboard address")->capture_default_str();
-  app.add_option("--port", options.port, "leaderboard port")->capture_default_str();
+  app.add_option("--port", options.port, "leaderboard port")
+      ->check(CLI::Range(1, 65535))
+      ->capture_default_str();
   app.add_flag("--no-serve", options.no_serve, "stop after the offline reports (no leaderboard)");
   app.add_flag("--exit-after-submit", options.exit_after_submit,
                "start the leaderboard, submit the baselines, print the table, then stop it");
-  app.add_flag("--quiet", options.quiet, "no progress lines in the steps");
+  cli::AddQuiet(app, options.quiet);
 }
 
 }  // namespace
@@ -36,16 +44,12 @@ int RunDemo(int argc, char** argv) {
       "rio10 demo"};
   DemoOptions options;
   AddDemoOptions(app, options);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   if (Status done = RunDemoPipeline(options); !done) {
     std::fprintf(stderr, "rio10 demo: %s\n", done.message().c_str());
-    return 1;
+    return cli::kExitFailed;
   }
-  return 0;
+  return cli::kExitOk;
 }
 
 }  // namespace rio10

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "eval/cli_grammar/cli_grammar.h"
 #include "server/cli/verbs.h"
 #include "server/leaderboard_server.h"
 #include "server/scoring.h"
@@ -51,7 +52,9 @@ void AddServeOptions(CLI::App& app, ServerOptions& options, ServeArguments& args
                  "writes build/web/) if it holds pages/, else only the API is served");
   app.add_flag("--no-web", args.no_web, "serve only the API, no pages");
   app.add_option("--host", options.host, "address to listen on")->capture_default_str();
-  app.add_option("--port", options.port, "port (0: any free port, printed)")->capture_default_str();
+  app.add_option("--port", options.port, "port (0: any free port, printed)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
   app.add_option("--workers", options.scoring_workers,
                  "scoring threads inside the server (0: only `rio10 worker` processes score)")
       ->capture_default_str()
@@ -70,14 +73,18 @@ void AddServeOptions(CLI::App& app, ServerOptions& options, ServeArguments& args
       ->check(CLI::Range(1, 16384));
   app.add_option("--test-per-day", options.limits.test_per_day,
                  "test submissions per user per UTC day")
+      ->check(CLI::Range(0, 1000000))
       ->capture_default_str();
   app.add_option("--jobs-per-user", options.limits.concurrent_per_user,
                  "queued + running submissions per user")
+      ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
   app.add_option("--lease-s", options.queue.lease_s, "scoring lease; renewed while scoring")
+      ->check(CLI::Range(1, 86400))
       ->capture_default_str();
   app.add_option("--max-attempts", options.queue.max_attempts,
                  "claims before a job that keeps crashing its worker is failed")
+      ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   app.add_flag("--secure-cookies", options.secure_cookies, "mark cookies Secure (behind HTTPS)");
   app.add_flag("--behind-proxy", options.behind_proxy,
@@ -85,8 +92,9 @@ void AddServeOptions(CLI::App& app, ServerOptions& options, ServeArguments& args
                "the client address of requests from 127.0.0.1 from their X-Real-IP header, so "
                "the per-address sign-in limit counts each client, not the proxy");
   app.add_option("--debug-score-delay-ms", options.debug_score_delay_ms,
-                 "testing only: hold every job this long before scoring");
-  app.add_flag("--quiet", options.quiet, "no log lines");
+                 "testing only: hold every job this long before scoring")
+      ->check(CLI::Range(0, 3600000));
+  cli::AddQuiet(app, options.quiet);
 }
 
 // Sets options.web_dir from --web / --no-web (default: DefaultWebDir); the message of a bad
@@ -141,22 +149,18 @@ int RunServe(int argc, char** argv) {
   ServerOptions options;
   ServeArguments args;
   AddServeOptions(app, options, args);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   if (std::optional<std::string> bad = ResolveWebDir(args, options)) {
     std::fprintf(stderr, "rio10 serve: %s\n", bad->c_str());
-    return 2;
+    return cli::kExitUsage;
   }
   options.max_upload_bytes = args.max_upload_mb << 20;
   options.max_decompressed_bytes = args.max_text_mb << 20;
   if (Status served = ServeUntilStopped(options, args.score_threads); !served) {
     std::fprintf(stderr, "rio10 serve: %s\n", served.message().c_str());
-    return 1;
+    return cli::kExitFailed;
   }
-  return 0;
+  return cli::kExitOk;
 }
 
 }  // namespace rio10

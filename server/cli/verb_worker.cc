@@ -3,10 +3,12 @@
 #include <condition_variable>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 
+#include "eval/cli_grammar/cli_grammar.h"
+#include "server/cli/verbs.h"
 #include "server/scoring.h"
 #include "server/signal_wait.h"
-#include "server/cli/verbs.h"
 #include "server/worker_pool.h"
 
 namespace rio10 {
@@ -34,30 +36,30 @@ int RunWorker(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   app.add_option("--score-threads", scoring.threads_per_job, "threads per job")
+      ->check(CLI::Range(1, 256))
       ->capture_default_str();
   app.add_option("--lease-s", options.queue.lease_s, "scoring lease; renewed while scoring")
+      ->check(CLI::Range(1, 86400))
       ->capture_default_str();
   app.add_option("--max-attempts", options.queue.max_attempts, "claims before a job is failed")
+      ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   app.add_option("--debug-score-delay-ms", options.debug_score_delay_ms,
-                 "testing only: hold every job this long before scoring");
-  app.add_flag("--quiet", options.quiet, "no log lines");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+                 "testing only: hold every job this long before scoring")
+      ->check(CLI::Range(0, 3600000));
+  cli::AddQuiet(app, options.quiet);
+  if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   scoring.quiet = options.quiet;
   Expected<Scorer> scorer = MakeEvaluationScorer(scoring);
   if (!scorer.ok()) {
     std::fprintf(stderr, "rio10 worker: %s\n", scorer.message().c_str());
-    return 1;
+    return cli::kExitFailed;
   }
   SignalWaiter signals;
   Expected<std::unique_ptr<WorkerPool>> pool = WorkerPool::Start(options, *scorer);
   if (!pool.ok()) {
     std::fprintf(stderr, "rio10 worker: %s\n", pool.message().c_str());
-    return 1;
+    return cli::kExitFailed;
   }
   std::mutex mutex;
   std::condition_variable stopped;

@@ -118,8 +118,7 @@ void Reset(Fixture& fixture) {
   for (const char* suffix : {"-wal", "-shm"}) fs::remove(db.string() + suffix);
   fs::copy_file(fixture.pristine_db, db, fs::copy_options::overwrite_existing);
   state.db_pool = std::make_unique<DbPool>(db);
-  state.login_limiter = std::make_unique<LoginLimiter>(state.options.login_failures_per_window,
-                                                       state.options.login_window_s);
+  state.login_limiter = std::make_unique<LoginLimiter>(state.options.login);
   state.board_cache.Invalidate();
 }
 
@@ -222,8 +221,7 @@ void SetUp(Fixture& fixture) {
   state.test_frames = Must(state.dataset->ListFrames(Split::kTest), "test frames");
   state.val_ground_truth =
       Must(LoadGroundTruth(*state.dataset, Split::kVal, std::nullopt), "val ground truth");
-  state.login_limiter =
-      std::make_unique<LoginLimiter>(options.login_failures_per_window, options.login_window_s);
+  state.login_limiter = std::make_unique<LoginLimiter>(options.login);
   fixture.http.set_payload_max_length(options.max_upload_bytes);
   AddRoutes(fixture.http, state);
 
