@@ -1,5 +1,5 @@
 // `rio10 render`: depth, colour, instance and visibility views of a scan mesh for a list of
-// poses (SPEC section 6; render/render_frames.h names the outputs).
+// poses (docs/FORMATS.md#meshes-and-rendered-views; render/render_frames.h names the outputs).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -159,7 +159,8 @@ std::string DescribeLabelRule(const std::string& labels_path) {
 int RunRender(int argc, char** argv) {
   CLI::App app{
       "Render depth (16-bit PNG, mm), colour, instance/class ids and per-instance visibility "
-      "of a scan mesh for the poses of a pose file or a sequence folder (SPEC section 6). "
+      "of a scan mesh for the poses of a pose file or a sequence folder "
+      "(docs/FORMATS.md#meshes-and-rendered-views). "
       "Output: OUT/<frame id>.rendered.{depth.png,color.jpg,instances.png,classes.png,"
       "visibility.txt}.",
       "rio10 render"};

@@ -1,8 +1,9 @@
-// `rio10 stats`: regenerates stats.txt (SPEC section 5) for validation/test sequences of a
+// `rio10 stats`: regenerates stats.txt (docs/METRICS.md) for validation/test sequences of a
 // dataset; resumable (eval/stats/stats_pipeline.h, eval/formats/stats_writer.h).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,7 +15,7 @@ namespace rio10 {
 
 int RunStats(int argc, char** argv) {
   CLI::App app{
-      "Regenerate stats.txt (SPEC section 5): per query frame NSSD, NCCOEFF, SemanticChange, "
+      "Regenerate stats.txt (docs/METRICS.md): per query frame NSSD, NCCOEFF, SemanticChange, "
       "GeometricChange (renders of the scan's own mesh against the scene's reference mesh from "
       "the frame's pose), VoL (real colour image), Context (convex hull volume of the rendered "
       "depth) and PoseNovelity (smallest mean pixel displacement to any training pose, exact). "
@@ -34,21 +35,14 @@ int RunStats(int argc, char** argv) {
       ->expected(1, -1);
   app.add_option("--out", options.out_path, "output stats.txt (existing rows are kept)")
       ->required();
-  app.add_option("--ground-truth", ground_truth,
-                 "pose file (SPEC section 3, camera-to-world) with the query poses, for test "
-                 "sequences whose pose.txt files are hidden; frames it lacks use pose.txt")
+  app.add_option(
+         "--ground-truth", ground_truth,
+         "pose file (docs/FORMATS.md#pose-files, camera-to-world) with the query poses, for test "
+         "sequences whose pose.txt files are hidden; frames it lacks use pose.txt")
       ->check(CLI::ExistingFile);
   cli::AddJobs(app, options.jobs);
   cli::AddQuiet(app, options.quiet);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  if (options.jobs < 0) {
-    std::fprintf(stderr, "rio10 stats: --jobs must be >= 0 (got %d)\n", options.jobs);
-    return 2;
-  }
+  if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   if (!ground_truth.empty()) options.ground_truth = ground_truth;
   const auto summary = ComputeStatsFile(options);
   if (!summary) {

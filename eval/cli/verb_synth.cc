@@ -11,7 +11,8 @@ namespace rio10 {
 
 int RunSynth(int argc, char** argv) {
   CLI::App app{
-      "Generate a synthetic indoor world in the RIO10 layout (SPEC section 2): textured rooms "
+      "Generate a synthetic indoor world in the RIO10 layout (docs/FORMATS.md#dataset-layout): "
+      "textured rooms "
       "with furniture, re-scans with moved/removed/added objects, a deformed blanket and "
       "lighting changes, hand-held camera paths; seqXX_01 trains, _02 validates, the rest test. "
       "Test poses go only to the hidden ground-truth folder.",
@@ -70,6 +71,7 @@ int RunSynth(int argc, char** argv) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (options.quiet) return 0;
   std::printf("wrote %d sequences, %zu frames to %s in %.1f s\nhidden ground truth: %s\n",
               summary->sequences, summary->frames, options.root.string().c_str(), seconds,
               summary->hidden_gt_dir.string().c_str());
