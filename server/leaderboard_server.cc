@@ -19,18 +19,16 @@ namespace {
 
 // The hidden ground truth, read at start with the rules of `rio10 eval` so a broken file
 // refuses the start instead of failing every job: test_gt.txt (required), val_gt.txt or the
-// public pose.txt files (kept for the inverted-poses hint of val uploads).
+// public pose.txt files; both kept for the convention hints of uploads.
 Status LoadHiddenGroundTruth(const ServerOptions& options, ServerState& state) {
   const std::filesystem::path test_gt = options.hidden_gt_dir / "test_gt.txt";
   if (!std::filesystem::is_regular_file(test_gt)) {
     return Error{"--hidden-gt " + options.hidden_gt_dir.string() +
                  ": no test_gt.txt (the hidden test ground truth, pose-file format)"};
   }
-  if (Expected<std::vector<PoseRecord>> test =
-          LoadGroundTruth(*state.dataset, Split::kTest, test_gt);
-      !test.ok()) {
-    return Error{"--hidden-gt: " + test.message()};
-  }
+  Expected<std::vector<PoseRecord>> test = LoadGroundTruth(*state.dataset, Split::kTest, test_gt);
+  if (!test.ok()) return Error{"--hidden-gt: " + test.message()};
+  state.test_ground_truth = std::move(*test);
   std::optional<std::filesystem::path> val_gt = options.hidden_gt_dir / "val_gt.txt";
   if (!std::filesystem::is_regular_file(*val_gt)) val_gt.reset();
   Expected<std::vector<PoseRecord>> val = LoadGroundTruth(*state.dataset, Split::kVal, val_gt);

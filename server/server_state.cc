@@ -16,6 +16,7 @@ IntakeContext ServerState::Intake() const {
   context.val_frames = &val_frames;
   context.test_frames = &test_frames;
   context.val_ground_truth = &val_ground_truth;
+  context.test_ground_truth = &test_ground_truth;
   context.store = &*store;
   context.limits = options.limits;
   context.max_decompressed_bytes = options.max_decompressed_bytes;

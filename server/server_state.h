@@ -31,7 +31,10 @@ struct ServerState {
   std::optional<Dataset> dataset;
   std::vector<FrameId> val_frames;
   std::vector<FrameId> test_frames;
-  std::vector<PoseRecord> val_ground_truth;  // public: used for the inverted-poses hint
+  // For the convention hints of uploads (inverted poses, quaternion order); the test ones
+  // are hidden: their hints carry no number.
+  std::vector<PoseRecord> val_ground_truth;
+  std::vector<PoseRecord> test_ground_truth;
   std::unique_ptr<WorkerPool> workers;
   std::unique_ptr<LoginLimiter> login_limiter;
   BoardCache board_cache;

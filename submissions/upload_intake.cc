@@ -55,12 +55,12 @@ ValidationReport Validate(const std::string& text, const std::string& file_name,
   const PoseFile parsed = ParsePoseFile(text, file_name);
   ValidationOptions options;
   options.benchmark = context.benchmark;
-  // The hint compares against ground truth: only the public val poses, never test.
-  const std::vector<PoseRecord>* ground_truth = split == Split::kVal &&
-                                                        context.val_ground_truth != nullptr &&
-                                                        !context.val_ground_truth->empty()
-                                                    ? context.val_ground_truth
-                                                    : nullptr;
+  // The convention hints compare against ground truth; against the hidden test poses they say
+  // only what looks wrong (one bit each), never a number.
+  const std::vector<PoseRecord>* ground_truth =
+      split == Split::kTest ? context.test_ground_truth : context.val_ground_truth;
+  if (ground_truth != nullptr && ground_truth->empty()) ground_truth = nullptr;
+  options.withhold_check_numbers = split == Split::kTest;
   return ValidatePoseFile(parsed, split,
                           split == Split::kTest ? *context.test_frames : *context.val_frames,
                           ground_truth, options);

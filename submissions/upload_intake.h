@@ -46,7 +46,9 @@ struct IntakeContext {
   const Benchmark* benchmark = nullptr;
   const std::vector<FrameId>* val_frames = nullptr;
   const std::vector<FrameId>* test_frames = nullptr;
-  const std::vector<PoseRecord>* val_ground_truth = nullptr;  // the "inverted poses" hint
+  // The convention hints (inverted poses, quaternion order); test ones without numbers.
+  const std::vector<PoseRecord>* val_ground_truth = nullptr;
+  const std::vector<PoseRecord>* test_ground_truth = nullptr;
   const UploadStore* store = nullptr;
   SubmissionLimits limits;
   std::size_t max_decompressed_bytes = kDefaultMaxUploadTextBytes;

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "eval/dataset/dataset.h"
+#include "eval/dataset/ground_truth.h"
 #include "submissions/crypto.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/leaderboard_fixture.h"
@@ -240,6 +241,80 @@ TEST_F(UploadIntakeTest, OnlyValUploadsGetTheInvertedPosesHint) {
       Take(testing::TestPrediction(world_), {{"method", "Mine"}, {"split", "test"}});
   ASSERT_EQ(test.verdict, IntakeVerdict::kAccepted) << test.message;
   EXPECT_TRUE(test.validation["inversion_check"].is_null());
+}
+
+// Both splits get the convention hints, converted from the world's own ground truth: val with
+// the numbers, test (hidden ground truth) as one bit without any; correct files raise nothing.
+class ConventionHintsTest : public UploadIntakeTest {
+ protected:
+  void SetUp() override {
+    UploadIntakeTest::SetUp();
+    world_ = testing::WriteTestWorld(dir_ / "six", 6);
+    Expected<Dataset> dataset = Dataset::Open(world_.data);
+    ASSERT_TRUE(dataset.ok()) << dataset.message();
+    dataset_.emplace(std::move(*dataset));
+    val_frames_ = *dataset_->ListFrames(Split::kVal);
+    test_frames_ = *dataset_->ListFrames(Split::kTest);
+    val_ground_truth_ = *LoadGroundTruth(*dataset_, Split::kVal, std::nullopt);
+    test_ground_truth_ = *LoadGroundTruth(*dataset_, Split::kTest, world_.hidden / "test_gt.txt");
+    context_.benchmark = &dataset_->benchmark();
+    context_.test_ground_truth = &test_ground_truth_;
+    context_.limits = {20, 20};
+  }
+
+  // The codes of the stored validation report's problems.
+  std::vector<std::string> StoredCodes(std::int64_t id) {
+    sqlite::Query q(db_->Prepare("SELECT validation_json FROM submissions WHERE id = ?"));
+    q.Bind(1, id);
+    EXPECT_TRUE(*q.Step());
+    std::vector<std::string> codes;
+    const nlohmann::json stored = nlohmann::json::parse(q.GetString(0));
+    for (const auto& p : stored["problems"]) {
+      codes.push_back(p["code"].get<std::string>());
+    }
+    return codes;
+  }
+
+  std::vector<PoseRecord> test_ground_truth_;
+};
+
+TEST_F(ConventionHintsTest, ValUploadsGetTheHintsWithNumbers) {
+  using testing::PoseMistake;
+  const IntakeOutcome xyzw =
+      Take(testing::ValGroundTruthWith(world_, PoseMistake::kXyzwQuaternion));
+  ASSERT_EQ(xyzw.verdict, IntakeVerdict::kAccepted) << xyzw.message;
+  EXPECT_EQ(StoredCodes(xyzw.id), std::vector<std::string>{"quaternion-order"});
+  EXPECT_TRUE(xyzw.validation["quaternion_order_check"]["looks_xyzw"].get<bool>());
+  EXPECT_NE(xyzw.validation_text.find("180.0 deg read as qw qx qy qz"), std::string::npos)
+      << xyzw.validation_text;
+  const IntakeOutcome inverted =
+      Take(testing::ValGroundTruthWith(world_, PoseMistake::kWorldToCamera));
+  ASSERT_EQ(inverted.verdict, IntakeVerdict::kAccepted) << inverted.message;
+  EXPECT_EQ(StoredCodes(inverted.id), std::vector<std::string>{"inverted-poses"});
+  const IntakeOutcome right = Take(testing::ValPrediction(world_, 0.0));
+  ASSERT_EQ(right.verdict, IntakeVerdict::kAccepted) << right.message;
+  EXPECT_TRUE(StoredCodes(right.id).empty());
+}
+
+TEST_F(ConventionHintsTest, TestUploadsGetTheHintsWithoutNumbers) {
+  using testing::PoseMistake;
+  const std::map<std::string, std::string> test = {{"method", "Mine"}, {"split", "test"}};
+  for (const auto& [mistake, code] : {std::pair{PoseMistake::kXyzwQuaternion, "quaternion-order"},
+                                      std::pair{PoseMistake::kWorldToCamera, "inverted-poses"}}) {
+    const IntakeOutcome outcome = Take(testing::TestGroundTruthWith(world_, mistake), test);
+    ASSERT_EQ(outcome.verdict, IntakeVerdict::kAccepted) << outcome.message;
+    EXPECT_EQ(StoredCodes(outcome.id), std::vector<std::string>{code});
+    EXPECT_TRUE(outcome.validation["inversion_check"].is_null());
+    EXPECT_TRUE(outcome.validation["quaternion_order_check"].is_null());
+    for (const auto& p : outcome.validation["problems"]) {
+      const std::string message = p["message"].get<std::string>();
+      EXPECT_EQ(message.find_first_of("0123456789"), std::string::npos) << message;
+    }
+  }
+  // Control: the hidden poses themselves raise nothing.
+  const IntakeOutcome right = Take(testing::ReadTextFile(world_.hidden / "test_gt.txt"), test);
+  ASSERT_EQ(right.verdict, IntakeVerdict::kAccepted) << right.message;
+  EXPECT_TRUE(StoredCodes(right.id).empty());
 }
 
 TEST(MetadataRules, NameTheFieldAndTheRule) {

@@ -18,7 +18,7 @@ namespace rio10 {
 
 struct ValidationReference {
   std::vector<FrameId> split_frames;
-  std::vector<PoseRecord> ground_truth;  // camera-to-world; empty: no inverted-poses hint
+  std::vector<PoseRecord> ground_truth;  // camera-to-world; empty: no convention hints
   const Benchmark* benchmark = nullptr;  // names the split of ignored frames
 };
 

@@ -34,62 +34,16 @@ std::string Examples(const std::vector<FrameExample>& examples, std::size_t tota
   return out;
 }
 
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  const std::size_t middle = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + middle, values.end());
-  const double upper = values[middle];
-  if (values.size() % 2 == 1) return upper;
-  const double lower = *std::max_element(values.begin(), values.begin() + middle);
-  return 0.5 * (lower + upper);
-}
-
 std::string Metres(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.3f m", value);
   return buffer;
 }
 
-std::string InvertedHint(PoseConvention convention) {
-  switch (convention) {
-    case PoseConvention::kCameraToWorld:
-      return "the poses look world-to-camera: run with --convention world-to-camera (or write "
-             "camera-to-world poses: t is the camera centre)";
-    case PoseConvention::kWorldToCamera:
-      return "the poses look camera-to-world already: drop --convention world-to-camera";
-    case PoseConvention::kKapture:
-      return "kapture trajectories are world-to-camera, but these poses look camera-to-world: "
-             "write them in the RIO10 format (camera-to-world) instead";
-  }
-  return "";
-}
-
-InversionCheck CheckInversion(const std::vector<PoseRecord>& records,
-                              const std::vector<PoseRecord>& ground_truth,
-                              const ValidationOptions& options) {
-  std::unordered_map<std::uint64_t, const Pose*> truth;
-  truth.reserve(ground_truth.size());
-  for (const PoseRecord& record : ground_truth) {
-    truth.emplace(record.frame.Key(), &record.world_from_cam);
-  }
-  std::vector<double> as_given;
-  std::vector<double> inverted;
-  for (const PoseRecord& record : records) {
-    const auto it = truth.find(record.frame.Key());
-    if (it == truth.end()) continue;
-    const Eigen::Vector3d& centre = it->second->translation;
-    as_given.push_back((record.world_from_cam.translation - centre).norm());
-    inverted.push_back((record.world_from_cam.Inverse().translation - centre).norm());
-  }
-  InversionCheck check;
-  check.frames = as_given.size();
-  check.median_dt_m_as_given = Median(std::move(as_given));
-  check.median_dt_m_inverted = Median(std::move(inverted));
-  check.looks_inverted =
-      check.frames >= options.min_inversion_frames &&
-      check.median_dt_m_as_given >= options.min_median_dt_m &&
-      check.median_dt_m_inverted < options.inverted_ratio * check.median_dt_m_as_given;
-  return check;
+std::string Degrees(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.1f deg", value);
+  return buffer;
 }
 
 std::string SeverityName(const PoseFileProblem& problem) {
@@ -272,16 +226,13 @@ std::optional<PoseFileProblem> CoverageProblem(const ValidationReport& report,
                       "the missing frames per sequence");
 }
 
-std::optional<PoseFileProblem> InvertedPosesProblem(const ValidationReport& report) {
-  if (!report.inversion || !report.inversion->looks_inverted) return std::nullopt;
-  return SplitProblem(Severity::kWarning, "inverted-poses", 0,
-                      "the poses look inverted: median translation error " +
-                          Metres(report.inversion->median_dt_m_as_given) + " as read (" +
-                          std::string(PoseConventionName(report.convention)) + "), " +
-                          Metres(report.inversion->median_dt_m_inverted) +
-                          " with every pose inverted (" + std::to_string(report.inversion->frames) +
-                          " frames)",
-                      InvertedHint(report.convention));
+std::vector<std::optional<PoseFileProblem>> ConventionProblems(
+    const std::vector<ConventionWarning>& warnings) {
+  std::vector<std::optional<PoseFileProblem>> problems;
+  for (const ConventionWarning& w : warnings) {
+    problems.push_back(SplitProblem(Severity::kWarning, w.code, 0, w.message, w.hint));
+  }
+  return problems;
 }
 
 // Counts the split-level problems and sorts all problems by line (whole-file ones first).
@@ -306,13 +257,22 @@ ValidationReport ValidatePoseFile(const PoseFile& file, Split split,
   const SplitIndex index = IndexSplitFrames(split_frames, report);
   const IgnoredBySplit ignored_by_split = ClassifyPoseLines(file, index, options, report);
   const std::size_t non_finite_in_split = TotalCoverage(report);
+  std::vector<std::optional<PoseFileProblem>> problems = {
+      IgnoredFramesProblem(report, ignored_by_split), UnknownFramesProblem(report),
+      CoverageProblem(report, ignored_by_split, non_finite_in_split)};
   if (ground_truth != nullptr) {
-    report.inversion = CheckInversion(file.records, *ground_truth, options);
+    const ConventionChecks checks =
+        RunConventionChecks(file.records, *ground_truth, file.convention, options.checks);
+    for (auto& problem : ConventionProblems(
+             ConventionWarnings(checks, file.convention, options.withhold_check_numbers))) {
+      problems.push_back(std::move(problem));
+    }
+    if (!options.withhold_check_numbers) {
+      report.inversion = checks.inversion;
+      report.quaternion_order = checks.quaternion_order;
+    }
   }
-  AddSplitProblems({IgnoredFramesProblem(report, ignored_by_split), UnknownFramesProblem(report),
-                    CoverageProblem(report, ignored_by_split, non_finite_in_split),
-                    InvertedPosesProblem(report)},
-                   report);
+  AddSplitProblems(std::move(problems), report);
   report.usable = report.errors == 0 && report.predicted > 0;
   return report;
 }
@@ -365,6 +325,11 @@ std::string FormatValidationText(const ValidationReport& report) {
            Metres(report.inversion->median_dt_m_inverted) + " inverted (" +
            std::to_string(report.inversion->frames) + " frames with ground truth)\n";
   }
+  if (report.quaternion_order && report.quaternion_order->frames > 0) {
+    out += "quaternion-order check: median rotation error " +
+           Degrees(report.quaternion_order->median_dr_deg_as_read) + " as qw qx qy qz, " +
+           Degrees(report.quaternion_order->median_dr_deg_reordered) + " as qx qy qz qw\n";
+  }
   out += report.file + ": " + (report.usable ? "usable" : "NOT usable") + " (" +
          std::to_string(report.errors) + " error(s), " + std::to_string(report.warnings) +
          " warning(s))\n";
@@ -404,6 +369,15 @@ nlohmann::json ValidationReportToJson(const ValidationReport& report) {
                  {"median_dt_m_inverted", report.inversion->median_dt_m_inverted},
                  {"looks_inverted", report.inversion->looks_inverted}};
   }
+  json quaternion_order = nullptr;
+  if (report.quaternion_order) {
+    const QuaternionOrderCheck& q = *report.quaternion_order;
+    quaternion_order = {{"frames", q.frames},
+                        {"median_dr_deg_as_read", q.median_dr_deg_as_read},
+                        {"median_dr_deg_reordered", q.median_dr_deg_reordered},
+                        {"frames_better_reordered", q.frames_better_reordered},
+                        {"looks_xyzw", q.looks_xyzw}};
+  }
   return {{"schema", kValidationReportSchemaId},
           {"file", report.file},
           {"split", SplitName(report.split)},
@@ -428,7 +402,8 @@ nlohmann::json ValidationReportToJson(const ValidationReport& report) {
           {"ignored_examples", examples(report.ignored_examples)},
           {"unknown_examples", examples(report.unknown_examples)},
           {"coverage", std::move(coverage)},
-          {"inversion_check", std::move(inversion)}};
+          {"inversion_check", std::move(inversion)},
+          {"quaternion_order_check", std::move(quaternion_order)}};
 }
 
 }  // namespace rio10

@@ -10,8 +10,8 @@
 //   - no frame of the split at all: error;
 //   - frames of the split without a finite pose: "not predicted", they count as failures
 //     (count + per-sequence coverage);
-//   - with ground-truth poses: the "inverted poses" hint (median translation error as given
-//     vs with every pose inverted).
+//   - with ground-truth poses: the convention checks (eval/formats/convention_checks.h), the
+//     `inverted-poses` and `quaternion-order` hints.
 #pragma once
 
 #include <cstddef>
@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "eval/dataset/benchmark.h"
+#include "eval/formats/convention_checks.h"
 #include "eval/formats/frame_id.h"
 #include "eval/formats/pose_file.h"
 
@@ -31,12 +32,11 @@ struct ValidationOptions {
   std::size_t max_examples = 10;  // first examples kept for ignored / unknown frames
   // Used only to name the split an ignored frame belongs to (hint: `--split test`).
   const Benchmark* benchmark = nullptr;
-  // Inverted-poses hint: at least this many matched frames with ground truth, the median
-  // translation error as given at least `min_median_dt_m`, and inverting every pose lowers it
-  // below `inverted_ratio` times that (more than 2x).
-  std::size_t min_inversion_frames = 5;
-  double min_median_dt_m = 0.1;
-  double inverted_ratio = 0.5;
+  // The thresholds of the inverted-poses and quaternion-order hints.
+  ConventionCheckOptions checks;
+  // Hidden ground truth (test uploads): the hints state the finding only, and the report
+  // carries no check numbers (`inversion_check` and `quaternion_order_check` are null).
+  bool withhold_check_numbers = false;
 };
 
 struct FrameExample {
@@ -50,15 +50,6 @@ struct SequenceCoverage {
   std::size_t predicted = 0;   // of those, with a finite pose in the file
   std::size_t non_finite = 0;  // of those, with NaN/Inf in the file (not predicted)
   std::size_t missing = 0;     // expected - predicted: count as failures
-};
-
-// Median translation error (metres) over frames with both a prediction and ground truth,
-// for the poses as read and with each pose inverted.
-struct InversionCheck {
-  std::size_t frames = 0;
-  double median_dt_m_as_given = 0;
-  double median_dt_m_inverted = 0;
-  bool looks_inverted = false;
 };
 
 struct ValidationReport {
@@ -85,9 +76,10 @@ struct ValidationReport {
   bool has_confidence = false;
   std::vector<FrameExample> ignored_examples;
   std::vector<FrameExample> unknown_examples;
-  std::vector<SequenceCoverage> coverage;  // one row per split sequence, in split order
-  std::optional<InversionCheck> inversion;
-  bool usable = false;  // no error (warnings allowed)
+  std::vector<SequenceCoverage> coverage;   // one row per split sequence, in split order
+  std::optional<InversionCheck> inversion;  // with ground truth, numbers not withheld
+  std::optional<QuaternionOrderCheck> quaternion_order;  // likewise
+  bool usable = false;                                   // no error (warnings allowed)
 };
 
 // `split_frames`: the frames of the evaluated split (any order, no duplicates).

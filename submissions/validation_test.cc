@@ -234,6 +234,82 @@ TEST(Validation, NoInversionHintForMerelyBadPredictions) {
   EXPECT_FALSE(report.inversion->looks_inverted);
 }
 
+// The file as scipy's as_quat() or Eigen's coeffs() would write it: `qx qy qz qw` in the
+// columns of `qw qx qy qz`.
+std::string XyzwFile(const std::vector<PoseRecord>& truth) {
+  std::string text;
+  char line[256];
+  for (const PoseRecord& r : truth) {
+    const Eigen::Quaterniond& q = r.world_from_cam.rotation;
+    const Eigen::Vector3d& t = r.world_from_cam.translation;
+    std::snprintf(line, sizeof line, "%s %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                  r.frame.ToString().c_str(), q.x(), q.y(), q.z(), q.w(), t.x(), t.y(), t.z());
+    text += line;
+  }
+  return text;
+}
+
+TEST(Validation, QuaternionsInXyzwOrderGiveAHint) {
+  const auto truth = GroundTruth();
+  const PoseFile file = ParsePoseFile(XyzwFile(truth), "PRED.txt");
+  const ValidationReport report = ValidatePoseFile(file, Split::kVal, SplitFrames(), &truth);
+  EXPECT_TRUE(report.usable);
+  ASSERT_TRUE(report.quaternion_order);
+  EXPECT_TRUE(report.quaternion_order->looks_xyzw);
+  EXPECT_NEAR(report.quaternion_order->median_dr_deg_reordered, 0.0, 1e-6);
+  EXPECT_GT(report.quaternion_order->median_dr_deg_as_read, 20.0);
+  EXPECT_FALSE(report.inversion->looks_inverted);
+  const PoseFileProblem* hint = Find(report, "quaternion-order");
+  ASSERT_NE(hint, nullptr);
+  EXPECT_FALSE(hint->is_error());
+  EXPECT_THAT(hint->message, HasSubstr("qx qy qz qw"));
+  EXPECT_THAT(hint->hint, HasSubstr("qw qx qy qz"));
+  EXPECT_THAT(FormatValidationText(report), HasSubstr("quaternion-order check:"));
+  EXPECT_EQ(ValidationReportToJson(report)["quaternion_order_check"]["looks_xyzw"], true);
+
+  // Control: the same poses in the right order raise nothing.
+  const PoseFile right = ParsePoseFile(FormatPoseFile(truth), "PRED.txt");
+  const ValidationReport fine = ValidatePoseFile(right, Split::kVal, SplitFrames(), &truth);
+  EXPECT_FALSE(fine.quaternion_order->looks_xyzw);
+  EXPECT_EQ(Find(fine, "quaternion-order"), nullptr);
+  EXPECT_EQ(fine.warnings, 0u);
+}
+
+TEST(Validation, XyzwInAWorldToCameraFileIsFoundInTheColumnsAsWritten) {
+  const auto truth = GroundTruth();
+  std::vector<PoseRecord> inverted = truth;
+  for (PoseRecord& r : inverted) r.world_from_cam = r.world_from_cam.Inverse();
+  PoseFileOptions options;
+  options.convention = PoseConvention::kWorldToCamera;
+  const PoseFile file = ParsePoseFile(XyzwFile(inverted), "PRED.txt", options);
+  const ValidationReport report = ValidatePoseFile(file, Split::kVal, SplitFrames(), &truth);
+  ASSERT_TRUE(report.quaternion_order);
+  EXPECT_TRUE(report.quaternion_order->looks_xyzw);
+  EXPECT_NEAR(report.quaternion_order->median_dr_deg_reordered, 0.0, 1e-6);
+}
+
+TEST(Validation, HiddenGroundTruthGivesTheHintsWithoutNumbers) {
+  const auto truth = GroundTruth();
+  ValidationOptions options;
+  options.withhold_check_numbers = true;
+  for (const std::string& text :
+       {XyzwFile(truth), FormatPoseFile(truth, PoseConvention::kWorldToCamera)}) {
+    const PoseFile file = ParsePoseFile(text, "PRED.txt");
+    const ValidationReport report =
+        ValidatePoseFile(file, Split::kVal, SplitFrames(), &truth, options);
+    EXPECT_FALSE(report.inversion);
+    EXPECT_FALSE(report.quaternion_order);
+    ASSERT_EQ(report.problems.size(), 1u);
+    EXPECT_TRUE(report.problems[0].code == "inverted-poses" ||
+                report.problems[0].code == "quaternion-order");
+    EXPECT_EQ(report.problems[0].message.find_first_of("0123456789"), std::string::npos)
+        << report.problems[0].message;
+    const nlohmann::json json = ValidationReportToJson(report);
+    EXPECT_TRUE(json["inversion_check"].is_null());
+    EXPECT_TRUE(json["quaternion_order_check"].is_null());
+  }
+}
+
 // The JSON has every key the schema requires, at every level, and only known problem codes.
 void ExpectRequiredKeys(const nlohmann::json& value, const nlohmann::json& schema,
                         const nlohmann::json& root_schema, const std::string& where) {

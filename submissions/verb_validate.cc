@@ -27,12 +27,12 @@ void AddValidateOptions(CLI::App& app, ValidateArguments& args) {
       "--ground-truth", args.ground_truth_path,
       "a ground-truth pose file (camera-to-world, like the official GT_RIO10.txt; .gz accepted): "
       "its frames of the split's sequences are the expected frames, and its poses enable the "
-      "inverted-poses hint");
+      "inverted-poses and quaternion-order hints");
   auto* data_option = app.add_option(
       "--data", args.data_root,
       "a RIO10 dataset ROOT (docs/FORMATS.md#dataset-layout): the expected frames are the frames "
       "found in the "
-      "split's sequence folders; the inverted-poses hint uses a sample of their pose.txt files "
+      "split's sequence folders; the convention hints use a sample of their pose.txt files "
       "when present (val)");
   gt_option->excludes(data_option);
   app.add_option("--convention", args.convention_name,

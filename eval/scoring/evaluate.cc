@@ -252,6 +252,14 @@ Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& pred
                                                   options, *stats ? &**stats : nullptr);
   result.summary = std::move(summary.json);
   result.summary_text = std::move(summary.text);
+  const ConventionChecks checks =
+      RunConventionChecks(predictions.records, *truth, predictions.convention);
+  result.warnings = ConventionWarnings(checks, predictions.convention, options.release.has_value());
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const ConventionWarning& w : result.warnings) {
+    warnings.push_back({{"code", w.code}, {"message", w.message}, {"hint", w.hint}});
+  }
+  result.summary["warnings"] = std::move(warnings);
   return result;
 }
 

@@ -12,6 +12,7 @@
 
 #include "eval/dataset/benchmark.h"
 #include "eval/dataset/dataset.h"
+#include "eval/formats/convention_checks.h"
 #include "eval/formats/errors_file.h"
 #include "eval/formats/pose_file.h"
 #include "eval/scoring/public_release.h"
@@ -40,6 +41,9 @@ struct EvaluationResult {
   std::vector<FrameErrors> errors;  // one per predicted ground-truth frame, ground-truth order
   nlohmann::json summary;           // the content of summary.json (schemas/summary.schema.json)
   std::string summary_text;         // the content of summary.txt
+  // The convention hints (inverted poses, quaternion order) on the scored frames, also in
+  // summary["warnings"]; without numbers when options.release is set. Scoring goes on.
+  std::vector<ConventionWarning> warnings;
 };
 
 // Ground truth: the split's frames (per-frame pose.txt, or the records of

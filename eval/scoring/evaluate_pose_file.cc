@@ -23,6 +23,14 @@ void WarnAboutFramesWithoutStats(const EvaluationResult& result, const EvaluateO
                s["stats"].value("frames_with_stats", std::size_t{0}));
 }
 
+// The convention hints: the file is scored as read, but the user is told what looks wrong.
+void PrintConventionWarnings(const EvaluationResult& result, const PoseFile& file) {
+  for (const ConventionWarning& w : result.warnings) {
+    std::fprintf(stderr, "rio10 eval: warning: %s: %s [%s]\n  hint: %s\n", file.name.c_str(),
+                 w.message.c_str(), w.code.c_str(), w.hint.c_str());
+  }
+}
+
 }  // namespace
 
 Expected<EvaluationResult> EvaluatePoseFileToFolder(const Dataset& dataset,
@@ -47,6 +55,7 @@ Expected<EvaluationResult> EvaluatePoseFileToFolder(const Dataset& dataset,
   Expected<EvaluationResult> result = Evaluate(dataset, *file, options);
   if (!result) return result.error();
   WarnAboutFramesWithoutStats(*result, options);
+  PrintConventionWarnings(*result, *file);
   if (Status s = WriteEvaluationOutputs(*result, out_dir); !s) return s.error();
   return result;
 }

@@ -12,8 +12,9 @@
 
 namespace rio10 {
 
-// Prints the pose file's problems to stderr, and a warning when ground-truth frames have no
-// stats.txt row (they are left out of the challenge filters). Fails when the file is unusable,
+// Prints the pose file's problems to stderr, a warning when ground-truth frames have no
+// stats.txt row (they are left out of the challenge filters), and the convention hints
+// (EvaluationResult::warnings). Fails when the file is unusable,
 // or has far more lines than the split has frames (parse_options.split_frames, else the
 // frames the dataset lists for the split).
 Expected<EvaluationResult> EvaluatePoseFileToFolder(const Dataset& dataset,

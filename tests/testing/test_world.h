@@ -1,8 +1,9 @@
 // Tests only (header-only, not part of rio10_server): a tiny RIO10 dataset on disk for the
-// server tests. One scene: seq01_01 train, seq01_02 val (4 frames, pose.txt public), seq01_03
-// test (4 frames, no pose.txt; its ground truth only in HIDDEN/test_gt.txt). Depth maps are
-// 54 x 96 (a tenth of 540 x 960) at a constant 2 m. The test camera centres use distinctive
-// digits (3.14159..., 2.71828..., 1.61803...) so a probe can prove they are never served.
+// server tests. One scene: seq01_01 train, seq01_02 val (4 frames unless told, pose.txt
+// public), seq01_03 test (as many, no pose.txt; its ground truth only in HIDDEN/test_gt.txt). Depth
+// maps are 54 x 96 (a tenth of 540 x 960) at a constant 2 m. The test camera centres use
+// distinctive digits (3.14159..., 2.71828..., 1.61803...) so a probe can prove they are never
+// served.
 #pragma once
 
 #include <array>
@@ -32,7 +33,7 @@ inline std::string PoseLine(const std::string& frame, double tx, double ty, doub
   return line;
 }
 
-inline TestWorld WriteTestWorld(const std::filesystem::path& root) {
+inline TestWorld WriteTestWorld(const std::filesystem::path& root, int frames_per_sequence = 4) {
   TestWorld world;
   world.data = root / "data";
   world.hidden = root / "hidden";
@@ -42,7 +43,7 @@ inline TestWorld WriteTestWorld(const std::filesystem::path& root) {
                 "seq01_01 500 500 270 480\nseq01_02 500 500 270 480\nseq01_03 500 500 270 480\n");
   const DepthImage depth(54, 96, 2000);
   std::string test_gt = "# hidden test ground truth\n";
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < frames_per_sequence; ++i) {
     char stem[32];
     std::snprintf(stem, sizeof(stem), "frame-%06d", i);
     for (const char* seq : {"seq01_01", "seq01_02", "seq01_03"}) {
@@ -73,6 +74,40 @@ inline std::string ValPrediction(const TestWorld& world, double offset_m) {
     text += PoseLine(world.val_frames[i], 0.5 * static_cast<double>(i) + offset_m, 0.25, 1.0);
   }
   return text;
+}
+
+// Ground truth (identity rotations, these centres) written with a convention mistake: the
+// quaternion columns as `qx qy qz qw` (scipy's as_quat order), or every pose world-to-camera.
+enum class PoseMistake { kXyzwQuaternion, kWorldToCamera };
+inline std::string WithMistake(const std::vector<std::string>& frames,
+                               const std::vector<std::array<double, 3>>& centres,
+                               PoseMistake mistake) {
+  std::string text;
+  char line[200];
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const auto& c = centres[i];
+    if (mistake == PoseMistake::kWorldToCamera) {
+      text += PoseLine(frames[i], -c[0], -c[1], -c[2]);  // identity rotation: t' = -t
+      continue;
+    }
+    std::snprintf(line, sizeof(line), "%s 0 0 0 1 %.9f %.9f %.9f\n", frames[i].c_str(), c[0], c[1],
+                  c[2]);
+    text += line;
+  }
+  return text;
+}
+inline std::vector<std::array<double, 3>> ValCentres(const TestWorld& world) {
+  std::vector<std::array<double, 3>> centres;
+  for (std::size_t i = 0; i < world.val_frames.size(); ++i) {
+    centres.push_back({0.5 * static_cast<double>(i), 0.25, 1.0});
+  }
+  return centres;
+}
+inline std::string ValGroundTruthWith(const TestWorld& world, PoseMistake mistake) {
+  return WithMistake(world.val_frames, ValCentres(world), mistake);
+}
+inline std::string TestGroundTruthWith(const TestWorld& world, PoseMistake mistake) {
+  return WithMistake(world.test_frames, world.test_centres, mistake);
 }
 
 // A test prediction file with poses unrelated to the hidden ground truth.
