@@ -1,5 +1,5 @@
-// Split-level validation of a pose file (SPEC section 3) and the user-facing report: what
-// `rio10 validate` prints, and the body of the server's HTTP 422 answers (the JSON form,
+// Split-level validation of a pose file (docs/FORMATS.md#pose-files) and the user-facing report:
+// what `rio10 validate` prints, and the body of the server's HTTP 422 answers (the JSON form,
 // schemas/validation_report.schema.json, is self-contained and stable).
 //
 // On top of the parser's line-level problems (eval/formats/pose_file.h) it checks the file against
