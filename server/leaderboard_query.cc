@@ -13,7 +13,7 @@ constexpr const char* kSubmissionSelect =
     "SELECT s.id, s.user_id, u.name, s.split, s.method, s.description, s.paper_url, s.code_url, "
     "s.public, s.status, s.reason, s.attempts, s.file_name, s.content_sha256, s.created_at, "
     "s.started_at, s.finished_at, s.deleted_at IS NOT NULL, s.validation_json, r.summary_json, "
-    "r.summary_text, r.errors_text IS NOT NULL "
+    "r.summary_text, r.errors_text IS NOT NULL, s.convention "
     "FROM submissions s JOIN users u ON u.id = s.user_id "
     "LEFT JOIN results r ON r.submission_id = s.id ";
 
@@ -26,7 +26,7 @@ constexpr const char* kBoardSelect =
     "s.started_at, s.finished_at, s.deleted_at IS NOT NULL, '', "
     "json_object('metrics', json(json_extract(r.summary_json, '$.metrics')), "
     "'filters', json(json_extract(r.summary_json, '$.filters'))), "
-    "NULL, r.errors_text IS NOT NULL "
+    "NULL, r.errors_text IS NOT NULL, s.convention "
     "FROM submissions s JOIN users u ON u.id = s.user_id "
     "LEFT JOIN results r ON r.submission_id = s.id ";
 
@@ -54,6 +54,7 @@ SubmissionRow ReadRow(const Query& q) {
   row.summary_json = q.GetOptionalString(19);
   row.summary_text = q.GetOptionalString(20);
   row.has_errors = q.GetInt64(21) != 0;
+  row.convention = q.GetString(22);
   return row;
 }
 
@@ -131,6 +132,7 @@ nlohmann::json SubmissionToJson(const SubmissionRow& row, bool detail) {
       {"reason", row.reason ? nlohmann::json(*row.reason) : nlohmann::json(nullptr)},
       {"attempts", row.attempts},
       {"file_name", row.file_name},
+      {"convention", row.convention},
       {"content_sha256", row.content_sha256},
       {"created_at", row.created_at},
       {"started_at", OptionalInt(row.started_at)},

@@ -31,6 +31,7 @@ struct SubmissionRow {
   int attempts = 0;
   std::string file_name;
   std::string content_sha256;
+  std::string convention;  // the pose convention of the upload: "camera-to-world", ...
   std::int64_t created_at = 0;
   std::optional<std::int64_t> started_at;
   std::optional<std::int64_t> finished_at;

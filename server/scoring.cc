@@ -19,7 +19,9 @@ Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config) {
   return Scorer(
       [shared, config](const ClaimedJob& job, const std::string& contents) -> Expected<JobResult> {
         const bool test = job.split == "test";
-        const PoseFile predictions = ParsePoseFile(contents, job.file_name);
+        PoseFileOptions parse_options;
+        parse_options.convention = job.convention;  // as chosen at upload
+        const PoseFile predictions = ParsePoseFile(contents, job.file_name, parse_options);
         if (!predictions.usable()) {
           // Validated at upload; only a parser change between upload and scoring gets here.
           return Error{job.file_name + " no longer passes validation (" +

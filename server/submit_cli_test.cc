@@ -12,10 +12,13 @@
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
 
+#include "server/http.h"
+
 namespace rio10 {
 namespace {
 
 using testing::CliRun;
+using Json = nlohmann::json;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using testing::RunRio10;
@@ -50,6 +53,15 @@ class SubmitCliTest : public ::testing::Test {
     return RunRio10(dir_.path(), args);
   }
 
+  // GET /api/v1/submissions/ID as ann.
+  Json Submission(std::int64_t id) {
+    httplib::Client client(url_);
+    const httplib::Result res = client.Get("/api/v1/submissions/" + std::to_string(id),
+                                           {{"Authorization", "Bearer " + token_}});
+    EXPECT_TRUE(res && res->status == 200);
+    return res ? Json::parse(res->body, nullptr, false) : Json();
+  }
+
   std::string WriteFile(const std::string& name, const std::string& text) {
     testing::WriteTextFile(dir_ / name, text);
     return (dir_ / name).string();
@@ -71,6 +83,50 @@ TEST_F(SubmitCliTest, UploadsShowsTheReportWaitsAndPrintsTheTable) {
   // The summary table of the real scorer (summary.txt): its header and the per-scene rows.
   EXPECT_THAT(run.output, HasSubstr("e_f(.15)")) << run.output;
   EXPECT_THAT(run.output, HasSubstr("Per scene")) << run.output;
+}
+
+// Issue 12, item 2: the validation hint says "--convention world-to-camera", and submit takes
+// it. The same poses written world-to-camera score exactly like the camera-to-world file.
+TEST_F(SubmitCliTest, AWorldToCameraFileWithItsConventionScoresLikeTheCameraToWorldFile) {
+  const std::string text = testing::ValPrediction(world_, 0.01);
+  // Same file name in two folders: the summary text names the file.
+  std::filesystem::create_directories(dir_ / "c2w");
+  std::filesystem::create_directories(dir_ / "w2c");
+  const std::string c2w = WriteFile("c2w/pred.txt", text);
+  const std::string w2c = WriteFile(
+      "w2c/pred.txt",
+      FormatPoseFile(ParsePoseFile(text, "pred.txt").records, PoseConvention::kWorldToCamera));
+  const CliRun plain = Submit(token_, c2w, {"--method", "C2W"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.output << plain.errors;
+  const CliRun inverted =
+      Submit(token_, w2c, {"--method", "W2C", "--convention", "world-to-camera"});
+  ASSERT_EQ(inverted.exit_code, 0) << inverted.output << inverted.errors;
+  EXPECT_THAT(inverted.errors, HasSubstr("status: finished"));
+  const Json first = Submission(1);
+  const Json second = Submission(2);
+  EXPECT_EQ(first["convention"], "camera-to-world");
+  EXPECT_EQ(second["convention"], "world-to-camera");
+  ASSERT_TRUE(first["metrics"].is_object()) << first.dump();
+  ASSERT_EQ(first["metrics"].size(), second["metrics"].size());
+  for (const auto& [key, value] : first["metrics"].items()) {
+    if (value.is_number()) {
+      EXPECT_NEAR(value.get<double>(), second["metrics"][key].get<double>(), 1e-9) << key;
+    } else {
+      EXPECT_EQ(value, second["metrics"][key]) << key;
+    }
+  }
+  EXPECT_EQ(first["summary_text"], second["summary_text"]);
+}
+
+TEST_F(SubmitCliTest, AnUnknownConventionExits2ListingTheNames) {
+  const std::string pred = WriteFile("pred.txt", testing::ValPrediction(world_, 0.01));
+  const CliRun run = Submit(token_, pred, {"--method", "M", "--convention", "cam2world"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.errors, HasSubstr("--convention must be camera-to-world, world-to-camera or "
+                                    "kapture, not 'cam2world'"));
+  EXPECT_THAT(run.output, Not(HasSubstr("accepted")));
+  const CliRun help = RunRio10(dir_.path(), {"submit", "--help"});
+  EXPECT_THAT(help.output, HasSubstr("--convention"));
 }
 
 TEST_F(SubmitCliTest, ABrokenFileShowsTheLineLevelReportAndFails) {

@@ -273,3 +273,51 @@ TEST_F(UploadRouteTest, OneUploadPerUserAtATimeOtherUsersInParallel) {
 
 }  // namespace
 }  // namespace rio10
+
+namespace rio10 {
+namespace {
+
+// `convention` (issue 12, item 2) as a multipart field and as a query parameter of a raw body:
+// stored and returned by GET; an unknown name is 400 bad_field naming the accepted ones.
+TEST_F(UploadRouteTest, TheConventionFieldIsStoredAndAnUnknownOneIs400) {
+  StartServer();
+  auto Get = [&](std::int64_t id, const NewToken& user) {
+    auto res = client_->Get("/api/v1/submissions/" + std::to_string(id),
+                            {{"Authorization", "Bearer " + user.token}});
+    EXPECT_TRUE(res && res->status == 200);
+    return res ? Json::parse(res->body, nullptr, false) : Json();
+  };
+  const httplib::Headers auth = {{"Authorization", "Bearer " + ann_.token}};
+  const httplib::MultipartFormDataItems items = {{"file", ValFile(0.5), "pred.txt", "text/plain"},
+                                                 {"method", "M", "", ""},
+                                                 {"convention", "world-to-camera", "", ""}};
+  auto multipart = client_->Post("/api/v1/submissions", auth, items);
+  ASSERT_TRUE(multipart);
+  ASSERT_EQ(multipart->status, 202) << multipart->body;
+  const Json stored = Get(Json::parse(multipart->body)["id"].get<std::int64_t>(), ann_);
+  EXPECT_EQ(stored["convention"], "world-to-camera") << stored.dump();
+
+  auto raw = client_->Post("/api/v1/submissions?method=M&convention=kapture", auth,
+                           "# score 0.5\n0, seq01_02, 1, 0, 0, 0, 0, 0, 0\n", "text/plain");
+  ASSERT_TRUE(raw);
+  ASSERT_EQ(raw->status, 202) << raw->body;
+  const Json kapture = Get(Json::parse(raw->body)["id"].get<std::int64_t>(), ann_);
+  EXPECT_EQ(kapture["convention"], "kapture") << kapture.dump();
+
+  auto plain = Upload(*client_, ann_, ValFile(0.5));
+  ASSERT_TRUE(plain);
+  ASSERT_EQ(plain->status, 202) << plain->body;
+  const Json fallback = Get(Json::parse(plain->body)["id"].get<std::int64_t>(), ann_);
+  EXPECT_EQ(fallback["convention"], "camera-to-world") << fallback.dump();
+
+  const std::size_t objects = StoredObjects();
+  const Json bad = ErrorOf(client_->Post("/api/v1/submissions?method=M&convention=cam2world", auth,
+                                         ValFile(0.5), "text/plain"),
+                           400, "bad_field");
+  EXPECT_EQ(bad["error"]["message"],
+            "`convention` must be camera-to-world, world-to-camera or kapture, not 'cam2world'");
+  EXPECT_EQ(StoredObjects(), objects);
+}
+
+}  // namespace
+}  // namespace rio10

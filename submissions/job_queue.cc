@@ -64,8 +64,8 @@ Expected<EnqueueOutcome> EnqueueSubmission(sqlite::Database& db, const NewSubmis
   }
   Query insert(db.Prepare(
       "INSERT INTO submissions (user_id, split, method, description, paper_url, code_url, "
-      "public, content_sha256, file_name, validation_json, status, created_at) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, 'queued', ?11)"));
+      "public, content_sha256, file_name, validation_json, status, created_at, convention) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, 'queued', ?11, ?12)"));
   insert.Bind(1, submission.user_id)
       .Bind(2, submission.split)
       .Bind(3, submission.method)
@@ -76,7 +76,8 @@ Expected<EnqueueOutcome> EnqueueSubmission(sqlite::Database& db, const NewSubmis
       .Bind(8, submission.content_sha256)
       .Bind(9, submission.file_name)
       .Bind(10, submission.validation_json)
-      .Bind(11, now_s);
+      .Bind(11, now_s)
+      .Bind(12, PoseConventionName(submission.convention));
   Status inserted = insert.Run();
   if (!inserted.ok()) return inserted.error();
   outcome.id = insert.LastInsertRowId();
@@ -139,7 +140,7 @@ Expected<std::optional<ClaimedJob>> ClaimNextJob(sqlite::Database& db, std::stri
       "lease_expires_at = ?2 + ?3, started_at = ?2 "
       "WHERE id = (SELECT id FROM submissions WHERE status = 'queued' AND deleted_at IS NULL "
       "ORDER BY id LIMIT 1) AND status = 'queued' "
-      "RETURNING id, split, content_sha256, file_name, attempts"));
+      "RETURNING id, split, content_sha256, file_name, attempts, convention"));
   claim.Bind(1, worker).Bind(2, now_s).Bind(3, options.lease_s);
   Expected<bool> row = claim.Step();
   if (!row.ok()) return row.error();
@@ -150,8 +151,11 @@ Expected<std::optional<ClaimedJob>> ClaimNextJob(sqlite::Database& db, std::stri
   job.content_sha256 = claim.GetString(2);
   job.file_name = claim.GetString(3);
   job.attempt = static_cast<int>(claim.GetInt64(4));
+  const std::string convention = claim.GetString(5);
   Status rest = claim.Run();  // finish the statement so its write commits
   if (!rest.ok()) return rest.error();
+  // The column's CHECK admits only the parser's names.
+  job.convention = ParsePoseConvention(convention).value_or(PoseConvention::kCameraToWorld);
   return std::optional<ClaimedJob>(std::move(job));
 }
 

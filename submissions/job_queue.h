@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "eval/formats/pose_file.h"
 #include "metrics/base/expected.h"
 #include "submissions/sqlite_db.h"
 
@@ -31,7 +32,8 @@ struct NewSubmission {
   bool is_public = false;
   std::string content_sha256;  // the object in the UploadStore
   std::string file_name;
-  std::string validation_json;  // the report at acceptance
+  PoseConvention convention = PoseConvention::kCameraToWorld;  // how the worker reads the file
+  std::string validation_json;                                 // the report at acceptance
 };
 
 struct SubmissionLimits {
@@ -61,7 +63,8 @@ struct ClaimedJob {
   std::string split;
   std::string content_sha256;
   std::string file_name;
-  int attempt = 0;  // 1 for the first claim
+  PoseConvention convention = PoseConvention::kCameraToWorld;  // as chosen at upload
+  int attempt = 0;                                             // 1 for the first claim
 };
 
 // Re-queues expired leases, then atomically claims the oldest queued job for `worker`.

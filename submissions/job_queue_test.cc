@@ -25,8 +25,10 @@ class JobQueueTest : public ::testing::Test {
                     .ok());
   }
   std::int64_t Submit(std::int64_t user, const std::string& split, std::int64_t now,
-                      SubmissionLimits limits = {100, 100}) {
+                      SubmissionLimits limits = {100, 100},
+                      PoseConvention convention = PoseConvention::kCameraToWorld) {
     NewSubmission s;
+    s.convention = convention;
     s.user_id = user;
     s.split = split;
     s.method = "m";
@@ -50,6 +52,20 @@ class JobQueueTest : public ::testing::Test {
   std::optional<sqlite::Database> db_;
   EnqueueOutcome last_;
 };
+
+// The worker reads each upload with the convention it was uploaded with.
+TEST_F(JobQueueTest, AClaimCarriesTheStoredConvention) {
+  const std::int64_t a = Submit(1, "val", kNoon, {100, 100}, PoseConvention::kWorldToCamera);
+  const std::int64_t b = Submit(1, "val", kNoon);
+  Expected<std::optional<ClaimedJob>> first = ClaimNextJob(*db_, "w1", kNoon + 5, {});
+  ASSERT_TRUE(first.ok() && first->has_value()) << first.message();
+  EXPECT_EQ((*first)->submission_id, a);
+  EXPECT_EQ((*first)->convention, PoseConvention::kWorldToCamera);
+  Expected<std::optional<ClaimedJob>> second = ClaimNextJob(*db_, "w1", kNoon + 5, {});
+  ASSERT_TRUE(second.ok() && second->has_value()) << second.message();
+  EXPECT_EQ((*second)->submission_id, b);
+  EXPECT_EQ((*second)->convention, PoseConvention::kCameraToWorld);
+}
 
 TEST_F(JobQueueTest, ClaimsOldestFirstWithALeaseAndAnAttemptCount) {
   const std::int64_t a = Submit(1, "val", kNoon);

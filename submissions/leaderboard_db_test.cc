@@ -33,7 +33,7 @@ TEST(LeaderboardDb, CompiledMigrationsMatchTheSqlFiles) {
                                                    std::string(migration.file)))
         << migration.file << " differs from its compiled copy";
   }
-  EXPECT_EQ(LatestLeaderboardSchemaVersion(), 1);
+  EXPECT_EQ(LatestLeaderboardSchemaVersion(), 2);
 }
 
 TEST(LeaderboardDb, MigratesAnEmptyVersion0Fixture) {
@@ -41,7 +41,7 @@ TEST(LeaderboardDb, MigratesAnEmptyVersion0Fixture) {
   const auto path = CopyFixture(dir, "v0_empty.sqlite");
   Expected<sqlite::Database> db = OpenLeaderboardDatabase(path);
   ASSERT_TRUE(db.ok()) << db.message();
-  EXPECT_EQ(*ReadSchemaVersion(*db), 1);
+  EXPECT_EQ(*ReadSchemaVersion(*db), 2);
   EXPECT_EQ(Count(*db,
                   "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name IN "
                   "('users', 'api_tokens', 'sessions', 'submissions', 'results')"),
@@ -51,19 +51,25 @@ TEST(LeaderboardDb, MigratesAnEmptyVersion0Fixture) {
   EXPECT_EQ(mode.GetString(0), "wal");
 }
 
-TEST(LeaderboardDb, OpensAVersion1FixtureKeepingItsRows) {
+// Version 2 adds the pose convention: the rows of a version 1 file read as camera-to-world.
+TEST(LeaderboardDb, MigratesAVersion1FixtureKeepingItsRows) {
   testing::TempDir dir;
   const auto path = CopyFixture(dir, "v1_with_data.sqlite");
   Expected<sqlite::Database> db = OpenLeaderboardDatabase(path);
   ASSERT_TRUE(db.ok()) << db.message();
-  EXPECT_EQ(*ReadSchemaVersion(*db), 1);
+  EXPECT_EQ(*ReadSchemaVersion(*db), 2);
   sqlite::Query query(
-      db->Prepare("SELECT u.name, s.method, s.status FROM submissions s JOIN users u "
-                  "ON u.id = s.user_id WHERE s.id = 7"));
+      db->Prepare("SELECT u.name, s.method, s.status, s.convention FROM submissions s JOIN users "
+                  "u ON u.id = s.user_id WHERE s.id = 7"));
   ASSERT_TRUE(*query.Step());
   EXPECT_EQ(query.GetString(0), "alice");
   EXPECT_EQ(query.GetString(1), "Grove v2");
   EXPECT_EQ(query.GetString(2), "queued");
+  EXPECT_EQ(query.GetString(3), "camera-to-world");
+  EXPECT_EQ(Count(*db, "SELECT COUNT(*) FROM submissions WHERE convention != 'camera-to-world'"),
+            0);
+  // The column refuses a name the parser does not know.
+  EXPECT_FALSE(db->Exec("UPDATE submissions SET convention = 'cam2world' WHERE id = 7").ok());
 }
 
 TEST(LeaderboardDb, RefusesANewerVersionAndLeavesTheFileUntouched) {
@@ -73,7 +79,7 @@ TEST(LeaderboardDb, RefusesANewerVersionAndLeavesTheFileUntouched) {
   Expected<sqlite::Database> db = OpenLeaderboardDatabase(path);
   ASSERT_FALSE(db.ok());
   EXPECT_NE(db.message().find("schema version 99"), std::string::npos) << db.message();
-  EXPECT_NE(db.message().find("up to 1"), std::string::npos) << db.message();
+  EXPECT_NE(db.message().find("up to 2"), std::string::npos) << db.message();
   EXPECT_NE(db.message().find("Refusing to start"), std::string::npos) << db.message();
   EXPECT_EQ(testing::ReadTextFile(path), before);
   EXPECT_TRUE(std::filesystem::exists(path));

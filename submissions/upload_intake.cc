@@ -30,6 +30,18 @@ IntakeOutcome Refusal(IntakeVerdict verdict, std::string message) {
   return outcome;
 }
 
+// The `convention` field: how the file's poses are to be read (default camera-to-world).
+Expected<PoseConvention> ConventionField(const std::map<std::string, std::string>& fields) {
+  const std::string name = FieldOf(fields, "convention");
+  if (name.empty()) return PoseConvention::kCameraToWorld;
+  const std::optional<PoseConvention> convention = ParsePoseConvention(name);
+  if (!convention) {
+    return Error{"`convention` must be " + PoseConventionChoices() + ", not " +
+                 Quoted(SanitizedUtf8(name, 40), '\'')};
+  }
+  return *convention;
+}
+
 // The metadata of a submission from the request fields, or the first broken rule.
 Expected<NewSubmission> MetadataOf(const UploadRequest& request) {
   NewSubmission submission;
@@ -47,12 +59,17 @@ Expected<NewSubmission> MetadataOf(const UploadRequest& request) {
   const std::optional<bool> is_public = ParseBoolField(FieldOf(request.fields, "public"));
   if (!is_public) return Error{"`public` must be true or false"};
   submission.is_public = *is_public;
+  Expected<PoseConvention> convention = ConventionField(request.fields);
+  if (!convention.ok()) return convention.error();
+  submission.convention = *convention;
   return submission;
 }
 
 ValidationReport Validate(const std::string& text, const std::string& file_name, Split split,
-                          const IntakeContext& context) {
-  const PoseFile parsed = ParsePoseFile(text, file_name);
+                          PoseConvention convention, const IntakeContext& context) {
+  PoseFileOptions parse_options;
+  parse_options.convention = convention;
+  const PoseFile parsed = ParsePoseFile(text, file_name, parse_options);
   ValidationOptions options;
   options.benchmark = context.benchmark;
   // The hint compares against ground truth: only the public val poses, never test.
@@ -165,7 +182,8 @@ IntakeOutcome TakeUpload(sqlite::Database& db, UploadRequest request, const Inta
       !lines.ok()) {
     return Refusal(IntakeVerdict::kTooManyLines, lines.message());
   }
-  const ValidationReport report = Validate(decoded.text, request.file_name, split_id, context);
+  const ValidationReport report =
+      Validate(decoded.text, request.file_name, split_id, submission->convention, context);
   IntakeOutcome validated;
   validated.validate_time = std::chrono::duration_cast<std::chrono::microseconds>(
       std::chrono::steady_clock::now() - started);

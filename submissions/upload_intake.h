@@ -37,7 +37,8 @@ struct UploadRequest {
   std::int64_t user_id = 0;
   std::string file_name = "upload.txt";
   std::optional<std::string> file;  // the bytes as sent (plain or gzip); nullopt: no file
-  // split (default val), method, description, paper_url, code_url, public; others are ignored.
+  // split (default val), method, description, paper_url, code_url, public, convention
+  // (default camera-to-world); others are ignored.
   std::map<std::string, std::string> fields;
 };
 

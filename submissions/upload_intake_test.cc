@@ -242,6 +242,39 @@ TEST_F(UploadIntakeTest, OnlyValUploadsGetTheInvertedPosesHint) {
   EXPECT_TRUE(test.validation["inversion_check"].is_null());
 }
 
+// The `convention` field (issue 12, item 2): the file is validated and stored as read with it.
+TEST_F(UploadIntakeTest, TheConventionFieldReadsTheFileAndIsStored) {
+  const std::string world_to_camera =
+      FormatPoseFile(ParsePoseFile(testing::ValPrediction(world_, 0.01), "pred.txt").records,
+                     PoseConvention::kWorldToCamera);
+  context_.limits = {5, 5};
+  const IntakeOutcome accepted =
+      Take(world_to_camera, {{"method", "Mine"}, {"convention", "world-to-camera"}});
+  ASSERT_EQ(accepted.verdict, IntakeVerdict::kAccepted) << accepted.message;
+  const IntakeOutcome plain = Take(testing::ValPrediction(world_, 0.01));
+  ASSERT_EQ(plain.verdict, IntakeVerdict::kAccepted) << plain.message;
+  EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions WHERE id = " + std::to_string(accepted.id) +
+                  " AND convention = 'world-to-camera'"),
+            1);
+  EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions WHERE id = " + std::to_string(plain.id) +
+                  " AND convention = 'camera-to-world'"),
+            1);
+  // A kapture upload is parsed as kapture: the 8-column file has no kapture line.
+  const IntakeOutcome kapture =
+      Take(testing::ValPrediction(world_, 0.01), {{"method", "Mine"}, {"convention", "kapture"}});
+  EXPECT_EQ(kapture.verdict, IntakeVerdict::kValidationFailed) << kapture.message;
+}
+
+TEST_F(UploadIntakeTest, AnUnknownConventionIsABadFieldListingTheNames) {
+  const IntakeOutcome bad =
+      Take(testing::ValPrediction(world_, 0.01), {{"method", "Mine"}, {"convention", "cam2world"}});
+  EXPECT_EQ(bad.verdict, IntakeVerdict::kBadField);
+  EXPECT_EQ(bad.message,
+            "`convention` must be camera-to-world, world-to-camera or kapture, not 'cam2world'");
+  EXPECT_EQ(StoredObjects(), 0u);
+  EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions"), 0);
+}
+
 TEST(MetadataRules, NameTheFieldAndTheRule) {
   EXPECT_TRUE(CheckMethodName("My method").ok());
   EXPECT_FALSE(CheckMethodName("").ok());

@@ -31,6 +31,8 @@ enum class PoseConvention {
 std::string_view PoseConventionName(PoseConvention convention);  // "camera-to-world", ...
 // Accepts "camera-to-world", "world-to-camera", "kapture".
 std::optional<PoseConvention> ParsePoseConvention(std::string_view name);
+// The accepted names for messages: "camera-to-world, world-to-camera or kapture".
+std::string PoseConventionChoices();
 
 struct PoseRecord {
   FrameId frame;

@@ -394,6 +394,7 @@ TEST(PoseFile, ConventionNames) {
   }
   EXPECT_EQ(PoseConventionName(PoseConvention::kWorldToCamera), "world-to-camera");
   EXPECT_FALSE(ParsePoseConvention("cam2world"));
+  EXPECT_EQ(PoseConventionChoices(), "camera-to-world, world-to-camera or kapture");
 }
 
 class RoundTrip : public ::testing::TestWithParam<PoseConvention> {};

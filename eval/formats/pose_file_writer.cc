@@ -1,6 +1,7 @@
 // FormatPoseFile and WritePoseFile of eval/formats/pose_file.h, and the convention names.
 #include <algorithm>
 #include <charconv>
+#include <iterator>
 #include <string>
 #include <system_error>
 
@@ -11,6 +12,9 @@ namespace rio10 {
 namespace {
 
 namespace fs = std::filesystem;
+
+constexpr PoseConvention kConventions[] = {
+    PoseConvention::kCameraToWorld, PoseConvention::kWorldToCamera, PoseConvention::kKapture};
 
 void AppendNumber(std::string* out, double value) {
   char buffer[32];
@@ -33,11 +37,19 @@ std::string_view PoseConventionName(PoseConvention convention) {
 }
 
 std::optional<PoseConvention> ParsePoseConvention(std::string_view name) {
-  for (const PoseConvention convention :
-       {PoseConvention::kCameraToWorld, PoseConvention::kWorldToCamera, PoseConvention::kKapture}) {
+  for (const PoseConvention convention : kConventions) {
     if (name == PoseConventionName(convention)) return convention;
   }
   return std::nullopt;
+}
+
+std::string PoseConventionChoices() {
+  std::string out;
+  for (std::size_t i = 0; i < std::size(kConventions); ++i) {
+    if (i > 0) out += i + 1 == std::size(kConventions) ? " or " : ", ";
+    out += PoseConventionName(kConventions[i]);
+  }
+  return out;
 }
 
 std::string FormatPoseFile(const std::vector<PoseRecord>& records, PoseConvention convention) {

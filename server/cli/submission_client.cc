@@ -20,6 +20,7 @@ Expected<std::int64_t> Upload(httplib::Client& client, const httplib::Headers& a
       {"file", *bytes, upload.file.filename().string(), "application/octet-stream"},
       {"method", upload.method, "", ""},
       {"split", upload.split, "", ""},
+      {"convention", upload.convention, "", ""},
       {"public", upload.is_public ? "true" : "false", "", ""},
       {"description", upload.description, "", ""},
       {"paper_url", upload.paper_url, "", ""},

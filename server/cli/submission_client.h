@@ -13,6 +13,7 @@ struct SubmissionUpload {
   std::string server;  // leaderboard URL, e.g. http://127.0.0.1:8010
   std::string token;   // API token
   std::string split = "val";
+  std::string convention = "camera-to-world";  // how the file's poses are to be read
   std::string method, description, paper_url, code_url;
   bool is_public = false;
   std::filesystem::path file;  // pose file, plain or .gz

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
+#include "eval/formats/pose_file.h"
 #include "server/cli/submission_client.h"
 #include "server/cli/verbs.h"
 
@@ -23,6 +24,10 @@ void AddSubmitOptions(CLI::App& app, SubmissionUpload& upload, SubmitArguments& 
   app.add_option("--split", upload.split, "val or test")
       ->check(CLI::IsMember({"val", "test"}))
       ->capture_default_str();
+  app.add_option("--convention", upload.convention,
+                 "pose convention of PRED.txt, as in `rio10 eval`: " + PoseConventionChoices() +
+                     " (stored with the submission and shown on its page)")
+      ->capture_default_str();
   app.add_option("--method", upload.method, "method name shown on the leaderboard")->required();
   app.add_option("--description", upload.description, "one paragraph about the method");
   app.add_option("--paper-url", upload.paper_url, "https:// link to the paper");
@@ -31,7 +36,7 @@ void AddSubmitOptions(CLI::App& app, SubmissionUpload& upload, SubmitArguments& 
   app.add_flag("--no-wait", args.no_wait, "return after the upload is accepted");
   app.add_option("--timeout-s", args.timeout_s, "how long to wait for the score")
       ->capture_default_str();
-  app.add_option("PRED.txt", upload.file, "pose file (SPEC section 3), plain or .gz")
+  app.add_option("PRED.txt", upload.file, "pose file (docs/FORMATS.md), plain or .gz")
       ->required()
       ->check(CLI::ExistingFile);
 }
@@ -47,6 +52,11 @@ int RunSubmit(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (!ParsePoseConvention(upload.convention)) {
+    std::fprintf(stderr, "rio10 submit: --convention must be %s, not '%s'\n",
+                 PoseConventionChoices().c_str(), upload.convention.c_str());
+    return 2;
   }
   if (!IsUsableServerUrl(upload.server)) {
     std::fprintf(stderr, "rio10 submit: '%s' is not a usable server URL\n", upload.server.c_str());
