@@ -5,6 +5,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
 #include "eval/formats/pose_file.h"
 #include "metrics/base/gzip.h"
 #include "tests/testing/fixture_files.h"
