@@ -471,7 +471,7 @@ TEST_F(ServerTest, HealthAndPrometheusMetrics) {
   StartServer(0);
   auto health = client_->Get("/healthz");
   ASSERT_EQ(health->status, 200);
-  EXPECT_EQ(Json::parse(health->body)["schema_version"], 1);
+  EXPECT_EQ(Json::parse(health->body)["schema_version"], 2);
   EXPECT_EQ(Upload(ann_, ValFile(0.1), "val", "V")->status, 202);
   auto metrics = client_->Get("/metrics");
   ASSERT_EQ(metrics->status, 200);

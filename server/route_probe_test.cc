@@ -498,6 +498,7 @@ TEST(JsonSchemaCheckerTest, RejectsBrokenAnswers) {
                 {"reason", nullptr},
                 {"attempts", 0},
                 {"file_name", "p.txt"},
+                {"convention", "camera-to-world"},
                 {"content_sha256", std::string(64, 'a')},
                 {"created_at", 5},
                 {"started_at", nullptr},
