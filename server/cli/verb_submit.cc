@@ -20,6 +20,7 @@ void AddSubmitOptions(CLI::App& app, SubmissionUpload& upload, SubmitWaitOptions
       ->envname("RIO10_TOKEN")
       ->required();
   cli::AddSplit(app, upload.split, {"val", "test"}, "the split the file predicts");
+  cli::AddConvention(app, upload.convention);  // stored with the submission, shown on its page
   app.add_option("--method", upload.method, "method name shown on the leaderboard")->required();
   app.add_option("--description", upload.description, "one paragraph about the method");
   app.add_option("--paper-url", upload.paper_url, "https:// link to the paper");
