@@ -322,7 +322,7 @@ test('body limits are rio10\'s (64 KiB, 64 MiB for the upload); nginx refuses la
   // With a token: rio10 answers an anonymous upload before reading its body (see
   // docs/SECURITY.md on that answer behind nginx).
   const upload = await request(proxyPort, { method: 'POST', path: '/api/v1/submissions?split=val&method=probe',
-    headers: [`Authorization: Bearer ${token}`], body: 'not a pose file\n'.repeat(8 << 10) });
+    headers: [`Authorization: Bearer ${token}`], body: `${'not a pose file '.repeat(1 << 10)}\n`.repeat(8) });  // few lines: within the line bound
   assert.equal(upload.status, 422, 'a 128 KiB upload reaches rio10');
   assert.equal(errorCode(upload), 'validation_failed');
   const huge = await post('/api/v1/submissions', '', (64 << 20) + 1);

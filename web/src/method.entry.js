@@ -287,7 +287,8 @@ function renderSubmission(submission, root) {
   meta.append(
     `#${submission.id} by `,
     element('span', 'rio10-user', String(submission.user ?? '')),
-    ` on the ${String(submission.split ?? '')} split, submitted ${formatTime(submission.created_at)} `,
+    ` on the ${String(submission.split ?? '')} split, poses read as ` +
+      `${String(submission.convention ?? 'camera-to-world')}, submitted ${formatTime(submission.created_at)} `,
     statusBadge(String(submission.status ?? '')),
   );
   if (submission.owner === true) meta.append(` (yours, ${submission.public ? 'public' : 'private'})`);
