@@ -210,8 +210,8 @@ TEST_F(VerbEvalTest, FarMoreLinesThanTheSplitHasFramesOrNestedGzipAreRefused) {
   EXPECT_EQ(RunVerb(RunEval, EvalArgs()), 1);
   std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_THAT(err, ::testing::HasSubstr((dir_ / "pred.txt").string() +
-                                        " has 1048576 lines, more than the 1004 allowed for a "
-                                        "split of 2 frames"));
+                                        " has 1048576 lines, more than the 1004 allowed for "
+                                        "2 frames"));
   testing::WriteTextFile(dir_ / "pred.txt", Gzip(Gzip("seq01_02/frame-000000 1 0 0 0 0 0 0\n")));
   ::testing::internal::CaptureStderr();
   EXPECT_EQ(RunVerb(RunEval, EvalArgs()), 1);

@@ -52,8 +52,8 @@ Eigen::Quaterniond ReorderedRotation(const Pose& parsed, PoseConvention conventi
 std::string InvertedHint(PoseConvention convention) {
   switch (convention) {
     case PoseConvention::kCameraToWorld:
-      return "the poses look world-to-camera: pass --convention world-to-camera (`rio10 eval`, "
-             "`rio10 submit`; the upload field convention=world-to-camera), or write "
+      return "the poses look world-to-camera: pass --convention world-to-camera (to eval and "
+             "submit; as an upload, the field convention=world-to-camera), or write "
              "camera-to-world poses: t is the camera centre";
     case PoseConvention::kWorldToCamera:
       return "the poses look camera-to-world already: drop --convention world-to-camera";

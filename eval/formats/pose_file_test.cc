@@ -539,7 +539,7 @@ TEST(PoseFile, LinesAreBoundedByTheSplitBeforeParsing) {
   ASSERT_EQ(refused.problems.size(), 1u);
   EXPECT_EQ(refused.problems[0].code, "too-many-lines");
   EXPECT_THAT(refused.problems[0].message,
-              HasSubstr("p.txt has 1003 lines, more than the 1002 allowed for 1 frames "
+              HasSubstr("p.txt has 1003 lines, more than the 1002 allowed for 1 frames"
                         " (2 per frame + 1000, comment and blank lines included)"));
   EXPECT_TRUE(refused.records.empty());
   EXPECT_EQ(refused.lines, 0u);
