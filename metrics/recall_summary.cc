@@ -6,16 +6,6 @@
 namespace rio10 {
 namespace {
 
-std::optional<double> Median(std::vector<double> values) {
-  if (values.empty()) return std::nullopt;
-  const std::size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + mid, values.end());
-  const double upper = values[mid];
-  if (values.size() % 2 == 1) return upper;
-  const double lower = *std::max_element(values.begin(), values.begin() + mid);
-  return 0.5 * (lower + upper);
-}
-
 bool PoseCorrect(const FrameScore& f) { return f.dt_m < kSuccessDtM && f.dr_deg < kSuccessDrDeg; }
 
 double Value(const FrameScore& f, CurveQuantity quantity) {
@@ -31,6 +21,16 @@ double Value(const FrameScore& f, CurveQuantity quantity) {
 }
 
 }  // namespace
+
+std::optional<double> Median(std::vector<double> values) {
+  if (values.empty()) return std::nullopt;
+  const std::size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + mid, values.end());
+  const double upper = values[mid];
+  if (values.size() % 2 == 1) return upper;
+  const double lower = *std::max_element(values.begin(), values.begin() + mid);
+  return 0.5 * (lower + upper);
+}
 
 SummaryMetrics Summarize(std::span<const FrameScore> frames) {
   SummaryMetrics m;

@@ -11,6 +11,9 @@
 namespace rio10 {
 
 // One ground-truth frame's outcome. Errors are meaningful only when `predicted`.
+// The median (an even count: the mean of the two middle values); nullopt for no value.
+std::optional<double> Median(std::vector<double> values);
+
 struct FrameScore {
   bool predicted = false;
   double dt_m = 0;

@@ -6,19 +6,12 @@
 #include <utility>
 
 #include "metrics/pose_error.h"
+#include "metrics/recall_summary.h"
 
 namespace rio10 {
 namespace {
 
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  const std::size_t middle = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + middle, values.end());
-  const double upper = values[middle];
-  if (values.size() % 2 == 1) return upper;
-  const double lower = *std::max_element(values.begin(), values.begin() + middle);
-  return 0.5 * (lower + upper);
-}
+double MedianOrZero(std::vector<double> values) { return Median(std::move(values)).value_or(0); }
 
 std::string Format(const char* format, double value) {
   char buffer[32];
@@ -83,8 +76,8 @@ InversionCheck CheckInversion(const std::vector<PoseRecord>& records,
   }
   InversionCheck check;
   check.frames = as_given.size();
-  check.median_dt_m_as_given = Median(std::move(as_given));
-  check.median_dt_m_inverted = Median(std::move(inverted));
+  check.median_dt_m_as_given = MedianOrZero(std::move(as_given));
+  check.median_dt_m_inverted = MedianOrZero(std::move(inverted));
   check.looks_inverted =
       check.frames >= options.min_frames && check.median_dt_m_as_given >= options.min_median_dt_m &&
       check.median_dt_m_inverted < options.inverted_ratio * check.median_dt_m_as_given;
@@ -109,8 +102,8 @@ QuaternionOrderCheck CheckQuaternionOrder(const std::vector<PoseRecord>& records
     if (reordered.back() < as_read.back()) ++check.frames_better_reordered;
   }
   check.frames = as_read.size();
-  check.median_dr_deg_as_read = Median(std::move(as_read));
-  check.median_dr_deg_reordered = Median(std::move(reordered));
+  check.median_dr_deg_as_read = MedianOrZero(std::move(as_read));
+  check.median_dr_deg_reordered = MedianOrZero(std::move(reordered));
   check.looks_xyzw =
       check.frames >= options.min_frames &&
       check.median_dr_deg_as_read >= options.min_median_dr_deg &&
