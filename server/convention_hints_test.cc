@@ -12,6 +12,7 @@
 #include "server/leaderboard_server.h"
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/fixture_files.h"
+#include "tests/testing/running_server.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
 
@@ -51,17 +52,9 @@ class ConventionHintsServerTest : public ::testing::Test {
         LeaderboardServer::Start(options, NoScore);
     ASSERT_TRUE(server.ok()) << server.message();
     server_ = std::move(*server);
-    thread_ = std::thread([this] { server_->Run(); });
-    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
-    client_->set_read_timeout(60, 0);
-    for (int i = 0; i < 100 && !client_->Get("/healthz"); ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    testing::RunServerAndWait(*server_, thread_, client_, 60);
   }
-  void TearDown() override {
-    if (server_) server_->Stop();
-    if (thread_.joinable()) thread_.join();
-  }
+  void TearDown() override { testing::StopServer(server_, thread_); }
 
   // Uploads `file`; returns the submission as its owner reads it back.
   Json UploadAndRead(const std::string& file, const std::string& split) {

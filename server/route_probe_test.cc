@@ -22,6 +22,7 @@
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/json_schema_check.h"
+#include "tests/testing/running_server.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
 
@@ -102,18 +103,9 @@ class RouteProbeTest : public ::testing::Test {
         LeaderboardServer::Start(options, *scorer);
     ASSERT_TRUE(server.ok()) << server.message();
     server_ = std::move(*server);
-    thread_ = std::thread([this] { server_->Run(); });
-    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
-    client_->set_read_timeout(20, 0);
-    for (int i = 0; i < 100 && !client_->Get("/healthz"); ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    testing::RunServerAndWait(*server_, thread_, client_, 20);
   }
-  void TearDown() override {
-    if (server_) server_->Stop();
-    if (thread_.joinable()) thread_.join();
-    server_.reset();
-  }
+  void TearDown() override { testing::StopServer(server_, thread_); }
 
   httplib::Headers As(const std::string& who) const {
     if (who == "ann") return {{"Authorization", "Bearer " + ann_}};

@@ -203,13 +203,13 @@ def sequence_bars(summaries, out=None, *, names: Optional[Sequence[str]] = None)
     return _save(figure, out)
 
 
-_LATEX_SPECIAL = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#",
+_LATEX_ESCAPES = {"\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#",
                   "_": r"\_", "{": r"\{", "}": r"\}", "~": r"\textasciitilde{}",
                   "^": r"\textasciicircum{}"}
 
 
 def _latex_escape(text: str) -> str:
-    return "".join(_LATEX_SPECIAL.get(c, c) for c in text)
+    return "".join(_LATEX_ESCAPES.get(c, c) for c in text)
 
 
 def latex_row(summary, name: str, *, digits: int = 4) -> str:
