@@ -3,10 +3,12 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <system_error>
 
 #include "eval/formats/python_round.h"
@@ -18,31 +20,18 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Validates `contents` as a stats table and collects each row's line verbatim (with '\n').
-Status CollectRows(const std::string& contents, const fs::path& path,
-                   std::map<FrameId, std::string>* rows) {
-  auto table = ParseStatsTable(contents, path.string());
-  if (!table) return table.error();
-  std::vector<std::string> lines;
-  std::size_t begin = 0;
-  while (begin < contents.size()) {
-    std::size_t end = contents.find('\n', begin);
-    if (end == std::string::npos) end = contents.size();
-    std::string line = contents.substr(begin, end - begin);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    lines.push_back(line + "\n");
-    begin = end + 1;
+// Checks that an existing file starts with the preamble of this run.
+Status CheckPreamble(std::string_view contents, std::string_view preamble, const fs::path& path) {
+  const std::string_view found = StatsPreamble(contents);
+  if (found == preamble) return OkStatus();
+  if (preamble.empty()) {
+    return Error{path.string() +
+                 ": starts with '#' lines (a shard file of `rio10 stats --shard`?); combine shards "
+                 "with `rio10 stats --merge` or choose another --out"};
   }
-  for (const StatsRow& row : table->rows) {
-    const std::size_t index = static_cast<std::size_t>(row.line - 1);
-    if (index >= lines.size()) return Error{path.string() + ": internal line mismatch"};
-    // Normalise the separators to single tabs; keep the numbers as written.
-    std::istringstream fields(lines[index]);
-    std::string field, normalised;
-    while (fields >> field) normalised += (normalised.empty() ? "" : "\t") + field;
-    (*rows)[row.frame] = normalised + "\n";
-  }
-  return OkStatus();
+  return Error{path.string() +
+               ": was written for other inputs, options or another shard (its '#' header lines "
+               "differ from this run's); remove it to start over"};
 }
 
 Status WriteAllAndSync(int fd, std::string_view data, const fs::path& path) {
@@ -60,6 +49,55 @@ Status WriteAllAndSync(int fd, std::string_view data, const fs::path& path) {
 
 }  // namespace
 
+std::string_view StatsPreamble(std::string_view contents) {
+  std::size_t end = 0;
+  while (end < contents.size() && contents[end] == '#') {
+    const std::size_t newline = contents.find('\n', end);
+    if (newline == std::string_view::npos) break;  // a torn '#' line is not part of it
+    end = newline + 1;
+  }
+  return contents.substr(0, end);
+}
+
+Expected<std::map<FrameId, std::string>> ReadStatsRowLines(std::string_view contents,
+                                                           const std::string& name) {
+  // The preamble's lines become empty lines, so the parser's line numbers stay the file's.
+  const std::string_view preamble = StatsPreamble(contents);
+  std::string text(static_cast<std::size_t>(std::count(preamble.begin(), preamble.end(), '\n')),
+                   '\n');
+  text += contents.substr(preamble.size());
+  auto table = ParseStatsTable(text, name);
+  if (!table) return table.error();
+  std::vector<std::string_view> lines;
+  const std::string_view all(text);
+  std::size_t begin = 0;
+  while (begin < all.size()) {
+    std::size_t end = all.find('\n', begin);
+    if (end == std::string_view::npos) end = all.size();
+    lines.push_back(all.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  std::map<FrameId, std::string> rows;
+  for (const StatsRow& row : table->rows) {
+    const std::size_t index = static_cast<std::size_t>(row.line - 1);
+    if (index >= lines.size()) return Error{name + ": internal line mismatch"};
+    // Normalise the separators to single tabs; keep the numbers as written.
+    std::istringstream fields{std::string(lines[index])};
+    std::string field, normalised;
+    while (fields >> field) normalised += (normalised.empty() ? "" : "\t") + field;
+    rows[row.frame] = normalised + "\n";
+  }
+  return rows;
+}
+
+std::string StatsFileText(std::string_view preamble,
+                          const std::map<FrameId, std::string>& row_lines) {
+  std::string contents(preamble);
+  contents += StatsHeaderLine();
+  for (const auto& [frame, line] : row_lines) contents += line;
+  return contents;
+}
+
 std::string StatsHeaderLine() { return std::string(StatsHeader()) + "\n"; }
 
 std::string FormatStatsRow(const FrameId& frame, const ChangeStats& s) {
@@ -73,9 +111,13 @@ std::string FormatStatsRow(const FrameId& frame, const ChangeStats& s) {
   return line;
 }
 
-Expected<StatsWriter> StatsWriter::Open(const fs::path& out_path) {
+Expected<StatsWriter> StatsWriter::Open(const fs::path& out_path, std::string preamble) {
+  if (StatsPreamble(preamble) != preamble) {
+    throw std::invalid_argument("StatsWriter::Open: the preamble must be whole '#' lines");
+  }
   StatsWriter writer;
   writer.out_path_ = out_path;
+  writer.preamble_ = std::move(preamble);
   writer.partial_path_ = fs::path(out_path.string() + ".partial");
   std::error_code ec;
   if (fs::exists(writer.partial_path_, ec)) {
@@ -91,22 +133,31 @@ Expected<StatsWriter> StatsWriter::Open(const fs::path& out_path) {
       if (ec) return Error{writer.partial_path_.string() + ": cannot truncate: " + ec.message()};
     }
     if (text.empty()) {  // died before the header was complete
-      if (auto s = WriteFileAtomically(writer.partial_path_, StatsHeaderLine()); !s) {
+      if (auto s = WriteFileAtomically(writer.partial_path_, StatsFileText(writer.preamble_, {}));
+          !s) {
         return s.error();
       }
-    } else if (auto s = CollectRows(text, writer.partial_path_, &writer.rows_); !s) {
-      return s.error();
+      return writer;
     }
+    if (auto s = CheckPreamble(text, writer.preamble_, writer.partial_path_); !s) return s.error();
+    auto rows = ReadStatsRowLines(text, writer.partial_path_.string());
+    if (!rows) return rows.error();
+    writer.rows_ = std::move(*rows);
     return writer;
   }
   if (fs::exists(out_path, ec)) {
     auto contents = ReadFile(out_path);
     if (!contents) return contents.error();
-    if (auto s = CollectRows(*contents, out_path, &writer.rows_); !s) return s.error();
+    if (auto s = CheckPreamble(*contents, writer.preamble_, out_path); !s) return s.error();
+    auto rows = ReadStatsRowLines(*contents, out_path.string());
+    if (!rows) return rows.error();
+    writer.rows_ = std::move(*rows);
   }
-  std::string start = StatsHeaderLine();
-  for (const auto& [frame, line] : writer.rows_) start += line;
-  if (auto s = WriteFileAtomically(writer.partial_path_, start); !s) return s.error();
+  if (auto s =
+          WriteFileAtomically(writer.partial_path_, StatsFileText(writer.preamble_, writer.rows_));
+      !s) {
+    return s.error();
+  }
   return writer;
 }
 
@@ -129,9 +180,7 @@ Status StatsWriter::Append(const std::vector<std::pair<FrameId, ChangeStats>>& r
 }
 
 Status StatsWriter::Finish() {
-  std::string contents = StatsHeaderLine();
-  for (const auto& [frame, line] : rows_) contents += line;
-  if (auto s = WriteFileAtomically(out_path_, contents); !s) return s;
+  if (auto s = WriteFileAtomically(out_path_, StatsFileText(preamble_, rows_)); !s) return s;
   std::error_code ec;
   fs::remove(partial_path_, ec);
   if (ec) return Error{partial_path_.string() + ": cannot remove: " + ec.message()};

@@ -117,15 +117,17 @@ struct PendingSequence {
 // The frames of each sequence not yet in the output; counts selected and skipped frames.
 Expected<std::vector<PendingSequence>> PendingFrames(const Dataset& dataset,
                                                      const std::vector<SequenceId>& sequences,
+                                                     const StatsOptions& options,
                                                      const StatsWriter& writer,
                                                      StatsSummary& summary) {
   std::vector<PendingSequence> pending;
   for (const SequenceId sequence : sequences) {
     auto frames = dataset.ListFrames(sequence);
     if (!frames) return frames.error();
-    summary.frames += frames->size();
     std::vector<FrameId> remaining;
     for (const FrameId& frame : *frames) {
+      if (options.include_frame && !options.include_frame(frame)) continue;
+      ++summary.frames;
       if (writer.HasFrame(frame)) {
         ++summary.skipped;
       } else {
@@ -266,11 +268,11 @@ Expected<StatsSummary> ComputeStatsFile(const StatsOptions& options) {
   if (!sequences) return sequences.error();
   auto given_poses = ReadGivenPoses(options, *sequences);
   if (!given_poses) return given_poses.error();
-  auto writer = StatsWriter::Open(options.out_path);
+  auto writer = StatsWriter::Open(options.out_path, options.file_preamble);
   if (!writer) return writer.error();
   StatsSummary summary;
   summary.repaired_torn_line = writer->repaired_torn_line();
-  auto pending = PendingFrames(*dataset, *sequences, *writer, summary);
+  auto pending = PendingFrames(*dataset, *sequences, options, *writer, summary);
   if (!pending) return pending.error();
 
   std::size_t total_pending = 0;

@@ -64,6 +64,10 @@ struct StatsOptions {
   int jobs = 0;  // threads; 0 = all cores
   bool quiet = false;
   std::size_t batch_frames = 32;  // rows per fsync'd append
+  // When set, only the frames it accepts (a shard's slice, eval/stats/stats_shards.h).
+  std::function<bool(const FrameId&)> include_frame;
+  // '#' lines above OUT's header (a shard's header); an existing OUT must start with the same.
+  std::string file_preamble;
 };
 
 struct StatsSummary {
