@@ -127,5 +127,39 @@ TEST(StatsWriter, ResumesFromAPartialWithOnlyATornHeader) {
   EXPECT_EQ(ReadStatsTable(out).value().rows.size(), 1u);
 }
 
+// A preamble (a shard's '#' header) stays on top of OUT and OUT.partial; a file with another
+// preamble, or none, is refused instead of resumed.
+TEST(StatsWriter, KeepsItsPreambleAndRefusesAnotherOne) {
+  testing::TempDir dir;
+  const auto out = dir / "stats.shard-0-of-2.txt";
+  const std::string preamble = "# rio10 stats shard: 0/2\n# fingerprint: aa\n";
+  auto writer = StatsWriter::Open(out, preamble).value();
+  EXPECT_EQ(testing::ReadTextFile(writer.partial_path()), preamble + StatsHeaderLine());
+  ASSERT_TRUE(writer.Append({{Frame(1, 2, 1), Values(1)}}).ok());
+  // Resuming from the partial file with another preamble is refused; with the same, resumed.
+  const auto other = StatsWriter::Open(out, "# rio10 stats shard: 0/2\n# fingerprint: bb\n");
+  ASSERT_FALSE(other.ok());
+  EXPECT_NE(other.message().find("other inputs"), std::string::npos) << other.message();
+  EXPECT_FALSE(StatsWriter::Open(out).ok());
+  auto resumed = StatsWriter::Open(out, preamble).value();
+  EXPECT_TRUE(resumed.HasFrame(Frame(1, 2, 1)));
+  ASSERT_TRUE(resumed.Append({{Frame(1, 2, 0), Values(0)}}).ok());
+  ASSERT_TRUE(resumed.Finish().ok());
+  const std::string text = testing::ReadTextFile(out);
+  EXPECT_EQ(text, preamble + StatsHeaderLine() + FormatStatsRow(Frame(1, 2, 0), Values(0)) +
+                      FormatStatsRow(Frame(1, 2, 1), Values(1)));
+  EXPECT_EQ(StatsPreamble(text), preamble);
+  // The finished file: the same preamble resumes it, a plain run is told it is a shard file.
+  EXPECT_EQ(StatsWriter::Open(out, preamble).value().size(), 2u);
+  const auto plain = StatsWriter::Open(out);
+  ASSERT_FALSE(plain.ok());
+  EXPECT_NE(plain.message().find("--merge"), std::string::npos) << plain.message();
+  // Row line numbers in messages are the file's own (the preamble counts).
+  const auto bad =
+      ReadStatsRowLines(preamble + StatsHeaderLine() + "seq01_02/frame-000000 1\n", "shard.txt");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("shard.txt:4:"), std::string::npos) << bad.message();
+}
+
 }  // namespace
 }  // namespace rio10
