@@ -13,7 +13,7 @@ RIO10_APT_PACKAGES=(
   libsqlite3-dev nlohmann-json3-dev libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libqhull-dev libsodium-dev libtinyobjloader-dev libnanoflann-dev libzstd-dev
   liblz4-dev libxxhash-dev
-  python3-dev pybind11-dev python3-numpy python3-matplotlib python3-pytest
+  python3-dev pybind11-dev python3-numpy python3-matplotlib python3-pytest python3-yaml
   libspng-dev libdeflate-dev zlib1g-dev libpng-dev sqlite3
   nodejs npm chromium nginx
 )

@@ -19,6 +19,14 @@ if(RIO10_BUILD_TESTS)
            COMMAND ${RIO10_NODE} --test ${PROJECT_SOURCE_DIR}/tests/docs/self_contained_test.mjs)
   set_tests_properties(docs/self_contained_test PROPERTIES
     ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 60)
+  # The cluster examples of scripts/cluster/ (docs/CLUSTER.md) without a cluster: the Slurm
+  # scripts per array task and the Kubernetes manifests' commands per completion index, on a
+  # synthetic world, merged and compared with one run (Python 3 with PyYAML).
+  find_program(RIO10_PYTHON3 python3 REQUIRED)
+  add_test(NAME cluster/scripts_test
+           COMMAND ${RIO10_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/cluster/cluster_scripts_test.py)
+  set_tests_properties(cluster/scripts_test PROPERTIES
+    ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR};RIO10_EXE=$<TARGET_FILE:rio10>" TIMEOUT 300)
   # The production setup: `rio10 serve` behind Debian's nginx with server/deploy/nginx/rio10.conf,
   # under slow-header, header-flood, per-address and slow-body attacks (docs/SECURITY.md).
   add_test(NAME e2e/nginx_proxy_test COMMAND ${RIO10_NODE} --test ${PROJECT_SOURCE_DIR}/tests/e2e/nginx_proxy_test.mjs)
