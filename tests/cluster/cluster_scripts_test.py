@@ -5,7 +5,8 @@ On a synthetic world (one scene: a validation and two test scans of 5 frames), a
 plain `rio10 stats` run:
 - Slurm: stats_shards.sbatch run once per array task with SLURM_ARRAY_TASK_ID (and the other
   variables Slurm sets) computes shard K/N; stats_merge.sbatch merges them to the same bytes;
-  a missing shard makes the merge fail; an array that starts at 1 still maps to 0..N-1;
+  a missing shard makes the merge fail; a rerun of one task keeps its shard, an array from 1
+  maps to 0..N-1 with RIO10_FIRST_TASK=1;
   submit_stats.sh queues the array and the dependent merge (a fake sbatch records the calls).
 - Kubernetes: the Indexed Job's command, taken from the manifest and run by /bin/sh with the
   manifest's env and JOB_COMPLETION_INDEX = 0..completions-1, passes --shard K/N; the merge
@@ -118,12 +119,14 @@ class ClusterScripts(unittest.TestCase):
         self.assertIn("missing 1 of 3 shards: 1/3", failed.stderr)
         self.assertFalse((out / "stats.txt").exists())
 
-    def test_slurm_arrays_not_starting_at_zero_map_to_shards_from_zero(self):
+    def test_slurm_task_ids_map_to_shards_in_reruns_and_arrays_from_one(self):
         out, log = self.tmp / "slurm-one", self.tmp / "slurm-one.log"
         for task in (1, 2, 3, 4):  # --array=1-4
-            self.slurm_task(out, log, task, 4, first=1, RIO10_FAKE_ONLY=1)
+            self.slurm_task(out, log, task, 4, first=1, RIO10_FAKE_ONLY=1, RIO10_FIRST_TASK=1)
+        # A rerun of task 2 alone (--array=2) of a 4-shard run.
+        self.slurm_task(out, log, 2, 1, first=2, RIO10_FAKE_ONLY=1, RIO10_SHARDS=4)
         calls = recorded_calls(log)
-        self.assertEqual([shard_argument(c) for c in calls], ["0/4", "1/4", "2/4", "3/4"])
+        self.assertEqual([shard_argument(c) for c in calls], ["0/4", "1/4", "2/4", "3/4", "2/4"])
         self.assertEqual(calls[0][:2], ["stats", "--data"])
         self.assertIn("--ground-truth", calls[0])
         self.assertEqual(calls[0][calls[0].index("--jobs") + 1], "2")

@@ -18,10 +18,11 @@ RIO10_SPLIT="${RIO10_SPLIT:-val test}"             # what --split takes: splits,
 RIO10_GROUND_TRUTH="${RIO10_GROUND_TRUTH:-}"       # hidden test poses (pose file), if any
 RIO10_OUT_DIR="${RIO10_OUT_DIR:-$PWD/rio10-stats}" # shard files and stats.txt, on a shared disk
 
-# Shard K of N: the task's position in the array (0-based), N the array's size.
+# Shard K of N: K = the array task id (minus RIO10_FIRST_TASK for arrays such as --array=1-N),
+# N = RIO10_SHARDS, else the array's size. Set RIO10_SHARDS when rerunning some tasks
+# (sbatch --array=5,9): the rerun array is smaller than N.
 : "${SLURM_ARRAY_TASK_ID:?run as a job array task: sbatch --array=0-N-1 $0}"
-step="${SLURM_ARRAY_TASK_STEP:-1}"
-shard_index=$(( (SLURM_ARRAY_TASK_ID - ${SLURM_ARRAY_TASK_MIN:-0}) / step ))
+shard_index=$(( SLURM_ARRAY_TASK_ID - ${RIO10_FIRST_TASK:-0} ))
 shard_count="${RIO10_SHARDS:-${SLURM_ARRAY_TASK_COUNT:?SLURM_ARRAY_TASK_COUNT is not set}}"
 
 mkdir -p "$RIO10_OUT_DIR"
