@@ -1,5 +1,6 @@
 #include "eval/formats/stats_shard_file.h"
 
+#include <cstdint>
 #include <cstdio>
 
 #include "eval/formats/stats_writer.h"

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cinttypes>
 #include <cstdio>
+#include <memory>
 #include <system_error>
 #include <unordered_set>
 
@@ -267,6 +268,9 @@ Expected<StatsMergeSummary> MergeStatsShards(const StatsMergeOptions& options) {
         return Error{path.string() +
                      " is given twice (overlap: " + options.shard_paths[i].string() + ")"};
       }
+    }
+    if (canonical == fs::weakly_canonical(options.out_path, ec)) {
+      return Error{path.string() + " is a shard file and the --out file: merge into another file"};
     }
     seen.push_back(canonical);
     auto file = ReadStatsShardFile(path);

@@ -231,6 +231,8 @@ TEST_F(StatsShardsWorld, OverlapsOtherNForeignWorldsAndEditedShardsAreRefused) {
   EXPECT_NE(edited.find("edited.txt: holds 6 rows, but shard 1/3 is frames [7, 14) of 21"),
             std::string::npos)
       << edited;
+  // Merging onto one of the shard files.
+  EXPECT_NE(Merge(shards, shards[2]).find("is a shard file and the --out file"), std::string::npos);
   // A plain stats.txt is no shard.
   const std::string plain = refused({shards[0], dir_->path() / "whole" / "stats.txt"});
   EXPECT_NE(plain.find("not a shard file"), std::string::npos) << plain;
