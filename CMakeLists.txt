@@ -9,6 +9,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 add_compile_options(-Wall -Wextra -Werror)
+# A shared library is recorded (and loaded at start-up) only when something linked calls it,
+# so a verb maps only what its code uses (docs/ARCHITECTURE.md, "What loads when").
+add_link_options(-Wl,--as-needed)
 
 option(RIO10_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(RIO10_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)

@@ -1,21 +1,21 @@
 # rio10_library(NAME DEPS ... [TEST_DEPS ...]): one static library `rio10_NAME` from the *.cc
-# files of the current folder (minus *_test.cc and *_main.cc), and one test executable per
-# *_test.cc, registered in CTest as `<folder>/<file>` (e.g. `eval/formats/pose_file_test`).
+# files of the current folder (minus *_test.cc, *_main.cc and *_module.cc), and one test
+# executable per *_test.cc, registered in CTest as `<folder>/<file>`
+# (e.g. `eval/formats/pose_file_test`).
 # DEPS are the only libraries the folder may use: a call into any other layer fails to link.
 # Adding a file to a folder needs no CMake edit.
 function(rio10_library name)
   cmake_parse_arguments(ARG "" "" "DEPS;TEST_DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-  list(FILTER sources EXCLUDE REGEX "_(test|main)\\.cc$")
+  list(FILTER sources EXCLUDE REGEX "_(test|main|module)\\.cc$")
   set(lib rio10_${name})
   if(sources)
     add_library(${lib} STATIC ${sources})
     target_include_directories(${lib} PUBLIC ${PROJECT_SOURCE_DIR})
     target_link_libraries(${lib} PUBLIC ${ARG_DEPS})
-    if(RIO10_BUILD_PYTHON)
-      # Linked into the Python module's shared object too (eval/python); executables stay PIE.
-      set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-    endif()
+    # Linked into shared objects too (the verb modules of server/cli, the Python module of
+    # eval/python); executables stay PIE.
+    set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   else()
     add_library(${lib} INTERFACE)
     target_include_directories(${lib} INTERFACE ${PROJECT_SOURCE_DIR})

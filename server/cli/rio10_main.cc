@@ -1,6 +1,7 @@
-// `rio10 VERB [options]`: a dispatch table over the verbs; each verb documents itself in
-// `rio10 VERB --help`.
-#include <array>
+// `rio10 VERB [options]`: a dispatch table over the verbs (server/cli/verb_table.inc); each
+// verb documents itself in `rio10 VERB --help`. The executable holds only this table and
+// `version`: every other verb lives in a module loaded when it runs (verb_modules.h), so a
+// verb pays start-up only for the libraries it uses.
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -8,54 +9,33 @@
 #include <string_view>
 #include <vector>
 
-#include "eval/cli/verbs.h"
 #include "eval/cli_grammar/cli_grammar.h"
-#include "server/cli/verbs.h"
-#include "submissions/verbs.h"
+#include "server/cli/verb_modules.h"
+
+namespace rio10 {
+int RunVersion(int, char**) {
+  std::printf("rio10 0.1.0\n");
+  return 0;
+}
+}  // namespace rio10
+
+// The executable's own verbs, as a module table (rio10_verbs_v1, defined by the include).
+#define RIO10_IN_executable(name, function) {name, function},
+#include "server/cli/verb_module_entry.inc"
 
 namespace {
 
 struct Verb {
   std::string_view name;
   std::string_view summary;
-  int (*run)(int argc, char** argv);
+  std::string_view module;  // "executable" or the MODULE of librio10_MODULE_verbs.so
 };
 
-int RunVersion(int, char**) {
-  std::printf("rio10 0.1.0\n");
-  return 0;
-}
-
-constexpr auto kVerbs = std::to_array<Verb>({
-    {"version", "print the toolkit version", RunVersion},
-    {"validate", "check a pose file against a split: problems by line, coverage",
-     rio10::RunValidate},
-    {"synth", "generate a synthetic RIO10 world (rooms, re-scans, renders, annotations)",
-     rio10::RunSynth},
-    {"baseline", "baseline re-localizers (image retrieval, ORB + PnP) writing a pose file",
-     rio10::RunBaseline},
-    {"render", "render depth, colour, instance ids and visibility of a mesh for poses",
-     rio10::RunRender},
-    {"retrieval", "scene retrieval top-1/3/5 of 3DSSG scene graphs (3D-3D or 2D-3D)",
-     rio10::RunRetrieval},
-    {"objects", "object instance re-localization recall, symmetry- and look-alike-aware",
-     rio10::RunObjects},
-    {"stats", "regenerate stats.txt: scene change, frame difficulty, pose novelty",
-     rio10::RunStats},
-    {"eval", "score camera re-localization predictions: DCRE, recall, filters, report",
-     rio10::RunEval},
-    {"filters", "challenge filters of stats.txt: frame counts, per-filter e_f(0.15)",
-     rio10::RunFilters},
-    {"pack-depth", "pack a split's depth maps into a checksummed lz4/zstd store for eval",
-     rio10::RunPackDepth},
-    {"serve", "run the leaderboard web service (API, pages, scoring workers)", rio10::RunServe},
-    {"worker", "score queued leaderboard submissions beside `rio10 serve`", rio10::RunWorker},
-    {"admin", "leaderboard accounts: add-user, reset-token, disable, set-password, list",
-     rio10::RunAdmin},
-    {"submit", "upload a pose file to a leaderboard and wait for the score", rio10::RunSubmit},
-    {"demo", "synthetic world, baselines, stats, reports and a local leaderboard in one go",
-     rio10::RunDemo},
-});
+#define RIO10_VERB(module, name, function, summary) Verb{name, summary, #module},
+constexpr Verb kVerbs[] = {
+#include "server/cli/verb_table.inc"
+};
+#undef RIO10_VERB
 
 void PrintUsage(std::FILE* out) {
   std::fprintf(out,
@@ -70,11 +50,34 @@ void PrintUsage(std::FILE* out) {
   }
 }
 
+// The verb's function: from the executable itself or from its module, loaded now.
+rio10::cli::VerbFunction FindVerbFunction(const Verb& verb) {
+  const rio10::cli::VerbModule* module = rio10_verbs_v1();
+  if (verb.module != "executable") {
+    auto loaded = rio10::cli::LoadVerbModule(verb.module, verb.name);
+    if (!loaded) {
+      std::fprintf(stderr, "rio10 %.*s: %s\n", static_cast<int>(verb.name.size()), verb.name.data(),
+                   loaded.message().c_str());
+      return nullptr;
+    }
+    module = *loaded;
+  }
+  const rio10::cli::VerbFunction run = rio10::cli::FindModuleVerb(*module, verb.name);
+  if (run == nullptr) {
+    std::fprintf(stderr, "rio10 %.*s: %s holds no such verb: rebuild rio10 and its modules\n",
+                 static_cast<int>(verb.name.size()), verb.name.data(),
+                 rio10::cli::VerbModuleFileName(verb.module).c_str());
+  }
+  return run;
+}
+
 // The last resort: an exception no verb handled ends the verb with a message and exit code 1,
 // never std::terminate (exit 134).
 int RunGuarded(const Verb& verb, int argc, char** argv) {
+  const rio10::cli::VerbFunction run = FindVerbFunction(verb);
+  if (run == nullptr) return 1;
   try {
-    return verb.run(argc, argv);
+    return run(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rio10 %.*s: internal error: %s\n", static_cast<int>(verb.name.size()),
                  verb.name.data(), e.what());
@@ -92,7 +95,7 @@ int main(int argc, char** argv) {
     PrintUsage(argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
   }
-  if (std::strcmp(argv[1], "--version") == 0) return RunVersion(argc, argv);
+  if (std::strcmp(argv[1], "--version") == 0) return rio10::RunVersion(argc, argv);
   for (const Verb& verb : kVerbs) {
     if (verb.name == argv[1]) return RunGuarded(verb, argc - 1, argv + 1);
   }
