@@ -9,7 +9,7 @@ rio10_library(server_cli DEPS rio10_server rio10_eval_cli rio10_submissions rio1
 add_executable(rio10 rio10_main.cc)
 target_link_libraries(rio10 PRIVATE rio10_server_cli)
 set_target_properties(rio10 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-install(TARGETS rio10 RUNTIME DESTINATION bin)
+install(TARGETS rio10 RUNTIME DESTINATION bin COMPONENT cli)
 
 # rio10_verb_module(MODULE LIBRARIES...): MODULE_verbs_module.cc linked with LIBRARIES into a
 # shared module that exports only rio10_verbs_v1 (verb_module.map): the static libraries inside
@@ -26,7 +26,7 @@ function(rio10_verb_module module)
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/rio10
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
     LINK_DEPENDS ${rio10_verb_module_map})
-  install(TARGETS ${target} LIBRARY DESTINATION lib/rio10)
+  install(TARGETS ${target} LIBRARY DESTINATION lib/rio10 COMPONENT cli)
   add_dependencies(rio10 ${target})
 endfunction()
 rio10_verb_module(core rio10_eval_cli rio10_submissions)

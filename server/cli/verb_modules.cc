@@ -30,7 +30,8 @@ Expected<const VerbModule*> LoadVerbModule(std::string_view module, std::string_
       searched += (searched.empty() ? "" : ", ") + dir.string();
       continue;
     }
-    // Never closed: the verb runs until the process exits.
+    // Every symbol bound now, so a broken install fails here with the loader's reason (as
+    // fast as lazy binding: the cost is in the data relocations); never closed.
     void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (handle == nullptr) {
       const char* reason = ::dlerror();
