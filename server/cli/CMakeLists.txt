@@ -21,7 +21,11 @@ function(rio10_verb_module module)
   add_library(${target} MODULE ${module}_verbs_module.cc)
   target_link_libraries(${target} PRIVATE ${ARGN})
   target_link_options(${target} PRIVATE -Wl,--version-script=${rio10_verb_module_map}
-                      -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+                      -Wl,--exclude-libs,ALL)
+  if(NOT RIO10_FUZZ)
+    # Every symbol resolved at link time (the sanitizer runtimes live in the executable).
+    target_link_options(${target} PRIVATE -Wl,--no-undefined)
+  endif()
   set_target_properties(${target} PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/rio10
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON

@@ -52,7 +52,7 @@ def loaded_libraries(argv, cwd):
             for line in log.read_text(errors="replace").splitlines():
                 # "     123:\tfile=libfoo.so.1 [0];  needed by ..." / "... dynamically loaded by"
                 if "file=" in line and ("needed by" in line or "dynamically loaded by" in line):
-                    names.add(line.split("file=", 1)[1].split()[0])
+                    names.add(Path(line.split("file=", 1)[1].split()[0]).name)
         return len(names)
 
 

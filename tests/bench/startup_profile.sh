@@ -16,7 +16,7 @@ grep -h -E 'total startup time|time needed for relocation|number of relocations:
 
 echo "== shared objects loaded"
 LD_DEBUG=files LD_DEBUG_OUTPUT="$work/files" "$@" > /dev/null
-grep -h -E 'file=.*(needed by|dynamically loaded by)' "$work"/files.* | sed 's/.*file=\([^ ]*\).*/\1/' \
+grep -h -E 'file=.*(needed by|dynamically loaded by)' "$work"/files.* | sed 's/.*file=\([^ ]*\).*/\1/' | xargs -n1 basename \
   | sort -u > "$work/objects"
 echo "  $(wc -l < "$work/objects") objects"
 
