@@ -41,6 +41,11 @@ void AddEvalOptions(CLI::App& app, EvalArguments& args, EvaluateOptions& options
   app.add_flag("--behind-camera-fails", options.behind_camera_counts_as_failure,
                "count points behind the predicted camera (X'z <= 0) as DCRE 1 (default: the "
                "official arithmetic)");
+  app.add_option("--sequence-lengths", options.sequence_lengths,
+                 "also score the poses refined over sequences of these lengths, e.g. 10,30,100 "
+                 "(thesis Fig. 8.7; tracking = the ground truth; docs/METRICS.md#sequences)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 1000000));
   cli::AddJobs(app, options.threads);
   cli::AddQuiet(app, options.quiet);
   cli::AddJson(app, args.json, "DIR/summary.json (schemas/summary.schema.json)");

@@ -14,5 +14,7 @@ int RunStats(int argc, char** argv);     // eval/cli/verb_stats.cc
 int RunEval(int argc, char** argv);      // eval/cli/verb_eval.cc
 int RunFilters(int argc, char** argv);   // eval/cli/verb_filters.cc
 int RunPackDepth(int argc, char** argv); // eval/cli/verb_pack_depth.cc
+int RunMerge(int argc, char** argv);     // eval/cli/verb_merge.cc
+int RunSequences(int argc, char** argv); // eval/cli/verb_sequences.cc
 
 }  // namespace rio10

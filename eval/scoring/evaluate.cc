@@ -17,6 +17,7 @@
 #include "eval/scoring/evaluation_report.h"
 #include "eval/scoring/evaluation_summary.h"
 #include "eval/scoring/report_html.h"
+#include "eval/scoring/sequence_scores.h"
 #include "metrics/base/file_io.h"
 #include "metrics/base/progress.h"
 #include "metrics/dcre.h"
@@ -260,6 +261,12 @@ Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& pred
     warnings.push_back({{"code", w.code}, {"message", w.message}, {"hint", w.hint}});
   }
   result.summary["warnings"] = std::move(warnings);
+  if (!options.sequence_lengths.empty()) {
+    auto sequences = ScoreSequenceLengths(dataset, predictions, *truth, result, options);
+    if (!sequences) return sequences.error();
+    result.summary["sequences"] = std::move(sequences->json);
+    result.summary_text += sequences->text;
+  }
   return result;
 }
 

@@ -35,6 +35,9 @@ struct EvaluateOptions {
   // Set by the leaderboard for test jobs: the summary withholds what could reveal a frame's
   // outcome (public_release.h). nullopt: full resolution, every point (`rio10 eval`).
   std::optional<PublicRelease> release;
+  // Also score the predictions refined over sequences of these lengths (summary.json
+  // `sequences`, eval/scoring/sequence_scores.h); empty: not.
+  std::vector<int> sequence_lengths;
 };
 
 struct EvaluationResult {
