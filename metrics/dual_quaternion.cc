@@ -31,11 +31,7 @@ Pose DualQuaternion::ToPose() const {
 
 Pose BlendPoses(const std::vector<Pose>& poses) {
   if (poses.empty()) throw std::invalid_argument("BlendPoses: no pose to blend");
-  if (poses.size() == 1) {  // the blend of one pose is that pose (no round-off)
-    Pose only = poses.front();
-    only.rotation.normalize();
-    return only;
-  }
+  if (poses.size() == 1) return poses.front();  // the blend of one pose: itself, no round-off
   const double weight = 1.0 / static_cast<double>(poses.size());
   const DualQuaternion first = DualQuaternion::FromPose(poses.front());
   Eigen::Vector4d real = Eigen::Vector4d::Zero();

@@ -1,9 +1,12 @@
 // `rio10 eval`: scores a prediction file against a split (eval/scoring/evaluate.h; the metrics
 // are in docs/METRICS.md).
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "eval/cli/verbs.h"
 #include "eval/cli_grammar/cli_grammar.h"
@@ -12,8 +15,29 @@
 namespace rio10 {
 namespace {
 
+constexpr int kMaxSequenceLength = 1000000;
+
+// "10,30,100" -> {10, 30, 100}; nullopt unless every item is an integer 1..kMaxSequenceLength.
+std::optional<std::vector<int>> ParseSequenceLengths(const std::string& text) {
+  std::vector<int> lengths;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, comma - start);
+    int value = 0;
+    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
+    if (item.empty() || ec != std::errc() || end != item.data() + item.size() || value < 1 ||
+        value > kMaxSequenceLength) {
+      return std::nullopt;
+    }
+    lengths.push_back(value);
+    start = comma + 1;
+  }
+  return lengths;
+}
+
 struct EvalArguments {
-  std::string root, split_name, prediction, out, convention_name;
+  std::string root, split_name, prediction, out, convention_name, sequence_lengths;
   std::string ground_truth, intrinsics, stats, depth_store;
   bool json = false;
 };
@@ -41,11 +65,17 @@ void AddEvalOptions(CLI::App& app, EvalArguments& args, EvaluateOptions& options
   app.add_flag("--behind-camera-fails", options.behind_camera_counts_as_failure,
                "count points behind the predicted camera (X'z <= 0) as DCRE 1 (default: the "
                "official arithmetic)");
-  app.add_option("--sequence-lengths", options.sequence_lengths,
+  app.add_option("--sequence-lengths", args.sequence_lengths,
                  "also score the poses refined over sequences of these lengths, e.g. 10,30,100 "
                  "(thesis Fig. 8.7; tracking = the ground truth; docs/METRICS.md#sequences)")
-      ->delimiter(',')
-      ->check(CLI::Range(1, 1000000));
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            return ParseSequenceLengths(text)
+                       ? std::string()
+                       : "'" + text + "' is not a list of lengths 1 to " +
+                             std::to_string(kMaxSequenceLength) + " separated by commas";
+          },
+          "S,S,..."));
   cli::AddJobs(app, options.threads);
   cli::AddQuiet(app, options.quiet);
   cli::AddJson(app, args.json, "DIR/summary.json (schemas/summary.schema.json)");
@@ -76,6 +106,9 @@ int RunEval(int argc, char** argv) {
   if (!args.intrinsics.empty()) options.intrinsics_file = args.intrinsics;
   if (!args.stats.empty()) options.stats_file = args.stats;
   if (!args.depth_store.empty()) options.depth_store = args.depth_store;
+  if (!args.sequence_lengths.empty()) {
+    options.sequence_lengths = *ParseSequenceLengths(args.sequence_lengths);
+  }
   auto dataset = Dataset::Open(args.root);
   auto result = dataset ? EvaluatePoseFileToFolder(*dataset, args.prediction, parse_options,
                                                    options, args.out)

@@ -212,6 +212,29 @@ json CorrelationSection(const json& c) {
             {"bins", bins}}}};
 }
 
+// Thesis Fig. 8.7: one DCRE curve per sequence length and the metrics of each length.
+json SequencesSection(const json& sequences) {
+  json series = json::array();
+  for (const json& entry : Get(sequences, "lengths")) {
+    const json curve = Get(entry, "dcre");
+    if (!curve.is_object()) continue;  // withheld in a public release
+    series.push_back(
+        Series("length " + Get(entry, "length").dump(), Get(curve, "x"), Get(curve, "y")));
+  }
+  json chart = FractionLineChart("DCRE", "fraction of ground-truth frames below x", series);
+  chart["x_min"] = 0;
+  chart["x_max"] = 0.25;
+  chart["x_markers"] =
+      json::array({{{"x", 0.05}, {"label", "DCRE(0.05)"}}, {{"x", 0.15}, {"label", "DCRE(0.15)"}}});
+  return {{"title", "Sequences"},
+          {"text",
+           "Each frame's pose refined with the poses of the last S frames of its sequence, moved "
+           "into it by the ground-truth camera motion, clustered (5 deg, 5 cm) and blended "
+           "(docs/METRICS.md, thesis Fig. 8.7). Length 1: the predictions as they are."},
+          {"table", MetricsTable(sequences, "lengths", "length")},
+          {"chart", chart}};
+}
+
 std::string StringOr(const json& summary, const char* key, const std::string& fallback) {
   return Get(summary, key).is_string() ? summary.at(key).get<std::string>() : fallback;
 }
@@ -234,6 +257,9 @@ json EvaluationReportDocument(const json& summary) {
   }
   if (const json correlation = Get(summary, "change_correlation"); correlation.is_array()) {
     for (const json& c : correlation) sections.push_back(CorrelationSection(c));
+  }
+  if (const json sequences = Get(summary, "sequences"); sequences.is_object()) {
+    sections.push_back(SequencesSection(sequences));
   }
   return {{"title",
            "RIO10 camera re-localization: " + StringOr(summary, "prediction_file", "evaluation")},

@@ -1,7 +1,8 @@
 // The method page (`/method/ID`): one submission from GET /api/v1/submissions/ID: its
 // metadata, status, summary, per-scene and per-sequence metrics, the cumulative DCRE, dt and
 // dr curves, precision/recall by confidence, the per-filter DCRE(0.15) bars and the
-// change-correlation charts, drawn with the chart code of report.html (charts.js), and for its
+// change-correlation charts, the sequence lengths (thesis Fig. 8.7), drawn with the chart code
+// of report.html (charts.js), and for its
 // owner the validation report of the upload (warnings). A test submission is a public release:
 // what it withholds (a null with a `withheld` reason, schemas/summary.schema.json) reads
 // "withheld (REASON)".
@@ -87,8 +88,13 @@ function metricsTable(submission, listKey) {
       rows.push(metricsRow(String(item[nameKey] ?? ''), item.frames, item.metrics, item.withheld, notes));
     }
   }
+  return renderMetricsTable(nameKey, rows, notes, listKey === 'per_scene' ? 'rio10-metrics' : 'rio10-sequences');
+}
+
+// A table of metric rows (metricsRow) under a heading row `nameKey`, frames, the metrics.
+function renderMetricsTable(nameKey, rows, notes, className) {
   const wrapper = element('div', 'rio10-table-wrapper');
-  const table = element('table', `rio10-table ${listKey === 'per_scene' ? 'rio10-metrics' : 'rio10-sequences'}`);
+  const table = element('table', `rio10-table ${className}`);
   const head = table.createTHead().insertRow();
   const headings = [[nameKey], ['frames'], ...METRICS.map((m) => [m.label, m.symbol])];
   headings.forEach(([label, symbol], c) => {
@@ -266,6 +272,49 @@ function renderCharts(submission, container) {
   }
 }
 
+// Thesis Fig. 8.7 (summary.sequences, computed by the server with the hidden ground truth as
+// the tracking, lengths 10, 30, 100): the metrics and the cumulative DCRE curve per length.
+function renderSequences(submission, root) {
+  const summary = submission.summary && typeof submission.summary === 'object' ? submission.summary : {};
+  const sequences = summary.sequences && typeof summary.sequences === 'object' ? summary.sequences : null;
+  if (!sequences || !Array.isArray(sequences.lengths)) return;
+  const lengths = sequences.lengths.filter((e) => e && typeof e === 'object');
+  root.appendChild(element('h2', '', 'Sequences'));
+  root.appendChild(
+    element(
+      'p',
+      'rio10-note',
+      "Each frame's pose refined with the poses of the last S frames of its sequence, moved into it " +
+        'by the ground-truth camera motion, clustered (5 deg, 5 cm) and blended (dual quaternions; ' +
+        `thesis Fig. 8.7, ${METRICS_DOC}). Length 1: the predictions as they are.`,
+    ),
+  );
+  const notes = new Map();
+  const rows = lengths.map((e) => metricsRow(String(e.length ?? ''), e.frames, e.metrics, undefined, notes));
+  root.appendChild(renderMetricsTable('length', rows, notes, 'rio10-sequence-lengths'));
+  const series = lengths
+    .filter((e) => e.dcre && Array.isArray(e.dcre.x) && Array.isArray(e.dcre.y))
+    .map((e) => ({ name: `length ${e.length}`, x: e.dcre.x, y: e.dcre.y }));
+  if (series.length === 0) return;
+  const charts = element('div', 'rio10-charts');
+  root.appendChild(charts);
+  chartSection(
+    'Cumulative DCRE by sequence length',
+    {
+      kind: 'line',
+      x_label: 'DCRE',
+      y_label: 'fraction of ground-truth frames below x',
+      x_min: 0,
+      x_max: 0.25,
+      y_min: 0,
+      y_max: 1,
+      x_markers: CURVES[0].x_markers,
+      series,
+    },
+    charts,
+  );
+}
+
 // The owner sees the validation report of the upload: its warnings (missing frames, which
 // count as failures, normalised quaternions, ignored frames) are what to check first.
 function renderOwnerValidation(submission, root) {
@@ -332,6 +381,7 @@ function renderSubmission(submission, root) {
     root.appendChild(metricsTable(submission, 'per_sequence'));
   }
   renderCharts(submission, root);
+  renderSequences(submission, root);
   renderOwnerValidation(submission, root);
   if (submission.errors_available === true) {
     const errors = element('a', '', 'per-frame errors (JSON)');
