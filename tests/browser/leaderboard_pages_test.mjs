@@ -385,13 +385,19 @@ test('method page: literal texts, no javascript: link, drawn curves and filter b
     'Change correlation: GeometricChange',
     'Change correlation: NSSD',
     'Change correlation: NCCOEFF',
+    'Cumulative DCRE by sequence length',
   ]);
+  // Sequences (thesis Fig. 8.7): length 1 (the predictions) and the server's 10, 30, 100.
+  assert.deepEqual(
+    await page.$$eval('table.rio10-sequence-lengths tbody tr', (trs) => trs.map((tr) => tr.cells[0].textContent)),
+    ['1', '10', '30', '100'],
+  );
   // Summary table: the "all" row has formatted metrics.
   const first = await page.$$eval('table.rio10-metrics tbody tr:first-child td', (tds) => tds.map((t) => t.textContent));
   assert.equal(first[0], 'all');
   assert.ok(first.slice(2).every((t) => t === 'N/A' || /^-?[0-9.e-]+$/.test(t)), first.join('|'));
   const ink = await canvasInk(page);
-  assert.equal(ink.length, 8);
+  assert.equal(ink.length, 9);
   for (const chart of ink) {
     assert.ok(chart.width > 300 && chart.height > 200, JSON.stringify(chart));
     assert.ok(chart.drawn > 0.01 && chart.colours > 10, JSON.stringify(chart));
