@@ -129,7 +129,8 @@ TEST_F(VerbSequencesTest, EvalAddsOneSummaryPerLength) {
   EXPECT_EQ(lengths[1]["blended"], 24);
   const std::string text = testing::ReadTextFile(*dir_ / "ev" / "summary.txt");
   EXPECT_THAT(text, HasSubstr("\nlength 10     24"));
-  EXPECT_THAT(testing::ReadTextFile(*dir_ / "ev" / "report.html"), HasSubstr("Sequences"));
+  EXPECT_THAT(testing::ReadTextFile(*dir_ / "ev" / "report.html"),
+              HasSubstr("\"title\":\"Sequences\""));
   // Without 1 asked for, length 1 is the plain predictions.
   const CliRun plain =
       RunRio10(dir_->path(), {"eval", "--data", World(), "--sequence-lengths", "30",
