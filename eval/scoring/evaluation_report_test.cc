@@ -167,6 +167,43 @@ TEST(EvaluationReport, WithoutConfidenceOrStatsThoseSectionsAreLeftOut) {
   EXPECT_NE(Section(document, "DCRE"), nullptr);
 }
 
+TEST(EvaluationReport, SequenceLengthsGiveATableAndOneDcreCurveEach) {
+  json summary = FullSummary();
+  EXPECT_EQ(Section(EvaluationReportDocument(summary), "Sequences"), nullptr);
+  const json curve = {{"x", {0.0, 0.25}}, {"y", {0.5, 0.875}}};
+  summary["sequences"] = {{"tracking", "ground truth"},
+                          {"max_angle_deg", 5},
+                          {"max_translation_m", 0.05},
+                          {"lengths", json::array({{{"length", 1},
+                                                    {"source", "predictions"},
+                                                    {"frames", 3},
+                                                    {"metrics", Metrics(0.75)},
+                                                    {"dcre", summary["curves"]["dcre"]}},
+                                                   {{"length", 10},
+                                                    {"source", "refined"},
+                                                    {"frames", 4},
+                                                    {"metrics", Metrics(0.875)},
+                                                    {"dcre", curve}},
+                                                   {{"length", 30},
+                                                    {"source", "refined"},
+                                                    {"frames", 4},
+                                                    {"metrics", Metrics(1.0)},
+                                                    {"dcre", nullptr}}})}};
+  const json document = EvaluationReportDocument(summary);
+  const json* section = Section(document, "Sequences");
+  ASSERT_NE(section, nullptr);
+  const json& rows = (*section)["table"]["rows"];
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1][0], 10);
+  EXPECT_EQ(rows[1][1], 4);
+  EXPECT_EQ(rows[1][6], 0.875);  // e_f(0.15), after length, frames and four metrics
+  const json& series = (*section)["chart"]["series"];
+  ASSERT_EQ(series.size(), 2u);  // length 30's curve is withheld: no series
+  EXPECT_EQ(series[0]["name"], "length 1");
+  EXPECT_EQ(series[1]["name"], "length 10");
+  EXPECT_EQ(series[1]["y"], curve["y"]);
+}
+
 TEST(EvaluationReport, AMalformedSummaryStillGivesADocument) {
   // The leaderboard may hold summaries of older versions: never throw, show what is there.
   for (const json& summary : {json(nullptr), json::object(), json({{"split", 3}}),

@@ -310,9 +310,10 @@ Expected<std::vector<fs::path>> ScoreDemoBaselines(const DemoPaths& paths) {
   std::vector<fs::path> reports;
   for (const std::string& method : kMethods) {
     const fs::path out = paths.work / "eval" / (method + "_val");
-    if (Status s = Step(RunEval, {"eval", "--data", paths.world.string(), "--split", "val",
-                                  "--stats", paths.stats.string(), "--quiet", "--out", out.string(),
-                                  paths.Predictions(method, "val").string()});
+    if (Status s =
+            Step(RunEval, {"eval", "--data", paths.world.string(), "--split", "val", "--stats",
+                           paths.stats.string(), "--sequence-lengths", "10,30,100", "--quiet",
+                           "--out", out.string(), paths.Predictions(method, "val").string()});
         !s) {
       return s.error();
     }

@@ -80,6 +80,8 @@ test('the challenge breakdown is computed from the regenerated stats', () => {
   assert.ok(retrieval.confidence && retrieval.confidence.auc >= 0 && retrieval.confidence.auc <= 1,
     'the retrieval baseline writes a confidence column: precision/recall and its area');
   assert.equal(summary.confidence ?? null, null, 'pnp writes no confidence column');
+  // Thesis Fig. 8.7: the demo scores each baseline over sequences of 10, 30 and 100 frames too.
+  assert.deepEqual(summary.sequences.lengths.map((e) => e.length), [1, 10, 30, 100]);
   const stats = readFileSync(join(work, 'demo', 'stats.txt'), 'utf8').trim().split('\n');
   assert.equal(stats[0], 'frame\tNSSD\tNCCOEFF\tSemanticChange\tGeometricChange\tVoL\tContext\tPoseNovelity');
   assert.equal(stats.length - 1, 40 + 2 * 40, 'one row per val and test frame of the one scene');
