@@ -16,6 +16,8 @@ RIO10_VERB(render, "objects", rio10::RunObjects, "object instance re-localizatio
 RIO10_VERB(render, "stats", rio10::RunStats, "regenerate stats.txt: scene change, frame difficulty, pose novelty")
 RIO10_VERB(core, "eval", rio10::RunEval, "score camera re-localization predictions: DCRE, recall, filters, report")
 RIO10_VERB(core, "filters", rio10::RunFilters, "challenge filters of stats.txt: frame counts, per-filter e_f(0.15)")
+RIO10_VERB(core, "merge", rio10::RunMerge, "merge per-sequence pose files into one, refusing conflicting duplicates")
+RIO10_VERB(core, "sequences", rio10::RunSequences, "refine predictions over sequences of frames (thesis Fig. 8.7)")
 RIO10_VERB(core, "pack-depth", rio10::RunPackDepth, "pack a split's depth maps into a checksummed lz4/zstd store for eval")
 RIO10_VERB(server, "serve", rio10::RunServe, "run the leaderboard web service (API, pages, scoring workers)")
 RIO10_VERB(server, "worker", rio10::RunWorker, "score queued leaderboard submissions beside `rio10 serve`")
