@@ -3,8 +3,6 @@ find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d)
 find_package(embree 3 REQUIRED)
-# Debian's OpenImageIO CMake config references tools it does not install: use pkg-config.
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
@@ -18,10 +16,14 @@ pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)  # depth store codec
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)  # depth store checksums
-pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
+pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)  # PNG decoding (metrics/base/image_decode.h)
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)  # JPEG decoding (same)
 pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 if(RIO10_BUILD_TESTS)
   find_package(GTest REQUIRED)
+  # OpenImageIO only for the test that compares the texture decoder with it (image_decode_test).
+  # Debian's OpenImageIO CMake config references tools it does not install: use pkg-config.
+  pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
   include(GoogleTest)
 endif()
 if(RIO10_BUILD_BENCHMARKS)

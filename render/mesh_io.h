@@ -25,7 +25,7 @@ struct PlyLabelNames {
 };
 
 // OBJ with its MTL and one diffuse texture (tinyobjloader, after the line check of
-// render/obj_check.h; the texture through OpenImageIO).
+// render/obj_check.h; the texture, PNG or JPEG, through metrics/base/image_decode.h).
 // Polygons are fan-triangulated; vertices keep the file's order. Vertex colours ("v x y z r g
 // b") are kept when every vertex has one. Fails when the file, a referenced material library
 // or texture is missing, an index is out of range, or materials use more than one texture.

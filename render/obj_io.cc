@@ -1,7 +1,6 @@
 // ReadObjMesh and WriteObj of render/mesh_io.h: OBJ with its MTL and one diffuse texture.
 #include <tiny_obj_loader.h>
 
-#include <OpenImageIO/imageio.h>
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -11,6 +10,7 @@
 #include <vector>
 
 #include "metrics/base/file_io.h"
+#include "metrics/base/image_decode.h"
 #include "render/append_number.h"
 #include "render/image_writers.h"
 #include "render/mesh_io.h"
@@ -21,22 +21,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The texture through metrics/base/image_decode.h (PNG or JPEG, as OpenImageIO read it before).
 Expected<ColorImage> ReadTexture(const fs::path& path) {
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) return Error{"cannot read: " + OIIO::geterror()};
-  const OIIO::ImageSpec& spec = in->spec();
-  const int channels = spec.nchannels;
-  if (spec.width <= 0 || spec.height <= 0 || channels <= 0) return Error{"empty image"};
-  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(spec.width) * spec.height * channels);
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, pixels.data())) {
-    return Error{"cannot decode: " + in->geterror()};
-  }
-  ColorImage image(spec.width, spec.height);
-  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
-    const std::uint8_t* p = &pixels[i * channels];
-    image.pixels[i] = channels >= 3 ? Rgb8{p[0], p[1], p[2]} : Rgb8{p[0], p[0], p[0]};
-  }
-  return image;
+  Expected<std::string> bytes = ReadFile(path);
+  if (!bytes) return bytes.error();
+  return DecodeTextureImage(*bytes, path.string());
 }
 
 struct LoadedObj {
@@ -165,7 +154,7 @@ Status AttachTexture(const std::vector<tinyobj::material_t>& materials,
                    "' (map_Kd of material '" + material_name + "')"};
     }
     Expected<ColorImage> texture = ReadTexture(texture_path);
-    if (!texture.ok()) return Error{texture_path.string() + ": " + texture.message()};
+    if (!texture.ok()) return texture.error();
     mesh.texture = std::move(texture.value());
     if (!has_uvs) mesh.corner_uvs.clear();
   } else {

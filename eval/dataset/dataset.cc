@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
 #include <vector>
 
 #include "metrics/base/file_io.h"
+#include "metrics/base/image_decode.h"
 #include "metrics/base/text_parse.h"
 
 namespace rio10 {
@@ -20,91 +20,29 @@ std::string SceneFolder(SequenceId sequence) {
   return sequence.ToString().substr(0, 5);  // "seq02"
 }
 
-// A JPEG whose main image is cut short: no end-of-image marker (FF D9) after its last
-// start-of-scan marker (FF DA). Entropy-coded data stuffs every FF with 00, so these bytes are
-// markers; an EXIF thumbnail's own EOI comes before the main image's SOS.
-bool IsTruncatedJpeg(std::string_view text) {
-  const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
-  const std::size_t size = text.size();
-  if (size < 4 || bytes[0] != 0xFF || bytes[1] != 0xD8) return false;  // not a JPEG
-  std::size_t last_sos = 0, last_eoi = 0;
-  for (std::size_t i = 2; i + 1 < size; ++i) {
-    if (bytes[i] != 0xFF) continue;
-    if (bytes[i + 1] == 0xDA) last_sos = i;
-    if (bytes[i + 1] == 0xD9) last_eoi = i;
-  }
-  return last_sos == 0 || last_eoi < last_sos;
-}
-
-// cv::imread says nothing about why it failed, and decodes a truncated JPEG without an error
-// (grey rows at the bottom): tell missing, empty, truncated and undecodable apart.
-enum class ImageKind { kPng, kPngOrJpeg };
-
-bool IsPng(std::string_view bytes) { return bytes.starts_with("\x89PNG\r\n\x1a\n"); }
-bool IsJpeg(std::string_view bytes) { return bytes.starts_with("\xFF\xD8\xFF"); }
-
-// A dataset image is 540 x 960; this bound only keeps a forged header from allocating GBs.
-constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 26;
-
-std::uint32_t BigEndian32(std::string_view bytes, std::size_t at) {
-  std::uint32_t value = 0;
-  for (std::size_t i = 0; i < 4; ++i)
-    value = (value << 8) | static_cast<unsigned char>(bytes[at + i]);
-  return value;
-}
-
-// Only PNG (and for colour images JPEG) bytes reach OpenCV, so no other decoder it carries
-// (DICOM, TIFF, ...) ever sees dataset bytes; a PNG's declared size is checked before decoding.
-Status CheckImageBytes(const fs::path& path, std::string_view bytes, ImageKind kind) {
-  if (IsPng(bytes)) {
-    if (bytes.size() < 24) return Error{path.string() + ": truncated PNG header"};
-    const std::uint64_t pixels =
-        std::uint64_t{BigEndian32(bytes, 16)} * std::uint64_t{BigEndian32(bytes, 20)};
-    if (pixels > kMaxImagePixels) {
-      return Error{path.string() + ": PNG of " + std::to_string(BigEndian32(bytes, 16)) + " x " +
-                   std::to_string(BigEndian32(bytes, 20)) + " pixels, more than any RIO10 image"};
-    }
-    return OkStatus();
-  }
-  if (kind == ImageKind::kPngOrJpeg && IsJpeg(bytes)) {
-    if (IsTruncatedJpeg(bytes)) {
-      return Error{path.string() +
-                   ": truncated JPEG (no end-of-image marker after the image data)"};
-    }
-    return OkStatus();
-  }
-  return Error{path.string() + ": not a " +
-               std::string(kind == ImageKind::kPng ? "PNG" : "PNG or JPEG") +
-               " file (its first bytes are no such signature)"};
-}
-
-Expected<cv::Mat> ReadImageFile(const fs::path& path, int flags, ImageKind kind) {
+// The bytes of a dataset image: missing and empty files told apart (the decoders of
+// metrics/base/image_decode.h check the signature and say why the rest fails).
+Expected<std::string> ReadImageBytes(const fs::path& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return Error{path.string() + ": file not found"};
   Expected<std::string> bytes = ReadFile(path);
   if (!bytes) return bytes.error();
   if (bytes->empty()) return Error{path.string() + ": file is empty"};
-  if (Status checked = CheckImageBytes(path, *bytes, kind); !checked.ok()) return checked.error();
-  const cv::Mat encoded(1, static_cast<int>(bytes->size()), CV_8UC1, bytes->data());
-  cv::Mat image;
-  try {
-    image = cv::imdecode(encoded, flags);
-  } catch (const cv::Exception& e) {
-    return Error{path.string() + ": cannot decode the image: " + e.what()};
-  }
-  if (image.empty()) {
-    return Error{path.string() + ": cannot decode the image (truncated or not an image file)"};
-  }
-  return image;
+  return bytes;
 }
 
-std::string DescribeType(const cv::Mat& image) {
-  const int depth = image.depth();
-  const char* depth_name = depth == CV_8U    ? "8-bit"
-                           : depth == CV_16U ? "16-bit"
-                           : depth == CV_32F ? "32-bit float"
-                                             : "other";
-  return std::string(depth_name) + " " + std::to_string(image.channels()) + "-channel";
+// A one-channel PNG (IMREAD_UNCHANGED) of an allowed bit depth; `what` names the image kind.
+Expected<Image<std::uint16_t>> ReadGreyPngFile(const fs::path& path, bool eight_bit_allowed,
+                                               const char* what) {
+  Expected<std::string> bytes = ReadImageBytes(path);
+  if (!bytes) return bytes.error();
+  const std::string name = path.string();
+  Expected<PngLayout> layout = ReadPngLayout(*bytes, name);
+  if (!layout) return layout.error();
+  if (layout->channels != 1 || (layout->bit_depth == 8 && !eight_bit_allowed)) {
+    return Error{name + ": expected " + what + ", found " + layout->Describe()};
+  }
+  return DecodeGreyPng(*bytes, name);
 }
 
 }  // namespace
@@ -227,48 +165,17 @@ Status WritePoseMatrixFile(const fs::path& path, const Pose& world_from_cam) {
 }
 
 Expected<DepthImage> ReadDepthPng(const fs::path& path) {
-  auto image = ReadImageFile(path, cv::IMREAD_UNCHANGED, ImageKind::kPng);
-  if (!image) return image.error();
-  if (image->type() != CV_16UC1) {
-    return Error{path.string() + ": expected a 16-bit single-channel depth PNG, found " +
-                 DescribeType(*image)};
-  }
-  DepthImage depth(image->cols, image->rows);
-  for (int row = 0; row < image->rows; ++row) {
-    const auto* src = image->ptr<std::uint16_t>(row);
-    std::copy(src, src + image->cols, depth.pixels.begin() + std::size_t(row) * image->cols);
-  }
-  return depth;
+  return ReadGreyPngFile(path, false, "a 16-bit single-channel depth PNG");
 }
 
 Expected<ColorImage> ReadColorImage(const fs::path& path) {
-  auto image = ReadImageFile(path, cv::IMREAD_COLOR, ImageKind::kPngOrJpeg);
-  if (!image) return image.error();
-  ColorImage color(image->cols, image->rows);
-  for (int row = 0; row < image->rows; ++row) {
-    const auto* src = image->ptr<cv::Vec3b>(row);
-    for (int col = 0; col < image->cols; ++col) {
-      color.at(col, row) = Rgb8{src[col][2], src[col][1], src[col][0]};
-    }
-  }
-  return color;
+  Expected<std::string> bytes = ReadImageBytes(path);
+  if (!bytes) return bytes.error();
+  return DecodeColorImage(*bytes, path.string());
 }
 
 Expected<InstanceImage> ReadInstancePng(const fs::path& path) {
-  auto image = ReadImageFile(path, cv::IMREAD_UNCHANGED, ImageKind::kPng);
-  if (!image) return image.error();
-  if (image->channels() != 1 || (image->depth() != CV_16U && image->depth() != CV_8U)) {
-    return Error{path.string() + ": expected an 8- or 16-bit single-channel instance PNG, found " +
-                 DescribeType(*image)};
-  }
-  cv::Mat ids;
-  image->convertTo(ids, CV_16U);
-  InstanceImage instances(ids.cols, ids.rows);
-  for (int row = 0; row < ids.rows; ++row) {
-    const auto* src = ids.ptr<std::uint16_t>(row);
-    std::copy(src, src + ids.cols, instances.pixels.begin() + std::size_t(row) * ids.cols);
-  }
-  return instances;
+  return ReadGreyPngFile(path, true, "an 8- or 16-bit single-channel instance PNG");
 }
 
 Expected<std::map<int, std::string>> ReadInstanceLabels(const fs::path& path) {

@@ -11,6 +11,7 @@
 
 #include "eval/dataset/dataset.h"
 #include "metrics/base/file_io.h"
+#include "metrics/base/image_decode.h"
 
 namespace rio10 {
 namespace {
@@ -118,7 +119,11 @@ Status ReadDepthPngFast(const std::filesystem::path& path, DepthImage* depth_mm)
     }
     pos += 12 + length;
   }
-  if (!header || width == 0 || height == 0 || width > 65535 || height > 65535) return fallback();
+  if (!header || width == 0 || height == 0) return fallback();
+  if (std::uint64_t{width} * height > kMaxImagePixels) {
+    return Error{name + ": PNG of " + std::to_string(width) + " x " + std::to_string(height) +
+                 " pixels, more than any RIO10 image"};
+  }
   if (zlib_stream.empty()) return Error{name + ": PNG without image data (truncated?)"};
   const std::size_t row_bytes = std::size_t{width} * 2;
   raw.resize((row_bytes + 1) * height);
