@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "eval/dataset/depth_png.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 
@@ -223,17 +224,24 @@ TEST(InstancePng, ReadsIdsAndLabels) {
   EXPECT_NE(bad.message().find("bad.txt:2"), std::string::npos) << bad.message();
 }
 
-// Only PNG (and JPEG for colour) bytes reach OpenCV: a DICOM file named depth.png used to reach
-// OpenCV's DICOM reader (2 GB, then an abort); a forged PNG size is refused before decoding.
+// Only PNG (and JPEG for colour) bytes are decoded: a 223-byte DICOM file named depth.png
+// used to reach OpenCV's DICOM reader (2 GB, then an abort of `rio10 eval`); a forged PNG size
+// is refused before decoding. Both depth readers (the eval fast path too) say so.
 TEST(DatasetImages, OnlyPngOrJpegBytesAreDecoded) {
   testing::TempDir dir;
   std::string dicom(128, '\0');
   dicom += "DICM";
-  dicom += std::string(200, '\x01');
+  dicom += std::string(223 - dicom.size(), '\x01');
   testing::WriteTextFile(dir / "frame-000000.rendered.depth.png", dicom);
   const auto depth = ReadDepthPng(dir / "frame-000000.rendered.depth.png");
   ASSERT_FALSE(depth.ok());
-  EXPECT_NE(depth.message().find("not a PNG file"), std::string::npos) << depth.message();
+  EXPECT_NE(depth.message().find("frame-000000.rendered.depth.png: not a PNG file"),
+            std::string::npos)
+      << depth.message();
+  DepthImage fast;
+  const Status fast_read = ReadDepthPngFast(dir / "frame-000000.rendered.depth.png", &fast);
+  ASSERT_FALSE(fast_read.ok());
+  EXPECT_EQ(fast_read.message(), depth.message());
   const auto color = ReadColorImage(dir / "frame-000000.rendered.depth.png");
   ASSERT_FALSE(color.ok());
   EXPECT_NE(color.message().find("not a PNG or JPEG file"), std::string::npos) << color.message();
@@ -245,6 +253,10 @@ TEST(DatasetImages, OnlyPngOrJpegBytesAreDecoded) {
   const auto forged = ReadDepthPng(dir / "huge.png");
   ASSERT_FALSE(forged.ok());
   EXPECT_NE(forged.message().find("32767 x 32767 pixels"), std::string::npos) << forged.message();
+  const Status forged_fast = ReadDepthPngFast(dir / "huge.png", &fast);
+  ASSERT_FALSE(forged_fast.ok());
+  EXPECT_NE(forged_fast.message().find("32767 x 32767 pixels"), std::string::npos)
+      << forged_fast.message();
 }
 
 }  // namespace

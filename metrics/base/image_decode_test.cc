@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -432,6 +433,43 @@ TEST(ImageDecode, TruncatedAndDamagedFilesAreErrorsNamingTheFile) {
       EXPECT_EQ(decoded.message().rfind("damaged.jpg: ", 0), 0u);
     }
   }
+}
+
+// The committed PNG/JPEG fixtures (the fuzz seeds: synthetic-world frames, every PNG kind,
+// JPEG forms, cut files): the same success and the same pixels as OpenCV; textures as OIIO.
+TEST(ImageDecode, CommittedFixturesDecodeAsBefore) {
+  int compared = 0;
+  for (const char* folder : {"tests/fuzz/corpus/images", "tests/fuzz/corpus/image_decode"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(testing::SourceDir() / folder)) {
+      const std::string name = entry.path().string();
+      SCOPED_TRACE(name);
+      const std::string bytes = testing::ReadTextFile(entry.path());
+      ASSERT_TRUE(SniffImageFormat(bytes).has_value());
+      const auto color = DecodeColorImage(bytes, name);
+      const auto expected_color = OpenCvColor(bytes);
+      ASSERT_EQ(color.ok(), expected_color.has_value()) << (color.ok() ? "" : color.message());
+      if (color.ok()) {
+        EXPECT_TRUE(color->pixels == expected_color->pixels);
+      }
+      if (SniffImageFormat(bytes) == ImageFormat::kPng) {
+        const auto grey = DecodeGreyPng(bytes, name);
+        const auto expected = OpenCvUnchangedDecode(bytes);
+        ASSERT_EQ(grey.ok(), expected.has_value() && expected->channels == 1)
+            << (grey.ok() ? "" : grey.message());
+        if (grey.ok()) {
+          EXPECT_TRUE(grey->pixels == expected->grey.pixels);
+        }
+      }
+      const auto texture = DecodeTextureImage(bytes, name);
+      if (texture.ok()) {
+        const auto expected = testing::OiioTexture(entry.path());
+        ASSERT_TRUE(expected.has_value());
+        EXPECT_TRUE(texture->pixels == expected->pixels);
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 20);
 }
 
 // The file: 223 bytes named .rendered.depth.png with a DICOM preamble reached

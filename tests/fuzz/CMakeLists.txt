@@ -60,6 +60,7 @@ rio10_fuzz_target(intrinsics rio10_dataset)
 rio10_fuzz_target(pose_matrix rio10_dataset)
 rio10_fuzz_target(depth_store rio10_dataset)
 rio10_fuzz_target(images rio10_dataset)
+rio10_fuzz_target(image_decode rio10_base)
 rio10_fuzz_target(obj_mesh rio10_render)
 rio10_fuzz_target(ply_mesh rio10_render)
 # The whole server from memory: the route table on httplib's parser (memory_server.h).

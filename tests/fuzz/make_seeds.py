@@ -11,7 +11,12 @@ SYNTH_ROOT is a tiny synthetic world (`rio10 synth --out ROOT --scenes 1 --resca
   tests/fuzz/make_seeds.py --server-requests
 
 writes only corpus/server_request/ (HTTP connections; they need no synthetic world).
+
+  tests/fuzz/make_seeds.py --image-decode
+
+writes only corpus/image_decode/ (PNGs by hand, JPEGs through libturbojpeg.so.0 by ctypes).
 """
+import ctypes
 import gzip
 import json
 import os
@@ -48,17 +53,34 @@ def read(path):
         return f.read()
 
 
-def png(width, height, bit_depth, colour_type, rows):
-    """A PNG from raw rows (filter byte 0 prepended here)."""
+def png_chunk(kind, body):
+    return (struct.pack(">I", len(body)) + kind + body +
+            struct.pack(">I", zlib.crc32(kind + body) & 0xFFFFFFFF))
+
+
+def png(width, height, bit_depth, colour_type, rows, extra=b"", interlace=0):
+    """A PNG from raw rows (filter byte 0 prepended here); `extra`: chunks before IDAT."""
     raw = b"".join(b"\x00" + row for row in rows)
+    ihdr = struct.pack(">IIBBBBB", width, height, bit_depth, colour_type, 0, 0, interlace)
+    return (b"\x89PNG\r\n\x1a\n" + png_chunk(b"IHDR", ihdr) + extra +
+            png_chunk(b"IDAT", zlib.compress(raw)) + png_chunk(b"IEND", b""))
 
-    def chunk(kind, body):
-        return (struct.pack(">I", len(body)) + kind + body +
-                struct.pack(">I", zlib.crc32(kind + body) & 0xFFFFFFFF))
 
-    ihdr = struct.pack(">IIBBBBB", width, height, bit_depth, colour_type, 0, 0, 0)
-    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(raw)) +
-            chunk(b"IEND", b""))
+def turbojpeg(width, height, subsampling, quality, flags):
+    """A JPEG of a gradient through libjpeg-turbo's TurboJPEG API (TJPF_RGB input)."""
+    lib = ctypes.CDLL("libturbojpeg.so.0")
+    lib.tjInitCompress.restype = ctypes.c_void_p
+    handle = ctypes.c_void_p(lib.tjInitCompress())
+    rgb = bytes((x * 255 // width, y * 255 // height, (x * y) & 0xFF)[c]
+                for y in range(height) for x in range(width) for c in range(3))
+    out = ctypes.POINTER(ctypes.c_ubyte)()
+    size = ctypes.c_ulong(0)
+    lib.tjCompress2(handle, rgb, width, 0, height, 0, ctypes.byref(out), ctypes.byref(size),
+                    subsampling, quality, flags)
+    data = ctypes.string_at(out, size.value)
+    lib.tjFree(out)
+    lib.tjDestroy(handle)
+    return data
 
 
 def pose_files(synth):
@@ -287,6 +309,30 @@ def images(synth):
         fixed("images", name, dicom(rows, rows))
 
 
+def image_decodes():
+    """Seeds of metrics/base/image_decode.h: every PNG kind and JPEG form it handles."""
+    t = "image_decode"
+    seed(t, "grey1.png", png(9, 2, 1, 0, [b"\xa5\x80"] * 2))
+    seed(t, "grey4.png", png(3, 2, 4, 0, [b"\x1f\xa0"] * 2))
+    seed(t, "grey16_trns.png", png(2, 2, 16, 0, [struct.pack(">HH", 1, 65535)] * 2,
+                                   png_chunk(b"tRNS", b"\x00\x01")))
+    palette = png_chunk(b"PLTE", bytes(range(12))) + png_chunk(b"tRNS", b"\x00\x80")
+    seed(t, "palette2_trns.png", png(5, 2, 2, 3, [b"\x1b\xc0"] * 2, palette))
+    seed(t, "grey_alpha16.png", png(2, 1, 16, 4, [struct.pack(">HHHH", 1, 2, 3, 4)]))
+    seed(t, "rgba8.png", png(2, 1, 8, 6, [bytes(range(8))]))
+    seed(t, "adam7_1x1.png", png(1, 1, 8, 2, [b"\x10\x20\x30"], interlace=1))
+    exif6 = b"II*\x00\x08\x00\x00\x00\x01\x00\x12\x01\x03\x00\x01\x00\x00\x00\x06\x00\x00\x00\x00\x00\x00\x00"
+    seed(t, "exif6.png", png(2, 1, 8, 2, [bytes(range(6))], png_chunk(b"eXIf", exif6)))
+    baseline = turbojpeg(17, 9, 2, 90, 0)  # TJSAMP_420
+    seed(t, "baseline420.jpg", baseline)
+    seed(t, "progressive444.jpg", turbojpeg(17, 9, 0, 75, 16384))  # TJFLAG_PROGRESSIVE
+    seed(t, "grey.jpg", turbojpeg(8, 8, 3, 90, 0))  # TJSAMP_GRAY
+    app1 = b"Exif\x00\x00" + exif6
+    seed(t, "exif6.jpg", baseline[:2] + b"\xff\xe1" + struct.pack(">H", len(app1) + 2) + app1 +
+         baseline[2:])
+    seed(t, "truncated.jpg", baseline[:len(baseline) * 2 // 3])
+
+
 def dicom_element(group, elem, vr, value):
     if vr in (b"OB", b"OW", b"SQ", b"UN", b"UT"):
         return (struct.pack("<HH", group, elem) + vr + b"\x00\x00" + struct.pack("<I", len(value)) +
@@ -488,6 +534,9 @@ def main():
     if sys.argv[1:] == ["--server-requests"]:
         server_requests()  # needs no synthetic world
         return
+    if sys.argv[1:] == ["--image-decode"]:
+        image_decodes()  # needs no synthetic world
+        return
     if len(sys.argv) != 3:
         sys.exit(__doc__)
     synth, store_dir = sys.argv[1], sys.argv[2]
@@ -503,6 +552,7 @@ def main():
     json_files()
     depth_stores(store_dir)
     images(synth)
+    image_decodes()
     obj_meshes()
     ply_meshes()
     server_requests()
