@@ -261,21 +261,34 @@ int StoredSamples(int color_type) {
 // Every sample of the image as stored, one uint16 each (sub-byte samples unpacked, not
 // scaled), row-major; then the chunks after the image data up to IEND (libpng, and so
 // OpenCV, fails a file that ends before IEND).
-Expected<std::vector<std::uint16_t>> DecodeSamples(OpenedPng& png, std::string_view name) {
-  spng_ctx* ctx = png.ctx.get();
+Expected<std::size_t> DecodedSizeBytes(OpenedPng& png, std::string_view name) {
   std::size_t size_bytes = 0;
-  if (int e = spng_decoded_image_size(ctx, SPNG_FMT_PNG, &size_bytes); e) {
+  if (int e = spng_decoded_image_size(png.ctx.get(), SPNG_FMT_PNG, &size_bytes); e) {
     return SpngError(name, e);
   }
-  std::vector<unsigned char> decoded(size_bytes);
-  if (int e = spng_decode_image(ctx, decoded.data(), decoded.size(), SPNG_FMT_PNG, 0); e) {
+  return size_bytes;
+}
+
+// The image data as stored (SPNG_FMT_PNG: rows packed, 16-bit samples in host byte order) into
+// `out` of DecodedSizeBytes, then the chunks after it up to IEND.
+Status DecodeStored(OpenedPng& png, std::string_view name, void* out, std::size_t size_bytes) {
+  spng_ctx* ctx = png.ctx.get();
+  if (int e = spng_decode_image(ctx, out, size_bytes, SPNG_FMT_PNG, 0); e) {
     return SpngError(name, e);
   }
   if (int e = spng_decode_chunks(ctx); e) return SpngError(name, e);
   if (!HasCompleteIend(png.bytes)) return Fail(name, "truncated PNG (its end chunk is cut)");
+  return OkStatus();
+}
+
+Expected<std::vector<std::uint16_t>> DecodeSamples(OpenedPng& png, std::string_view name) {
+  Expected<std::size_t> size_bytes = DecodedSizeBytes(png, name);
+  if (!size_bytes) return size_bytes.error();
+  std::vector<unsigned char> decoded(*size_bytes);
+  if (Status s = DecodeStored(png, name, decoded.data(), decoded.size()); !s) return s.error();
   const std::size_t width = png.ihdr.width, height = png.ihdr.height;
   const std::size_t per_row = width * StoredSamples(png.ihdr.color_type);
-  const std::size_t row_bytes = size_bytes / height;
+  const std::size_t row_bytes = *size_bytes / height;
   const int bits = png.ihdr.bit_depth;
   std::vector<std::uint16_t> samples(per_row * height);
   for (std::size_t row = 0; row < height; ++row) {
@@ -330,13 +343,22 @@ Expected<ColorImage> PngToColor(OpenedPng& png, std::string_view name, bool as_t
   if (type == SPNG_COLOR_TYPE_INDEXED) {
     if (int e = spng_get_plte(png.ctx.get(), &palette); e) return SpngError(name, e);
   }
+  ColorImage color(png.layout.width, png.layout.height);
+  if (type == SPNG_COLOR_TYPE_TRUECOLOR && bits == 8) {  // stored as RGB bytes: decode in place
+    Expected<std::size_t> size_bytes = DecodedSizeBytes(png, name);
+    if (!size_bytes) return size_bytes.error();
+    if (*size_bytes != color.pixels.size() * sizeof(Rgb8)) return Fail(name, "bad PNG row size");
+    if (Status s = DecodeStored(png, name, color.pixels.data(), *size_bytes); !s) {
+      return s.error();
+    }
+    return color;
+  }
   auto samples = DecodeSamples(png, name);
   if (!samples) return samples.error();
   const int stored = StoredSamples(type);
   const auto to8 = [bits](std::uint16_t sample) {
     return static_cast<std::uint8_t>(bits == 16 ? sample >> 8 : sample);
   };
-  ColorImage color(png.layout.width, png.layout.height);
   for (std::size_t i = 0; i < color.pixels.size(); ++i) {
     const std::uint16_t* s = samples->data() + i * stored;
     if (type == SPNG_COLOR_TYPE_INDEXED) {
@@ -450,13 +472,26 @@ Expected<Image<std::uint16_t>> DecodeGreyPng(std::string_view bytes, std::string
   if (png->layout.channels != 1) {
     return Fail(name, "expected a single-channel PNG, found " + png->layout.Describe());
   }
-  auto samples = DecodeSamples(*png, name);
-  if (!samples) return samples.error();
   Image<std::uint16_t> image;
   image.width = png->layout.width;
   image.height = png->layout.height;
+  const int bits = png->ihdr.bit_depth;
+  if (bits == 16) {  // stored as host-order uint16 by SPNG_FMT_PNG: decode in place
+    Expected<std::size_t> size_bytes = DecodedSizeBytes(*png, name);
+    if (!size_bytes) return size_bytes.error();
+    image.pixels.resize(std::size_t(image.width) * image.height);
+    if (*size_bytes != image.pixels.size() * 2) return Fail(name, "bad PNG row size");
+    if (Status s = DecodeStored(*png, name, image.pixels.data(), *size_bytes); !s) {
+      return s.error();
+    }
+    return image;
+  }
+  auto samples = DecodeSamples(*png, name);
+  if (!samples) return samples.error();
   image.pixels = std::move(*samples);
-  for (std::uint16_t& sample : image.pixels) sample = GreyTo8(sample, png->ihdr.bit_depth);
+  if (bits < 8) {
+    for (std::uint16_t& sample : image.pixels) sample = GreyTo8(sample, bits);
+  }
   return image;
 }
 

@@ -7,3 +7,5 @@ foreach(bench_source ${bench_sources})
                                               rio10_testing benchmark::benchmark)
   set_target_properties(${bench_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()
+# The image-decoding benchmark compares against OpenImageIO's texture read too.
+target_link_libraries(image_decode_bench PRIVATE PkgConfig::OIIO)
