@@ -17,7 +17,8 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)  # depth store codec
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)  # depth store checksums
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)  # PNG decoding (metrics/base/image_decode.h)
-pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)  # JPEG decoding (same)
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)  # JPEG decoding (same), writing
+find_package(PNG REQUIRED)  # PNG writing (render/image_writers.cc: the bytes OpenCV wrote)
 pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 if(RIO10_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -5,6 +5,9 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "tests/testing/temp_dir.h"
 
@@ -38,6 +41,71 @@ TEST(ImageWriters, PngRoundTripsThroughOpenCvAtEveryLevel) {
         ASSERT_EQ(decoded.at<std::uint16_t>(row, col), image.at(col, row))
             << level << " " << col << "," << row;
       }
+    }
+  }
+}
+
+// The encoders write the bytes cv::imencode wrote with the parameters used before (PNG: zlib
+// level, default strategy; JPEG: quality), so every file rio10 writes is unchanged.
+std::string OpenCvEncode(const std::string& ext, const cv::Mat& mat,
+                         const std::vector<int>& params) {
+  std::vector<uchar> buffer;
+  if (!cv::imencode(ext, mat, buffer, params)) return "";
+  return std::string(buffer.begin(), buffer.end());
+}
+
+cv::Mat Bgr(const ColorImage& color) {
+  cv::Mat bgr(color.height, color.width, CV_8UC3);
+  for (int row = 0; row < color.height; ++row) {
+    for (int col = 0; col < color.width; ++col) {
+      const Rgb8 p = color.at(col, row);
+      bgr.at<cv::Vec3b>(row, col) = cv::Vec3b(p.b, p.g, p.r);
+    }
+  }
+  return bgr;
+}
+
+ColorImage Picture(int width, int height, unsigned seed) {
+  ColorImage image(width, height);
+  for (int row = 0; row < height; ++row) {
+    for (int col = 0; col < width; ++col) {
+      seed = seed * 1664525u + 1013904223u;
+      image.at(col, row) = Rgb8{static_cast<std::uint8_t>(col * 255 / width + (seed >> 28)),
+                                static_cast<std::uint8_t>(row * 255 / height),
+                                static_cast<std::uint8_t>(seed >> 24)};
+    }
+  }
+  return image;
+}
+
+TEST(ImageWriters, BytesAreThoseOpenCvWrote) {
+  for (const auto& [width, height] :
+       std::vector<std::pair<int, int>>{{1, 1}, {37, 23}, {96, 54}, {540, 960}}) {
+    SCOPED_TRACE(std::to_string(width) + "x" + std::to_string(height));
+    Image<std::uint16_t> depth(width, height);
+    unsigned seed = 11;
+    for (std::size_t i = 0; i < depth.pixels.size(); ++i) {
+      seed = seed * 1664525u + 1013904223u;
+      depth.pixels[i] =
+          i % 7 == 0 ? 0 : static_cast<std::uint16_t>(1500 + (i % width) * 3 + (seed >> 29));
+    }
+    const cv::Mat mat16(height, width, CV_16UC1, depth.pixels.data());
+    for (const int level : {0, 1, 6, 9}) {
+      Expected<std::string> png = EncodePng16(depth, level);
+      ASSERT_TRUE(png.ok()) << png.message();
+      EXPECT_TRUE(*png == OpenCvEncode(".png", mat16, {cv::IMWRITE_PNG_COMPRESSION, level}))
+          << "16-bit PNG, level " << level;
+    }
+    const ColorImage color = Picture(width, height, 5);
+    const cv::Mat bgr = Bgr(color);
+    Expected<std::string> png = EncodeColor(color, ".png");
+    ASSERT_TRUE(png.ok()) << png.message();
+    EXPECT_TRUE(*png == OpenCvEncode(".png", bgr, {cv::IMWRITE_PNG_COMPRESSION, 1})) << "RGB PNG";
+    for (const int quality : {0, 1, 50, 75, 92, 95, 96, 100}) {
+      Expected<std::string> jpg = EncodeColor(color, "jpg", quality);
+      ASSERT_TRUE(jpg.ok()) << jpg.message();
+      EXPECT_TRUE(*jpg == OpenCvEncode(".jpg", bgr, {cv::IMWRITE_JPEG_QUALITY, quality}))
+          << "JPEG quality " << quality;
     }
   }
 }
