@@ -258,9 +258,6 @@ int StoredSamples(int color_type) {
   }
 }
 
-// Every sample of the image as stored, one uint16 each (sub-byte samples unpacked, not
-// scaled), row-major; then the chunks after the image data up to IEND (libpng, and so
-// OpenCV, fails a file that ends before IEND).
 Expected<std::size_t> DecodedSizeBytes(OpenedPng& png, std::string_view name) {
   std::size_t size_bytes = 0;
   if (int e = spng_decoded_image_size(png.ctx.get(), SPNG_FMT_PNG, &size_bytes); e) {
@@ -270,7 +267,8 @@ Expected<std::size_t> DecodedSizeBytes(OpenedPng& png, std::string_view name) {
 }
 
 // The image data as stored (SPNG_FMT_PNG: rows packed, 16-bit samples in host byte order) into
-// `out` of DecodedSizeBytes, then the chunks after it up to IEND.
+// `out` of DecodedSizeBytes, then the chunks after it up to IEND (libpng, and so OpenCV,
+// failed a file that ends before IEND).
 Status DecodeStored(OpenedPng& png, std::string_view name, void* out, std::size_t size_bytes) {
   spng_ctx* ctx = png.ctx.get();
   if (int e = spng_decode_image(ctx, out, size_bytes, SPNG_FMT_PNG, 0); e) {
@@ -281,9 +279,12 @@ Status DecodeStored(OpenedPng& png, std::string_view name, void* out, std::size_
   return OkStatus();
 }
 
+// Every sample of the image as stored, one uint16 each (sub-byte samples unpacked, not
+// scaled), row-major.
 Expected<std::vector<std::uint16_t>> DecodeSamples(OpenedPng& png, std::string_view name) {
   Expected<std::size_t> size_bytes = DecodedSizeBytes(png, name);
   if (!size_bytes) return size_bytes.error();
+  // Zero-filled: libspng ORs the pixels of interlaced sub-byte images into place.
   std::vector<unsigned char> decoded(*size_bytes);
   if (Status s = DecodeStored(png, name, decoded.data(), decoded.size()); !s) return s.error();
   const std::size_t width = png.ihdr.width, height = png.ihdr.height;

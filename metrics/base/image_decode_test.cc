@@ -49,6 +49,8 @@ struct PngSpec {
   int palette_entries = 0;
   std::string trns;                // tRNS chunk data, none when empty
   std::string chunks_before_idat;  // whole chunks
+  bool one_idat = false;           // else the stream is split over two IDAT chunks
+  int zlib_level = 6;
 };
 
 std::uint32_t Lcg(std::uint32_t& state) {
@@ -132,10 +134,14 @@ std::string EncodePng(const PngSpec& spec) {
   uLongf size = compressBound(raw.size());
   std::string z(size, '\0');
   compress2(reinterpret_cast<Bytef*>(z.data()), &size, reinterpret_cast<const Bytef*>(raw.data()),
-            raw.size(), 6);
+            raw.size(), spec.zlib_level);
   z.resize(size);
   // Two IDAT chunks: the stream continues across chunks.
-  png += Chunk("IDAT", z.substr(0, z.size() / 2)) + Chunk("IDAT", z.substr(z.size() / 2));
+  if (spec.one_idat) {
+    png += Chunk("IDAT", z);
+  } else {
+    png += Chunk("IDAT", z.substr(0, z.size() / 2)) + Chunk("IDAT", z.substr(z.size() / 2));
+  }
   return png + Chunk("IEND", "");
 }
 
@@ -265,6 +271,21 @@ TEST(ImageDecode, SixteenBitSamplesKeepTheirValueAndTheColourImageTheirHighByte)
   EXPECT_EQ(color->pixels[0], (Rgb8{1, 1, 1}));
   EXPECT_EQ(color->pixels[1], (Rgb8{255, 255, 255}));
   EXPECT_EQ(color->pixels[2], (Rgb8{0, 0, 0}));
+}
+
+// A large texture stored in one IDAT chunk of 20 MB (the chunk limits bound ancillary chunks).
+TEST(ImageDecode, OneLargeImageDataChunkDecodes) {
+  PngSpec spec = MakePngSpec(2, 8, false);
+  spec.width = 2600;
+  spec.height = 2600;
+  spec.samples.assign(std::size_t(spec.width) * spec.height * 3, 0);
+  std::uint32_t seed = 9;
+  for (std::uint16_t& sample : spec.samples) sample = static_cast<std::uint16_t>(Lcg(seed) & 0xFF);
+  spec.one_idat = true;
+  spec.zlib_level = 0;
+  const std::string bytes = EncodePng(spec);
+  ASSERT_GT(bytes.size(), std::size_t{16} << 20);  // above the 16 MiB ancillary chunk limit
+  ExpectSameAsOpenCvColor(bytes, "one 20 MB IDAT");
 }
 
 TEST(ImageDecode, PaletteIndexPastThePaletteIsBlackAsInOpenCv) {
