@@ -1,6 +1,7 @@
 # Every dependency comes from a Debian package (see scripts/setup.sh for the list).
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# imgcodecs only for tests (the reference the image decoders and writers are compared with).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d)
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
