@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -491,6 +492,52 @@ TEST(ImageDecode, CommittedFixturesDecodeAsBefore) {
     }
   }
   EXPECT_GE(compared, 20);
+}
+
+// Damaged or unusual ancillary chunks, which libpng (so OpenCV) dropped with a warning, are
+// dropped too: the same pixels.
+TEST(ImageDecode, DamagedAncillaryChunksAreDroppedAsInOpenCv) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"text", Chunk("tEXt", std::string("Comment\0made by a test", 23))},
+      {"text without keyword", Chunk("tEXt", std::string("\0no keyword", 11))},
+      {"ztxt garbage", Chunk("zTXt", std::string("Comment\0\0garbage", 17))},
+      {"iccp garbage", Chunk("iCCP", std::string("icc\0\0garbage", 13))},
+      {"srgb too long", Chunk("sRGB", std::string("\0\0", 2))},
+      {"gama zero", Chunk("gAMA", std::string("\0\0\0\0", 4))},
+      {"exif bad order", Chunk("eXIf", "XX*\0\x08\0\0\0")},
+      {"exif twice",
+       Chunk("eXIf", OrientationTiff(3, true)) + Chunk("eXIf", OrientationTiff(6, true))},
+      {"bad crc",
+       [] {
+         std::string c = Chunk("tEXt", std::string("Comment\0x", 9));
+         c.back() = static_cast<char>(c.back() ^ 1);
+         return c;
+       }()},
+      {"private chunk", Chunk("prVt", "data")},
+      {"phys", Chunk("pHYs", std::string("\0\0\x0b\x13\0\0\x0b\x13\x01", 9))},
+  };
+  for (const auto& [what, chunks] : cases) {
+    SCOPED_TRACE(what);
+    PngSpec spec = MakePngSpec(2, 8, false);
+    spec.chunks_before_idat = chunks;
+    const std::string bytes = EncodePng(spec);
+    ExpectSameAsOpenCvColor(bytes, what);
+  }
+}
+
+// More than 1,000 ancillary chunks are refused (libpng skipped those past 1,000 with a
+// warning); one of 17 MiB is read past as libpng did (it skipped chunks over 8 MB).
+TEST(ImageDecode, ChunkFloodsAreRefusedAndLargeChunksSkipped) {
+  PngSpec many = MakePngSpec(0, 8, false);
+  for (int i = 0; i < 1100; ++i) many.chunks_before_idat += Chunk("tEXt", std::string("k\0v", 3));
+  const auto flood = DecodeColorImage(EncodePng(many), "many.png");
+  ASSERT_FALSE(flood.ok());
+  EXPECT_EQ(flood.message(), "many.png: cannot decode the PNG: reached chunk/cache limits");
+  PngSpec big = MakePngSpec(0, 8, false);
+  std::string text(std::size_t{17} << 20, 'v');
+  text[1] = '\0';  // keyword "v", then 17 MiB of text
+  big.chunks_before_idat = Chunk("tEXt", text);
+  ExpectSameAsOpenCvColor(EncodePng(big), "a 17 MiB tEXt chunk");
 }
 
 // The file: 223 bytes named .rendered.depth.png with a DICOM preamble reached
