@@ -211,6 +211,30 @@ Expected<double> Dcre(DepthView depth_mm, const Intrinsics& intrinsics, const Po
   return sum.sum_normalized / static_cast<double>(sum.valid_pixels);
 }
 
+Expected<double> MaskedDcre(DepthView depth_mm, ImageView<std::uint8_t> mask,
+                            const Intrinsics& intrinsics, const Pose& world_from_cam,
+                            const Pose& world_from_cam_hat, const DcreOptions& options) {
+  if (auto status = CheckInputs(depth_mm, intrinsics); !status) return status.error();
+  if (mask.width != depth_mm.width || mask.height != depth_mm.height ||
+      mask.pixels.size() != depth_mm.pixels.size()) {
+    return Error{"DCRE: the mask is " + std::to_string(mask.width) + " x " +
+                 std::to_string(mask.height) + ", the depth map " + std::to_string(depth_mm.width) +
+                 " x " + std::to_string(depth_mm.height)};
+  }
+  // The pixels outside the mask become invalid (depth 0): the one kernel does the rest.
+  DepthImage masked(depth_mm.width, depth_mm.height);
+  for (std::size_t i = 0; i < masked.pixels.size(); ++i) {
+    masked.pixels[i] = mask.pixels[i] != 0 ? depth_mm.pixels[i] : std::uint16_t{0};
+  }
+  const Intrinsics k = IntrinsicsForDepth(intrinsics, depth_mm.width, depth_mm.height);
+  const DisplacementSum sum = SumClampedPixelDisplacement(
+      masked, k, CamHatFromCam(world_from_cam, world_from_cam_hat), options);
+  if (sum.valid_pixels == 0) {
+    return Error{"DCRE: no pixel of the mask has a valid depth (the mask selects none)"};
+  }
+  return sum.sum_normalized / static_cast<double>(sum.valid_pixels);
+}
+
 Expected<double> DcreStraightforward(DepthView depth_mm, const Intrinsics& intrinsics,
                                      const Pose& world_from_cam, const Pose& world_from_cam_hat,
                                      const DcreOptions& options) {

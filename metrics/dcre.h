@@ -59,6 +59,14 @@ DisplacementSum SumClampedPixelDisplacement(
 Expected<double> Dcre(DepthView depth_mm, const Intrinsics& intrinsics, const Pose& world_from_cam,
                       const Pose& world_from_cam_hat, const DcreOptions& options = {});
 
+// DCRE over part of the image: the mean of the same per-pixel e over the pixels with
+// mask != 0 and D > 0 only (`mask` has the depth map's size), e.g. one object's pixels
+// (docs/METRICS.md, "Object-aligned failures"). Errors as Dcre, and when no pixel is both
+// valid and in the mask, or the mask's size differs.
+Expected<double> MaskedDcre(DepthView depth_mm, ImageView<std::uint8_t> mask,
+                            const Intrinsics& intrinsics, const Pose& world_from_cam,
+                            const Pose& world_from_cam_hat, const DcreOptions& options = {});
+
 // The straightforward formula, pixel by pixel with a 4x4 homogeneous matrix product each:
 // slow, the reference the fast kernel is tested and benchmarked against.
 Expected<double> DcreStraightforward(DepthView depth_mm, const Intrinsics& intrinsics,

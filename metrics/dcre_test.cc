@@ -136,6 +136,40 @@ TEST(Dcre, HolesAreSkipped) {
   EXPECT_NEAR(*Dcre(depth, k, Pose{}, estimate), expected, 1e-12);
 }
 
+TEST(MaskedDcre, AveragesOverTheMaskedPixelsOnly) {
+  // Left half at 2 m, right half at 4 m; a shift b along x moves a point by fx b / Z pixels:
+  // the left mask gives fx b / 2 / diagonal, the right one half of that, the full mask the mean.
+  DepthImage depth = Plane(54, 96, 2000);
+  Image<std::uint8_t> left(54, 96, 0), right(54, 96, 0), all(54, 96, 1);
+  for (int row = 0; row < 96; ++row) {
+    for (int col = 0; col < 54; ++col) {
+      if (col < 27) {
+        left.at(col, row) = 1;
+      } else {
+        right.at(col, row) = 1;
+        depth.at(col, row) = 4000;
+      }
+    }
+  }
+  const Intrinsics k = OfficialLikeIntrinsics();
+  const Pose estimate = MakePose(Eigen::Quaterniond::Identity(), {0.1, 0, 0});
+  const double on_left = (k.fx / 10) * 0.1 / 2.0 / std::sqrt(54.0 * 54.0 + 96.0 * 96.0);
+  EXPECT_NEAR(*MaskedDcre(depth, left, k, Pose{}, estimate), on_left, 1e-12);
+  EXPECT_NEAR(*MaskedDcre(depth, right, k, Pose{}, estimate), on_left / 2, 1e-12);
+  EXPECT_EQ(*MaskedDcre(depth, all, k, Pose{}, estimate), *Dcre(depth, k, Pose{}, estimate));
+  // A mask over holes only selects nothing; a mask of another size is refused.
+  DepthImage holes = depth;
+  for (int row = 0; row < 96; ++row) {
+    for (int col = 0; col < 27; ++col) holes.at(col, row) = 0;
+  }
+  const auto none = MaskedDcre(holes, left, k, Pose{}, estimate);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.message().find("no pixel of the mask"), std::string::npos) << none.message();
+  const auto wrong = MaskedDcre(depth, Image<std::uint8_t>(27, 96, 1), k, Pose{}, estimate);
+  ASSERT_FALSE(wrong.ok());
+  EXPECT_NE(wrong.message().find("the mask is 27 x 96, the depth map 54 x 96"), std::string::npos);
+}
+
 TEST(Dcre, NoValidPixelIsAnError) {
   const DepthImage depth = Plane(54, 96, 0);
   const auto dcre = Dcre(depth, OfficialLikeIntrinsics(), Pose{}, Pose{});

@@ -14,7 +14,7 @@ namespace {
 
 struct EvalArguments {
   std::string root, split_name, prediction, out, convention_name;
-  std::string ground_truth, intrinsics, stats, depth_store;
+  std::string ground_truth, intrinsics, stats, depth_store, annotations;
   bool json = false;
 };
 
@@ -36,6 +36,11 @@ void AddEvalOptions(CLI::App& app, EvalArguments& args, EvaluateOptions& options
       ->check(CLI::ExistingFile);
   app.add_option("--depth-store", args.depth_store,
                  "depth store from `rio10 pack-depth` instead of the depth PNGs")
+      ->check(CLI::ExistingFile);
+  app.add_option("--annotations", args.annotations,
+                 "3RScan.json with the rigid motions of the moved objects, for the object-aligned "
+                 "failures (thesis Tbl. 8.2); default: ROOT/3RScan.json (without it the figure "
+                 "is reported as not available)")
       ->check(CLI::ExistingFile);
   cli::AddConvention(app, args.convention_name);
   app.add_flag("--behind-camera-fails", options.behind_camera_counts_as_failure,
@@ -71,6 +76,7 @@ int RunEval(int argc, char** argv) {
   if (!args.intrinsics.empty()) options.intrinsics_file = args.intrinsics;
   if (!args.stats.empty()) options.stats_file = args.stats;
   if (!args.depth_store.empty()) options.depth_store = args.depth_store;
+  if (!args.annotations.empty()) options.annotations_file = args.annotations;
   auto dataset = Dataset::Open(args.root);
   auto result = dataset ? EvaluatePoseFileToFolder(*dataset, args.prediction, parse_options,
                                                    options, args.out)

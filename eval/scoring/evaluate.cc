@@ -16,6 +16,7 @@
 #include "eval/formats/stats_table.h"
 #include "eval/scoring/evaluation_report.h"
 #include "eval/scoring/evaluation_summary.h"
+#include "eval/scoring/object_aligned_summary.h"
 #include "eval/scoring/report_html.h"
 #include "metrics/base/file_io.h"
 #include "metrics/base/progress.h"
@@ -252,6 +253,20 @@ Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& pred
                                                   options, *stats ? &**stats : nullptr);
   result.summary = std::move(summary.json);
   result.summary_text = std::move(summary.text);
+  const ObjectAlignedOptions aligned_options{
+      options.annotations_file.value_or(dataset.root() / "3RScan.json"),
+      kObjectAlignedMinObjectShare, kObjectAlignedDcre, options.behind_camera_counts_as_failure,
+      options.quiet};
+  const DepthSource depth_source{dataset, *store};
+  Expected<ObjectAlignedResult> aligned = Error{""};
+  arena.execute([&] {
+    aligned = FindObjectAlignedFailures(
+        dataset, *truth, matched->prediction_of, *scores, *intrinsics,
+        [&](const FrameId& f, DepthImage* d) { return depth_source.Read(f, d); }, aligned_options);
+  });
+  if (!aligned) return aligned.error();
+  AddObjectAlignedSummary(*aligned, aligned_options, options.release, result.summary,
+                          result.summary_text);
   const ConventionChecks checks =
       RunConventionChecks(predictions.records, *truth, predictions.convention);
   result.warnings = ConventionWarnings(checks, predictions.convention, options.release.has_value());

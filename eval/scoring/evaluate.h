@@ -35,6 +35,9 @@ struct EvaluateOptions {
   // Set by the leaderboard for test jobs: the summary withholds what could reveal a frame's
   // outcome (public_release.h). nullopt: full resolution, every point (`rio10 eval`).
   std::optional<PublicRelease> release;
+  // 3RScan.json with the moved objects, for the object-aligned failures (docs/METRICS.md);
+  // default ROOT/3RScan.json.
+  std::optional<std::filesystem::path> annotations_file;
 };
 
 struct EvaluationResult {

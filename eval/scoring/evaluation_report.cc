@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "eval/scoring/object_aligned_summary.h"
+
 namespace rio10 {
 using nlohmann::json;
 
@@ -235,6 +237,7 @@ json EvaluationReportDocument(const json& summary) {
   if (const json correlation = Get(summary, "change_correlation"); correlation.is_array()) {
     for (const json& c : correlation) sections.push_back(CorrelationSection(c));
   }
+  for (const json& s : ObjectAlignedReportSections(summary)) sections.push_back(s);
   return {{"title",
            "RIO10 camera re-localization: " + StringOr(summary, "prediction_file", "evaluation")},
           {"subtitle", "split " + StringOr(summary, "split", "?")},

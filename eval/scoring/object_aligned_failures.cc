@@ -1,0 +1,259 @@
+#include "eval/scoring/object_aligned_failures.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <memory>
+#include <system_error>
+
+#include "eval/formats/object_annotations_io.h"
+#include "metrics/base/progress.h"
+#include "metrics/dcre.h"
+#include "render/mesh_io.h"
+#include "render/render_scene.h"
+
+namespace rio10 {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Paths in messages relative to the dataset root when inside it (the leaderboard's summary
+// names no server folder).
+std::string Shown(const Dataset& dataset, const fs::path& path) {
+  const fs::path relative = path.lexically_relative(dataset.root());
+  if (!relative.empty() && *relative.begin() != "..") return relative.generic_string();
+  return path.string();
+}
+
+bool Exists(const fs::path& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec);
+}
+
+// The ids of a sequence's labels.ply, to render instance images from: its own triangles (the
+// label rule of AttachLabels for a labels.ply with faces), or for a point list the ids
+// transferred onto mesh.obj.
+Expected<RenderScene> LabelsScene(const Dataset& dataset, SequenceId sequence) {
+  const fs::path dir = dataset.ModelDir(sequence);
+  const fs::path labels_path = dir / "labels.ply";
+  auto labels = ReadPlyLabels(labels_path);
+  if (!labels) return labels.error();
+  Mesh mesh;
+  if (!labels->triangles.empty()) {
+    mesh.vertices = std::move(labels->positions);
+    mesh.triangles = std::move(labels->triangles);
+    mesh.vertex_instance_ids = std::move(labels->instance_ids);
+    mesh.vertex_class_ids = std::move(labels->class_ids);
+  } else {
+    auto obj = ReadObjMesh(dir / "mesh.obj");
+    if (!obj) return obj.error();
+    auto attached = AttachLabels(*obj, *labels);
+    if (!attached) return attached.error();
+    mesh = std::move(*obj);
+  }
+  auto scene = RenderScene::Create(std::move(mesh));
+  if (!scene) return Error{labels_path.string() + ": " + scene.message()};
+  return scene;
+}
+
+// The instance id of each depth pixel: the image itself at the depth map's size, else its
+// nearest pixel (col * W_i / W_d, row * H_i / H_d).
+InstanceImage AtDepthSize(InstanceImage image, int width, int height) {
+  if (image.width == width && image.height == height) return image;
+  InstanceImage out(width, height);
+  for (int row = 0; row < height; ++row) {
+    const int r = static_cast<int>(static_cast<long long>(row) * image.height / height);
+    for (int col = 0; col < width; ++col) {
+      out.at(col, row) =
+          image.at(static_cast<int>(static_cast<long long>(col) * image.width / width), r);
+    }
+  }
+  return out;
+}
+
+struct FrameOutcome {
+  std::optional<ObjectAlignedFrame> detected;
+  bool rendered = false;
+};
+
+// The decision for one globally failed frame of a re-scan with moved instances.
+Expected<FrameOutcome> DecideFrame(const Dataset& dataset, const PoseRecord& truth,
+                                   const PoseRecord& prediction, double dcre,
+                                   const Intrinsics& intrinsics, const RescanAnnotation& rescan,
+                                   const RenderScene* labels_scene,
+                                   const ReadFrameDepth& read_depth,
+                                   const ObjectAlignedOptions& options) {
+  DepthImage depth;
+  if (auto s = read_depth(truth.frame, &depth); !s) return s.error();
+  FrameOutcome outcome;
+  InstanceImage instances;
+  const fs::path png = dataset.InstancesPath(truth.frame);
+  if (Exists(png)) {
+    auto read = ReadInstancePng(png);
+    if (!read) return read.error();
+    instances = AtDepthSize(std::move(*read), depth.width, depth.height);
+  } else {
+    RenderOptions render;
+    render.depth = false;
+    render.instances = true;
+    instances = labels_scene
+                    ->Render(IntrinsicsForDepth(intrinsics, depth.width, depth.height),
+                             truth.world_from_cam, render)
+                    .instance_ids;
+    outcome.rendered = true;
+  }
+  std::int64_t valid = 0;
+  std::map<int, std::int64_t> pixels_of;
+  for (std::size_t p = 0; p < depth.pixels.size(); ++p) {
+    if (depth.pixels[p] == 0) continue;
+    ++valid;
+    if (instances.pixels[p] != 0) ++pixels_of[instances.pixels[p]];
+  }
+  if (valid == 0) return outcome;
+  const DcreOptions dcre_options{options.behind_camera_counts_as_failure};
+  for (const RigidChange& change : rescan.rigid) {
+    const auto it = pixels_of.find(change.instance_rescan);
+    if (it == pixels_of.end()) continue;
+    const double share = static_cast<double>(it->second) / static_cast<double>(valid);
+    if (share < options.min_object_share) continue;
+    Image<std::uint8_t> mask(depth.width, depth.height, 0);
+    for (std::size_t p = 0; p < mask.pixels.size(); ++p) {
+      mask.pixels[p] = instances.pixels[p] == change.instance_rescan ? 1 : 0;
+    }
+    const Pose aligned = ObjectAlignedPose(truth.world_from_cam, change.rescan_from_reference);
+    auto object_dcre =
+        MaskedDcre(depth, mask, intrinsics, aligned, prediction.world_from_cam, dcre_options);
+    if (!object_dcre) {
+      return Error{truth.frame.ToString() + ", instance " + std::to_string(change.instance_rescan) +
+                   ": " + object_dcre.message()};
+    }
+    if (!(*object_dcre < options.dcre_threshold)) continue;
+    // Of several objects that fit, the one that fits best.
+    if (!outcome.detected || *object_dcre < outcome.detected->object_dcre) {
+      outcome.detected =
+          ObjectAlignedFrame{truth.frame, change.instance_rescan, share, dcre, *object_dcre};
+    }
+  }
+  return outcome;
+}
+
+}  // namespace
+
+Pose ObjectAlignedPose(const Pose& world_from_cam, const Eigen::Matrix4d& rescan_from_reference) {
+  Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
+  moved.linear() = rescan_from_reference.topLeftCorner<3, 3>();
+  moved.translation() = rescan_from_reference.topRightCorner<3, 1>();
+  return Pose::FromMatrix((moved.inverse() * world_from_cam.WorldFromCam()).matrix());
+}
+
+Expected<ObjectAlignedResult> FindObjectAlignedFailures(
+    const Dataset& dataset, const std::vector<PoseRecord>& truth,
+    const std::vector<const PoseRecord*>& prediction_of, const std::vector<FrameScore>& scores,
+    const std::map<SequenceId, Intrinsics>& intrinsics, const ReadFrameDepth& read_depth,
+    const ObjectAlignedOptions& options) {
+  ObjectAlignedResult result;
+  result.frames = truth.size();
+  std::map<int, ObjectAlignedScene> scenes;
+  for (const PoseRecord& g : truth) {
+    ObjectAlignedScene& scene = scenes[g.frame.sequence.scene];
+    scene.scene = g.frame.sequence.scene;
+    ++scene.frames;
+  }
+  auto finish = [&] {
+    for (auto& [id, scene] : scenes) {
+      result.per_scene.push_back(scene);
+      if (scene.not_available && !result.not_available) {
+        result.not_available = *scene.not_available;
+      }
+    }
+    for (const ObjectAlignedScene& scene : result.per_scene) {
+      if (!scene.not_available) result.count += scene.count;
+    }
+    return result;
+  };
+  if (!Exists(options.annotations)) {
+    const std::string why = "no 3RScan.json (" + Shown(dataset, options.annotations) +
+                            "): the moved objects are unknown";
+    for (auto& [id, scene] : scenes) scene.not_available = why;
+    return finish();
+  }
+  auto annotations = ReadObjectAnnotations(options.annotations);
+  if (!annotations) return annotations.error();
+  std::map<std::string, const RescanAnnotation*> rescan_of;
+  for (const SceneAnnotation& scene : annotations->scenes) {
+    for (const RescanAnnotation& rescan : scene.rescans) rescan_of[rescan.id] = &rescan;
+  }
+
+  // The globally failed predicted frames, by sequence (benchmark order).
+  std::map<SequenceId, std::vector<std::size_t>> failed;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    if (prediction_of[i] && scores[i].predicted && !(scores[i].dcre < options.dcre_threshold)) {
+      failed[truth[i].frame.sequence].push_back(i);
+    }
+  }
+  std::size_t work = 0;
+  for (const auto& [sequence, frames] : failed) {
+    const auto it = rescan_of.find(sequence.ToString());
+    if (it != rescan_of.end() && !it->second->rigid.empty()) work += frames.size();
+  }
+  Progress progress("object-aligned", work, options.quiet);
+  for (const auto& [sequence, frames] : failed) {
+    ObjectAlignedScene& scene = scenes[sequence.scene];
+    const auto it = rescan_of.find(sequence.ToString());
+    if (it == rescan_of.end()) {
+      scene.not_available = Shown(dataset, options.annotations) + " does not list the re-scan " +
+                            sequence.ToString() + ": its moved objects are unknown";
+      continue;
+    }
+    const RescanAnnotation& rescan = *it->second;
+    if (rescan.rigid.empty()) continue;  // nothing moved: no frame can fit a moved object
+    result.candidates += frames.size();
+    const bool every_image_on_disk = std::all_of(frames.begin(), frames.end(), [&](std::size_t i) {
+      return Exists(dataset.InstancesPath(truth[i].frame));
+    });
+    std::optional<RenderScene> labels_scene;
+    if (!every_image_on_disk) {
+      const fs::path labels = dataset.ModelDir(sequence) / "labels.ply";
+      if (!Exists(labels)) {
+        scene.not_available =
+            "no instance images in " +
+            Shown(dataset, dataset.InstancesPath(truth[frames[0]].frame).parent_path()) +
+            " and no " + Shown(dataset, labels) + " to render them from (" + sequence.ToString() +
+            ")";
+        progress.Advance(frames.size());
+        continue;
+      }
+      auto loaded = LabelsScene(dataset, sequence);
+      if (!loaded) return loaded.error();
+      labels_scene.emplace(std::move(*loaded));
+    }
+    const Intrinsics& k = intrinsics.at(sequence);
+    std::vector<std::optional<Expected<FrameOutcome>>> outcomes(frames.size());
+    std::atomic<bool> stop{false};
+    tbb::parallel_for(std::size_t{0}, frames.size(), [&](std::size_t n) {
+      if (stop.load(std::memory_order_relaxed)) return;
+      const std::size_t i = frames[n];
+      outcomes[n] = DecideFrame(dataset, truth[i], *prediction_of[i], scores[i].dcre, k, rescan,
+                                labels_scene ? &*labels_scene : nullptr, read_depth, options);
+      if (!*outcomes[n]) stop = true;
+      progress.Advance();
+    });
+    for (const auto& outcome : outcomes) {
+      if (!outcome) continue;
+      if (!*outcome) return outcome->error();
+      if ((*outcome)->rendered)
+        ++result.images_rendered;
+      else
+        ++result.images_read;
+      if ((*outcome)->detected) {
+        result.detected.push_back(*(*outcome)->detected);
+        ++scene.count;
+      }
+    }
+  }
+  progress.Finish();
+  return finish();
+}
+
+}  // namespace rio10
