@@ -421,6 +421,14 @@ test('method page: literal texts, no javascript: link, drawn curves and filter b
   assert.equal(head[4], 'DCRE(0.15) e_f(0.15)');
   assert.equal(head[8], 'Outlier(0.5 m, 25 deg) outlier_a');
   assert.match(first[2], /^[01]\.\d{4}$/);
+  // Object-aligned failures (thesis Tbl. 8.2): the summary's figure, overall and per scene.
+  const aligned = await page.$$eval('table.rio10-object-aligned-table tbody tr', (trs) =>
+    trs.map((tr) => [...tr.cells].map((td) => td.textContent)),
+  );
+  const block = api.summary.object_aligned;
+  assert.equal(typeof block.fraction, 'number', JSON.stringify(block));
+  assert.deepEqual(aligned[0], ['all', String(block.frames), String(block.count), block.fraction.toFixed(4)]);
+  assert.deepEqual(aligned.slice(1).map((r) => r[0]), block.per_scene.map((s) => s.scene));
   await page.close();
 });
 

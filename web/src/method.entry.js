@@ -1,11 +1,12 @@
 // The method page (`/method/ID`): one submission from GET /api/v1/submissions/ID: its
 // metadata, status, summary, per-scene and per-sequence metrics, the cumulative DCRE, dt and
 // dr curves, precision/recall by confidence, the per-filter DCRE(0.15) bars and the
-// change-correlation charts, drawn with the chart code of report.html (charts.js), and for its
-// owner the validation report of the upload (warnings). A test submission is a public release:
-// what it withholds (a null with a `withheld` reason, schemas/summary.schema.json) reads
-// "withheld (REASON)".
+// change-correlation charts, drawn with the chart code of report.html (charts.js), the
+// object-aligned failures (object_aligned_view.js), and for its owner the validation report
+// of the upload (warnings). A test submission is a public release: what it withholds (a null
+// with a `withheld` reason, schemas/summary.schema.json) reads "withheld (REASON)".
 import { renderChart } from './charts.js';
+import { renderObjectAligned } from './object_aligned_view.js';
 import { formatCell, formatFixed } from './format.js';
 import { renderValidation } from './validation_view.js';
 import {
@@ -331,6 +332,7 @@ function renderSubmission(submission, root) {
     root.appendChild(element('h2', '', 'Per sequence'));
     root.appendChild(metricsTable(submission, 'per_sequence'));
   }
+  renderObjectAligned(submission.summary, root);
   renderCharts(submission, root);
   renderOwnerValidation(submission, root);
   if (submission.errors_available === true) {
