@@ -202,8 +202,10 @@ Expected<ObjectAlignedResult> FindObjectAlignedFailures(
     ObjectAlignedScene& scene = scenes[sequence.scene];
     const auto it = rescan_of.find(sequence.ToString());
     if (it == rescan_of.end()) {
-      scene.not_available = Shown(dataset, options.annotations) + " does not list the re-scan " +
-                            sequence.ToString() + ": its moved objects are unknown";
+      if (!scene.not_available) {  // the scene's first sequence names the reason
+        scene.not_available = Shown(dataset, options.annotations) + " does not list the re-scan " +
+                              sequence.ToString() + ": its moved objects are unknown";
+      }
       continue;
     }
     const RescanAnnotation& rescan = *it->second;
@@ -216,12 +218,14 @@ Expected<ObjectAlignedResult> FindObjectAlignedFailures(
     if (!every_image_on_disk) {
       const fs::path labels = dataset.ModelDir(sequence) / "labels.ply";
       if (!Exists(labels)) {
-        scene.not_available =
-            "no instance images in " +
-            Shown(dataset, dataset.InstancesPath(truth[frames[0]].frame).parent_path()) +
-            " and no " + Shown(dataset, labels) + " to render them from (" + sequence.ToString() +
-            ")";
         progress.Advance(frames.size());
+        if (!scene.not_available) {
+          scene.not_available =
+              "no instance images in " +
+              Shown(dataset, dataset.InstancesPath(truth[frames[0]].frame).parent_path()) +
+              " and no " + Shown(dataset, labels) + " to render them from (" + sequence.ToString() +
+              ")";
+        }
         continue;
       }
       auto loaded = LabelsScene(dataset, sequence);
