@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <system_error>
 
@@ -16,7 +18,59 @@
 namespace rio10 {
 namespace fs = std::filesystem;
 
+namespace object_aligned_internal {
+
+std::map<int, Eigen::AlignedBox3d> InstanceBoxes(const Mesh& rendered) {
+  const Mesh& mesh = rendered.labels_mesh ? *rendered.labels_mesh : rendered;
+  std::map<int, Eigen::AlignedBox3d> boxes;
+  if (mesh.vertex_instance_ids.size() != mesh.vertices.size()) return boxes;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    for (int c = 0; c < 3; ++c) {
+      const int id = mesh.vertex_instance_ids[static_cast<std::size_t>(t[c])];
+      if (id == 0) continue;
+      Eigen::AlignedBox3d& box = boxes[id];
+      for (int v = 0; v < 3; ++v) {
+        box.extend(mesh.vertices[static_cast<std::size_t>(t[v])].cast<double>());
+      }
+    }
+  }
+  return boxes;
+}
+
+std::optional<std::int64_t> ValidPixelsInProjectedBox(const DepthImage& depth, const Intrinsics& k,
+                                                      const Pose& world_from_cam,
+                                                      const Eigen::AlignedBox3d& box) {
+  const Eigen::Isometry3d cam_from_world = world_from_cam.WorldFromCam().inverse();
+  double min_u = std::numeric_limits<double>::infinity(), max_u = -min_u;
+  double min_v = min_u, max_v = -min_u;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d x =
+        cam_from_world * box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
+    if (!(x.z() > 1e-6)) return std::nullopt;
+    const Eigen::Vector2d uv = k.Project(x);
+    min_u = std::min(min_u, uv.x());
+    max_u = std::max(max_u, uv.x());
+    min_v = std::min(min_v, uv.y());
+    max_v = std::max(max_v, uv.y());
+  }
+  const double w = depth.width, h = depth.height;
+  const int col_begin = static_cast<int>(std::clamp(std::floor(min_u) - 1, 0.0, w));
+  const int col_end = static_cast<int>(std::clamp(std::ceil(max_u) + 2, 0.0, w));
+  const int row_begin = static_cast<int>(std::clamp(std::floor(min_v) - 1, 0.0, h));
+  const int row_end = static_cast<int>(std::clamp(std::ceil(max_v) + 2, 0.0, h));
+  std::int64_t valid = 0;
+  for (int row = row_begin; row < row_end; ++row) {
+    for (int col = col_begin; col < col_end; ++col) valid += depth.at(col, row) != 0;
+  }
+  return valid;
+}
+
+}  // namespace object_aligned_internal
+
 namespace {
+
+using object_aligned_internal::InstanceBoxes;
+using object_aligned_internal::ValidPixelsInProjectedBox;
 
 // Paths in messages relative to the dataset root when inside it (the leaderboard's summary
 // names no server folder).
@@ -57,6 +111,29 @@ Expected<RenderScene> LabelsScene(const Dataset& dataset, SequenceId sequence) {
   return scene;
 }
 
+// What renders a sequence's instance images, and its InstanceBoxes.
+struct LabelsRender {
+  RenderScene scene;
+  std::map<int, Eigen::AlignedBox3d> boxes;
+};
+
+// Whether some moved instance may reach the minimum share in a render (else no render needed).
+bool SomeMovedObjectMayBeLargeEnough(const DepthImage& depth, const Intrinsics& k,
+                                     const Pose& world_from_cam, const RescanAnnotation& rescan,
+                                     const LabelsRender& labels, double min_object_share) {
+  std::int64_t valid = 0;
+  for (const std::uint16_t d : depth.pixels) valid += d != 0;
+  for (const RigidChange& change : rescan.rigid) {
+    const auto it = labels.boxes.find(change.instance_rescan);
+    if (it == labels.boxes.end()) continue;  // not in the mesh: never rendered
+    const auto bound = ValidPixelsInProjectedBox(depth, k, world_from_cam, it->second);
+    if (!bound || static_cast<double>(*bound) >= min_object_share * static_cast<double>(valid)) {
+      return true;
+    }
+  }
+  return false;
+}
+
 // The instance id of each depth pixel: the image itself at the depth map's size, else its
 // nearest pixel (col * W_i / W_d, row * H_i / H_d).
 InstanceImage AtDepthSize(InstanceImage image, int width, int height) {
@@ -75,14 +152,14 @@ InstanceImage AtDepthSize(InstanceImage image, int width, int height) {
 struct FrameOutcome {
   std::optional<ObjectAlignedFrame> detected;
   bool rendered = false;
+  bool ruled_out = false;  // no moved object could reach the minimum share: not rendered
 };
 
 // The decision for one globally failed frame of a re-scan with moved instances.
 Expected<FrameOutcome> DecideFrame(const Dataset& dataset, const PoseRecord& truth,
                                    const PoseRecord& prediction, double dcre,
                                    const Intrinsics& intrinsics, const RescanAnnotation& rescan,
-                                   const RenderScene* labels_scene,
-                                   const ReadFrameDepth& read_depth,
+                                   const LabelsRender* labels, const ReadFrameDepth& read_depth,
                                    const ObjectAlignedOptions& options) {
   DepthImage depth;
   if (auto s = read_depth(truth.frame, &depth); !s) return s.error();
@@ -94,13 +171,16 @@ Expected<FrameOutcome> DecideFrame(const Dataset& dataset, const PoseRecord& tru
     if (!read) return read.error();
     instances = AtDepthSize(std::move(*read), depth.width, depth.height);
   } else {
+    const Intrinsics k = IntrinsicsForDepth(intrinsics, depth.width, depth.height);
+    if (!SomeMovedObjectMayBeLargeEnough(depth, k, truth.world_from_cam, rescan, *labels,
+                                         options.min_object_share)) {
+      outcome.ruled_out = true;
+      return outcome;
+    }
     RenderOptions render;
     render.depth = false;
     render.instances = true;
-    instances = labels_scene
-                    ->Render(IntrinsicsForDepth(intrinsics, depth.width, depth.height),
-                             truth.world_from_cam, render)
-                    .instance_ids;
+    instances = labels->scene.Render(k, truth.world_from_cam, render).instance_ids;
     outcome.rendered = true;
   }
   std::int64_t valid = 0;
@@ -214,7 +294,7 @@ Expected<ObjectAlignedResult> FindObjectAlignedFailures(
     const bool every_image_on_disk = std::all_of(frames.begin(), frames.end(), [&](std::size_t i) {
       return Exists(dataset.InstancesPath(truth[i].frame));
     });
-    std::optional<RenderScene> labels_scene;
+    std::optional<LabelsRender> labels_render;
     if (!every_image_on_disk) {
       const fs::path labels = dataset.ModelDir(sequence) / "labels.ply";
       if (!Exists(labels)) {
@@ -230,7 +310,8 @@ Expected<ObjectAlignedResult> FindObjectAlignedFailures(
       }
       auto loaded = LabelsScene(dataset, sequence);
       if (!loaded) return loaded.error();
-      labels_scene.emplace(std::move(*loaded));
+      std::map<int, Eigen::AlignedBox3d> boxes = InstanceBoxes(loaded->mesh());
+      labels_render.emplace(LabelsRender{std::move(*loaded), std::move(boxes)});
     }
     const Intrinsics& k = intrinsics.at(sequence);
     std::vector<std::optional<Expected<FrameOutcome>>> outcomes(frames.size());
@@ -239,17 +320,20 @@ Expected<ObjectAlignedResult> FindObjectAlignedFailures(
       if (stop.load(std::memory_order_relaxed)) return;
       const std::size_t i = frames[n];
       outcomes[n] = DecideFrame(dataset, truth[i], *prediction_of[i], scores[i].dcre, k, rescan,
-                                labels_scene ? &*labels_scene : nullptr, read_depth, options);
+                                labels_render ? &*labels_render : nullptr, read_depth, options);
       if (!*outcomes[n]) stop = true;
       progress.Advance();
     });
     for (const auto& outcome : outcomes) {
       if (!outcome) continue;
       if (!*outcome) return outcome->error();
-      if ((*outcome)->rendered)
+      if ((*outcome)->ruled_out) {
+        ++result.images_ruled_out;
+      } else if ((*outcome)->rendered) {
         ++result.images_rendered;
-      else
+      } else {
         ++result.images_read;
+      }
       if ((*outcome)->detected) {
         result.detected.push_back(*(*outcome)->detected);
         ++scene.count;

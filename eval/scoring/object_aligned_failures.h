@@ -18,6 +18,8 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
 
 #include "eval/dataset/dataset.h"
 #include "eval/formats/frame_id.h"
@@ -26,6 +28,7 @@
 #include "metrics/base/image.h"
 #include "metrics/camera.h"
 #include "metrics/recall_summary.h"
+#include "render/mesh.h"
 
 namespace rio10 {
 
@@ -68,6 +71,9 @@ struct ObjectAlignedResult {
   std::size_t candidates = 0;       // globally failed frames of re-scans with moved instances
   std::size_t images_read = 0;      // instance images read from semantics/
   std::size_t images_rendered = 0;  // instance images rendered from labels.ply
+  // Frames without an instance image on disk where no moved object's box, projected, covers
+  // enough valid-depth pixels to reach the minimum share: decided (not counted) unrendered.
+  std::size_t images_ruled_out = 0;
   std::vector<ObjectAlignedFrame> detected;   // benchmark order
   std::vector<ObjectAlignedScene> per_scene;  // scene order
   // Set when some frame cannot be decided (no 3RScan.json, a re-scan it does not list, no
@@ -89,5 +95,19 @@ Expected<ObjectAlignedResult> FindObjectAlignedFailures(
     const std::vector<const PoseRecord*>& prediction_of, const std::vector<FrameScore>& scores,
     const std::map<SequenceId, Intrinsics>& intrinsics, const ReadFrameDepth& read_depth,
     const ObjectAlignedOptions& options);
+
+namespace object_aligned_internal {
+// Per instance id, the box of every vertex of a triangle of `rendered` (or of its labels mesh)
+// with a corner of that id: a rendered pixel of the instance is a hit on such a triangle (the
+// label rule takes the id of one corner of the hit triangle), so it lies inside the box.
+std::map<int, Eigen::AlignedBox3d> InstanceBoxes(const Mesh& rendered);
+// An upper bound on the valid-depth pixels that can show what lies in `box`: those in the
+// rectangle around its projected corners (one pixel of margin for rounding); nullopt when a
+// corner is not in front of the camera (the projection is then unbounded). Frames without an
+// instance image are rendered only when some moved instance's bound reaches the minimum share.
+std::optional<std::int64_t> ValidPixelsInProjectedBox(const DepthImage& depth, const Intrinsics& k,
+                                                      const Pose& world_from_cam,
+                                                      const Eigen::AlignedBox3d& box);
+}  // namespace object_aligned_internal
 
 }  // namespace rio10

@@ -284,6 +284,7 @@ TEST_F(ObjectAlignedFailures, FoundForAnObjectAlignedPredictionOnly) {
   EXPECT_GT(failed, wrong.size() / 2 + 2);
   EXPECT_EQ(block["candidates"].get<std::size_t>(), failed);
   EXPECT_EQ(block["instance_images"]["rendered"], 0);
+  EXPECT_EQ(block["instance_images"]["ruled_out"], 0);  // only frames without an image
   EXPECT_EQ(block["per_scene"].size(), 1u);
   EXPECT_EQ(block["per_scene"][0]["count"], 1);
   // The report shows the figure and the frame.
@@ -348,6 +349,9 @@ TEST_F(ObjectAlignedFailures, TestSplitRendersTheInstanceImagesFromLabelsPly) {
   EXPECT_EQ(block["detected"][0]["frame"], chosen->truth.frame.ToString());
   EXPECT_GT(block["instance_images"]["rendered"].get<int>(), 0);
   EXPECT_EQ(block["instance_images"]["read"], 0);
+  EXPECT_EQ(block["instance_images"]["rendered"].get<std::size_t>() +
+                block["instance_images"]["ruled_out"].get<std::size_t>(),
+            block["candidates"].get<std::size_t>());
 
   // Without labels.ply the failed frames of that sequence cannot be decided: not available.
   const fs::path labels = dataset.ModelDir(chosen->truth.frame.sequence) / "labels.ply";
@@ -363,6 +367,49 @@ TEST_F(ObjectAlignedFailures, TestSplitRendersTheInstanceImagesFromLabelsPly) {
                                           " and no models/" + sequence +
                                           "/labels.ply to render them from (" + sequence + ")");
   EXPECT_EQ(SchemaProblems(without), "");
+}
+
+TEST_F(ObjectAlignedFailures, TheProjectedBoxBoundsTheRenderedPixelsOfEveryMovedObject) {
+  // What lets a frame without instance image go unrendered: the bound is never below the
+  // rendered count (every test frame, every moved instance), and it is tight enough to rule
+  // some frames out.
+  const Dataset dataset = Dataset::Open(Root()).value();
+  const auto annotations = ReadObjectAnnotations(Root() / "3RScan.json").value();
+  const RescanAnnotation& rescan = RescanOf(annotations, kTest);
+  Mesh mesh = ReadPlyMesh(dataset.ModelDir(kTest) / "labels.ply").value();
+  const auto boxes = object_aligned_internal::InstanceBoxes(mesh);
+  const RenderScene scene = RenderScene::Create(std::move(mesh)).value();
+  const Intrinsics k540 = dataset.IntrinsicsOf(kTest).value();
+  int checked = 0, unbounded = 0, below_share = 0;
+  for (const PoseRecord& g : Truth(dataset, Split::kTest, Hidden() / "test_gt.txt")) {
+    if (g.frame.sequence != kTest) continue;
+    const DepthImage depth = ReadDepthPng(dataset.DepthPath(g.frame)).value();
+    const Intrinsics k = IntrinsicsForDepth(k540, depth.width, depth.height);
+    RenderOptions render;
+    render.instances = true;
+    const InstanceImage ids = scene.Render(k, g.world_from_cam, render).instance_ids;
+    double valid = 0;
+    for (const auto d : depth.pixels) valid += d != 0;
+    for (const RigidChange& change : rescan.rigid) {
+      std::int64_t pixels = 0;
+      for (std::size_t p = 0; p < ids.pixels.size(); ++p) {
+        pixels += depth.pixels[p] != 0 && ids.pixels[p] == change.instance_rescan;
+      }
+      ASSERT_TRUE(boxes.contains(change.instance_rescan));
+      const auto bound = object_aligned_internal::ValidPixelsInProjectedBox(
+          depth, k, g.world_from_cam, boxes.at(change.instance_rescan));
+      ++checked;
+      if (!bound) {
+        ++unbounded;
+        continue;
+      }
+      EXPECT_GE(*bound, pixels) << g.frame.ToString() << " instance " << change.instance_rescan;
+      below_share += static_cast<double>(*bound) < kObjectAlignedMinObjectShare * valid;
+    }
+  }
+  EXPECT_GT(checked, 40);
+  EXPECT_LT(unbounded, checked);
+  EXPECT_GT(below_share, 0);
 }
 
 TEST_F(ObjectAlignedFailures, NoAnnotationsIsNotAvailableNeverZero) {

@@ -77,7 +77,9 @@ void AddObjectAlignedSummary(const ObjectAlignedResult& result, const ObjectAlig
   json detected = json::array();
   if (!release) {
     out["candidates"] = result.candidates;
-    out["instance_images"] = {{"read", result.images_read}, {"rendered", result.images_rendered}};
+    out["instance_images"] = {{"read", result.images_read},
+                              {"rendered", result.images_rendered},
+                              {"ruled_out", result.images_ruled_out}};
     for (const ObjectAlignedFrame& f : result.detected) {
       detected.push_back({{"frame", f.frame.ToString()},
                           {"instance", f.instance},
