@@ -170,6 +170,8 @@ Expected<FrameOutcome> DecideFrame(const Dataset& dataset, const PoseRecord& tru
     auto read = ReadInstancePng(png);
     if (!read) return read.error();
     instances = AtDepthSize(std::move(*read), depth.width, depth.height);
+  } else if (!labels) {
+    return Error{png.string() + ": the instance image has disappeared during the evaluation"};
   } else {
     const Intrinsics k = IntrinsicsForDepth(intrinsics, depth.width, depth.height);
     if (!SomeMovedObjectMayBeLargeEnough(depth, k, truth.world_from_cam, rescan, *labels,
@@ -182,6 +184,10 @@ Expected<FrameOutcome> DecideFrame(const Dataset& dataset, const PoseRecord& tru
     render.instances = true;
     instances = labels->scene.Render(k, truth.world_from_cam, render).instance_ids;
     outcome.rendered = true;
+  }
+  if (instances.pixels.size() != depth.pixels.size()) {
+    return Error{truth.frame.ToString() + ": no instance image of the depth map's size (" +
+                 std::to_string(instances.width) + " x " + std::to_string(instances.height) + ")"};
   }
   std::int64_t valid = 0;
   std::map<int, std::int64_t> pixels_of;
