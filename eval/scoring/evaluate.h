@@ -38,6 +38,9 @@ struct EvaluateOptions {
   // Also score the predictions refined over sequences of these lengths (summary.json
   // `sequences`, eval/scoring/sequence_scores.h); empty: not.
   std::vector<int> sequence_lengths;
+  // 3RScan.json with the moved objects, for the object-aligned failures (docs/METRICS.md);
+  // default ROOT/3RScan.json.
+  std::optional<std::filesystem::path> annotations_file;
 };
 
 struct EvaluationResult {

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "eval/scoring/object_aligned_summary.h"
+
 namespace rio10 {
 using nlohmann::json;
 
@@ -261,6 +263,7 @@ json EvaluationReportDocument(const json& summary) {
   if (const json sequences = Get(summary, "sequences"); sequences.is_object()) {
     sections.push_back(SequencesSection(sequences));
   }
+  for (const json& s : ObjectAlignedReportSections(summary)) sections.push_back(s);
   return {{"title",
            "RIO10 camera re-localization: " + StringOr(summary, "prediction_file", "evaluation")},
           {"subtitle", "split " + StringOr(summary, "split", "?")},

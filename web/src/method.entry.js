@@ -2,11 +2,12 @@
 // metadata, status, summary, per-scene and per-sequence metrics, the cumulative DCRE, dt and
 // dr curves, precision/recall by confidence, the per-filter DCRE(0.15) bars and the
 // change-correlation charts, the sequence lengths (thesis Fig. 8.7), drawn with the chart code
-// of report.html (charts.js), and for its
+// of report.html (charts.js), the object-aligned failures (object_aligned_view.js), and for its
 // owner the validation report of the upload (warnings). A test submission is a public release:
 // what it withholds (a null with a `withheld` reason, schemas/summary.schema.json) reads
 // "withheld (REASON)".
 import { renderChart } from './charts.js';
+import { renderObjectAligned } from './object_aligned_view.js';
 import { formatCell, formatFixed } from './format.js';
 import { renderValidation } from './validation_view.js';
 import {
@@ -380,6 +381,7 @@ function renderSubmission(submission, root) {
     root.appendChild(element('h2', '', 'Per sequence'));
     root.appendChild(metricsTable(submission, 'per_sequence'));
   }
+  renderObjectAligned(submission.summary, root);
   renderCharts(submission, root);
   renderSequences(submission, root);
   renderOwnerValidation(submission, root);
