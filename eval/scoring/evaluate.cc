@@ -162,11 +162,10 @@ struct DepthSource {
   }
 };
 
-// dt, dr and DCRE of one predicted frame; `depth` is the calling thread's buffer.
+// dt, dr and DCRE of one predicted frame on its depth map (read by the caller).
 Expected<FrameScore> ScoreFrame(const DepthSource& source, const PoseRecord& g, const PoseRecord& p,
                                 const Intrinsics& intrinsics, const DcreOptions& dcre_options,
-                                DepthImage& depth) {
-  if (auto s = source.Read(g.frame, &depth); !s) return s.error();
+                                const DepthImage& depth) {
   auto dcre = Dcre(depth, intrinsics, g.world_from_cam, p.world_from_cam, dcre_options);
   if (!dcre) return Error{source.Name(g.frame) + ": " + dcre.message()};
   const PoseError pose_error = ComputePoseError(g.world_from_cam, p.world_from_cam);
@@ -179,15 +178,30 @@ Expected<FrameScore> ScoreFrame(const DepthSource& source, const PoseRecord& g, 
   return score;
 }
 
-// The scores of all ground-truth frames (parallel to truth; unpredicted ones stay default),
-// or the first error in the order of the predicted frames.
-Expected<std::vector<FrameScore>> ScoreFrames(tbb::task_arena& arena, const DepthSource& source,
-                                              const std::vector<PoseRecord>& truth,
-                                              const MatchedPredictions& matched,
-                                              const IntrinsicsBySequence& intrinsics,
-                                              const EvaluateOptions& options) {
-  const std::vector<std::size_t>& predicted = matched.predicted_indices;
-  std::vector<FrameScore> scores(truth.size());
+// The ground-truth indices that any of the files predicts, in ground-truth order.
+std::vector<std::size_t> FramesPredictedByAny(const std::vector<MatchedPredictions>& matched,
+                                              std::size_t truth_frames) {
+  std::vector<bool> predicted(truth_frames, false);
+  for (const MatchedPredictions& m : matched) {
+    for (const std::size_t i : m.predicted_indices) predicted[i] = true;
+  }
+  std::vector<std::size_t> indices;
+  for (std::size_t i = 0; i < truth_frames; ++i) {
+    if (predicted[i]) indices.push_back(i);
+  }
+  return indices;
+}
+
+// The scores of all ground-truth frames per file (parallel to truth; unpredicted ones stay
+// default), or the first error in the order of the predicted frames. Each frame's depth map is
+// read once for every file that predicts it.
+Expected<std::vector<std::vector<FrameScore>>> ScoreFrames(
+    tbb::task_arena& arena, const DepthSource& source, const std::vector<PoseRecord>& truth,
+    const std::vector<MatchedPredictions>& matched, const IntrinsicsBySequence& intrinsics,
+    const EvaluateOptions& options) {
+  const std::vector<std::size_t> predicted = FramesPredictedByAny(matched, truth.size());
+  std::vector<std::vector<FrameScore>> scores(matched.size(),
+                                              std::vector<FrameScore>(truth.size()));
   std::vector<std::optional<Error>> errors(predicted.size());
   std::atomic<bool> failed{false};
   const DcreOptions dcre_options{options.behind_camera_counts_as_failure};
@@ -201,14 +215,24 @@ Expected<std::vector<FrameScore>> ScoreFrames(tbb::task_arena& arena, const Dept
       if (failed.load(std::memory_order_relaxed)) return;
       const std::size_t i = predicted[k];
       const PoseRecord& g = truth[i];
-      auto score = ScoreFrame(source, g, *matched.prediction_of[i], intrinsics.at(g.frame.sequence),
-                              dcre_options, buffers.local());
-      if (!score) {
-        errors[k] = score.error();
+      DepthImage& depth = buffers.local();
+      if (auto s = source.Read(g.frame, &depth); !s) {
+        errors[k] = s.error();
         failed = true;
         return;
       }
-      scores[i] = *score;
+      for (std::size_t m = 0; m < matched.size(); ++m) {
+        const PoseRecord* p = matched[m].prediction_of[i];
+        if (!p) continue;
+        auto score =
+            ScoreFrame(source, g, *p, intrinsics.at(g.frame.sequence), dcre_options, depth);
+        if (!score) {
+          errors[k] = score.error();
+          failed = true;
+          return;
+        }
+        scores[m][i] = *score;
+      }
       progress.Advance();
     });
   });
@@ -219,11 +243,39 @@ Expected<std::vector<FrameScore>> ScoreFrames(tbb::task_arena& arena, const Dept
   return scores;
 }
 
+// The outputs of one file from its scores.
+EvaluationResult ResultOf(const std::vector<PoseRecord>& truth,
+                          const std::vector<FrameScore>& scores, const MatchedPredictions& matched,
+                          const PoseFile& predictions, const EvaluateOptions& options,
+                          const StatsTable* stats) {
+  EvaluationResult result;
+  for (const std::size_t i : matched.predicted_indices) {
+    const FrameScore& s = scores[i];
+    result.errors.push_back({truth[i].frame, s.dt_m, s.dr_deg, s.dcre, s.confidence});
+  }
+  EvaluationSummary summary =
+      SummarizeEvaluation(truth, scores, matched.unscored, predictions, options, stats);
+  result.summary = std::move(summary.json);
+  result.summary_text = std::move(summary.text);
+  const ConventionChecks checks =
+      RunConventionChecks(predictions.records, truth, predictions.convention);
+  result.warnings = ConventionWarnings(checks, predictions.convention, options.release.has_value());
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const ConventionWarning& w : result.warnings) {
+    warnings.push_back({{"code", w.code}, {"message", w.message}, {"hint", w.hint}});
+  }
+  result.summary["warnings"] = std::move(warnings);
+  return result;
+}
+
 }  // namespace
 
-Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& predictions,
-                                    const EvaluateOptions& options) {
-  if (auto s = CheckPredictionsUsable(predictions); !s) return s.error();
+Expected<std::vector<EvaluationResult>> EvaluateEach(const Dataset& dataset,
+                                                     const std::vector<const PoseFile*>& files,
+                                                     const EvaluateOptions& options) {
+  for (const PoseFile* predictions : files) {
+    if (auto s = CheckPredictionsUsable(*predictions); !s) return s.error();
+  }
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   Expected<std::vector<PoseRecord>> truth = Error{""};
   arena.execute(
@@ -234,33 +286,32 @@ Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& pred
   if (!stats) return stats.error();
   auto intrinsics = IntrinsicsOfTruth(dataset, *truth, options);
   if (!intrinsics) return intrinsics.error();
-  auto matched = MatchPredictions(*truth, predictions, options.split);
-  if (!matched) return matched.error();
+  std::vector<MatchedPredictions> matched;
+  for (const PoseFile* predictions : files) {
+    auto m = MatchPredictions(*truth, *predictions, options.split);
+    if (!m) return m.error();
+    matched.push_back(std::move(*m));
+  }
   auto store = OpenDepthStoreIfGiven(options);
   if (!store) return store.error();
 
   auto scores =
-      ScoreFrames(arena, DepthSource{dataset, *store}, *truth, *matched, *intrinsics, options);
+      ScoreFrames(arena, DepthSource{dataset, *store}, *truth, matched, *intrinsics, options);
   if (!scores) return scores.error();
 
-  EvaluationResult result;
-  for (const std::size_t i : matched->predicted_indices) {
-    const FrameScore& s = (*scores)[i];
-    result.errors.push_back({(*truth)[i].frame, s.dt_m, s.dr_deg, s.dcre, s.confidence});
+  std::vector<EvaluationResult> results;
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    results.push_back(ResultOf(*truth, (*scores)[k], matched[k], *files[k], options,
+                               *stats ? &**stats : nullptr));
   }
-  EvaluationSummary summary = SummarizeEvaluation(*truth, *scores, matched->unscored, predictions,
-                                                  options, *stats ? &**stats : nullptr);
-  result.summary = std::move(summary.json);
-  result.summary_text = std::move(summary.text);
-  const ConventionChecks checks =
-      RunConventionChecks(predictions.records, *truth, predictions.convention);
-  result.warnings = ConventionWarnings(checks, predictions.convention, options.release.has_value());
-  nlohmann::json warnings = nlohmann::json::array();
-  for (const ConventionWarning& w : result.warnings) {
-    warnings.push_back({{"code", w.code}, {"message", w.message}, {"hint", w.hint}});
-  }
-  result.summary["warnings"] = std::move(warnings);
-  return result;
+  return results;
+}
+
+Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& predictions,
+                                    const EvaluateOptions& options) {
+  auto results = EvaluateEach(dataset, {&predictions}, options);
+  if (!results) return results.error();
+  return std::move(results->front());
 }
 
 Status WriteEvaluationOutputs(const EvaluationResult& result, const fs::path& out_dir) {

@@ -56,6 +56,14 @@ struct EvaluationResult {
 Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& predictions,
                                     const EvaluateOptions& options);
 
+// Several prediction files against the split at once (`rio10 compare`): result k equals
+// Evaluate(dataset, *files[k], options) exactly, but the ground truth, stats and intrinsics are
+// loaded once and each frame's depth map is read once for every file that predicts it. Fails
+// with the first error of any file (the files are checked before any pixel work).
+Expected<std::vector<EvaluationResult>> EvaluateEach(const Dataset& dataset,
+                                                     const std::vector<const PoseFile*>& files,
+                                                     const EvaluateOptions& options);
+
 // Writes DIR/errors.txt, DIR/summary.json, DIR/summary.txt and DIR/report.html atomically
 // (creating DIR).
 Status WriteEvaluationOutputs(const EvaluationResult& result, const std::filesystem::path& out_dir);
