@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "eval/cli/eval_input_options.h"
 #include "eval/cli/verbs.h"
 #include "eval/cli_grammar/cli_grammar.h"
 #include "eval/scoring/evaluate_pose_file.h"
@@ -13,36 +14,13 @@ namespace rio10 {
 namespace {
 
 struct EvalArguments {
-  std::string root, split_name, prediction, out, convention_name;
-  std::string ground_truth, intrinsics, stats, depth_store;
+  EvalInputArguments inputs;
+  std::string prediction, out;
   bool json = false;
 };
 
 void AddEvalOptions(CLI::App& app, EvalArguments& args, EvaluateOptions& options) {
-  app.add_option("--data", args.root, "dataset ROOT (seqXX/seqXX_YY/frame-NNNNNN.*)")
-      ->required()
-      ->check(CLI::ExistingDirectory);
-  cli::AddSplit(app, args.split_name, {"val", "test"}, "split to evaluate");
-  app.add_option("--ground-truth", args.ground_truth,
-                 "ground-truth pose file (e.g. the official GT_RIO10.txt); default: the "
-                 "per-frame pose.txt files of ROOT")
-      ->check(CLI::ExistingFile);
-  app.add_option("--intrinsics", args.intrinsics,
-                 "intrinsics table `seqXX_YY fx fy cx cy` for 540 px wide images; default: "
-                 "ROOT/intrinsics.txt or the official ones")
-      ->check(CLI::ExistingFile);
-  app.add_option("--stats", args.stats,
-                 "stats.txt (docs/METRICS.md): adds challenge filters and change correlation")
-      ->check(CLI::ExistingFile);
-  app.add_option("--depth-store", args.depth_store,
-                 "depth store from `rio10 pack-depth` instead of the depth PNGs")
-      ->check(CLI::ExistingFile);
-  cli::AddConvention(app, args.convention_name);
-  app.add_flag("--behind-camera-fails", options.behind_camera_counts_as_failure,
-               "count points behind the predicted camera (X'z <= 0) as DCRE 1 (default: the "
-               "official arithmetic)");
-  cli::AddJobs(app, options.threads);
-  cli::AddQuiet(app, options.quiet);
+  AddEvalInputOptions(app, args.inputs, options);
   cli::AddJson(app, args.json, "DIR/summary.json (schemas/summary.schema.json)");
   app.add_option("--out", args.out, "output folder DIR (created)")->required();
   cli::AddPoseFile(app, args.prediction, "the prediction pose file (.gz accepted)")
@@ -65,13 +43,8 @@ int RunEval(int argc, char** argv) {
   AddEvalOptions(app, args, options);
   if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   PoseFileOptions parse_options;
-  parse_options.convention = *ParsePoseConvention(args.convention_name);
-  options.split = *ParseSplit(args.split_name);
-  if (!args.ground_truth.empty()) options.ground_truth_file = args.ground_truth;
-  if (!args.intrinsics.empty()) options.intrinsics_file = args.intrinsics;
-  if (!args.stats.empty()) options.stats_file = args.stats;
-  if (!args.depth_store.empty()) options.depth_store = args.depth_store;
-  auto dataset = Dataset::Open(args.root);
+  ApplyEvalInputArguments(args.inputs, parse_options, options);
+  auto dataset = Dataset::Open(args.inputs.root);
   auto result = dataset ? EvaluatePoseFileToFolder(*dataset, args.prediction, parse_options,
                                                    options, args.out)
                         : Expected<EvaluationResult>(dataset.error());

@@ -5,14 +5,15 @@
 
 namespace rio10 {
 
-int RunSynth(int argc, char** argv);     // eval/cli/verb_synth.cc
-int RunBaseline(int argc, char** argv);  // eval/cli/verb_baseline.cc
-int RunRender(int argc, char** argv);    // eval/cli/verb_render.cc
-int RunRetrieval(int argc, char** argv); // eval/cli/verb_retrieval.cc
-int RunObjects(int argc, char** argv);   // eval/cli/verb_objects.cc
-int RunStats(int argc, char** argv);     // eval/cli/verb_stats.cc
-int RunEval(int argc, char** argv);      // eval/cli/verb_eval.cc
-int RunFilters(int argc, char** argv);   // eval/cli/verb_filters.cc
-int RunPackDepth(int argc, char** argv); // eval/cli/verb_pack_depth.cc
+int RunSynth(int argc, char** argv);      // eval/cli/verb_synth.cc
+int RunBaseline(int argc, char** argv);   // eval/cli/verb_baseline.cc
+int RunRender(int argc, char** argv);     // eval/cli/verb_render.cc
+int RunRetrieval(int argc, char** argv);  // eval/cli/verb_retrieval.cc
+int RunObjects(int argc, char** argv);    // eval/cli/verb_objects.cc
+int RunStats(int argc, char** argv);      // eval/cli/verb_stats.cc
+int RunEval(int argc, char** argv);       // eval/cli/verb_eval.cc
+int RunCompare(int argc, char** argv);    // eval/cli/verb_compare.cc
+int RunFilters(int argc, char** argv);    // eval/cli/verb_filters.cc
+int RunPackDepth(int argc, char** argv);  // eval/cli/verb_pack_depth.cc
 
 }  // namespace rio10

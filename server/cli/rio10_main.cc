@@ -44,6 +44,8 @@ constexpr auto kVerbs = std::to_array<Verb>({
      rio10::RunStats},
     {"eval", "score camera re-localization predictions: DCRE, recall, filters, report",
      rio10::RunEval},
+    {"compare", "several methods on one split: overlaid report, LaTeX/CSV/Markdown tables",
+     rio10::RunCompare},
     {"filters", "challenge filters of stats.txt: frame counts, per-filter e_f(0.15)",
      rio10::RunFilters},
     {"pack-depth", "pack a split's depth maps into a checksummed lz4/zstd store for eval",

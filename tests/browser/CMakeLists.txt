@@ -25,3 +25,10 @@ add_test(NAME web/page_code_test
          COMMAND ${RIO10_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/page_code_test.mjs)
 set_tests_properties(web/page_code_test PROPERTIES
   ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS web TIMEOUT 60)
+
+# The report page of `rio10 compare` (three methods on a synthetic world) in headless Chromium.
+add_test(NAME browser/compare_report_test
+         COMMAND ${RIO10_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/compare_report_test.mjs)
+set_tests_properties(browser/compare_report_test PROPERTIES
+  ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR};RIO10_BINARY_DIR=${PROJECT_BINARY_DIR};RIO10_EXE=$<TARGET_FILE:rio10>;RIO10_CHROMIUM=/usr/bin/chromium"
+  LABELS browser TIMEOUT 300)

@@ -13,6 +13,8 @@
 //         A point per bin that has frames and a value (at the bin centre), and a line: the
 //         average over the frames of `window` neighbouring bins (each bin weighted by its frame
 //         count, bins without frames or value add nothing). The x axis spans the bins with frames.
+//         Several methods: series: [{name, bins, color?}] instead of bins, each drawn as its
+//         points and average line in its colour (the legend names the lines).
 // Without y_min/y_max, a y axis whose values all lie in [0, 1] is drawn as 0..1 (fractions);
 // an x axis without bounds fits the data.
 import { frameWeightedAverage } from './binning.js';
@@ -327,7 +329,44 @@ function binList(spec) {
   });
 }
 
+// One series of bins per method: each method's points and average line in its colour.
+function binnedSeriesConfig(spec) {
+  const window = optionalNumber(spec, 'window') ?? 10;
+  if (!Number.isInteger(window) || window < 1) throw new ChartSpecError('"window" must be a positive integer');
+  const centre = (b) => (b.lo + b.hi) / 2;
+  const series = seriesList(spec).map((s) => ({ ...s, bins: binList(s) }));
+  const filled = series.flatMap((s) => s.bins.filter((b) => b.frames > 0));
+  const x = {
+    min: optionalNumber(spec, 'x_min') ?? (filled.length > 0 ? Math.min(...filled.map((b) => b.lo)) : undefined),
+    max: optionalNumber(spec, 'x_max') ?? (filled.length > 0 ? Math.max(...filled.map((b) => b.hi)) : undefined),
+  };
+  const inRange = (p) => (x.min === undefined || p.x >= x.min) && (x.max === undefined || p.x <= x.max);
+  const datasets = series.flatMap((s) => {
+    const average = frameWeightedAverage(s.bins, window);
+    const points = s.bins.filter((b) => b.frames > 0 && b.value !== null).map((b) => ({ x: centre(b), y: b.value }));
+    const line = s.bins.map((b, i) => ({ x: centre(b), y: average[i] })).filter(inRange);
+    return [
+      { label: s.name, data: line, parsing: false, borderColor: s.color, backgroundColor: s.color, borderWidth: 2, pointRadius: 0, pointHoverRadius: 3, spanGaps: false },
+      { label: `${s.name} per bin`, rio10PerBin: true, data: points, parsing: false, showLine: false, borderColor: s.color, backgroundColor: s.color, pointRadius: 2, pointHoverRadius: 4, clip: false },
+    ];
+  });
+  const ys = datasets.flatMap((d) => d.data.map((p) => p.y));
+  return {
+    type: 'line',
+    data: { datasets },
+    options: {
+      scales: {
+        x: { type: 'linear', ...x, ticks: { includeBounds: false }, title: axisTitle(optionalString(spec, 'x_label')) },
+        y: { type: 'linear', ...axisBounds(spec, 'y', ys), title: axisTitle(optionalString(spec, 'y_label')) },
+      },
+      interaction: { mode: 'nearest', axis: 'x', intersect: false },
+      plugins: { legend: { labels: { filter: (item, data) => !data.datasets[item.datasetIndex].rio10PerBin } } },
+    },
+  };
+}
+
 function binnedConfig(spec) {
+  if (spec.bins === undefined && Array.isArray(spec.series)) return binnedSeriesConfig(spec);
   const bins = binList(spec);
   const window = optionalNumber(spec, 'window') ?? 10;
   if (!Number.isInteger(window) || window < 1) throw new ChartSpecError('"window" must be a positive integer');
@@ -423,5 +462,12 @@ export function renderChart(canvasOrContainer, spec) {
   } else {
     config.options.responsive = false;
   }
+  // What was drawn, for tests and print scripts: each dataset's label and point count.
+  canvas.dataset.rio10Series = JSON.stringify(
+    config.data.datasets.map((d) => ({
+      label: d.label,
+      points: d.data.filter((v) => v !== null && (typeof v === 'number' || isFiniteNumber(v.y))).length,
+    })),
+  );
   return new Chart(canvas, config);
 }
