@@ -272,7 +272,12 @@ Status WriteComparison(const std::vector<ComparedMethod>& methods, const fs::pat
     if (auto s = WriteMethodFolder(m, dir / "methods" / m.input.name); !s) return fail(s);
   }
   if (auto s = WriteTable(dir, "table", MetricsComparisonTable(summaries)); !s) return fail(s);
-  if (auto s = WriteTable(dir, "filters", FiltersComparisonTable(summaries)); !s) return fail(s);
+  const bool any_filters = std::any_of(methods.begin(), methods.end(), [](const ComparedMethod& m) {
+    return m.summary.contains("filters") && m.summary["filters"].is_array();
+  });
+  if (any_filters) {
+    if (auto s = WriteTable(dir, "filters", FiltersComparisonTable(summaries)); !s) return fail(s);
+  }
   if (auto s = WriteReportHtml(dir / "report.html", ComparisonReportDocument(summaries)); !s) {
     return fail(s);
   }

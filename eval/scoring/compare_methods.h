@@ -3,7 +3,8 @@
 // frame's depth map is read once: eval/scoring/evaluate.h EvaluateEach) or from an earlier
 // `rio10 eval` output folder (its summary.json, reused as it is, nothing re-scored), into one
 // folder: report.html with every method overlaid, table.{tex,csv,md} (thesis Tbl. 8.1),
-// filters.{tex,csv,md} (Tbl. 8.4), compare.json (what was compared) and methods/NAME/ (the
+// filters.{tex,csv,md} (Tbl. 8.4, when a method has challenge filters: scored with --stats),
+// compare.json (what was compared) and methods/NAME/ (the
 // method's own eval outputs: summary.json byte for byte what `rio10 eval` writes).
 #pragma once
 

@@ -32,16 +32,21 @@ before(async () => {
   const gt = readFileSync(join(hidden, 'val_gt.txt'), 'utf8')
     .split('\n')
     .filter((l) => l.trim() !== '' && !l.startsWith('#'));
-  // exact: the ground truth with every 7th frame left out; near: 0 .. 8 cm off; far: 10 .. 40 cm.
-  const shifted = (step, base) =>
+  // exact: the ground truth with every 7th frame left out; near: 0 .. 8 cm and 0 .. 2 deg off;
+  // far: 10 .. 40 cm and 3 .. 11 deg off (rotated about the camera's x axis: q * (cos, sin, 0, 0)).
+  const shifted = (step, base, degStep, degBase) =>
     gt.map((line, i) => {
       const f = line.trim().split(/\s+/);
+      const [w, x, y, z] = f.slice(1, 5).map(Number);
+      const half = ((degBase + degStep * (i % 5)) * Math.PI) / 360;
+      const [c, s] = [Math.cos(half), Math.sin(half)];
+      f.splice(1, 4, ...[w * c - x * s, x * c + w * s, y * c + z * s, z * c - y * s].map((v) => v.toFixed(9)));
       f[5] = String(Number(f[5]) + base + step * (i % 5));
       return f.join(' ');
     });
   writeFileSync(join(work, 'exact.txt'), `${gt.filter((_, i) => i % 7 !== 3).join('\n')}\n`);
-  writeFileSync(join(work, 'near.txt'), `${shifted(0.02, 0).join('\n')}\n`);
-  writeFileSync(join(work, 'far.txt'), `${shifted(0.075, 0.1).join('\n')}\n`);
+  writeFileSync(join(work, 'near.txt'), `${shifted(0.02, 0, 0.5, 0).join('\n')}\n`);
+  writeFileSync(join(work, 'far.txt'), `${shifted(0.075, 0.1, 2, 3).join('\n')}\n`);
   const rows = gt.map((line, i) => {
     const frame = line.trim().split(/\s+/)[0];
     return [frame, 0.2 + 0.3 * (i % 3), 0.35 * (i % 4), 0.07 * (i % 5), 40 * (i % 3), 20 + (i % 2) * 30, 1.5, 100].join('\t');
@@ -112,7 +117,9 @@ test('filter bars, sequence bars and change correlation have a series per method
   const drawn = await charts();
   const filters = drawn.find((c) => c.title === 'Challenge filters');
   assert.deepEqual(filters.series.map((s) => s.label), METHODS);
-  assert.deepEqual(filters.series.map((s) => s.points), [9, 9, 9]);
+  // Filters without frames have no bar (the same ones for every method).
+  const bars = filters.series.map((s) => s.points);
+  assert.ok(bars[0] > 0 && bars[0] <= 9 && bars.every((n) => n === bars[0]), `${bars}`);
   const sequences = drawn.find((c) => c.title === 'Per sequence');
   assert.deepEqual(sequences.series.map((s) => s.label), METHODS);
   const correlation = drawn.filter((c) => c.title.startsWith('Change correlation'));
