@@ -30,7 +30,9 @@ int RunCompare(int argc, char** argv) {
   EvaluateOptions options;
   std::vector<std::string> preds, names;
   std::string out;
+  bool json = false;
   AddEvalInputOptions(app, inputs, options);
+  cli::AddJson(app, json, "DIR/compare.json (the methods compared and their sources)");
   app.add_option("--name", names,
                  "display name of a method, repeated in PRED order (one per method after "
                  "folders are expanded); default: the file stem, or the eval output's folder name")
@@ -68,6 +70,7 @@ int RunCompare(int argc, char** argv) {
     std::fprintf(stderr, "rio10 compare: %s\n", written.message().c_str());
     return cli::kExitFailed;
   }
+  if (json) return cli::PrintResultFile("compare", out + "/compare.json");
   if (!options.quiet) {
     for (const ComparedMethod& m : *compared) {
       std::printf("%-20s %s (%s)\n", m.input.name.c_str(), m.input.path.string().c_str(),

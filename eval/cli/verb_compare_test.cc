@@ -125,7 +125,8 @@ testing::TempDir* VerbCompareTest::dir_ = nullptr;
 
 TEST_F(VerbCompareTest, ThreeMethodsEqualThreeEvalsExactly) {
   const fs::path out = Out("three");
-  ASSERT_EQ(Compare({Pred("near").string(), Pred("partial").string(), Pred("far").string()}, out),
+  // "partial" first: the frames it lacks must still be read for the others.
+  ASSERT_EQ(Compare({Pred("partial").string(), Pred("near").string(), Pred("far").string()}, out),
             0);
   for (const char* m : {"near", "partial", "far"}) {
     const std::string compared = testing::ReadTextFile(out / "methods" / m / "summary.json");
@@ -147,7 +148,7 @@ TEST_F(VerbCompareTest, ThreeMethodsEqualThreeEvalsExactly) {
   }
   const json manifest = json::parse(testing::ReadTextFile(out / "compare.json"));
   EXPECT_EQ(manifest["methods"].size(), 3u);
-  EXPECT_EQ(manifest["methods"][1]["name"], "partial");
+  EXPECT_EQ(manifest["methods"][0]["name"], "partial");
 }
 
 TEST_F(VerbCompareTest, AFolderOfFilesIsOneMethodPerFileByName) {
