@@ -190,6 +190,10 @@ TEST_F(VerbCompareTest, EvalOutputsAreReusedWithoutReadingDepth) {
             testing::ReadTextFile(Eval("far") / "errors.txt"));
   const std::string csv = testing::ReadTextFile(Out("reused") / "table.csv");
   EXPECT_THAT(csv, HasSubstr("\nN,"));
+  // An eval output's summary.json names its folder too.
+  ASSERT_EQ(Compare({(Eval("near") / "summary.json").string()}, Out("reused-json"), depthless), 0);
+  EXPECT_EQ(testing::ReadTextFile(Out("reused-json") / "methods" / "near" / "summary.json"),
+            testing::ReadTextFile(Eval("near") / "summary.json"));
   // A mix: one reused, one scored (on the full world); the order is PRED's.
   ASSERT_EQ(Compare({Eval("far").string(), Pred("partial").string()}, Out("mixed")), 0);
   const json manifest = json::parse(testing::ReadTextFile(Out("mixed") / "compare.json"));

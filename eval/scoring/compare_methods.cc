@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 #include <algorithm>
+#include <cstdio>
 #include <initializer_list>
 #include <string_view>
 #include <system_error>
@@ -176,6 +177,9 @@ Expected<std::vector<MethodInput>> ResolveMethodInputs(const std::vector<fs::pat
       auto in_folder = MethodsInFolder(p);
       if (!in_folder) return in_folder.error();
       methods.insert(methods.end(), in_folder->begin(), in_folder->end());
+    } else if (p.filename() == "summary.json" && fs::is_regular_file(p, ec)) {
+      const fs::path folder = p.has_parent_path() ? p.parent_path() : fs::path(".");
+      methods.push_back({FolderName(fs::absolute(folder, ec)), folder, true});
     } else if (fs::exists(p, ec)) {
       methods.push_back({FileStem(p), p, false});
     } else {
@@ -217,6 +221,13 @@ Expected<std::vector<ComparedMethod>> CompareMethods(const Dataset& dataset,
     methods[k].input = inputs[k];
     if (inputs[k].reuses_eval_output) {
       if (auto s = ReadReusedSummary(inputs[k], options.split, methods[k]); !s) return s.error();
+      if (options.stats_file && !methods[k].summary.value("filters", json()).is_array()) {
+        std::fprintf(stderr,
+                     "%s: warning: %s: scored without --stats: no challenge filters or change "
+                     "correlation for '%s' (run `rio10 eval --stats` for it)\n",
+                     verb.c_str(), (inputs[k].path / "summary.json").c_str(),
+                     inputs[k].name.c_str());
+      }
       continue;
     }
     Expected<PoseFile> file =

@@ -28,12 +28,12 @@ struct MethodInput {
 };
 
 // The methods of the PRED arguments, in order: a file is one method (named after its stem:
-// a.txt and a.txt.gz are "a"); a folder holding summary.json is an earlier eval output (named
-// after the folder); any other folder gives, by file name, one method per *.txt / *.txt.gz file
-// and per sub-folder holding summary.json in it. `names` (--name, in that order) replace the
-// default names and must be as many as the methods. Errors (a bad command line): a PRED that
-// does not exist, a folder without methods, a count mismatch, a name that is empty, holds '/'
-// or a control character or is "." / "..", and two methods with one name (naming both).
+// a.txt and a.txt.gz are "a"); a folder holding summary.json (or that summary.json itself) is
+// an earlier eval output (named after the folder); any other folder gives, by file name, one method
+// per *.txt / *.txt.gz file and per sub-folder holding summary.json in it. `names` (--name, in that
+// order) replace the default names and must be as many as the methods. Errors (a bad command line):
+// a PRED that does not exist, a folder without methods, a count mismatch, a name that is empty,
+// holds '/' or a control character or is "." / "..", and two methods with one name (naming both).
 Expected<std::vector<MethodInput>> ResolveMethodInputs(
     const std::vector<std::filesystem::path>& preds, const std::vector<std::string>& names);
 
@@ -46,8 +46,9 @@ struct ComparedMethod {
 
 // Reads every prediction file (its problems printed to stderr by file and line, as `rio10
 // eval`; an unusable one fails), scores them together (EvaluateEach) and reads the reused
-// summaries (refusing one of another split or schema). Prints each scored file's warnings
-// prefixed by `verb`. No depth map is read when every input is an eval output.
+// summaries (refusing one of another split or schema; a warning when --stats is given but a
+// summary has no filters). Prints each scored file's warnings prefixed by `verb`. No depth map is
+// read when every input is an eval output.
 Expected<std::vector<ComparedMethod>> CompareMethods(const Dataset& dataset,
                                                      const std::vector<MethodInput>& inputs,
                                                      const PoseFileOptions& parse_options,
