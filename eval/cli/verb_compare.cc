@@ -36,7 +36,8 @@ int RunCompare(int argc, char** argv) {
   app.add_option("--name", names,
                  "display name of a method, repeated in PRED order (one per method after "
                  "folders are expanded); default: the file stem, or the eval output's folder name")
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false);  // one value per --name: the PRED after it stay positional
   app.add_option("--out", out,
                  "output folder DIR (created; an earlier compare output there is replaced)")
       ->required();

@@ -188,6 +188,13 @@ TEST_F(VerbCompareTest, EvalOutputsAreReusedWithoutReadingDepth) {
             testing::ReadTextFile(Eval("near") / "summary.json"));
   EXPECT_EQ(testing::ReadTextFile(Out("reused") / "methods" / "F" / "errors.txt"),
             testing::ReadTextFile(Eval("far") / "errors.txt"));
+  // --name takes one value each, wherever it stands among the PRED.
+  ASSERT_EQ(Compare({"--name", "A", Eval("near").string(), "--name", "B", Eval("far").string()},
+                    Out("names"), depthless),
+            0);
+  EXPECT_TRUE(fs::exists(Out("names") / "methods" / "A" / "summary.json"));
+  EXPECT_EQ(testing::ReadTextFile(Out("names") / "methods" / "B" / "summary.json"),
+            testing::ReadTextFile(Eval("far") / "summary.json"));
   const std::string csv = testing::ReadTextFile(Out("reused") / "table.csv");
   EXPECT_THAT(csv, HasSubstr("\nN,"));
   // An eval output's summary.json names its folder too.

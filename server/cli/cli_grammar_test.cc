@@ -79,8 +79,8 @@ class CliGrammarTest : public ::testing::Test {
 TEST_F(CliGrammarTest, EveryVerbHasQuietAndTheResultVerbsHaveJson) {
   const std::vector<std::string> verbs = Verbs();
   ASSERT_GE(verbs.size(), 16u);
-  const std::set<std::string> with_json = {"validate", "eval",   "filters", "retrieval",
-                                           "objects",  "submit", "admin"};
+  const std::set<std::string> with_json = {"validate",  "eval",    "compare", "filters",
+                                           "retrieval", "objects", "submit",  "admin"};
   for (const std::string& verb : verbs) {
     if (verb == "version") continue;  // takes no options
     std::map<std::string, std::string> options;
@@ -94,11 +94,12 @@ TEST_F(CliGrammarTest, EveryVerbHasQuietAndTheResultVerbsHaveJson) {
 
 TEST_F(CliGrammarTest, OptionsWithFixedValuesListThemInHelpAndInTheError) {
   const std::vector<std::pair<std::string, std::string>> fixed = {
-      {"eval", "--split"},          {"eval", "--convention"},    {"validate", "--split"},
-      {"validate", "--convention"}, {"baseline", "--method"},    {"baseline", "--split"},
-      {"pack-depth", "--split"},    {"pack-depth", "--codec"},   {"filters", "--split"},
-      {"submit", "--split"},        {"retrieval", "--queries"},  {"retrieval", "--similarity"},
-      {"retrieval", "--parts"},     {"render", "--color-format"}};
+      {"eval", "--split"},         {"eval", "--convention"},      {"compare", "--split"},
+      {"compare", "--convention"}, {"validate", "--split"},       {"validate", "--convention"},
+      {"baseline", "--method"},    {"baseline", "--split"},       {"pack-depth", "--split"},
+      {"pack-depth", "--codec"},   {"filters", "--split"},        {"submit", "--split"},
+      {"retrieval", "--queries"},  {"retrieval", "--similarity"}, {"retrieval", "--parts"},
+      {"render", "--color-format"}};
   std::map<std::string, std::map<std::string, std::string>> help;
   for (const std::string& verb : Verbs()) {
     if (verb == "version") continue;

@@ -320,6 +320,18 @@ Expected<std::vector<fs::path>> ScoreDemoBaselines(const DemoPaths& paths) {
   }
   RunStep(RunFilters, {"filters", "--stats", paths.stats.string(), "--errors",
                        (paths.work / "eval" / "pnp_val" / "errors.txt").string()});
+  // The methods side by side (the paper's Tbl. 8.1 / 8.4 rows), from the eval outputs above.
+  std::vector<std::string> compare = {"compare", "--data",  paths.world.string(), "--split",
+                                      "val",     "--stats", paths.stats.string(), "--quiet"};
+  for (const std::string& method : kMethods) {
+    compare.push_back((paths.work / "eval" / (method + "_val")).string());
+    compare.push_back("--name");
+    compare.push_back(method);
+  }
+  compare.push_back("--out");
+  compare.push_back((paths.work / "compare").string());
+  if (Status s = Step(RunCompare, compare); !s) return s.error();
+  reports.push_back(paths.work / "compare" / "report.html");
   return reports;
 }
 

@@ -35,7 +35,8 @@ Status MakeDemoWorld(const DemoPaths& paths, const DemoOptions& options);
 Status RunDemoBaselines(const DemoPaths& paths, const DemoOptions& options);
 // 3. stats.txt of both splits, copied beside the hidden ground truth for the scorer.
 Status MakeDemoStats(const DemoPaths& paths, const DemoOptions& options);
-// 4. `rio10 eval` of the val baselines with the challenge breakdown; their report pages.
+// 4. `rio10 eval` of the val baselines with the challenge breakdown, `rio10 compare` of them;
+// their report pages.
 Expected<std::vector<std::filesystem::path>> ScoreDemoBaselines(const DemoPaths& paths);
 // 5. Scene retrieval (3D-3D, 2D-3D) and the "nothing moved" object baseline; their pages.
 Expected<std::vector<std::filesystem::path>> ScoreDemoRetrievalAndObjects(const DemoPaths& paths);

@@ -53,13 +53,24 @@ test('the demo prints where to look: the leaderboard URL and every offline repor
   const { stdout } = first;
   assert.match(stdout, new RegExp(`Leaderboard: http://127\\.0\\.0\\.1:${port}/`));
   const reports = [...stdout.matchAll(/file:\/\/(\S+report\.html)/g)].map((m) => m[1]);
-  const expected = ['eval/retrieval_val', 'eval/pnp_val', 'retrieval/rescans', 'retrieval/frames',
-    'objects/static'];
+  const expected = ['eval/retrieval_val', 'eval/pnp_val', 'compare', 'retrieval/rescans',
+    'retrieval/frames', 'objects/static'];
   for (const folder of expected) {
     assert.ok(reports.some((r) => r.endsWith(`${folder}/report.html`)), `${folder} in ${stdout}`);
   }
   for (const report of reports) assert.ok(existsSync(report), report);
   assert.equal(stdout.split('Offline reports:').length, 2, 'the report list is printed once');
+});
+
+test('the baselines side by side: rio10 compare reuses their eval summaries', () => {
+  const dir = join(work, 'demo', 'compare');
+  for (const method of ['retrieval', 'pnp']) {
+    assert.equal(readFileSync(join(dir, 'methods', method, 'summary.json'), 'utf8'),
+      readFileSync(join(work, 'demo', 'eval', `${method}_val`, 'summary.json'), 'utf8'), method);
+  }
+  const tex = readFileSync(join(dir, 'table.tex'), 'utf8');
+  assert.match(tex, /\\midrule\nretrieval & .*\\\\\npnp & .*\\\\\n\\bottomrule/);
+  assert.match(readFileSync(join(dir, 'filters.tex'), 'utf8'), /well-textured/);
 });
 
 test('--exit-after-submit prints the leaderboard tables, and the log shows no API token', () => {
