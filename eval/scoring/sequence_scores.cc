@@ -37,11 +37,14 @@ std::string HeaderRow(const std::string& summary_text) {
   return summary_text.substr(header + 1, all - header);
 }
 
+// The metrics of the summary table; the object-aligned failures are the plain predictions' only.
 json Entry(int length, const std::string& source, const json& summary) {
+  json metrics = Get(summary, "metrics");
+  if (metrics.is_object()) metrics.erase("object_aligned_failures");
   return {{"length", length},
           {"source", source},
           {"frames", Get(Get(summary, "frames"), "predicted")},
-          {"metrics", Get(summary, "metrics")},
+          {"metrics", std::move(metrics)},
           {"dcre", Get(Get(summary, "curves"), "dcre")}};
 }
 
@@ -49,37 +52,49 @@ json Entry(int length, const std::string& source, const json& summary) {
 
 std::vector<int> DefaultSequenceLengths() { return {10, 30, 100}; }
 
-Expected<SequenceScores> ScoreSequenceLengths(const Dataset& dataset, const PoseFile& predictions,
-                                              const std::vector<PoseRecord>& truth,
-                                              const EvaluationResult& plain,
-                                              const EvaluateOptions& options) {
-  const std::set<int> asked(options.sequence_lengths.begin(), options.sequence_lengths.end());
-  EvaluateOptions inner = options;
-  inner.sequence_lengths.clear();
+Expected<std::vector<RefinedSequenceFile>> RefineSequenceLengths(
+    const PoseFile& predictions, const std::vector<PoseRecord>& truth,
+    const std::vector<int>& lengths) {
+  const std::set<int> asked(lengths.begin(), lengths.end());
   const PoseClusterOptions cluster;
+  std::vector<RefinedSequenceFile> out;
+  for (const int length : asked) {
+    if (length < 1) return Error{"sequence length " + std::to_string(length) + " is below 1"};
+    RefinedPredictions refined =
+        RefinePredictions(predictions.records, truth, static_cast<std::size_t>(length), cluster);
+    RefinedSequenceFile entry;
+    entry.length = length;
+    entry.file.name = predictions.name + " (sequences of " + std::to_string(length) + ")";
+    entry.file.records = std::move(refined.records);
+    entry.blended = refined.blended;
+    entry.filled = refined.filled;
+    out.push_back(std::move(entry));
+  }
+  return out;
+}
+
+SequenceScores SummarizeSequenceLengths(const EvaluationResult& plain,
+                                        const std::vector<RefinedSequenceFile>& refined,
+                                        const std::vector<EvaluationResult>& results) {
+  const PoseClusterOptions cluster;
+  const bool one_asked =
+      std::any_of(refined.begin(), refined.end(), [](const auto& r) { return r.length == 1; });
   SequenceScores out;
   json lengths = json::array();
   std::string rows;
-  if (!asked.contains(1)) {
+  if (!one_asked) {
     lengths.push_back(Entry(1, "predictions", plain.summary));
     out.text = HeaderRow(plain.summary_text);
     rows += OverallRow(plain.summary_text, "length 1");
   }
-  for (const int length : asked) {
-    if (length < 1) return Error{"sequence length " + std::to_string(length) + " is below 1"};
-    const RefinedPredictions refined =
-        RefinePredictions(predictions.records, truth, static_cast<std::size_t>(length), cluster);
-    PoseFile file;
-    file.name = predictions.name + " (sequences of " + std::to_string(length) + ")";
-    file.records = refined.records;
-    Expected<EvaluationResult> result = Evaluate(dataset, file, inner);
-    if (!result) return result.error();
-    json entry = Entry(length, "refined", result->summary);
-    entry["blended"] = refined.blended;
-    entry["filled"] = refined.filled;
+  for (std::size_t k = 0; k < refined.size(); ++k) {
+    const EvaluationResult& result = results[k];
+    json entry = Entry(refined[k].length, "refined", result.summary);
+    entry["blended"] = refined[k].blended;
+    entry["filled"] = refined[k].filled;
     lengths.push_back(std::move(entry));
-    if (out.text.empty()) out.text = HeaderRow(result->summary_text);
-    rows += OverallRow(result->summary_text, "length " + std::to_string(length));
+    if (out.text.empty()) out.text = HeaderRow(result.summary_text);
+    rows += OverallRow(result.summary_text, "length " + std::to_string(refined[k].length));
   }
   out.json = {{"tracking", "ground truth"},
               {"max_angle_deg", cluster.max_angle_deg},

@@ -3,6 +3,7 @@
 // `sequences` (schemas/summary.schema.json) and a table in summary.txt.
 #pragma once
 
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -19,15 +20,25 @@ struct SequenceScores {
   std::string text;     // the block appended to summary.txt
 };
 
-// One entry per length of options.sequence_lengths (sorted, each once) and length 1: the
-// plain predictions (`plain`, the main result), unless 1 is asked for, then it is
-// refined like the others (and equals them). Each refined length is scored by Evaluate with
-// the same options (ground truth, stats, release, depth source), which reads the depth maps
-// again. `truth` is the split's ground truth (the tracking).
-Expected<SequenceScores> ScoreSequenceLengths(const Dataset& dataset, const PoseFile& predictions,
-                                              const std::vector<PoseRecord>& truth,
-                                              const EvaluationResult& plain,
-                                              const EvaluateOptions& options);
+// The predictions refined over sequences of each length (sorted, each once; docs/METRICS.md
+// "Sequences"), tracking = `truth`, the split's ground truth. Evaluate scores them in the same
+// pass over the depth maps as the predictions themselves.
+struct RefinedSequenceFile {
+  int length = 0;
+  PoseFile file;
+  std::size_t blended = 0;  // frames whose pose is the blend of their window's largest cluster
+  std::size_t filled = 0;   // of those, frames without a prediction of their own
+};
+Expected<std::vector<RefinedSequenceFile>> RefineSequenceLengths(
+    const PoseFile& predictions, const std::vector<PoseRecord>& truth,
+    const std::vector<int>& lengths);
+
+// summary.json's `sequences` from the results of the refined files (parallel to `refined`):
+// one entry per length and length 1, the plain predictions (`plain`, the main result), unless 1
+// was asked for, then it is refined like the others (and equals them).
+SequenceScores SummarizeSequenceLengths(const EvaluationResult& plain,
+                                        const std::vector<RefinedSequenceFile>& refined,
+                                        const std::vector<EvaluationResult>& results);
 
 // The lengths used by the leaderboard (thesis Fig. 8.7: short, medium, long).
 std::vector<int> DefaultSequenceLengths();

@@ -15,6 +15,7 @@ RIO10_VERB(core, "retrieval", rio10::RunRetrieval, "scene retrieval top-1/3/5 of
 RIO10_VERB(render, "objects", rio10::RunObjects, "object instance re-localization recall, symmetry- and look-alike-aware")
 RIO10_VERB(render, "stats", rio10::RunStats, "regenerate stats.txt: scene change, frame difficulty, pose novelty")
 RIO10_VERB(core, "eval", rio10::RunEval, "score camera re-localization predictions: DCRE, recall, filters, report")
+RIO10_VERB(core, "compare", rio10::RunCompare, "several methods on one split: overlaid report, LaTeX/CSV/Markdown tables")
 RIO10_VERB(core, "filters", rio10::RunFilters, "challenge filters of stats.txt: frame counts, per-filter e_f(0.15)")
 RIO10_VERB(core, "merge", rio10::RunMerge, "merge per-sequence pose files into one, refusing conflicting duplicates")
 RIO10_VERB(core, "sequences", rio10::RunSequences, "refine predictions over sequences of frames (thesis Fig. 8.7)")
