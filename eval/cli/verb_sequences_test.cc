@@ -118,9 +118,12 @@ TEST_F(VerbSequencesTest, EvalAddsOneSummaryPerLength) {
               ::testing::IsEmpty());
   const nlohmann::json& lengths = summary["sequences"]["lengths"];
   ASSERT_EQ(lengths.size(), 2u);
+  // A length's metrics are the summary table's; the object-aligned failures only the plain ones'.
+  nlohmann::json table_metrics = summary["metrics"];
+  table_metrics.erase("object_aligned_failures");
   EXPECT_EQ(lengths[0]["length"], 1);
   EXPECT_EQ(lengths[0]["source"], "refined");
-  EXPECT_EQ(lengths[0]["metrics"], summary["metrics"]);  // s = 1: the plain predictions
+  EXPECT_EQ(lengths[0]["metrics"], table_metrics);  // s = 1: the plain predictions
   EXPECT_EQ(lengths[0]["dcre"], summary["curves"]["dcre"]);
   EXPECT_EQ(lengths[1]["length"], 10);
   // 6 outliers of 24 in the plain file; frames 0 and 1 keep one in windows of 10.
@@ -138,7 +141,7 @@ TEST_F(VerbSequencesTest, EvalAddsOneSummaryPerLength) {
   ASSERT_EQ(plain.exit_code, 0) << plain.errors;
   const nlohmann::json s30 = Summary("ev30");
   EXPECT_EQ(s30["sequences"]["lengths"][0]["source"], "predictions");
-  EXPECT_EQ(s30["sequences"]["lengths"][0]["metrics"], summary["metrics"]);
+  EXPECT_EQ(s30["sequences"]["lengths"][0]["metrics"], table_metrics);
   EXPECT_EQ(s30["sequences"]["lengths"][1]["length"], 30);
 }
 
