@@ -1,5 +1,6 @@
-// GET /api/v1/leaderboard (through the one-second BoardCache, gzip for clients that accept
-// it), GET /healthz and GET /metrics.
+// GET /api/v1/leaderboard (from the BoardCache, refreshed off the request path; gzip for
+// clients that accept it), GET /healthz and GET /metrics.
+#include <cstdio>
 #include <string>
 
 #include "server/http_answers.h"
@@ -15,6 +16,8 @@
 namespace rio10 {
 namespace {
 
+constexpr const char* kDefaultSort = "e_a_0.05m_5deg";
+
 void SendBoard(const httplib::Request& req, httplib::Response& res,
                const BoardCache::Answer& answer) {
   res.set_header("Vary", "Accept-Encoding");
@@ -28,7 +31,7 @@ void SendBoard(const httplib::Request& req, httplib::Response& res,
 
 // The sort metric named by `sort` (default e_a_0.05m_5deg), or nullptr with the 400 set.
 const LeaderboardMetric* SortOf(const httplib::Request& req, httplib::Response& res) {
-  const std::string key = req.has_param("sort") ? req.get_param_value("sort") : "e_a_0.05m_5deg";
+  const std::string key = req.has_param("sort") ? req.get_param_value("sort") : kDefaultSort;
   const LeaderboardMetric* sort = FindLeaderboardMetric(key);
   if (sort != nullptr) return sort;
   std::string known;
@@ -47,20 +50,36 @@ void GetLeaderboard(ServerState& state, const httplib::Request& req, httplib::Re
   }
   const LeaderboardMetric* sort = SortOf(req, res);
   if (sort == nullptr) return;
-  bool answered = false;  // the pool failed and answered 503 itself
-  const Expected<BoardCache::Answer> answer =
-      state.board_cache.Get(split + "|" + std::string(sort->key), [&]() -> Expected<std::string> {
-        std::optional<DbPool::Lease> db = state.Db(res);
-        if (!db) {
-          answered = true;
-          return Error{"no database"};
-        }
-        const Expected<nlohmann::json> board = BuildLeaderboard(**db, split, *sort);
-        if (!board.ok()) return board.error();
-        return DumpJson(*board);
-      });
-  if (answered || DatabaseFailed(res, answer)) return;
-  SendBoard(req, res, *answer);
+  const Expected<std::shared_ptr<const BoardCache::Answer>> answer =
+      state.board_cache.Get(split + "|" + std::string(sort->key));
+  if (DatabaseFailed(res, answer)) return;
+  SendBoard(req, res, **answer);
+}
+
+// The board of `key` ("split|sort"), built by the cache's refresher.
+Expected<std::string> BuildBoard(ServerState& state, const std::string& key) {
+  const std::size_t bar = key.find('|');
+  const LeaderboardMetric* sort = FindLeaderboardMetric(key.substr(bar + 1));
+  if (bar == std::string::npos || sort == nullptr) return Error{"no leaderboard " + key};
+  Expected<DbPool::Lease> db = state.db_pool->Acquire();
+  if (!db.ok()) return db.error();
+  const Expected<nlohmann::json> board = BuildLeaderboard(**db, key.substr(0, bar), *sort);
+  if (!board.ok()) return board.error();
+  return DumpJson(*board);
+}
+
+// Changes when a result lands or a job starts or fails, whichever process recorded it.
+Expected<std::string> BoardFingerprint(ServerState& state) {
+  Expected<DbPool::Lease> db = state.db_pool->Acquire();
+  if (!db.ok()) return db.error();
+  const Expected<std::vector<std::pair<std::string, std::int64_t>>> counts =
+      CountSubmissionsByStatus(**db);
+  if (!counts.ok()) return counts.error();
+  std::string text;
+  for (const auto& [status, count] : *counts) {
+    text.append(status).append("=").append(std::to_string(count)).append(";");
+  }
+  return text;
 }
 
 void Health(ServerState& state, const httplib::Request&, httplib::Response& res) {
@@ -84,6 +103,15 @@ void Metrics(ServerState& state, const httplib::Request&, httplib::Response& res
 }  // namespace
 
 void AddBoardRoutes(httplib::Server& http, ServerState& state) {
+  BoardCache::Options cache;
+  cache.on_request_path = state.options.legacy_board_and_scoring;
+  if (!state.options.quiet) {
+    cache.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  }
+  state.board_cache.Start([&state](const std::string& key) { return BuildBoard(state, key); },
+                          [&state] { return BoardFingerprint(state); },
+                          {std::string("val|") + kDefaultSort, std::string("test|") + kDefaultSort},
+                          cache);
   http.Get("/api/v1/leaderboard", WithState(state, GetLeaderboard));
   http.Get("/healthz", WithState(state, Health));
   http.Get("/metrics", WithState(state, Metrics));

@@ -128,6 +128,7 @@ Expected<std::unique_ptr<WorkerPool>> StartWorkers(const ServerOptions& options,
   pool.threads = options.scoring_workers;
   pool.queue = options.queue;
   pool.role = "serve";
+  pool.leave_core_for_http = !options.legacy_board_and_scoring;
   pool.debug_score_delay_ms = options.debug_score_delay_ms;
   pool.max_text_bytes = options.max_decompressed_bytes;
   pool.quiet = options.quiet;

@@ -45,6 +45,9 @@ struct ServerOptions {
   bool secure_cookies = false;   // add `Secure` (behind HTTPS)
   bool behind_proxy = false;     // client address from a loopback proxy's X-Real-IP
   int debug_score_delay_ms = 0;  // tests: slow scoring down
+  // The benchmark's "before" (tests/bench/server_bench.cc): the board rebuilt on the request
+  // path once a second and scoring threads at nice 10 sharing every core.
+  bool legacy_board_and_scoring = false;
   // Tests: called with the user id while an upload holds its user's slot, before validation.
   std::function<void(std::int64_t user_id)> debug_upload_hook;
   bool quiet = false;

@@ -1,5 +1,6 @@
 #include "server/worker_pool.h"
 
+#include <sched.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -22,6 +23,37 @@ namespace rio10 {
 namespace {
 
 constexpr int kScoringNice = 10;
+
+// Scoring is CPU-bound: it must not take the cores from the HTTP threads of this process or
+// host (docs/PERFORMANCE.md, "The board never waits for scoring"). Per thread (Linux; the
+// threads a scoring thread starts inherit it): nice 10 under SCHED_BATCH (never preempts on
+// wake-up) and, with `leave_core`, every allowed CPU but the first, so one core runs no
+// scoring whatever the scoring does. None needs a privilege; a failure costs only latency.
+std::vector<std::string> LowerScoringPriority(bool leave_core) {
+  std::vector<std::string> failures;
+  const pid_t tid = gettid();
+  sched_param batch{};
+  if (leave_core && sched_setscheduler(tid, SCHED_BATCH, &batch) != 0) {
+    failures.push_back("SCHED_BATCH");
+  }
+  if (setpriority(PRIO_PROCESS, static_cast<id_t>(tid), kScoringNice) != 0) {
+    failures.push_back("nice " + std::to_string(kScoringNice));
+  }
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (!leave_core || sched_getaffinity(tid, sizeof(allowed), &allowed) != 0 ||
+      CPU_COUNT(&allowed) < 2) {
+    return failures;
+  }
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (CPU_ISSET(cpu, &allowed)) {
+      CPU_CLR(cpu, &allowed);  // the first: left to the HTTP threads
+      break;
+    }
+  }
+  if (sched_setaffinity(tid, sizeof(allowed), &allowed) != 0) failures.push_back("CPU affinity");
+  return failures;
+}
 
 std::string HostName() {
   char name[256] = {};
@@ -94,12 +126,8 @@ struct WorkerPool::Impl {
 
   void Run(int index) {
     const std::string owner = MakeLeaseOwner(options.role, index);
-    // Scoring is CPU-bound: at nice 10 (Linux: per thread, inherited by the threads it
-    // starts) it cannot starve the HTTP threads of this process or host. Lowering one's own
-    // priority needs no privilege; a failure only costs API latency.
-    if (setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), kScoringNice) != 0) {
-      Log("worker " + owner + ": cannot lower the scoring priority to nice " +
-          std::to_string(kScoringNice));
+    for (const std::string& failed : LowerScoringPriority(options.leave_core_for_http)) {
+      Log("worker " + owner + ": cannot lower the scoring priority (" + failed + ")");
     }
     Expected<sqlite::Database> opened = OpenLeaderboardDatabase(options.db_path);
     if (!opened.ok()) {

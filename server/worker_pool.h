@@ -33,7 +33,9 @@ struct WorkerPoolOptions {
   std::size_t max_text_bytes = kDefaultMaxUploadTextBytes;
   int debug_score_delay_ms = 0;  // tests: hold each job this long before scoring
   std::string role = "worker";   // part of the lease owner id
-  bool quiet = false;            // no log lines on stderr
+  // Scoring threads avoid the first allowed CPU and run SCHED_BATCH (always nice 10).
+  bool leave_core_for_http = true;
+  bool quiet = false;  // no log lines on stderr
 };
 
 // "host:pid:role-N-nonce": the lease owner id of one worker thread.

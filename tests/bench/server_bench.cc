@@ -9,7 +9,11 @@
 //     HTTP against a data root with the official test frame list: plain and gzip, client
 //     wall time to the 202, and the validation alone in-process.
 // Usage: server_bench [--connections 64] [--seconds 10] [--http-threads 128]
-//                     [--keep-alive-max 100] [--world DIR (reused)] [--only upload|leaderboard]
+//                     [--keep-alive-max 100] [--world DIR (reused)]
+//                     [--only upload|leaderboard|scoring]
+//  3. (--only scoring) The board while two submissions of its split score, val and test,
+//     the old behaviour ("before": the board rebuilt on the request path, scoring at nice 10)
+//     and the new one side by side (issue 16, item 6).
 
 #include <algorithm>
 #include <atomic>
@@ -17,6 +21,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -24,6 +29,7 @@
 
 #include "eval/dataset/benchmark.h"
 #include "eval/dataset/dataset.h"
+#include "eval/dataset/ground_truth.h"
 #include "eval/formats/pose_file.h"
 #include "eval/scoring/evaluate.h"
 #include "eval/synth/synth_dataset.h"
@@ -355,6 +361,231 @@ void LeaderboardLatency(const fs::path& dir, const LatencyOptions& bench) {
   serving.join();
 }
 
+// Issue 16, item 6: the board while two submissions of its split score, val and test, for
+// each server variant side by side in one run. The world has one val scan of 282 frames and
+// four test scans (1,128 test frames, a test job's size in the issue); each board holds 100
+// public entries with real summaries (test ones are public releases).
+struct ScoringVariant {
+  std::string name;
+  bool legacy = false;  // ServerOptions::legacy_board_and_scoring
+};
+
+std::string LoadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string one, five, fifteen;
+  in >> one >> five >> fifteen;
+  return one + " " + five + " " + fifteen;
+}
+
+// A prediction of `frames` near `truth` (pose records sorted like the frames).
+std::string NoisyPrediction(const std::vector<PoseRecord>& truth, std::mt19937& random,
+                            double sigma_m) {
+  std::normal_distribution<double> noise(0, sigma_m);
+  std::string text;
+  for (const PoseRecord& record : truth) {
+    const Eigen::Quaterniond& q = record.world_from_cam.rotation;
+    const Eigen::Vector3d& t = record.world_from_cam.translation;
+    char line[256];
+    std::snprintf(line, sizeof(line), "%s %.9f %.9f %.9f %.9f %.6f %.6f %.6f\n",
+                  record.frame.ToString().c_str(), q.w(), q.x(), q.y(), q.z(),
+                  t.x() + noise(random), t.y() + noise(random), t.z() + noise(random));
+    text += line;
+  }
+  return text;
+}
+
+void BoardWhileScoring(const fs::path& dir, const LatencyOptions& bench,
+                       const std::vector<ScoringVariant>& variants) {
+  std::printf(
+      "== GET /api/v1/leaderboard?split=S while two S submissions score, %d keep-alive "
+      "connections, %.0f s windows ==\n",
+      bench.connections, bench.seconds);
+  SynthOptions synth;
+  synth.root = bench.world.empty() ? dir / "world" : bench.world;
+  synth.scenes = 1;
+  synth.rescans = 5;
+  synth.frames = 282;
+  synth.quiet = true;
+  SynthSummary summary;
+  if (fs::exists(synth.root / "synth.json")) {
+    summary.hidden_gt_dir = SynthHiddenGtDir(synth);
+  } else {
+    const auto synth_start = Clock::now();
+    Expected<SynthSummary> made = GenerateSynthDataset(synth);
+    Check(made.ok(), "synth: " + (made.ok() ? "" : made.message()));
+    summary = *made;
+    std::printf("synthetic world: %zu frames in %.1f s\n", made->frames,
+                Ms(Clock::now() - synth_start) / 1000);
+  }
+  Expected<Dataset> dataset = Dataset::Open(synth.root);
+  Check(dataset.ok(), "dataset");
+  std::map<std::string, std::vector<PoseRecord>> truth;
+  truth["val"] = *LoadGroundTruth(*dataset, Split::kVal, std::nullopt);
+  Expected<std::vector<PoseRecord>> test_truth =
+      LoadGroundTruth(*dataset, Split::kTest, summary.hidden_gt_dir / "test_gt.txt");
+  Check(test_truth.ok(), "test ground truth");
+  truth["test"] = std::move(*test_truth);
+  std::printf("val jobs: %zu frames, test jobs: %zu frames\n", truth["val"].size(),
+              truth["test"].size());
+  ScoringConfig scoring;
+  scoring.data_root = synth.root;
+  scoring.hidden_gt_dir = summary.hidden_gt_dir;
+  scoring.quiet = true;
+  Expected<Scorer> scorer = MakeEvaluationScorer(scoring);
+  Check(scorer.ok(), "scorer");
+
+  // 100 public entries on each board (10 users x 10 methods).
+  const fs::path seed_db = dir / "seed.sqlite";
+  std::vector<std::string> tokens;
+  std::mt19937 random(5);
+  {
+    Expected<sqlite::Database> db = OpenLeaderboardDatabase(seed_db);
+    Check(db.ok(), "db");
+    Expected<UploadStore> store = UploadStore::Open(dir / "store");
+    Check(store.ok(), "store");
+    for (int u = 0; u < 10; ++u)
+      tokens.push_back(AddUser(*db, "user" + std::to_string(u), 0)->token);
+    for (const std::string split : {"val", "test"}) {
+      const std::string prediction = NoisyPrediction(truth[split], random, 0.03);
+      ClaimedJob job;
+      job.split = split;
+      job.file_name = "pred.txt";
+      const auto score_start = Clock::now();
+      Expected<JobResult> result = (*scorer)(job, prediction);
+      Check(result.ok(), "scoring: " + (result.ok() ? "" : result.message()));
+      std::printf("one %s job scores in %.0f ms alone; summary %zu bytes\n", split.c_str(),
+                  Ms(Clock::now() - score_start), result->summary_json.size());
+      const std::string digest = *store->Put(prediction);
+      for (int u = 0; u < 10; ++u) {
+        for (int m = 0; m < 10; ++m) {
+          NewSubmission s;
+          s.user_id = u + 1;
+          s.split = split;
+          s.method = "Method " + std::to_string(u) + "." + std::to_string(m);
+          s.description = "A method description of a reasonable length for the board.";
+          s.paper_url = "https://example.org/paper";
+          s.is_public = true;
+          s.content_sha256 = digest;
+          s.file_name = "pred.txt";
+          s.validation_json = "{}";
+          Expected<EnqueueOutcome> queued = EnqueueSubmission(*db, s, Now(), {100000, 100000});
+          Check(queued.ok() && queued->id, "enqueue");
+          Expected<std::optional<ClaimedJob>> claimed = ClaimNextJob(*db, "seed", Now(), {});
+          Check(claimed.ok() && claimed->has_value(), "claim");
+          Check(RecordResult(*db, (*claimed)->submission_id, "seed", *result, Now()).ok(),
+                "record");
+        }
+      }
+    }
+  }
+  std::map<std::string, std::string> uploads_of;  // a few different files per split
+  struct Row {
+    std::string variant, split, load;
+    Percentiles p;
+    double seconds = 0;
+    int failures = 0;
+    std::int64_t scored = 0;
+  };
+  std::vector<Row> rows;
+  int run = 0;
+  for (const std::string split : {"val", "test"}) {
+    for (const ScoringVariant& variant : variants) {
+      const fs::path run_dir = dir / ("run" + std::to_string(run++));
+      fs::create_directories(run_dir);
+      fs::copy_file(seed_db, run_dir / "lb.sqlite");
+      const fs::path db_path = run_dir / "lb.sqlite";
+      ServerOptions options;
+      options.data_root = synth.root;
+      options.hidden_gt_dir = summary.hidden_gt_dir;
+      options.db_path = db_path;
+      options.store_dir = dir / "store";
+      options.port = 0;
+      options.http_threads = bench.http_threads;
+      options.keep_alive_max_count = bench.keep_alive_max_count;
+      options.scoring_workers = 2;
+      options.limits = {100000, 100000};
+      options.legacy_board_and_scoring = variant.legacy;
+      options.quiet = true;
+      Expected<std::unique_ptr<LeaderboardServer>> server =
+          LeaderboardServer::Start(options, *scorer);
+      Check(server.ok(), "server: " + (server.ok() ? "" : server.message()));
+      std::thread serving([&] { (*server)->Run(); });
+      const int port = (*server)->port();
+      {
+        httplib::Client probe("127.0.0.1", port);
+        for (int i = 0; i < 100 && !probe.Get("/healthz"); ++i) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+      }
+      std::atomic<bool> feeding{true};
+      std::atomic<int> uploads{0};
+      std::thread feeder([&, split] {
+        httplib::Client client("127.0.0.1", port);
+        client.set_read_timeout(60, 0);
+        std::mt19937 feed_random(11);
+        int user = 0;
+        while (feeding.load()) {
+          if (CountStatus(db_path, "status IN ('queued', 'running')") >= 3) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            continue;
+          }
+          httplib::MultipartFormDataItems items = {
+              {"file", NoisyPrediction(truth[split], feed_random, 0.05), "p.txt", "text/plain"},
+              {"method", "Fed " + std::to_string(uploads.load()), "", ""},
+              {"split", split, "", ""},
+              {"public", "true", "", ""}};
+          auto res =
+              client.Post("/api/v1/submissions",
+                          {{"Authorization", "Bearer " + tokens[user++ % tokens.size()]}}, items);
+          if (res && res->status == 202) {
+            uploads.fetch_add(1);
+          } else {
+            std::fprintf(stderr, "feeder: upload refused: %s\n",
+                         res ? res->body.substr(0, 200).c_str() : "no answer");
+            std::this_thread::sleep_for(std::chrono::milliseconds(200));
+          }
+        }
+      });
+      while (CountStatus(db_path, "status = 'running'") < 2) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      Row row;
+      row.variant = variant.name;
+      row.split = split;
+      row.load = LoadAverage();
+      row.seconds = bench.seconds;
+      const std::int64_t finished_before = CountStatus(db_path, "status = 'finished'");
+      std::atomic<int> failures{0};
+      const std::vector<double> latencies = ReadLoad(port, "/api/v1/leaderboard?split=" + split,
+                                                     bench.connections, bench.seconds, &failures);
+      row.scored = CountStatus(db_path, "status = 'finished'") - finished_before;
+      row.p = Summarise(latencies);
+      row.failures = failures.load();
+      feeding = false;
+      feeder.join();
+      (*server)->Stop();
+      serving.join();
+      server->reset();
+      std::printf(
+          "%-8s %-5s load %s: %zu requests, p50 %.2f p90 %.2f p99 %.2f max %.1f ms, "
+          "%lld scored, %d failed\n",
+          row.variant.c_str(), split.c_str(), row.load.c_str(), row.p.n, row.p.p50, row.p.p90,
+          row.p.p99, row.p.max, static_cast<long long>(row.scored), row.failures);
+      std::fflush(stdout);
+      rows.push_back(row);
+    }
+  }
+  std::printf(
+      "\n| board | variant | load average (1/5/15 min) | requests/s | p50 | p90 | p99 | "
+      "max | jobs scored in the window | failed |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Row& row : rows) {
+    std::printf("| %s | %s | %s | %.0f | %.2f ms | %.2f ms | %.2f ms | %.1f ms | %lld | %d |\n",
+                row.split.c_str(), row.variant.c_str(), row.load.c_str(), row.p.n / row.seconds,
+                row.p.p50, row.p.p90, row.p.p99, row.p.max, static_cast<long long>(row.scored),
+                row.failures);
+  }
+}
+
 // A data root whose test split lists the official 54 test sequences with 165,744 frames in
 // all (empty frame files: only the names matter for validation) and 10 frames per val scan.
 void WriteOfficialFrameList(const fs::path& root) {
@@ -487,7 +718,7 @@ void UploadAndValidate(const fs::path& dir) {
 
 int main(int argc, char** argv) {
   rio10::LatencyOptions latency;
-  bool upload = true, board = true;
+  bool upload = true, board = true, scoring = false;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
     if (flag == "--connections") latency.connections = std::atoi(value.c_str());
@@ -498,6 +729,7 @@ int main(int argc, char** argv) {
     if (flag == "--only") {
       upload = value == "upload";
       board = value == "leaderboard";
+      scoring = value == "scoring";
     }
   }
   std::printf("server_bench: %u hardware threads\n", std::thread::hardware_concurrency());
@@ -508,6 +740,10 @@ int main(int argc, char** argv) {
   if (board) {
     rio10::testing::TempDir dir("rio10-server-bench");
     rio10::LeaderboardLatency(dir.path(), latency);
+  }
+  if (scoring) {
+    rio10::testing::TempDir dir("rio10-server-bench");
+    rio10::BoardWhileScoring(dir.path(), latency, {{"before", true}, {"after", false}});
   }
   return 0;
 }
