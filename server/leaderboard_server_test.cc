@@ -587,7 +587,13 @@ TEST_F(ServerTest, InvalidUtf8NeverAbortsOrBreaksTheBoard) {
         .Bind(2, id);
     ASSERT_TRUE(rename.Step().ok());
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // past the board cache's age
+  // A hand edit changes no status: the board's periodic refresh (every 5 s) picks it up.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+  while (std::chrono::steady_clock::now() < deadline &&
+         client_->Get("/api/v1/leaderboard?split=val")->body.find("bad\xef\xbf\xbdname") ==
+             std::string::npos) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
   for (int i = 0; i < 3; ++i) {
     const auto start = std::chrono::steady_clock::now();
     auto board = client_->Get("/api/v1/leaderboard?split=val");

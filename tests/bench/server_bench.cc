@@ -15,6 +15,10 @@
 //     the old behaviour ("before": the board rebuilt on the request path, scoring at nice 10)
 //     and the new one side by side (issue 16, item 6).
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -134,13 +138,14 @@ std::vector<double> ReadLoad(int port, const std::string& path, int connections,
 }
 
 std::int64_t CountStatus(const fs::path& db_path, const std::string& where) {
-  thread_local std::optional<sqlite::Database> db;
-  if (!db) {
+  thread_local std::map<fs::path, sqlite::Database> open;  // one connection per thread and file
+  auto db = open.find(db_path);
+  if (db == open.end()) {
     Expected<sqlite::Database> opened = OpenLeaderboardDatabase(db_path);
     Check(opened.ok(), "open " + db_path.string());
-    db.emplace(std::move(*opened));
+    db = open.emplace(db_path, std::move(*opened)).first;
   }
-  sqlite::Query q(db->Prepare("SELECT COUNT(*) FROM submissions WHERE " + where));
+  sqlite::Query q(db->second.Prepare("SELECT COUNT(*) FROM submissions WHERE " + where));
   Expected<bool> row = q.Step();
   return row.ok() && *row ? q.GetInt64(0) : -1;
 }
@@ -377,6 +382,65 @@ std::string LoadAverage() {
   return one + " " + five + " " + fifteen;
 }
 
+// The child process of one BoardWhileScoring run: a server with two scoring workers on
+// `db`, its port on stdout, serving until the parent kills it (SIGKILL: stopping would wait
+// for the jobs in progress, minutes of niced CPU on a loaded machine).
+int ServeOne(const fs::path& world, const fs::path& hidden, const fs::path& db,
+             const fs::path& store, bool legacy, const LatencyOptions& bench) {
+  ScoringConfig scoring;
+  scoring.data_root = world;
+  scoring.hidden_gt_dir = hidden;
+  scoring.quiet = true;
+  Expected<Scorer> scorer = MakeEvaluationScorer(scoring);
+  Check(scorer.ok(), "scorer");
+  ServerOptions options;
+  options.data_root = world;
+  options.hidden_gt_dir = hidden;
+  options.db_path = db;
+  options.store_dir = store;
+  options.port = 0;
+  options.http_threads = bench.http_threads;
+  options.keep_alive_max_count = bench.keep_alive_max_count;
+  options.scoring_workers = 2;
+  options.limits = {100000, 100000};
+  options.legacy_board_and_scoring = legacy;
+  options.quiet = true;
+  Expected<std::unique_ptr<LeaderboardServer>> server = LeaderboardServer::Start(options, *scorer);
+  Check(server.ok(), "server: " + (server.ok() ? "" : server.message()));
+  std::printf("port %d\n", (*server)->port());
+  std::fflush(stdout);
+  (*server)->Run();
+  return 0;
+}
+
+// Starts this program with --serve-one; the child's pid and port.
+std::pair<pid_t, int> SpawnServer(const std::vector<std::string>& args) {
+  int out[2];
+  Check(pipe(out) == 0, "pipe");
+  const pid_t pid = fork();
+  Check(pid >= 0, "fork");
+  if (pid == 0) {
+    dup2(out[1], STDOUT_FILENO);
+    close(out[0]);
+    close(out[1]);
+    std::vector<char*> argv;
+    std::string self = "/proc/self/exe";
+    argv.push_back(self.data());
+    std::vector<std::string> copy = args;
+    for (std::string& arg : copy) argv.push_back(arg.data());
+    argv.push_back(nullptr);
+    execv("/proc/self/exe", argv.data());
+    _exit(127);
+  }
+  close(out[1]);
+  std::string text;
+  char c = 0;
+  while (read(out[0], &c, 1) == 1 && c != '\n') text += c;
+  close(out[0]);
+  Check(text.rfind("port ", 0) == 0, "the server child did not start: '" + text + "'");
+  return {pid, std::atoi(text.c_str() + 5)};
+}
+
 // A prediction of `frames` near `truth` (pose records sorted like the frames).
 std::string NoisyPrediction(const std::vector<PoseRecord>& truth, std::mt19937& random,
                             double sigma_m) {
@@ -494,26 +558,14 @@ void BoardWhileScoring(const fs::path& dir, const LatencyOptions& bench,
       fs::create_directories(run_dir);
       fs::copy_file(seed_db, run_dir / "lb.sqlite");
       const fs::path db_path = run_dir / "lb.sqlite";
-      ServerOptions options;
-      options.data_root = synth.root;
-      options.hidden_gt_dir = summary.hidden_gt_dir;
-      options.db_path = db_path;
-      options.store_dir = dir / "store";
-      options.port = 0;
-      options.http_threads = bench.http_threads;
-      options.keep_alive_max_count = bench.keep_alive_max_count;
-      options.scoring_workers = 2;
-      options.limits = {100000, 100000};
-      options.legacy_board_and_scoring = variant.legacy;
-      options.quiet = true;
-      Expected<std::unique_ptr<LeaderboardServer>> server =
-          LeaderboardServer::Start(options, *scorer);
-      Check(server.ok(), "server: " + (server.ok() ? "" : server.message()));
-      std::thread serving([&] { (*server)->Run(); });
-      const int port = (*server)->port();
+      const auto [child, port] =
+          SpawnServer({"--serve-one", synth.root.string(), summary.hidden_gt_dir.string(),
+                       db_path.string(), (dir / "store").string(), variant.legacy ? "1" : "0",
+                       "--http-threads", std::to_string(bench.http_threads), "--keep-alive-max",
+                       std::to_string(bench.keep_alive_max_count)});
       {
         httplib::Client probe("127.0.0.1", port);
-        for (int i = 0; i < 100 && !probe.Get("/healthz"); ++i) {
+        for (int i = 0; i < 200 && !probe.Get("/healthz"); ++i) {
           std::this_thread::sleep_for(std::chrono::milliseconds(20));
         }
       }
@@ -563,9 +615,8 @@ void BoardWhileScoring(const fs::path& dir, const LatencyOptions& bench,
       row.failures = failures.load();
       feeding = false;
       feeder.join();
-      (*server)->Stop();
-      serving.join();
-      server->reset();
+      kill(child, SIGKILL);
+      waitpid(child, nullptr, 0);
       std::printf(
           "%-8s %-5s load %s: %zu requests, p50 %.2f p90 %.2f p99 %.2f max %.1f ms, "
           "%lld scored, %d failed\n",
@@ -718,6 +769,15 @@ void UploadAndValidate(const fs::path& dir) {
 
 int main(int argc, char** argv) {
   rio10::LatencyOptions latency;
+  if (argc >= 7 && std::string(argv[1]) == "--serve-one") {
+    for (int i = 7; i + 1 < argc; i += 2) {
+      if (std::string(argv[i]) == "--http-threads") latency.http_threads = std::atoi(argv[i + 1]);
+      if (std::string(argv[i]) == "--keep-alive-max")
+        latency.keep_alive_max_count = std::atoi(argv[i + 1]);
+    }
+    return rio10::ServeOne(argv[2], argv[3], argv[4], argv[5], std::string(argv[6]) == "1",
+                           latency);
+  }
   bool upload = true, board = true, scoring = false;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
