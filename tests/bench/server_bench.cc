@@ -10,7 +10,7 @@
 //     wall time to the 202, and the validation alone in-process.
 // Usage: server_bench [--connections 64] [--seconds 10] [--http-threads 128]
 //                     [--keep-alive-max 100] [--world DIR (reused)]
-//                     [--only upload|leaderboard|scoring]
+//                     [--only upload|leaderboard|scoring] [--score-threads 1]
 //  3. (--only scoring) The board while two submissions of its split score, val and test,
 //     the old behaviour ("before": the board rebuilt on the request path, scoring at nice 10)
 //     and the new one side by side (issue 16, item 6).
@@ -174,7 +174,8 @@ struct LatencyOptions {
   double seconds = 10;
   int http_threads = ServerOptions{}.http_threads;
   int keep_alive_max_count = 100;
-  fs::path world;  // reused when it holds a synthetic world already
+  fs::path world;         // reused when it holds a synthetic world already
+  int score_threads = 1;  // --only scoring: threads per scoring job
 };
 
 void LeaderboardLatency(const fs::path& dir, const LatencyOptions& bench) {
@@ -390,6 +391,7 @@ int ServeOne(const fs::path& world, const fs::path& hidden, const fs::path& db,
   ScoringConfig scoring;
   scoring.data_root = world;
   scoring.hidden_gt_dir = hidden;
+  scoring.threads_per_job = bench.score_threads;
   scoring.quiet = true;
   Expected<Scorer> scorer = MakeEvaluationScorer(scoring);
   Check(scorer.ok(), "scorer");
@@ -562,7 +564,8 @@ void BoardWhileScoring(const fs::path& dir, const LatencyOptions& bench,
           SpawnServer({"--serve-one", synth.root.string(), summary.hidden_gt_dir.string(),
                        db_path.string(), (dir / "store").string(), variant.legacy ? "1" : "0",
                        "--http-threads", std::to_string(bench.http_threads), "--keep-alive-max",
-                       std::to_string(bench.keep_alive_max_count)});
+                       std::to_string(bench.keep_alive_max_count), "--score-threads",
+                       std::to_string(bench.score_threads)});
       {
         httplib::Client probe("127.0.0.1", port);
         for (int i = 0; i < 200 && !probe.Get("/healthz"); ++i) {
@@ -774,6 +777,7 @@ int main(int argc, char** argv) {
       if (std::string(argv[i]) == "--http-threads") latency.http_threads = std::atoi(argv[i + 1]);
       if (std::string(argv[i]) == "--keep-alive-max")
         latency.keep_alive_max_count = std::atoi(argv[i + 1]);
+      if (std::string(argv[i]) == "--score-threads") latency.score_threads = std::atoi(argv[i + 1]);
     }
     return rio10::ServeOne(argv[2], argv[3], argv[4], argv[5], std::string(argv[6]) == "1",
                            latency);
@@ -786,6 +790,7 @@ int main(int argc, char** argv) {
     if (flag == "--http-threads") latency.http_threads = std::atoi(value.c_str());
     if (flag == "--keep-alive-max") latency.keep_alive_max_count = std::atoi(value.c_str());
     if (flag == "--world") latency.world = value;
+    if (flag == "--score-threads") latency.score_threads = std::atoi(value.c_str());
     if (flag == "--only") {
       upload = value == "upload";
       board = value == "leaderboard";
