@@ -529,6 +529,12 @@ TEST_F(RouteProbeTest, LeaderboardIsPrecompressedGzipNotBrotliPerRequest) {
   httplib::Client raw("127.0.0.1", server_->port());
   raw.set_decompress(false);
   const std::string path = "/api/v1/leaderboard?split=val";
+  // The board shows a result once its background refresh has run (docs/API.md).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (std::chrono::steady_clock::now() < deadline &&
+         Json::parse(raw.Get(path)->body)["entries"].size() < 3) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
   auto plain = raw.Get(path);
   ASSERT_TRUE(plain);
   EXPECT_TRUE(plain->get_header_value("Content-Encoding").empty());
