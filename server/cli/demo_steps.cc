@@ -361,6 +361,8 @@ Status ServeDemoLeaderboard(const DemoPaths& paths, const DemoOptions& options,
   const std::string url = "http://" + options.host + ":" + std::to_string(options.port);
   const int failures = SubmitDemoBaselines(paths, url, *token);
   if (stop_signal == 0) {
+    // The board shows a result within a second of it landing (docs/API.md).
+    std::this_thread::sleep_for(std::chrono::seconds(1));
     for (const std::string split : {"val", "test"}) {
       PrintLeaderboardTable(options.host, options.port, split);
     }
