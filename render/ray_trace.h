@@ -166,11 +166,13 @@ void Trace(RTCScene scene, const RayCamera& cam, const PixelRect& rect, RayMode 
                     });
 }
 
-// Depth in millimetres, rounded to nearest; 0 when it does not fit in 16 bits.
+// Depth in millimetres, rounded to nearest (halves away from zero, as std::round, but inline:
+// the fraction of a float below 65536 is exact); 0 when it does not fit in 16 bits.
 inline std::uint16_t DepthMm(float z_m) {
-  const float mm = std::round(z_m * 1000.0f);
-  if (!(mm >= 1.0f) || mm > 65535.0f) return 0;
-  return static_cast<std::uint16_t>(mm);
+  const float mm = z_m * 1000.0f;
+  if (!(mm >= 0.5f) || mm >= 65535.5f) return 0;  // rounds below 1 or above 65535 (NaN too)
+  const int whole = static_cast<int>(mm);
+  return static_cast<std::uint16_t>(whole + (mm - static_cast<float>(whole) >= 0.5f ? 1 : 0));
 }
 
 // The corner (0, 1, 2) with the largest barycentric weight; ties go to the first.

@@ -8,6 +8,7 @@
 
 #include "render/ray_trace.h"
 #include "render/render_scene_state.h"
+#include "render/texture_sampling.h"
 
 namespace rio10 {
 namespace {
@@ -15,26 +16,8 @@ namespace {
 using ray_trace::DepthMm;
 using ray_trace::Hit;
 using ray_trace::NearestCorner;
-
-Rgb8 BilinearTexel(const ColorImage& texture, float u, float v) {
-  // OBJ convention: u right, v up; texel centres at (i + 0.5) / size; clamp to the edge.
-  const float x = u * static_cast<float>(texture.width) - 0.5f;
-  const float y = (1.0f - v) * static_cast<float>(texture.height) - 0.5f;
-  const float fx = std::floor(x), fy = std::floor(y);
-  const float ax = x - fx, ay = y - fy;
-  auto clamp_x = [&](float c) { return std::clamp(static_cast<int>(c), 0, texture.width - 1); };
-  auto clamp_y = [&](float c) { return std::clamp(static_cast<int>(c), 0, texture.height - 1); };
-  const int x0 = clamp_x(fx), x1 = clamp_x(fx + 1), y0 = clamp_y(fy), y1 = clamp_y(fy + 1);
-  const Rgb8 c00 = texture.at(x0, y0), c10 = texture.at(x1, y0);
-  const Rgb8 c01 = texture.at(x0, y1), c11 = texture.at(x1, y1);
-  auto mix = [&](std::uint8_t a, std::uint8_t b, std::uint8_t c, std::uint8_t d) {
-    const float top = a + (b - a) * ax;
-    const float bottom = c + (d - c) * ax;
-    return static_cast<std::uint8_t>(std::clamp(std::lround(top + (bottom - top) * ay), 0L, 255L));
-  };
-  return {mix(c00.r, c10.r, c01.r, c11.r), mix(c00.g, c10.g, c01.g, c11.g),
-          mix(c00.b, c10.b, c01.b, c11.b)};
-}
+using texture_sampling::BilinearTexel;
+using texture_sampling::RoundToByte;
 
 std::string ValidateMesh(const Mesh& mesh) {
   const std::size_t n = mesh.vertices.size();
@@ -127,6 +110,7 @@ RenderedFrame RenderScene::Render(const Intrinsics& intrinsics, const Pose& worl
   }
   const Mesh& mesh = impl_->mesh;
   const std::vector<unsigned>& idx = impl_->index_buffer;
+  const texture_sampling::PackedTexture& texture = impl_->texture;
   const bool textured = !mesh.corner_uvs.empty();
   const bool vertex_coloured = !mesh.vertex_colors.empty();
   const bool has_instances = !mesh.vertex_instance_ids.empty();
@@ -146,14 +130,13 @@ RenderedFrame RenderScene::Render(const Intrinsics& intrinsics, const Pose& worl
       if (textured) {
         const Eigen::Vector2f* uv = &mesh.corner_uvs[3 * static_cast<std::size_t>(hit.prim)];
         const Eigen::Vector2f st = w0 * uv[0] + hit.u * uv[1] + hit.v * uv[2];
-        c = BilinearTexel(mesh.texture, st.x(), st.y());
+        c = BilinearTexel(texture, st.x(), st.y());
       } else if (vertex_coloured) {
         const Rgb8& a = mesh.vertex_colors[idx[3 * hit.prim]];
         const Rgb8& b = mesh.vertex_colors[idx[3 * hit.prim + 1]];
         const Rgb8& d = mesh.vertex_colors[idx[3 * hit.prim + 2]];
         auto mix = [&](std::uint8_t x, std::uint8_t y, std::uint8_t z) {
-          return static_cast<std::uint8_t>(
-              std::clamp(std::lround(w0 * x + hit.u * y + hit.v * z), 0L, 255L));
+          return RoundToByte(w0 * x + hit.u * y + hit.v * z);
         };
         c = {mix(a.r, b.r, d.r), mix(a.g, b.g, d.g), mix(a.b, b.b, d.b)};
       }

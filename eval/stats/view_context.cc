@@ -1,6 +1,8 @@
 #include "eval/stats/view_context.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -15,29 +17,32 @@ extern "C" {
 namespace rio10 {
 namespace {
 
-struct GridPoint {
-  Eigen::Vector3d p;
-  int col, row;
-};
-
 // p_mid lies in the triangle (0, a, b) (all three in one plane through the origin, p_mid's ray
 // between those of a and b): on the origin's side of the segment a-b or on it, to 1e-12
 // relative (so that the collinear points of a flat surface go too; what that can move is far
-// below Qhull's own precision).
+// below Qhull's own precision). The test is side >= -1e-12 |ab| |am| |n|; it is decided on the
+// squares (no square root, no branch on the sign of side) unless they are within 1e-6 of a tie,
+// far beyond the rounding of either form, where the norms decide as they always did.
 bool InsideCentreTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& p_mid,
                           const Eigen::Vector3d& b) {
   const Eigen::Vector3d n = a.cross(b);  // origin side: (b - a) x (0 - a) = a x b
   const Eigen::Vector3d ab = b - a, am = p_mid - a;
   const double side = ab.cross(am).dot(n);
+  const double outside = std::min(side, 0.0);
+  const double outside_sq = outside * outside;
+  const double tolerance_sq = 1e-24 * ab.squaredNorm() * am.squaredNorm() * n.squaredNorm();
+  if (outside_sq < tolerance_sq * (1 - 1e-6)) return true;
+  if (outside_sq > tolerance_sq * (1 + 1e-6)) return false;
   return side >= -1e-12 * ab.norm() * am.norm() * n.norm();
 }
 
-// Keeps the points of one row (or column), given in ray order, that may be hull vertices.
-void ConvexChain(const std::vector<const GridPoint*>& line, std::vector<const GridPoint*>* kept) {
+// Keeps the points of one row (or column), given in ray order, that may be hull vertices:
+// appends the indices (into `line`) of those kept to `kept`, in ray order.
+void ConvexChain(const std::vector<Eigen::Vector3d>& line, std::vector<std::uint32_t>* kept) {
   const std::size_t start = kept->size();
-  for (const GridPoint* q : line) {
+  for (std::uint32_t q = 0; q < line.size(); ++q) {
     while (kept->size() >= start + 2 &&
-           InsideCentreTriangle((*kept)[kept->size() - 2]->p, kept->back()->p, q->p)) {
+           InsideCentreTriangle(line[(*kept)[kept->size() - 2]], line[kept->back()], line[q])) {
       kept->pop_back();
     }
     kept->push_back(q);
@@ -86,38 +91,50 @@ Expected<ViewContextResult> ViewContext(DepthView depth_mm, const Intrinsics& in
     return Error{"Context: degenerate intrinsics (fx = " + std::to_string(intrinsics.fx) + ")"};
   }
   const Intrinsics k = IntrinsicsForDepth(intrinsics, depth_mm.width, depth_mm.height);
-  std::vector<GridPoint> grid;
-  grid.reserve(depth_mm.pixels.size());
-  for (int row = 0; row < depth_mm.height; ++row) {
-    for (int col = 0; col < depth_mm.width; ++col) {
-      const std::uint16_t raw = depth_mm.at(col, row);
-      if (raw != 0) grid.push_back({k.BackProject(col, row, raw / 1000.0), col, row});
-    }
-  }
+  const std::size_t width = static_cast<std::size_t>(depth_mm.width);
+  std::vector<double> coords;  // the camera centre, then the points Qhull gets (x y z each)
+  coords.insert(coords.end(), {0.0, 0.0, 0.0});
   ViewContextResult result;
-  result.points = grid.size() + 1;
-  std::vector<const GridPoint*> survivors;
+  result.points = 1;
   if (options.prefilter) {
-    // Rows: grid is in row-major order already.
-    std::vector<const GridPoint*> line, by_rows;
-    for (std::size_t i = 0; i < grid.size();) {
+    // Rows first (in row order), then the columns of what the rows kept, each in row order.
+    std::vector<std::vector<Eigen::Vector3d>> columns(width);
+    std::vector<Eigen::Vector3d> line;
+    std::vector<int> line_cols;
+    std::vector<std::uint32_t> kept;
+    for (int row = 0; row < depth_mm.height; ++row) {
       line.clear();
-      const int row = grid[i].row;
-      for (; i < grid.size() && grid[i].row == row; ++i) line.push_back(&grid[i]);
-      ConvexChain(line, &by_rows);
+      line_cols.clear();
+      for (int col = 0; col < depth_mm.width; ++col) {
+        const std::uint16_t raw = depth_mm.at(col, row);
+        if (raw == 0) continue;
+        line.push_back(k.BackProject(col, row, raw / 1000.0));
+        line_cols.push_back(col);
+      }
+      result.points += line.size();
+      kept.clear();
+      ConvexChain(line, &kept);
+      for (const std::uint32_t i : kept) columns[line_cols[i]].push_back(line[i]);
     }
-    // Columns of what the rows kept (by_rows is row-major, so each column is in row order).
-    std::vector<std::vector<const GridPoint*>> columns(static_cast<std::size_t>(depth_mm.width));
-    for (const GridPoint* q : by_rows) columns[static_cast<std::size_t>(q->col)].push_back(q);
-    for (const auto& column : columns) ConvexChain(column, &survivors);
+    for (const auto& column : columns) {
+      kept.clear();
+      ConvexChain(column, &kept);
+      for (const std::uint32_t i : kept) {
+        coords.insert(coords.end(), {column[i].x(), column[i].y(), column[i].z()});
+      }
+    }
   } else {
-    for (const GridPoint& q : grid) survivors.push_back(&q);
+    for (int row = 0; row < depth_mm.height; ++row) {
+      for (int col = 0; col < depth_mm.width; ++col) {
+        const std::uint16_t raw = depth_mm.at(col, row);
+        if (raw == 0) continue;
+        const Eigen::Vector3d p = k.BackProject(col, row, raw / 1000.0);
+        coords.insert(coords.end(), {p.x(), p.y(), p.z()});
+        ++result.points;
+      }
+    }
   }
-  std::vector<double> coords;
-  coords.reserve(3 * (survivors.size() + 1));
-  coords.insert(coords.end(), {0.0, 0.0, 0.0});  // the camera centre
-  for (const GridPoint* q : survivors) coords.insert(coords.end(), {q->p.x(), q->p.y(), q->p.z()});
-  result.hull_input = survivors.size() + 1;
+  result.hull_input = coords.size() / 3;
   auto volume = QhullVolume(coords);
   if (!volume) return volume.error();
   result.volume_m3 = *volume;
