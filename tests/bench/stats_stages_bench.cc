@@ -1,11 +1,13 @@
 // Where one stats.txt frame's time goes (docs/PERFORMANCE.md, "Stats: per-frame cost"), on the
 // synthetic world of `rio10 synth` at the official 540 x 960: each stage of ComputeFrameStats
 // timed alone (decoding the frame's two images, the two renders, each measure, Context, pose
-// novelty) and the whole frame. The world (1 scene, 2 scans, 16 frames each) is generated into a
-// temporary folder, or taken from RIO10_BENCH_WORLD (a `rio10 synth --scenes 1 --rescans 2`
-// root; its seq01_02 frames are the queries against seq01_01's training poses).
+// novelty) and the whole frame; then the whole frame at the size of a 3RScan scan. The world (1
+// scene, 2 scans, 16 frames each) is generated into a temporary folder, or taken from
+// RIO10_BENCH_WORLD (a `rio10 synth --scenes 1 --rescans 2` root; its seq01_02 frames are the
+// queries against seq01_01's training poses).
 //   build/bench/stats_stages_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +24,7 @@
 #include "metrics/pose_novelty.h"
 #include "metrics/variance_of_laplacian.h"
 #include "render/render_scene.h"
+#include "tests/bench/scan_size_mesh.h"
 
 namespace rio10 {
 namespace {
@@ -206,6 +209,84 @@ void BM_FrameStats(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(ComputeFrameStats(scene, w.Frame(i++)));
 }
 STAGE_BENCHMARK(BM_FrameStats);
+
+// The whole frame at the size of a 3RScan scan: both meshes subdivided to ~301k triangles
+// (4,712 x 4^3), their texture resampled to 4096 x 4096, and the training sequence made 5,000
+// poses long (the path through seq01_01's poses). Reports the process's peak resident memory
+// (ru_maxrss, whole process: run this benchmark alone for a meaningful figure).
+struct ScanSizeWorld {
+  RenderScene scan, reference;
+  std::vector<Pose> training;
+  std::size_t triangles = 0;
+};
+RenderScene ScanSizeScene(const Mesh& mesh) {
+  Mesh big = bench::SubdividedMesh(mesh, 3);
+  big.texture = bench::ResampledTexture(big.texture, 4096, 4096);
+  return OrDie(RenderScene::Create(std::move(big)), "scene");
+}
+const ScanSizeWorld& SharedScanSizeWorld() {
+  static const ScanSizeWorld world = [] {
+    const World& w = SharedWorld();
+    ScanSizeWorld out{ScanSizeScene(OrDie(LoadSequenceMesh(w.dataset, w.query_sequence), "mesh")),
+                      ScanSizeScene(OrDie(LoadSequenceMesh(w.dataset, w.train_sequence), "mesh")),
+                      bench::DensePath(w.training, 5000), 0};
+    out.triangles = out.scan.mesh().triangles.size();
+    return out;
+  }();
+  return world;
+}
+
+void BM_FrameStatsScanSize(benchmark::State& state) {
+  const World& w = SharedWorld();
+  const ScanSizeWorld& big = SharedScanSizeWorld();
+  const StatsSceneInputs scene{&big.scan, &big.reference, w.intrinsics, big.training};
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(ComputeFrameStats(scene, w.Frame(i++)));
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  state.counters["peak_rss_MB"] = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  state.counters["triangles"] = static_cast<double>(big.triangles);
+  state.counters["training_poses"] = static_cast<double>(big.training.size());
+}
+STAGE_BENCHMARK(BM_FrameStatsScanSize);
+
+// The renders alone at that size (depth, colour and ids, as stats asks).
+void BM_RenderScanSize(benchmark::State& state) {
+  const World& w = SharedWorld();
+  const ScanSizeWorld& big = SharedScanSizeWorld();
+  RenderOptions options;
+  options.color = options.instances = true;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const StatsFrameInputs& in = w.Frame(i++);
+    benchmark::DoNotOptimize(big.scan.Render(w.DepthK(in), in.world_from_cam, options));
+  }
+}
+STAGE_BENCHMARK(BM_RenderScanSize);
+
+// Pose novelty against the 5,000 training poses (the pruning counters of the search).
+void BM_PoseNovelty5000(benchmark::State& state) {
+  const World& w = SharedWorld();
+  const ScanSizeWorld& big = SharedScanSizeWorld();
+  std::size_t i = 0;
+  PoseNoveltyStats stats;
+  double coarse = 0, fine = 0, summed = 0, bands = 0;
+  for (auto _ : state) {
+    const StatsFrameInputs& in = w.Frame(i++);
+    benchmark::DoNotOptimize(
+        PoseNoveltyPx(in.depth_mm, w.intrinsics, in.world_from_cam, big.training, {}, &stats));
+    coarse += stats.pruned_by_coarse_bound;
+    fine += stats.pruned_by_fine_bound;
+    summed += stats.summed;
+    bands += stats.bands_summed;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["coarse_pruned"] = coarse / n;
+  state.counters["fine_pruned"] = fine / n;
+  state.counters["summed"] = summed / n;
+  state.counters["bands_summed"] = bands / n;
+}
+STAGE_BENCHMARK(BM_PoseNovelty5000);
 
 }  // namespace
 }  // namespace rio10
