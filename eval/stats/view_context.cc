@@ -31,23 +31,50 @@ bool InsideCentreTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& p_mid
   const double outside = std::min(side, 0.0);
   const double outside_sq = outside * outside;
   const double tolerance_sq = 1e-24 * ab.squaredNorm() * am.squaredNorm() * n.squaredNorm();
-  if (outside_sq < tolerance_sq * (1 - 1e-6)) return true;
-  if (outside_sq > tolerance_sq * (1 + 1e-6)) return false;
-  return side >= -1e-12 * ab.norm() * am.norm() * n.norm();
+  const bool surely_inside = outside_sq < tolerance_sq * (1 - 1e-6);
+  const bool surely_outside = outside_sq > tolerance_sq * (1 + 1e-6);
+  if (!(surely_inside | surely_outside)) {
+    return side >= -1e-12 * ab.norm() * am.norm() * n.norm();
+  }
+  return surely_inside;
 }
 
-// Keeps the points of one row (or column), given in ray order, that may be hull vertices:
-// appends the indices (into `line`) of those kept to `kept`, in ray order.
-void ConvexChain(const std::vector<Eigen::Vector3d>& line, std::vector<std::uint32_t>* kept) {
-  const std::size_t start = kept->size();
-  for (std::uint32_t q = 0; q < line.size(); ++q) {
-    while (kept->size() >= start + 2 &&
-           InsideCentreTriangle(line[(*kept)[kept->size() - 2]], line[kept->back()], line[q])) {
-      kept->pop_back();
+// One row's (or column's) convex chain in progress: its points in ray order, the indices kept
+// so far (a stack) and the next point to add.
+struct Chain {
+  const std::vector<Eigen::Vector3d>* line = nullptr;
+  std::vector<std::uint32_t> kept;  // kept[0, size); one slot more for the branch-free push
+  std::uint32_t size = 0, next = 0;
+};
+
+// Runs the chains to the end, one step of each in turn: a step pops the top when it lies in the
+// triangle (centre, the one below it, the next point), else pushes the next point, which is the
+// decision sequence of "for each point: pop while inside, then push". Several independent
+// chains interleaved, without a branch on the decision, keep the core busy while one waits for
+// its arithmetic. kept[0, size) holds the indices of the points that may be hull vertices.
+void RunChains(std::vector<Chain>& chains) {
+  for (Chain& c : chains) {
+    c.kept.resize(c.line->size() + 1);
+    c.size = c.next = 0;
+  }
+  bool running = true;
+  while (running) {
+    running = false;
+    for (Chain& c : chains) {
+      const std::vector<Eigen::Vector3d>& line = *c.line;
+      if (c.next == line.size()) continue;
+      running = true;
+      const bool two = c.size >= 2;
+      const std::uint32_t below = two ? c.kept[c.size - 2] : 0, top = two ? c.kept[c.size - 1] : 0;
+      const bool pop = two & InsideCentreTriangle(line[below], line[top], line[c.next]);
+      c.kept[c.size] = c.next;
+      c.size = pop ? c.size - 1 : c.size + 1;
+      c.next += pop ? 0 : 1;
     }
-    kept->push_back(q);
   }
 }
+
+constexpr std::size_t kChainsAtOnce = 4;
 
 // Qhull's volume of the hull of `coords` (x y z triples). Singular input -> 0.
 Expected<double> QhullVolume(std::vector<double>& coords) {
@@ -97,30 +124,46 @@ Expected<ViewContextResult> ViewContext(DepthView depth_mm, const Intrinsics& in
   ViewContextResult result;
   result.points = 1;
   if (options.prefilter) {
-    // Rows first (in row order), then the columns of what the rows kept, each in row order.
+    // Rows first (in row order), then the columns of what the rows kept, each in row order;
+    // kChainsAtOnce lines at a time, their survivors appended in line order.
     std::vector<std::vector<Eigen::Vector3d>> columns(width);
-    std::vector<Eigen::Vector3d> line;
-    std::vector<int> line_cols;
-    std::vector<std::uint32_t> kept;
-    for (int row = 0; row < depth_mm.height; ++row) {
-      line.clear();
-      line_cols.clear();
-      for (int col = 0; col < depth_mm.width; ++col) {
-        const std::uint16_t raw = depth_mm.at(col, row);
-        if (raw == 0) continue;
-        line.push_back(k.BackProject(col, row, raw / 1000.0));
-        line_cols.push_back(col);
+    std::vector<std::vector<Eigen::Vector3d>> lines(kChainsAtOnce);
+    std::vector<std::vector<int>> line_cols(kChainsAtOnce);
+    std::vector<Chain> chains;
+    for (int row0 = 0; row0 < depth_mm.height; row0 += static_cast<int>(kChainsAtOnce)) {
+      const int rows = std::min(static_cast<int>(kChainsAtOnce), depth_mm.height - row0);
+      chains.resize(static_cast<std::size_t>(rows));
+      for (int r = 0; r < rows; ++r) {
+        lines[r].clear();
+        line_cols[r].clear();
+        const int row = row0 + r;
+        for (int col = 0; col < depth_mm.width; ++col) {
+          const std::uint16_t raw = depth_mm.at(col, row);
+          if (raw == 0) continue;
+          lines[r].push_back(k.BackProject(col, row, raw / 1000.0));
+          line_cols[r].push_back(col);
+        }
+        result.points += lines[r].size();
+        chains[r].line = &lines[r];
       }
-      result.points += line.size();
-      kept.clear();
-      ConvexChain(line, &kept);
-      for (const std::uint32_t i : kept) columns[line_cols[i]].push_back(line[i]);
+      RunChains(chains);
+      for (int r = 0; r < rows; ++r) {
+        for (std::uint32_t j = 0; j < chains[r].size; ++j) {
+          const std::uint32_t i = chains[r].kept[j];
+          columns[line_cols[r][i]].push_back(lines[r][i]);
+        }
+      }
     }
-    for (const auto& column : columns) {
-      kept.clear();
-      ConvexChain(column, &kept);
-      for (const std::uint32_t i : kept) {
-        coords.insert(coords.end(), {column[i].x(), column[i].y(), column[i].z()});
+    for (std::size_t col0 = 0; col0 < width; col0 += kChainsAtOnce) {
+      const std::size_t count = std::min(kChainsAtOnce, width - col0);
+      chains.resize(count);
+      for (std::size_t c = 0; c < count; ++c) chains[c].line = &columns[col0 + c];
+      RunChains(chains);
+      for (std::size_t c = 0; c < count; ++c) {
+        for (std::uint32_t j = 0; j < chains[c].size; ++j) {
+          const Eigen::Vector3d& p = columns[col0 + c][chains[c].kept[j]];
+          coords.insert(coords.end(), {p.x(), p.y(), p.z()});
+        }
       }
     }
   } else {
