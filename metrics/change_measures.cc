@@ -25,24 +25,40 @@ void CheckSameSize(const ImageView<A>& a, const ImageView<B>& b, const char* wha
 }
 
 // Per-channel sums, sums of squares and the cross sum, exact in 64-bit integers
-// (540 x 960 x 255^2 is far below 2^63).
+// (540 x 960 x 255^2 is far below 2^63). Summed in 32-bit blocks of kBlockPx pixels
+// (kBlockPx x 255^2 < 2^32), which the compiler keeps in registers; integer sums do not depend
+// on the order, so the result is the same as one 64-bit sum.
 struct Moments {
   std::array<std::int64_t, 3> sum_i{}, sum_t{}, sum2_i{}, sum2_t{}, cross{};
 };
 
+constexpr std::size_t kBlockPx = 32768;
+
 Moments ComputeMoments(ImageView<Rgb8> image, ImageView<Rgb8> templ) {
   Moments m;
-  for (std::size_t k = 0; k < image.pixels.size(); ++k) {
-    const Rgb8 a = image.pixels[k];
-    const Rgb8 b = templ.pixels[k];
-    const std::array<int, 3> ca{a.r, a.g, a.b};
-    const std::array<int, 3> cb{b.r, b.g, b.b};
+  const std::size_t n = image.pixels.size();
+  for (std::size_t begin = 0; begin < n; begin += kBlockPx) {
+    const std::size_t end = std::min(n, begin + kBlockPx);
+    std::uint32_t sum_i[3] = {}, sum_t[3] = {}, sum2_i[3] = {}, sum2_t[3] = {}, cross[3] = {};
+    for (std::size_t k = begin; k < end; ++k) {
+      const Rgb8 a = image.pixels[k];
+      const Rgb8 b = templ.pixels[k];
+      const std::uint32_t ca[3] = {a.r, a.g, a.b};
+      const std::uint32_t cb[3] = {b.r, b.g, b.b};
+      for (int c = 0; c < 3; ++c) {
+        sum_i[c] += ca[c];
+        sum_t[c] += cb[c];
+        sum2_i[c] += ca[c] * ca[c];
+        sum2_t[c] += cb[c] * cb[c];
+        cross[c] += ca[c] * cb[c];
+      }
+    }
     for (int c = 0; c < 3; ++c) {
-      m.sum_i[c] += ca[c];
-      m.sum_t[c] += cb[c];
-      m.sum2_i[c] += ca[c] * ca[c];
-      m.sum2_t[c] += cb[c] * cb[c];
-      m.cross[c] += ca[c] * cb[c];
+      m.sum_i[c] += sum_i[c];
+      m.sum_t[c] += sum_t[c];
+      m.sum2_i[c] += sum2_i[c];
+      m.sum2_t[c] += sum2_t[c];
+      m.cross[c] += cross[c];
     }
   }
   return m;
@@ -57,11 +73,7 @@ double Normalise(double num, double diff2, double wnd_sum2, double templ_norm, b
   return sqdiff ? 1.0 : 0.0;
 }
 
-}  // namespace
-
-double Nssd(ImageView<Rgb8> image, ImageView<Rgb8> templ) {
-  CheckSameSize(image, templ, "Nssd");
-  const Moments m = ComputeMoments(image, templ);
+double NssdOfMoments(const Moments& m) {
   std::int64_t s2i = 0, s2t = 0, cross = 0;
   for (int c = 0; c < 3; ++c) {
     s2i += m.sum2_i[c];
@@ -74,20 +86,18 @@ double Nssd(ImageView<Rgb8> image, ImageView<Rgb8> templ) {
   return std::clamp(value, 0.0, 1.0);
 }
 
-double Nccoeff(ImageView<Rgb8> image, ImageView<Rgb8> templ) {
-  CheckSameSize(image, templ, "Nccoeff");
-  const Moments m = ComputeMoments(image, templ);
-  const double n = static_cast<double>(image.pixels.size());
+double NccoeffOfMoments(const Moments& m, std::size_t pixels) {
+  const double n = static_cast<double>(pixels);
   if (n == 0) return 1.0;
   // Centred sums n * sum(x~ y~) = n * sum(xy) - sum(x) sum(y), exact in 128-bit integers.
   __int128 num_n = 0, var_i_n = 0, var_t_n = 0;
   std::int64_t s2i = 0;
   for (int c = 0; c < 3; ++c) {
-    num_n += static_cast<__int128>(m.cross[c]) * static_cast<__int128>(image.pixels.size()) -
+    num_n += static_cast<__int128>(m.cross[c]) * static_cast<__int128>(pixels) -
              static_cast<__int128>(m.sum_i[c]) * m.sum_t[c];
-    var_i_n += static_cast<__int128>(m.sum2_i[c]) * static_cast<__int128>(image.pixels.size()) -
+    var_i_n += static_cast<__int128>(m.sum2_i[c]) * static_cast<__int128>(pixels) -
                static_cast<__int128>(m.sum_i[c]) * m.sum_i[c];
-    var_t_n += static_cast<__int128>(m.sum2_t[c]) * static_cast<__int128>(image.pixels.size()) -
+    var_t_n += static_cast<__int128>(m.sum2_t[c]) * static_cast<__int128>(pixels) -
                static_cast<__int128>(m.sum_t[c]) * m.sum_t[c];
     s2i += m.sum2_i[c];
   }
@@ -97,6 +107,24 @@ double Nccoeff(ImageView<Rgb8> image, ImageView<Rgb8> templ) {
   const double num = static_cast<double>(num_n) / n;
   const double diff2 = std::max(static_cast<double>(var_i_n) / n, 0.0);
   return Normalise(num, diff2, static_cast<double>(s2i), std::sqrt(templ_var), /*sqdiff=*/false);
+}
+
+}  // namespace
+
+double Nssd(ImageView<Rgb8> image, ImageView<Rgb8> templ) {
+  CheckSameSize(image, templ, "Nssd");
+  return NssdOfMoments(ComputeMoments(image, templ));
+}
+
+double Nccoeff(ImageView<Rgb8> image, ImageView<Rgb8> templ) {
+  CheckSameSize(image, templ, "Nccoeff");
+  return NccoeffOfMoments(ComputeMoments(image, templ), image.pixels.size());
+}
+
+ColorChange NssdAndNccoeff(ImageView<Rgb8> image, ImageView<Rgb8> templ) {
+  CheckSameSize(image, templ, "NssdAndNccoeff");
+  const Moments m = ComputeMoments(image, templ);
+  return {NssdOfMoments(m), NccoeffOfMoments(m, image.pixels.size())};
 }
 
 double SemanticChange(ImageView<std::uint16_t> instance_ids, ImageView<std::uint16_t> ref_ids) {

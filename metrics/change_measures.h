@@ -22,6 +22,12 @@ double Nssd(ImageView<Rgb8> image, ImageView<Rgb8> templ);
 // sum of squared deviations <= min(0.5, 10 * FLT_EPSILON * sum of squares)).
 double Nccoeff(ImageView<Rgb8> image, ImageView<Rgb8> templ);
 
+// Both of the above from one pass over the two images (what stats.txt needs), same values.
+struct ColorChange {
+  double nssd = 0, nccoeff = 0;
+};
+ColorChange NssdAndNccoeff(ImageView<Rgb8> image, ImageView<Rgb8> templ);
+
 // SemanticChange: among the pixels where both instance images have an id (!= 0), the fraction
 // whose ids differ, in [0, 1]. NaN when no pixel has an id in both: nothing was compared, so
 // there is no value (stats.txt prints `nan`, and the frame is in no challenge filter).

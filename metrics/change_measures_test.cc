@@ -173,6 +173,37 @@ TEST(ChangeMeasures, GeometricChangeIsMeanAbsoluteDifferenceWhereBothValid) {
   EXPECT_TRUE(std::isnan(GeometricChangeMm(DepthImage(3, 1), d_ref)));  // nothing compared
 }
 
+// The one-pass pair (32-bit blocks, several of them at this size) against a plain 64-bit sum
+// of squared differences and the two single measures.
+TEST(ChangeMeasures, NssdAndNccoeffInOnePassEqualTheSingleMeasures) {
+  std::mt19937 rng(21);
+  std::uniform_int_distribution<int> byte(0, 255);
+  for (const int saturated : {0, 1}) {
+    ColorImage a(540, 250), b(540, 250);  // 135,000 pixels: blocks of 32,768 and a rest
+    for (std::size_t k = 0; k < a.pixels.size(); ++k) {
+      const auto v = [&] { return static_cast<std::uint8_t>(saturated ? 255 : byte(rng)); };
+      a.pixels[k] = {v(), v(), v()};
+      b.pixels[k] = {static_cast<std::uint8_t>(byte(rng)), v(), v()};
+    }
+    const ColorChange both = NssdAndNccoeff(a, b);
+    EXPECT_EQ(both.nssd, Nssd(a, b));
+    EXPECT_EQ(both.nccoeff, Nccoeff(a, b));
+    std::int64_t diff2 = 0, energy_a = 0, energy_b = 0;
+    for (std::size_t k = 0; k < a.pixels.size(); ++k) {
+      for (const auto& [x, y] : {std::pair{a.pixels[k].r, b.pixels[k].r},
+                                 {a.pixels[k].g, b.pixels[k].g},
+                                 {a.pixels[k].b, b.pixels[k].b}}) {
+        diff2 += (x - y) * (x - y);
+        energy_a += x * x;
+        energy_b += y * y;
+      }
+    }
+    const double expected = static_cast<double>(diff2) / (std::sqrt(static_cast<double>(energy_a)) *
+                                                          std::sqrt(static_cast<double>(energy_b)));
+    EXPECT_NEAR(both.nssd, std::min(expected, 1.0), 1e-12);
+  }
+}
+
 TEST(ChangeMeasures, DifferentSizesAreABrokenCaller) {
   EXPECT_THROW(Nssd(ColorImage(2, 2), ColorImage(2, 3)), std::invalid_argument);
   EXPECT_THROW(GeometricChangeMm(DepthImage(2, 2), DepthImage(3, 2)), std::invalid_argument);

@@ -40,8 +40,9 @@ Expected<ChangeStats> ComputeFrameStats(const StatsSceneInputs& scene,
   const RenderedFrame ref = scene.reference->Render(k, frame.world_from_cam, render);
 
   ChangeStats stats;
-  stats.nssd = Nssd(own.color, ref.color);
-  stats.nccoeff = Nccoeff(own.color, ref.color);
+  const ColorChange color_change = NssdAndNccoeff(own.color, ref.color);
+  stats.nssd = color_change.nssd;
+  stats.nccoeff = color_change.nccoeff;
   stats.semantic_change = SemanticChange(own.instance_ids, ref.instance_ids);
   stats.geometric_change = GeometricChangeMm(own.depth_mm, ref.depth_mm);
   stats.vol = VarianceOfLaplacianOfColor(frame.color);

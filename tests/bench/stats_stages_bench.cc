@@ -161,6 +161,17 @@ void BM_Nccoeff(benchmark::State& state) {
 }
 STAGE_BENCHMARK(BM_Nccoeff);
 
+// Both from one pass (what ComputeFrameStats calls).
+void BM_NssdAndNccoeff(benchmark::State& state) {
+  const auto& r = SharedRenders();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const RenderPair& p = r[i++ % r.size()];
+    benchmark::DoNotOptimize(NssdAndNccoeff(p.own.color, p.ref.color));
+  }
+}
+STAGE_BENCHMARK(BM_NssdAndNccoeff);
+
 void BM_SemanticAndGeometricChange(benchmark::State& state) {
   const auto& r = SharedRenders();
   std::size_t i = 0;
