@@ -90,6 +90,7 @@ class RenderScene {
                                              const Pose& world_from_cam,
                                              const RenderOptions& options = {},
                                              const RenderedFrame* frame = nullptr) const;
+  // The mesh as given, without its texture pixels (the scene keeps them packed, once).
   const Mesh& mesh() const;
 
  private:

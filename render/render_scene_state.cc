@@ -59,7 +59,10 @@ Status RenderSceneState::Build() {
       index_buffer[3 * t + k] = static_cast<unsigned>(mesh.triangles[t][k]);
     }
   }
-  if (!mesh.corner_uvs.empty()) texture = texture_sampling::PackTexture(mesh.texture);
+  if (!mesh.corner_uvs.empty()) {
+    texture = texture_sampling::PackTexture(mesh.texture);
+    mesh.texture = ColorImage();  // held once, packed (a 4096^2 texture is 64 MB so)
+  }
   scene = BuildScene(index_buffer);
   if (!mesh.vertex_instance_ids.empty()) BuildInstanceScenes();
   if (std::string e = TakeError(); !e.empty()) return Error{"RenderScene: " + e};

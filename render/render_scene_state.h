@@ -32,9 +32,10 @@ struct RenderSceneState {
     std::uint16_t class_id = 0;
   };
   std::map<std::uint16_t, InstanceScene> instances;
-  std::vector<float> vertex_buffer;         // x y z per vertex plus padding for Embree's loads
-  std::vector<unsigned> index_buffer;       // 3 per triangle
-  texture_sampling::PackedTexture texture;  // mesh.texture, one word per texel
+  std::vector<float> vertex_buffer;    // x y z per vertex plus padding for Embree's loads
+  std::vector<unsigned> index_buffer;  // 3 per triangle
+  texture_sampling::PackedTexture
+      texture;  // mesh.texture, one word per texel (mesh.texture emptied)
   std::vector<std::vector<unsigned>> instance_index_buffers;
   // The ids' own scene when mesh.labels_mesh is set (render and visibility of ids use it).
   std::unique_ptr<RenderScene> labels_scene;
