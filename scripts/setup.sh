@@ -14,7 +14,7 @@ RIO10_APT_PACKAGES=(
   libcli11-dev libqhull-dev libsodium-dev libtinyobjloader-dev libnanoflann-dev libzstd-dev
   liblz4-dev libxxhash-dev
   python3-dev pybind11-dev python3-numpy python3-matplotlib python3-pytest
-  libspng-dev libdeflate-dev zlib1g-dev libpng-dev sqlite3
+  libspng-dev libdeflate-dev zlib1g-dev libpng-dev sqlite3 libpq-dev postgresql
   nodejs npm chromium nginx
 )
 

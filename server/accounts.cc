@@ -7,7 +7,7 @@
 namespace rio10 {
 namespace {
 
-using sqlite::Query;
+using sql::Query;
 
 constexpr const char* kUserColumns =
     "SELECT id, name, disabled, password_hash IS NOT NULL, created_at FROM users ";
@@ -22,7 +22,7 @@ User ReadUser(const Query& query) {
   return user;
 }
 
-Expected<std::optional<User>> FindUser(sqlite::Database& db, std::string_view name) {
+Expected<std::optional<User>> FindUser(sql::Database& db, std::string_view name) {
   Query query(db.Prepare(std::string(kUserColumns) + "WHERE name = ?1"));
   query.Bind(1, name);
   Expected<bool> row = query.Step();
@@ -37,7 +37,7 @@ Error NoSuchUser(std::string_view name) {
   return Error{std::move(message)};
 }
 
-Expected<std::string> IssueToken(sqlite::Database& db, std::int64_t user_id, std::int64_t now_s) {
+Expected<std::string> IssueToken(sql::Database& db, std::int64_t user_id, std::int64_t now_s) {
   std::string token = "rio10_";
   token.append(RandomHexToken(32));
   Query insert(
@@ -62,7 +62,7 @@ bool IsValidUserName(std::string_view name) {
   return true;
 }
 
-Expected<NewToken> AddUser(sqlite::Database& db, std::string_view name, std::int64_t now_s) {
+Expected<NewToken> AddUser(sql::Database& db, std::string_view name, std::int64_t now_s) {
   if (!IsValidUserName(name)) {
     std::string message = "user name '";
     message.append(name).append(
@@ -70,8 +70,7 @@ Expected<NewToken> AddUser(sqlite::Database& db, std::string_view name, std::int
         "or digit");
     return Error{std::move(message)};
   }
-  Expected<sqlite::Transaction> tx =
-      sqlite::Transaction::Begin(db, sqlite::Transaction::Mode::kImmediate);
+  Expected<sql::Transaction> tx = sql::Transaction::Begin(db, sql::Transaction::Mode::kImmediate);
   if (!tx.ok()) return tx.error();
   Expected<std::optional<User>> existing = FindUser(db, name);
   if (!existing.ok()) return existing.error();
@@ -80,12 +79,14 @@ Expected<NewToken> AddUser(sqlite::Database& db, std::string_view name, std::int
     message.append(name).append("' already exists (use reset-token for a new token)");
     return Error{std::move(message)};
   }
-  Query insert(db.Prepare("INSERT INTO users (name, created_at) VALUES (?1, ?2)"));
-  insert.Bind(1, name).Bind(2, now_s);
-  Status inserted = insert.Run();
-  if (!inserted.ok()) return inserted.error();
   NewToken result;
-  result.user.id = insert.LastInsertRowId();
+  {
+    Query insert(db.Prepare("INSERT INTO users (name, created_at) VALUES (?1, ?2) RETURNING id"));
+    insert.Bind(1, name).Bind(2, now_s);
+    Expected<bool> row = insert.Step();
+    if (!row.ok()) return row.error();
+    result.user.id = insert.GetInt64(0);
+  }
   result.user.name = std::string(name);
   result.user.created_at = now_s;
   Expected<std::string> token = IssueToken(db, result.user.id, now_s);
@@ -99,7 +100,7 @@ Expected<NewToken> AddUser(sqlite::Database& db, std::string_view name, std::int
 namespace {
 
 // Every web session of the user ends: after new credentials or a disable, log in again.
-Status EndSessionsOf(sqlite::Database& db, std::int64_t user_id) {
+Status EndSessionsOf(sql::Database& db, std::int64_t user_id) {
   Query drop(db.Prepare("DELETE FROM sessions WHERE user_id = ?1"));
   drop.Bind(1, user_id);
   return drop.Run();
@@ -107,9 +108,8 @@ Status EndSessionsOf(sqlite::Database& db, std::int64_t user_id) {
 
 }  // namespace
 
-Expected<NewToken> ResetToken(sqlite::Database& db, std::string_view name, std::int64_t now_s) {
-  Expected<sqlite::Transaction> tx =
-      sqlite::Transaction::Begin(db, sqlite::Transaction::Mode::kImmediate);
+Expected<NewToken> ResetToken(sql::Database& db, std::string_view name, std::int64_t now_s) {
+  Expected<sql::Transaction> tx = sql::Transaction::Begin(db, sql::Transaction::Mode::kImmediate);
   if (!tx.ok()) return tx.error();
   Expected<std::optional<User>> user = FindUser(db, name);
   if (!user.ok()) return user.error();
@@ -127,7 +127,7 @@ Expected<NewToken> ResetToken(sqlite::Database& db, std::string_view name, std::
   return NewToken{**user, std::move(*token)};
 }
 
-Status DisableUser(sqlite::Database& db, std::string_view name) {
+Status DisableUser(sql::Database& db, std::string_view name) {
   Query query(db.Prepare("UPDATE users SET disabled = 1 WHERE name = ?1"));
   query.Bind(1, name);
   Status run = query.Run();
@@ -138,7 +138,7 @@ Status DisableUser(sqlite::Database& db, std::string_view name) {
   return EndSessionsOf(db, (*user)->id);
 }
 
-Expected<std::vector<User>> ListUsers(sqlite::Database& db) {
+Expected<std::vector<User>> ListUsers(sql::Database& db) {
   Query query(db.Prepare(std::string(kUserColumns) + "ORDER BY name"));
   std::vector<User> users;
   while (true) {
@@ -150,7 +150,7 @@ Expected<std::vector<User>> ListUsers(sqlite::Database& db) {
   return users;
 }
 
-Status SetPassword(sqlite::Database& db, std::string_view name, std::string_view password) {
+Status SetPassword(sql::Database& db, std::string_view name, std::string_view password) {
   EnsureSodium();
   if (password.size() < 8 || password.size() > 256) {
     return Error{"the password must have 8 to 256 bytes"};
@@ -172,7 +172,7 @@ Status SetPassword(sqlite::Database& db, std::string_view name, std::string_view
   return EndSessionsOf(db, (*user)->id);
 }
 
-Expected<std::optional<User>> AuthenticateToken(sqlite::Database& db, std::string_view token) {
+Expected<std::optional<User>> AuthenticateToken(sql::Database& db, std::string_view token) {
   if (token.size() != 70 || token.substr(0, 6) != "rio10_") return std::optional<User>();
   Query query(
       db.Prepare("SELECT u.id, u.name, u.disabled, u.password_hash IS NOT NULL, u.created_at "
@@ -185,7 +185,7 @@ Expected<std::optional<User>> AuthenticateToken(sqlite::Database& db, std::strin
   return std::optional<User>(ReadUser(query));
 }
 
-Expected<std::optional<User>> VerifyPassword(sqlite::Database& db, std::string_view name,
+Expected<std::optional<User>> VerifyPassword(sql::Database& db, std::string_view name,
                                              std::string_view password) {
   EnsureSodium();
   std::optional<User> found;
@@ -221,7 +221,7 @@ Expected<std::optional<User>> VerifyPassword(sqlite::Database& db, std::string_v
   return found;
 }
 
-Expected<Session> CreateSession(sqlite::Database& db, const User& user, std::int64_t now_s,
+Expected<Session> CreateSession(sql::Database& db, const User& user, std::int64_t now_s,
                                 std::int64_t lifetime_s) {
   Session session;
   session.user = user;
@@ -241,7 +241,7 @@ Expected<Session> CreateSession(sqlite::Database& db, const User& user, std::int
   return session;
 }
 
-Expected<std::optional<Session>> LookupSession(sqlite::Database& db, std::string_view cookie_value,
+Expected<std::optional<Session>> LookupSession(sql::Database& db, std::string_view cookie_value,
                                                std::int64_t now_s) {
   if (cookie_value.size() != 64) return std::optional<Session>();
   Query query(
@@ -259,7 +259,7 @@ Expected<std::optional<Session>> LookupSession(sqlite::Database& db, std::string
   return std::optional<Session>(std::move(session));
 }
 
-Status DeleteSession(sqlite::Database& db, std::string_view cookie_value) {
+Status DeleteSession(sql::Database& db, std::string_view cookie_value) {
   Query query(db.Prepare("DELETE FROM sessions WHERE id_sha256 = ?1"));
   query.Bind(1, Sha256Hex(cookie_value));
   return query.Run();

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "metrics/base/expected.h"
-#include "submissions/sqlite_db.h"
+#include "submissions/sql_db.h"
 
 namespace rio10 {
 
@@ -33,20 +33,20 @@ struct NewToken {
   std::string token;  // the secret, shown once
 };
 
-Expected<NewToken> AddUser(sqlite::Database& db, std::string_view name, std::int64_t now_s);
+Expected<NewToken> AddUser(sql::Database& db, std::string_view name, std::int64_t now_s);
 // Revokes every token of the user and issues a new one.
-Expected<NewToken> ResetToken(sqlite::Database& db, std::string_view name, std::int64_t now_s);
+Expected<NewToken> ResetToken(sql::Database& db, std::string_view name, std::int64_t now_s);
 // Refuses tokens, sessions and logins from then on (submissions stay).
-Status DisableUser(sqlite::Database& db, std::string_view name);
-Expected<std::vector<User>> ListUsers(sqlite::Database& db);
+Status DisableUser(sql::Database& db, std::string_view name);
+Expected<std::vector<User>> ListUsers(sql::Database& db);
 // Passwords of 8..256 bytes.
-Status SetPassword(sqlite::Database& db, std::string_view name, std::string_view password);
+Status SetPassword(sql::Database& db, std::string_view name, std::string_view password);
 
 // The enabled user owning an unrevoked token, or nullopt.
-Expected<std::optional<User>> AuthenticateToken(sqlite::Database& db, std::string_view token);
+Expected<std::optional<User>> AuthenticateToken(sql::Database& db, std::string_view token);
 // The enabled user with that name and password, or nullopt (also for unknown names: the
 // same work is done so timing does not tell which).
-Expected<std::optional<User>> VerifyPassword(sqlite::Database& db, std::string_view name,
+Expected<std::optional<User>> VerifyPassword(sql::Database& db, std::string_view name,
                                              std::string_view password);
 
 struct Session {
@@ -56,10 +56,10 @@ struct Session {
   std::int64_t expires_at = 0;
 };
 
-Expected<Session> CreateSession(sqlite::Database& db, const User& user, std::int64_t now_s,
+Expected<Session> CreateSession(sql::Database& db, const User& user, std::int64_t now_s,
                                 std::int64_t lifetime_s);
-Expected<std::optional<Session>> LookupSession(sqlite::Database& db, std::string_view cookie_value,
+Expected<std::optional<Session>> LookupSession(sql::Database& db, std::string_view cookie_value,
                                                std::int64_t now_s);
-Status DeleteSession(sqlite::Database& db, std::string_view cookie_value);
+Status DeleteSession(sql::Database& db, std::string_view cookie_value);
 
 }  // namespace rio10

@@ -24,12 +24,12 @@ bool IsLowerHex(const std::string& text) {
 class AccountsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(dir_ / "lb.sqlite");
+    Expected<sql::Database> db = OpenLeaderboardDatabase(dir_ / "lb.sqlite");
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
   }
   std::string Text(const std::string& sql) {
-    sqlite::Query q(db_->Prepare(sql));
+    sql::Query q(db_->Prepare(sql));
     EXPECT_TRUE(*q.Step()) << sql;
     return q.GetString(0);
   }
@@ -50,7 +50,7 @@ class AccountsTest : public ::testing::Test {
   }
 
   testing::TempDir dir_;
-  std::optional<sqlite::Database> db_;
+  std::optional<sql::Database> db_;
 };
 
 TEST(UserNames, AllowLettersDigitsAndPunctuationWithinForty) {

@@ -43,7 +43,7 @@ class ConventionHintsServerTest : public ::testing::Test {
     options.scoring_workers = 0;
     options.limits = {20, 20};
     options.quiet = true;
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(options.db_path);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(options.db_path);
     ASSERT_TRUE(db.ok()) << db.message();
     Expected<NewToken> ann = AddUser(*db, "ann", 0);
     ASSERT_TRUE(ann.ok());

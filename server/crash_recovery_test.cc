@@ -9,7 +9,8 @@
 #include <thread>
 
 #include "submissions/leaderboard_db.h"
-#include "submissions/sqlite_db.h"
+#include "submissions/sql_db.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/process_test_util.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
@@ -33,12 +34,18 @@ struct Row {
   std::string result_worker;  // who wrote it
 };
 
-class CrashRecoveryTest : public ::testing::Test {
+class CrashRecoveryTest : public ::testing::TestWithParam<testing::DbBackend> {
  protected:
   void SetUp() override {
     world_ = testing::WriteTestWorld(dir_.path());
     std::filesystem::create_directories(dir_ / "store");
-    db_path_ = dir_ / "lb.sqlite";
+    {
+      std::string why;
+      std::optional<std::string> location =
+          testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
+      if (!location) GTEST_SKIP() << why;
+      db_path_ = *location;
+    }
     const testing::CliRun added =
         testing::RunRio10(dir_.path(), {"admin", "--db", db_path_.string(), "add-user", "ann"});
     ASSERT_EQ(added.exit_code, 0) << added.errors;
@@ -104,13 +111,13 @@ class CrashRecoveryTest : public ::testing::Test {
 
   Row Read(std::int64_t id) {
     Row row;
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(db_path_);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(db_path_);
     if (!db.ok()) {
       ADD_FAILURE() << db.message();
       return row;
     }
     {
-      sqlite::Query q(
+      sql::Query q(
           db->Prepare("SELECT status, attempts, COALESCE(lease_owner, ''), COALESCE(reason, '') "
                       "FROM submissions WHERE id = ?1"));
       q.Bind(1, id);
@@ -121,7 +128,7 @@ class CrashRecoveryTest : public ::testing::Test {
         row.reason = q.GetString(3);
       }
     }
-    sqlite::Query r(
+    sql::Query r(
         db->Prepare("SELECT COUNT(*), COALESCE(MAX(worker), '') FROM results WHERE submission_id "
                     "= ?1"));
     r.Bind(1, id);
@@ -133,8 +140,8 @@ class CrashRecoveryTest : public ::testing::Test {
   }
 
   std::int64_t Count(const std::string& sql) {
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(db_path_);
-    sqlite::Query q(db->Prepare(sql));
+    Expected<sql::Database> db = OpenLeaderboardDatabase(db_path_);
+    sql::Query q(db->Prepare(sql));
     Expected<bool> row = q.Step();
     return row.ok() && *row ? q.GetInt64(0) : -1;
   }
@@ -178,7 +185,7 @@ class CrashRecoveryTest : public ::testing::Test {
   int runs_ = 0;
 };
 
-TEST_F(CrashRecoveryTest, ServerKilledWhileScoringRequeuesOnRestartAndRecordsOnce) {
+TEST_P(CrashRecoveryTest, ServerKilledWhileScoringRequeuesOnRestartAndRecordsOnce) {
   auto serve = StartServe(1, 3000);  // each job is held 3 s before scoring
   const std::int64_t id = Upload("Crashy");
   ASSERT_GT(id, 0);
@@ -215,7 +222,7 @@ TEST_F(CrashRecoveryTest, ServerKilledWhileScoringRequeuesOnRestartAndRecordsOnc
   EXPECT_EQ(Json::parse(status->body)["attempts"], 2);
 }
 
-TEST_F(CrashRecoveryTest, NoAcceptedSubmissionIsLostWhenTheServerIsKilledAtAnyMoment) {
+TEST_P(CrashRecoveryTest, NoAcceptedSubmissionIsLostWhenTheServerIsKilledAtAnyMoment) {
   // Rounds of: start, upload, kill -9 right after the 202 or after a random pause (during
   // claiming, scoring or recording). Then one clean run scores whatever is left.
   std::mt19937 random(8);
@@ -246,7 +253,7 @@ TEST_F(CrashRecoveryTest, NoAcceptedSubmissionIsLostWhenTheServerIsKilledAtAnyMo
   EXPECT_EQ(board["entries"].size(), accepted.size()) << board.dump();  // one method each
 }
 
-TEST_F(CrashRecoveryTest, KilledWorkerJobIsRequeuedWhenItsLeaseEndsAndScoredByAnother) {
+TEST_P(CrashRecoveryTest, KilledWorkerJobIsRequeuedWhenItsLeaseEndsAndScoredByAnother) {
   auto serve = StartServe(0, 0);  // the API only: workers score
   auto slow = StartWorker("slow", 2, 60000);
   const std::int64_t id = Upload("Lease");
@@ -274,7 +281,7 @@ TEST_F(CrashRecoveryTest, KilledWorkerJobIsRequeuedWhenItsLeaseEndsAndScoredByAn
   EXPECT_NE(other->Stderr().find("scored by"), std::string::npos) << other->Stderr();
 }
 
-TEST_F(CrashRecoveryTest, FrozenWorkerThatLostItsLeaseDoesNotRecordASecondResult) {
+TEST_P(CrashRecoveryTest, FrozenWorkerThatLostItsLeaseDoesNotRecordASecondResult) {
   auto serve = StartServe(0, 0);
   auto frozen = StartWorker("frozen", 2, 2500);
   const std::int64_t id = Upload("Frozen");
@@ -302,6 +309,11 @@ TEST_F(CrashRecoveryTest, FrozenWorkerThatLostItsLeaseDoesNotRecordASecondResult
   EXPECT_EQ(after.status, "finished");
   EXPECT_EQ(after.attempts, 2);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, CrashRecoveryTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
 
 }  // namespace
 }  // namespace rio10

@@ -21,6 +21,8 @@ void SendError(httplib::Response& res, int status, std::string_view code, std::s
 }
 
 void SendDatabaseUnavailable(httplib::Response& res, std::string_view message) {
+  // A restarting database or a full pool: nothing was changed, the client may retry.
+  res.set_header("Retry-After", "2");
   SendError(res, 503, "database_unavailable", message);
 }
 

@@ -23,6 +23,8 @@ inline constexpr const char* kJsonType = "application/json; charset=utf-8";
 void SendJson(httplib::Response& res, int status, const nlohmann::json& body);
 void SendError(httplib::Response& res, int status, std::string_view code, std::string_view message,
                nlohmann::json extra = nlohmann::json::object());
+// 503 `database_unavailable` with Retry-After: 2 (the database restarts, or every pooled
+// connection is busy).
 void SendDatabaseUnavailable(httplib::Response& res, std::string_view message);
 
 // True, with the 503 `database_unavailable` answer set, when a database call failed.

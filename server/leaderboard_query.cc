@@ -7,7 +7,7 @@
 namespace rio10 {
 namespace {
 
-using sqlite::Query;
+using sql::Query;
 
 constexpr const char* kSubmissionSelect =
     "SELECT s.id, s.user_id, u.name, s.split, s.method, s.description, s.paper_url, s.code_url, "
@@ -18,17 +18,17 @@ constexpr const char* kSubmissionSelect =
     "LEFT JOIN results r ON r.submission_id = s.id ";
 
 // The same columns for the leaderboard, which needs only each summary's metrics and filters:
-// SQLite cuts them out, so a rebuild neither copies nor parses the curves, tables and
+// the database cuts them out, so a rebuild neither copies nor parses the curves, tables and
 // validation reports of every entry.
-constexpr const char* kBoardSelect =
-    "SELECT s.id, s.user_id, u.name, s.split, s.method, s.description, s.paper_url, s.code_url, "
-    "s.public, s.status, s.reason, s.attempts, s.file_name, s.content_sha256, s.created_at, "
-    "s.started_at, s.finished_at, s.deleted_at IS NOT NULL, '', "
-    "json_object('metrics', json(json_extract(r.summary_json, '$.metrics')), "
-    "'filters', json(json_extract(r.summary_json, '$.filters'))), "
-    "NULL, r.errors_text IS NOT NULL, s.convention "
-    "FROM submissions s JOIN users u ON u.id = s.user_id "
-    "LEFT JOIN results r ON r.submission_id = s.id ";
+std::string BoardSelect(const sql::Database& db) {
+  return "SELECT s.id, s.user_id, u.name, s.split, s.method, s.description, s.paper_url, "
+         "s.code_url, s.public, s.status, s.reason, s.attempts, s.file_name, s.content_sha256, "
+         "s.created_at, s.started_at, s.finished_at, s.deleted_at IS NOT NULL, '', " +
+         db.connection().JsonSubset("r.summary_json", {"metrics", "filters"}) +
+         ", NULL, r.errors_text IS NOT NULL, s.convention "
+         "FROM submissions s JOIN users u ON u.id = s.user_id "
+         "LEFT JOIN results r ON r.submission_id = s.id ";
+}
 
 SubmissionRow ReadRow(const Query& q) {
   SubmissionRow row;
@@ -82,7 +82,7 @@ std::optional<double> MetricOf(const nlohmann::json& summary, std::string_view k
 
 }  // namespace
 
-Expected<std::optional<SubmissionRow>> LoadSubmission(sqlite::Database& db, std::int64_t id) {
+Expected<std::optional<SubmissionRow>> LoadSubmission(sql::Database& db, std::int64_t id) {
   Query q(db.Prepare(std::string(kSubmissionSelect) + "WHERE s.id = ?1 AND s.deleted_at IS NULL"));
   q.Bind(1, id);
   Expected<bool> row = q.Step();
@@ -91,8 +91,7 @@ Expected<std::optional<SubmissionRow>> LoadSubmission(sqlite::Database& db, std:
   return std::optional<SubmissionRow>(ReadRow(q));
 }
 
-Expected<std::vector<SubmissionRow>> ListUserSubmissions(sqlite::Database& db,
-                                                         std::int64_t user_id) {
+Expected<std::vector<SubmissionRow>> ListUserSubmissions(sql::Database& db, std::int64_t user_id) {
   Query q(db.Prepare(std::string(kSubmissionSelect) +
                      "WHERE s.user_id = ?1 AND s.deleted_at IS NULL ORDER BY s.id DESC"));
   q.Bind(1, user_id);
@@ -106,7 +105,7 @@ Expected<std::vector<SubmissionRow>> ListUserSubmissions(sqlite::Database& db,
   return rows;
 }
 
-Expected<std::optional<std::string>> LoadErrorsText(sqlite::Database& db, std::int64_t id) {
+Expected<std::optional<std::string>> LoadErrorsText(sql::Database& db, std::int64_t id) {
   // The split check is repeated here so no caller can reach test errors even by mistake.
   Query q(
       db.Prepare("SELECT r.errors_text FROM results r JOIN submissions s ON s.id = r.submission_id "
@@ -177,9 +176,9 @@ const LeaderboardMetric* FindLeaderboardMetric(std::string_view key) {
   return nullptr;
 }
 
-Expected<nlohmann::json> BuildLeaderboard(sqlite::Database& db, std::string_view split,
+Expected<nlohmann::json> BuildLeaderboard(sql::Database& db, std::string_view split,
                                           const LeaderboardMetric& sort) {
-  Query q(db.Prepare(std::string(kBoardSelect) +
+  Query q(db.Prepare(BoardSelect(db) +
                      "WHERE s.split = ?1 AND s.public = 1 AND s.status = 'finished' "
                      "AND s.deleted_at IS NULL AND r.summary_json IS NOT NULL ORDER BY s.id"));
   q.Bind(1, split);
@@ -240,7 +239,7 @@ Expected<nlohmann::json> BuildLeaderboard(sqlite::Database& db, std::string_view
       {"split", split}, {"sort", sort.key}, {"metrics", metrics}, {"entries", entries}};
 }
 
-Status UpdateSubmissionMetadata(sqlite::Database& db, std::int64_t id, const MetadataPatch& patch) {
+Status UpdateSubmissionMetadata(sql::Database& db, std::int64_t id, const MetadataPatch& patch) {
   Query q(
       db.Prepare("UPDATE submissions SET method = COALESCE(?2, method), "
                  "description = COALESCE(?3, description), paper_url = COALESCE(?4, paper_url), "
@@ -259,7 +258,7 @@ Status UpdateSubmissionMetadata(sqlite::Database& db, std::int64_t id, const Met
   return q.Run();
 }
 
-Status DeleteSubmission(sqlite::Database& db, std::int64_t id, std::int64_t now_s) {
+Status DeleteSubmission(sql::Database& db, std::int64_t id, std::int64_t now_s) {
   Query q(db.Prepare(
       "UPDATE submissions SET deleted_at = ?2, public = 0 WHERE id = ?1 AND deleted_at IS NULL"));
   q.Bind(1, id).Bind(2, now_s);
@@ -267,7 +266,7 @@ Status DeleteSubmission(sqlite::Database& db, std::int64_t id, std::int64_t now_
 }
 
 Expected<std::vector<std::pair<std::string, std::int64_t>>> CountSubmissionsByStatus(
-    sqlite::Database& db) {
+    sql::Database& db) {
   Query q(db.Prepare(
       "SELECT status, COUNT(*) FROM submissions WHERE deleted_at IS NULL GROUP BY status"));
   std::vector<std::pair<std::string, std::int64_t>> counts;

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "metrics/base/expected.h"
-#include "submissions/sqlite_db.h"
+#include "submissions/sql_db.h"
 
 namespace rio10 {
 
@@ -43,11 +43,11 @@ struct SubmissionRow {
 };
 
 // nullopt when no such submission or it was deleted.
-Expected<std::optional<SubmissionRow>> LoadSubmission(sqlite::Database& db, std::int64_t id);
-Expected<std::vector<SubmissionRow>> ListUserSubmissions(sqlite::Database& db,
+Expected<std::optional<SubmissionRow>> LoadSubmission(sql::Database& db, std::int64_t id);
+Expected<std::vector<SubmissionRow>> ListUserSubmissions(sql::Database& db,
                                                          std::int64_t user_id);
 // Per-frame errors text (`frame_id dt dr dcre` lines) of a val submission.
-Expected<std::optional<std::string>> LoadErrorsText(sqlite::Database& db, std::int64_t id);
+Expected<std::optional<std::string>> LoadErrorsText(sql::Database& db, std::int64_t id);
 
 // `detail`: add the summary (metrics, per_scene, per_sequence, filters, curves) and the
 // validation report; else only the metrics.
@@ -65,7 +65,7 @@ const LeaderboardMetric* FindLeaderboardMetric(std::string_view key);
 
 // {"split", "sort", "metrics": [...], "entries": [{rank, id, user, method, ..., metrics,
 // filters}]}: finished public submissions, best per (user, method) by `sort`, ranked.
-Expected<nlohmann::json> BuildLeaderboard(sqlite::Database& db, std::string_view split,
+Expected<nlohmann::json> BuildLeaderboard(sql::Database& db, std::string_view split,
                                           const LeaderboardMetric& sort);
 
 struct MetadataPatch {
@@ -75,11 +75,11 @@ struct MetadataPatch {
   std::optional<std::string> code_url;
   std::optional<bool> is_public;
 };
-Status UpdateSubmissionMetadata(sqlite::Database& db, std::int64_t id, const MetadataPatch& patch);
-Status DeleteSubmission(sqlite::Database& db, std::int64_t id, std::int64_t now_s);
+Status UpdateSubmissionMetadata(sql::Database& db, std::int64_t id, const MetadataPatch& patch);
+Status DeleteSubmission(sql::Database& db, std::int64_t id, std::int64_t now_s);
 
 // Counts per status for /metrics.
 Expected<std::vector<std::pair<std::string, std::int64_t>>> CountSubmissionsByStatus(
-    sqlite::Database& db);
+    sql::Database& db);
 
 }  // namespace rio10

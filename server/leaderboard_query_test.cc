@@ -18,7 +18,7 @@ constexpr std::int64_t kNow = 1'700'000'000;
 class LeaderboardQueryTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    Expected<sqlite::Database> db = testing::OpenLeaderboardWithUsers(dir_ / "lb.sqlite");
+    Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(dir_ / "lb.sqlite");
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
   }
@@ -71,7 +71,7 @@ class LeaderboardQueryTest : public ::testing::Test {
   }
 
   testing::TempDir dir_;
-  std::optional<sqlite::Database> db_;
+  std::optional<sql::Database> db_;
 };
 
 TEST_F(LeaderboardQueryTest, RanksByTheSortMetricInItsDirection) {

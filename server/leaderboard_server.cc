@@ -10,9 +10,12 @@
 
 #include "eval/dataset/ground_truth.h"
 #include "eval/formats/pose_file.h"
+#include "server/dataset_fingerprint.h"
 #include "server/http_server.h"
 #include "server/routes.h"
 #include "server/server_state.h"
+#include "server/unix_time.h"
+#include "submissions/deployment_facts.h"
 #include "submissions/leaderboard_db.h"
 
 #include "server/http.h"
@@ -44,6 +47,7 @@ Status LoadHiddenGroundTruth(const ServerOptions& options, ServerState& state) {
 // the service's user only (SQLite gives its -wal and -shm files the database file's mode).
 Status KeepPrivate(const ServerOptions& options) {
   namespace fs = std::filesystem;
+  if (IsPostgresLocation(options.db_path)) return OkStatus();  // the database keeps both
   std::error_code ec;
   fs::permissions(options.db_path, fs::perms::owner_read | fs::perms::owner_write,
                   fs::perm_options::replace, ec);
@@ -53,14 +57,25 @@ Status KeepPrivate(const ServerOptions& options) {
   return OkStatus();
 }
 
+// What `rio10 worker` processes compare with their own dataset before claiming jobs.
+Status RecordFingerprint(const ServerOptions& options, ServerState& state) {
+  Expected<std::string> fingerprint = DatasetFingerprint(*state.dataset, options.hidden_gt_dir);
+  if (!fingerprint.ok()) return fingerprint.error();
+  Expected<sql::Database> db = OpenLeaderboardDatabase(options.db_path);
+  if (!db.ok()) return db.error();
+  return RecordDeploymentFact(*db, kDatasetFingerprintKey, *fingerprint, NowSeconds());
+}
+
 // The database (migrated), the store, the dataset, its split frames and the val ground truth.
 Status OpenData(const ServerOptions& options, ServerState& state) {
-  if (Expected<sqlite::Database> db = OpenLeaderboardDatabase(options.db_path); !db.ok()) {
+  if (Expected<sql::Database> db = OpenLeaderboardDatabase(options.db_path); !db.ok()) {
     return db.error();
   }
-  state.db_pool = std::make_unique<DbPool>(options.db_path);
+  state.db_pool = std::make_unique<DbPool>(options.db_path, options.db_connections);
   Expected<UploadStore> store =
-      UploadStore::Open(options.store_dir, options.max_decompressed_bytes);
+      IsPostgresLocation(options.db_path)
+          ? Expected<UploadStore>(UploadStore::InDatabase(options.max_decompressed_bytes))
+          : UploadStore::Open(options.store_dir, options.max_decompressed_bytes);
   if (!store.ok()) return store.error();
   if (Status owned = KeepPrivate(options); !owned.ok()) return owned;
   state.store.emplace(std::move(*store));
@@ -73,7 +88,8 @@ Status OpenData(const ServerOptions& options, ServerState& state) {
   Expected<std::vector<FrameId>> test = state.dataset->ListFrames(Split::kTest);
   if (!test.ok()) return Error{"--data " + options.data_root.string() + ": " + test.message()};
   state.test_frames = std::move(*test);
-  return LoadHiddenGroundTruth(options, state);
+  if (Status loaded = LoadHiddenGroundTruth(options, state); !loaded.ok()) return loaded;
+  return RecordFingerprint(options, state);
 }
 
 void ConfigureHttp(const ServerOptions& options, httplib::Server& http) {

@@ -24,8 +24,9 @@ namespace rio10 {
 struct ServerOptions {
   std::filesystem::path data_root;      // the dataset (frames of val and test)
   std::filesystem::path hidden_gt_dir;  // DIR/test_gt.txt (+ optional DIR/val_gt.txt)
-  std::filesystem::path db_path;
-  std::filesystem::path store_dir;
+  std::filesystem::path db_path;        // an SQLite file or a postgresql:// URI
+  std::filesystem::path store_dir;      // uploads with SQLite (PostgreSQL keeps them itself)
+  int db_connections = 64;              // the database connections of the HTTP threads, at most
   std::optional<std::filesystem::path> web_dir;  // web/ (pages/ and dist/); none: no pages
   std::string host = "127.0.0.1";
   int port = 8010;  // 0: an ephemeral port (see LeaderboardServer::port)

@@ -27,6 +27,7 @@
 #include "metrics/base/gzip.h"
 #include "server/accounts.h"
 #include "submissions/leaderboard_db.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
 
@@ -135,8 +136,15 @@ RawAnswer RawExchange(int port, const std::string& first, const std::string& the
   return answer;
 }
 
-class ServerTest : public ::testing::Test {
+class ServerTest : public ::testing::TestWithParam<testing::DbBackend> {
  protected:
+  void SetUp() override {
+    std::string why;
+    std::optional<std::string> location =
+        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
+    if (!location) GTEST_SKIP() << why;
+    db_location_ = *location;
+  }
   // `adjust` changes the options before the start; without `run` the socket listens but
   // nothing accepts until RunServer().
   void StartServer(int scoring_workers, SubmissionLimits limits = {3, 10},
@@ -145,7 +153,7 @@ class ServerTest : public ::testing::Test {
     ServerOptions options;
     options.data_root = world_.data;
     options.hidden_gt_dir = world_.hidden;
-    options.db_path = dir_ / "lb.sqlite";
+    options.db_path = db_location_;
     options.store_dir = dir_ / "store";
     options.port = 0;
     options.http_threads = 8;
@@ -157,7 +165,7 @@ class ServerTest : public ::testing::Test {
     options.quiet = true;
     if (adjust) adjust(options);
     {
-      Expected<sqlite::Database> db = OpenLeaderboardDatabase(options.db_path);
+      Expected<sql::Database> db = OpenLeaderboardDatabase(options.db_path);
       ASSERT_TRUE(db.ok()) << db.message();
       ann_ = AddUser(*db, "ann", 0)->token;
       ben_ = AddUser(*db, "ben", 0)->token;
@@ -234,6 +242,7 @@ class ServerTest : public ::testing::Test {
   }
 
   testing::TempDir dir_;
+  std::string db_location_;  // the SQLite file or the PostgreSQL URI
   testing::TestWorld world_;
   std::string ann_, ben_;
   std::unique_ptr<LeaderboardServer> server_;
@@ -241,7 +250,7 @@ class ServerTest : public ::testing::Test {
   std::unique_ptr<httplib::Client> client_;
 };
 
-TEST_F(ServerTest, UploadIsQueuedScoredAndRanked) {
+TEST_P(ServerTest, UploadIsQueuedScoredAndRanked) {
   StartServer(1);
   auto res = Upload(ann_, ValFile(0.4), "val", "Method A");
   ASSERT_TRUE(res);
@@ -283,7 +292,7 @@ TEST_F(ServerTest, UploadIsQueuedScoredAndRanked) {
   EXPECT_EQ(Json::parse(errors->body)["errors"][0]["frame"], "seq01_02/frame-000000");
 }
 
-TEST_F(ServerTest, ValidationFailureIs422WithTheLineLevelReportAndStoresNothing) {
+TEST_P(ServerTest, ValidationFailureIs422WithTheLineLevelReportAndStoresNothing) {
   StartServer(0);
   const std::string bad =
       "seq01_02/frame-000000 1 0 0 0 0 0\nseq01_02/frame-000001 x 0 0 0 0 0 0\n";
@@ -296,12 +305,18 @@ TEST_F(ServerTest, ValidationFailureIs422WithTheLineLevelReportAndStoresNothing)
     lines.insert(problem["line"].get<int>());
   EXPECT_TRUE(lines.count(1) && lines.count(2)) << res->body;  // wrong column count, bad number
   EXPECT_NE(body["validation_text"].get<std::string>().find("pred.txt:2:"), std::string::npos);
-  EXPECT_TRUE(std::filesystem::is_empty(dir_ / "store/objects"));
+  if (GetParam() == testing::DbBackend::kSqlite) {
+    EXPECT_TRUE(std::filesystem::is_empty(dir_ / "store/objects"));
+  } else {  // PostgreSQL keeps uploads in the database
+    Expected<sql::Database> db = OpenLeaderboardDatabase(db_location_);
+    ASSERT_TRUE(db.ok()) << db.message();
+    EXPECT_EQ(*sql::QueryInt64(*db, "SELECT COUNT(*) FROM uploads"), 0);
+  }
   // A file that matches no frame of the split is an error too (test frames sent as val).
   ExpectError(Upload(ann_, testing::TestPrediction(world_), "val", "M"), 422, "validation_failed");
 }
 
-TEST_F(ServerTest, EveryClientErrorHasAJsonBody) {
+TEST_P(ServerTest, EveryClientErrorHasAJsonBody) {
   StartServer(1);
   const std::string file = ValFile(0.5);
   // Auth.
@@ -380,7 +395,7 @@ TEST_F(ServerTest, EveryClientErrorHasAJsonBody) {
   ExpectError(client_->Get(path, Bearer(ann_)), 404, "not_found");
 }
 
-TEST_F(ServerTest, TestPerFrameErrorsAreRefusedAndUnfinishedErrorsAre409) {
+TEST_P(ServerTest, TestPerFrameErrorsAreRefusedAndUnfinishedErrorsAre409) {
   StartServer(0);
   const std::int64_t test_id = Json::parse(Upload(ann_, TestFile(0.5), "test", "T")->body)["id"];
   ExpectError(
@@ -395,7 +410,7 @@ TEST_F(ServerTest, TestPerFrameErrorsAreRefusedAndUnfinishedErrorsAre409) {
             "queued");
 }
 
-TEST_F(ServerTest, DailyTestQuotaCountsAcceptedUploadsOnly) {
+TEST_P(ServerTest, DailyTestQuotaCountsAcceptedUploadsOnly) {
   StartServer(0, SubmissionLimits{3, 100});
   ExpectError(Upload(ann_, "garbage line\n", "test", "T"), 422, "validation_failed");
   for (int i = 0; i < 3; ++i) {
@@ -409,14 +424,14 @@ TEST_F(ServerTest, DailyTestQuotaCountsAcceptedUploadsOnly) {
   EXPECT_EQ(Upload(ben_, TestFile(0.9), "test", "T")->status, 202);  // per user
 }
 
-TEST_F(ServerTest, ConcurrentJobsPerUserAreLimited) {
+TEST_P(ServerTest, ConcurrentJobsPerUserAreLimited) {
   StartServer(0, SubmissionLimits{100, 2});
   EXPECT_EQ(Upload(ann_, ValFile(0.1), "val", "V")->status, 202);
   EXPECT_EQ(Upload(ann_, ValFile(0.2), "val", "V")->status, 202);
   ExpectError(Upload(ann_, ValFile(0.3), "val", "V"), 429, "too_many_active_jobs");
 }
 
-TEST_F(ServerTest, RawBodyWithQueryParametersAndGzipIsAccepted) {
+TEST_P(ServerTest, RawBodyWithQueryParametersAndGzipIsAccepted) {
   StartServer(1);
   auto res = client_->Post("/api/v1/submissions?method=Raw&split=val&public=1", Bearer(ann_),
                            Gzip(ValFile(0.3), 9), "application/gzip");
@@ -425,7 +440,7 @@ TEST_F(ServerTest, RawBodyWithQueryParametersAndGzipIsAccepted) {
   EXPECT_EQ(WaitFinished(Json::parse(res->body)["id"], ann_)["status"], "finished");
 }
 
-TEST_F(ServerTest, SessionLoginNeedsCsrfAndIsRateLimited) {
+TEST_P(ServerTest, SessionLoginNeedsCsrfAndIsRateLimited) {
   StartServer(0);
   // The pre-login CSRF token comes with its cookie.
   auto session = client_->Get("/api/v1/session");
@@ -467,11 +482,11 @@ TEST_F(ServerTest, SessionLoginNeedsCsrfAndIsRateLimited) {
   EXPECT_FALSE(blocked->get_header_value("Retry-After").empty());
 }
 
-TEST_F(ServerTest, HealthAndPrometheusMetrics) {
+TEST_P(ServerTest, HealthAndPrometheusMetrics) {
   StartServer(0);
   auto health = client_->Get("/healthz");
   ASSERT_EQ(health->status, 200);
-  EXPECT_EQ(Json::parse(health->body)["schema_version"], 2);
+  EXPECT_EQ(Json::parse(health->body)["schema_version"], LatestLeaderboardSchemaVersion());
   EXPECT_EQ(Upload(ann_, ValFile(0.1), "val", "V")->status, 202);
   auto metrics = client_->Get("/metrics");
   ASSERT_EQ(metrics->status, 200);
@@ -485,7 +500,7 @@ TEST_F(ServerTest, HealthAndPrometheusMetrics) {
 // never anonymous treatment, on every route (the session route answered anonymously before,
 // the board, the login, /healthz and the pages did until the check moved before routing) and
 // with the same message. server/route_probe_test.cc sends it to every route of the probe.
-TEST_F(ServerTest, ABadTokenIsRefusedAlikeOnEveryRoute) {
+TEST_P(ServerTest, ABadTokenIsRefusedAlikeOnEveryRoute) {
   StartServer(0);
   std::set<std::string> messages;
   const auto expect_refused = [&](const httplib::Result& res, const std::string& what) {
@@ -555,7 +570,7 @@ TEST(ServerStart, RefusesBrokenHiddenGroundTruth) {
 
 // Invalid UTF-8 in a path used to abort the process (the 404 message could not be encoded as
 // JSON); in a method name it was accepted and then broke the board for everyone.
-TEST_F(ServerTest, InvalidUtf8NeverAbortsOrBreaksTheBoard) {
+TEST_P(ServerTest, InvalidUtf8NeverAbortsOrBreaksTheBoard) {
   StartServer(/*scoring_workers=*/1);
   for (const char* path : {"/%ff", "/api/v1/%c0", "/api/v1/submissions/%ff%fe"}) {
     const std::string answer =
@@ -578,9 +593,13 @@ TEST_F(ServerTest, InvalidUtf8NeverAbortsOrBreaksTheBoard) {
   const std::int64_t id = Json::parse(accepted->body)["id"].get<std::int64_t>();
   WaitFinished(id, ann_);
   {
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(dir_ / "lb.sqlite");
+    Expected<sql::Database> db = OpenLeaderboardDatabase(db_location_);
     ASSERT_TRUE(db.ok()) << db.message();
-    sqlite::Query rename(db->Prepare("UPDATE submissions SET method = ? WHERE id = ?"));
+    if (GetParam() == testing::DbBackend::kPostgres) {
+      GTEST_SKIP() << "PostgreSQL refuses invalid UTF-8 in text columns itself: no such row "
+                      "can exist there";
+    }
+    sql::Query rename(db->Prepare("UPDATE submissions SET method = ? WHERE id = ?"));
     rename
         .Bind(1, std::string("bad\xff"
                              "name"))
@@ -600,7 +619,7 @@ TEST_F(ServerTest, InvalidUtf8NeverAbortsOrBreaksTheBoard) {
 }
 
 // An empty pre-login CSRF cookie with an empty token used to pass the check.
-TEST_F(ServerTest, AnEmptyCsrfCookieAndTokenDoNotLogIn) {
+TEST_P(ServerTest, AnEmptyCsrfCookieAndTokenDoNotLogIn) {
   StartServer(/*scoring_workers=*/0);
   const std::string body = "name=ann&password=correct+horse&csrf_token=";
   const std::string answer =
@@ -614,7 +633,7 @@ TEST_F(ServerTest, AnEmptyCsrfCookieAndTokenDoNotLogIn) {
 
 // A field sent twice used to be concatenated; a field over 64 KiB was reported with the
 // 64 MiB upload limit.
-TEST_F(ServerTest, DuplicateAndOversizedFormFieldsAreNamed) {
+TEST_P(ServerTest, DuplicateAndOversizedFormFieldsAreNamed) {
   StartServer(/*scoring_workers=*/0);
   auto twice = Upload(ann_, ValFile(0.5), "val", "M", true, "method", "N");
   ExpectError(twice, 400, "bad_field");
@@ -626,7 +645,7 @@ TEST_F(ServerTest, DuplicateAndOversizedFormFieldsAreNamed) {
 }
 
 // Garbage methods used to become /metrics labels as sent (label injection, a series each).
-TEST_F(ServerTest, MetricsLabelsAreOnlyKnownMethods) {
+TEST_P(ServerTest, MetricsLabelsAreOnlyKnownMethods) {
   StartServer(/*scoring_workers=*/0);
   for (const char* method : {"X\"} evil{a=\"1", "FOO1", "FOO2"}) {
     RawRequest(server_->port(), std::string(method) + " /healthz HTTP/1.1\r\nHost: x\r\n\r\n");
@@ -641,7 +660,7 @@ TEST_F(ServerTest, MetricsLabelsAreOnlyKnownMethods) {
 // The finding: 38 of 40 parallel wrong passwords were checked against a limit of 5 (each
 // check holds 64 MiB). An attempt now takes its slot before the check: 5 answers 401 (checked),
 // the other 35 are 429 at once, and then the right password is refused too.
-TEST_F(ServerTest, ParallelWrongPasswordsAreCheckedAtMostTheLimit) {
+TEST_P(ServerTest, ParallelWrongPasswordsAreCheckedAtMostTheLimit) {
   StartServer(0, {3, 10}, [](ServerOptions& options) {
     options.http_threads = 48;
     options.login.max_failures = 5;
@@ -712,16 +731,16 @@ class ProxyAddressTest : public ServerTest {
   }
 };
 
-TEST_F(ProxyAddressTest, BehindAProxyTheSignInLimitCountsEachClient) {
+TEST_P(ProxyAddressTest, BehindAProxyTheSignInLimitCountsEachClient) {
   EXPECT_EQ(SecondClientAfterTheFirstIsBlocked(true), 401);
 }
 
-TEST_F(ProxyAddressTest, WithoutTheFlagXRealIpIsIgnored) {
+TEST_P(ProxyAddressTest, WithoutTheFlagXRealIpIsIgnored) {
   EXPECT_EQ(SecondClientAfterTheFirstIsBlocked(false), 429);
 }
 
 // The fuzzer's finding: a JSON member of another type made nlohmann's value() throw (500).
-TEST_F(ServerTest, ALoginFieldThatIsNotAStringIsA400) {
+TEST_P(ServerTest, ALoginFieldThatIsNotAStringIsA400) {
   StartServer(0);
   const auto [cookie, csrf] = PreLoginCsrf();
   auto res = client_->Post("/api/v1/login", {{"Cookie", cookie}},
@@ -734,7 +753,7 @@ TEST_F(ServerTest, ALoginFieldThatIsNotAStringIsA400) {
 // The finding: Content-Length with Transfer-Encoding was accepted, and httplib read the
 // chunked body (64 KiB of chunks on a route capped at 64 KiB passed as "10 bytes"). Every
 // framing that httplib would read differently from what was checked is refused and closes.
-TEST_F(ServerTest, AmbiguousBodyFramingIsRefused) {
+TEST_P(ServerTest, AmbiguousBodyFramingIsRefused) {
   StartServer(0);
   const std::string chunk(100'000, 'x');
   const std::string chunked = "186a0\r\n" + chunk + "\r\n0\r\n\r\n";
@@ -788,7 +807,7 @@ TEST_F(ServerTest, AmbiguousBodyFramingIsRefused) {
 // The finding: after a 411 or 413 the connection stayed open, so the unread body (here a
 // request sent after the answer) was parsed and answered as a request of its own. Now the
 // refusal says `Connection: close`, the server closes, and the next read is EOF.
-TEST_F(ServerTest, ARefusedRequestClosesItsConnection) {
+TEST_P(ServerTest, ARefusedRequestClosesItsConnection) {
   StartServer(0);
   const std::string smuggled = "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n";
   const struct {
@@ -826,7 +845,7 @@ TEST_F(ServerTest, ARefusedRequestClosesItsConnection) {
 // The finding: the CSRF token was accepted in the query string (httplib mixes the query into
 // a form's parameters), where it ends up in logs, history and Referer headers. Only the
 // X-CSRF-Token header and a body field count.
-TEST_F(ServerTest, TheCsrfTokenIsNeverTakenFromTheQueryString) {
+TEST_P(ServerTest, TheCsrfTokenIsNeverTakenFromTheQueryString) {
   StartServer(0);
   const auto [cookie, csrf] = PreLoginCsrf();
   const httplib::Headers with_cookie = {{"Cookie", cookie}};
@@ -864,7 +883,7 @@ TEST_F(ServerTest, TheCsrfTokenIsNeverTakenFromTheQueryString) {
 // (50 parallel uploads). The socket is listened again with SOMAXCONN: 200 connections made
 // while nothing accepts all complete their handshake, and each is served once the server runs
 // (with 2 HTTP threads).
-TEST_F(ServerTest, TheListenBacklogHoldsABurstOfConnections) {
+TEST_P(ServerTest, TheListenBacklogHoldsABurstOfConnections) {
   StartServer(
       0, {3, 10}, [](ServerOptions& options) { options.http_threads = 2; },
       /*run=*/false);
@@ -920,6 +939,15 @@ TEST_F(ServerTest, TheListenBacklogHoldsABurstOfConnections) {
   }
   EXPECT_EQ(served, kConnections);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, ProxyAddressTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
+INSTANTIATE_TEST_SUITE_P(Backends, ServerTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
 
 }  // namespace
 }  // namespace rio10

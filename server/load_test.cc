@@ -49,7 +49,7 @@ TEST(LoadTest, LeaderboardReadsSucceedQuicklyWhileSubmissionsScore) {
   options.quiet = true;
   std::string token;
   {
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(options.db_path);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(options.db_path);
     ASSERT_TRUE(db.ok()) << db.message();
     token = AddUser(*db, "ann", 0)->token;
   }

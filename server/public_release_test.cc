@@ -64,7 +64,7 @@ class PublicReleaseTest : public ::testing::Test {
     options.scoring_workers = 1;
     options.quiet = true;
     {
-      Expected<sqlite::Database> db = OpenLeaderboardDatabase(options.db_path);
+      Expected<sql::Database> db = OpenLeaderboardDatabase(options.db_path);
       ASSERT_TRUE(db.ok()) << db.message();
       token_ = AddUser(*db, "ann", 0)->token;
     }

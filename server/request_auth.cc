@@ -21,7 +21,7 @@ struct Identity {
 
 // The user of a `Bearer` token (the scheme is case-insensitive, RFC 9110 11.1); nullopt for
 // anything else: another scheme, no token, a repeated header, a mistyped or revoked token.
-Expected<std::optional<User>> TokenUser(const httplib::Request& req, sqlite::Database& db) {
+Expected<std::optional<User>> TokenUser(const httplib::Request& req, sql::Database& db) {
   if (req.get_header_value_count("Authorization") != 1) return std::optional<User>();
   const std::string authorization = req.get_header_value("Authorization");
   constexpr std::string_view kScheme = "bearer ";
@@ -32,7 +32,7 @@ Expected<std::optional<User>> TokenUser(const httplib::Request& req, sqlite::Dat
   return AuthenticateToken(db, std::string_view(authorization).substr(kScheme.size()));
 }
 
-Expected<Identity> Identify(const httplib::Request& req, sqlite::Database& db) {
+Expected<Identity> Identify(const httplib::Request& req, sql::Database& db) {
   if (req.has_header("Authorization")) {
     Expected<std::optional<User>> user = TokenUser(req, db);
     if (!user.ok()) return user.error();
@@ -63,7 +63,7 @@ AuthOutcome RefuseInvalidToken(httplib::Response& res) {
 
 }  // namespace
 
-AuthOutcome Authenticate(const httplib::Request& req, httplib::Response& res, sqlite::Database& db,
+AuthOutcome Authenticate(const httplib::Request& req, httplib::Response& res, sql::Database& db,
                          Access access, std::string_view form_csrf) {
   Expected<Identity> identity = Identify(req, db);
   if (DatabaseFailed(res, identity)) return AuthOutcome{std::nullopt, true};
@@ -86,7 +86,7 @@ AuthOutcome Authenticate(const httplib::Request& req, httplib::Response& res, sq
 }
 
 bool RefuseInvalidAuthorization(const httplib::Request& req, httplib::Response& res,
-                                sqlite::Database& db) {
+                                sql::Database& db) {
   if (!req.has_header("Authorization")) return false;
   const Expected<std::optional<User>> user = TokenUser(req, db);
   if (DatabaseFailed(res, user)) return true;

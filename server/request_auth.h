@@ -9,7 +9,7 @@
 #include <string_view>
 
 #include "server/accounts.h"
-#include "submissions/sqlite_db.h"
+#include "submissions/sql_db.h"
 
 namespace httplib {
 struct Request;
@@ -39,7 +39,7 @@ struct AuthOutcome {
 };
 
 // `form_csrf`: the csrf_token form field, used when there is no X-CSRF-Token header.
-AuthOutcome Authenticate(const httplib::Request& req, httplib::Response& res, sqlite::Database& db,
+AuthOutcome Authenticate(const httplib::Request& req, httplib::Response& res, sql::Database& db,
                          Access access, std::string_view form_csrf = {});
 
 // Before routing, so routes that do not authenticate (the board, /healthz, the pages, the
@@ -47,7 +47,7 @@ AuthOutcome Authenticate(const httplib::Request& req, httplib::Response& res, sq
 // header is present and names no valid token (another scheme, no token, repeated, mistyped,
 // revoked; httplib drops a header with an empty value).
 bool RefuseInvalidAuthorization(const httplib::Request& req, httplib::Response& res,
-                                sqlite::Database& db);
+                                sql::Database& db);
 
 // "; Path=/; HttpOnly; SameSite=Strict; Max-Age=N" (+ "; Secure").
 std::string CookieFlags(std::int64_t max_age_s, bool secure);

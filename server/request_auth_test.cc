@@ -19,7 +19,7 @@ using Json = nlohmann::json;
 class RequestAuthTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(dir_ / "lb.sqlite");
+    Expected<sql::Database> db = OpenLeaderboardDatabase(dir_ / "lb.sqlite");
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
     Expected<NewToken> ann = AddUser(*db_, "ann", 0);
@@ -43,7 +43,7 @@ class RequestAuthTest : public ::testing::Test {
   }
 
   testing::TempDir dir_;
-  std::optional<sqlite::Database> db_;
+  std::optional<sql::Database> db_;
   std::string token_;
   Session session_;
 };

@@ -22,6 +22,7 @@
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/json_schema_check.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/running_server.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
@@ -63,7 +64,7 @@ struct Answer {
   std::string headers;
 };
 
-class RouteProbeTest : public ::testing::Test {
+class RouteProbeTest : public ::testing::TestWithParam<testing::DbBackend> {
  protected:
   void SetUp() override {
     world_ = testing::WriteTestWorld(dir_.path());
@@ -78,7 +79,13 @@ class RouteProbeTest : public ::testing::Test {
     ServerOptions options;
     options.data_root = world_.data;
     options.hidden_gt_dir = world_.hidden;
-    options.db_path = dir_ / "lb.sqlite";
+    {
+      std::string why;
+      std::optional<std::string> location =
+          testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
+      if (!location) GTEST_SKIP() << why;
+      options.db_path = *location;
+    }
     options.store_dir = dir_ / "store";
     options.web_dir = dir_ / "web";
     options.port = 0;
@@ -87,7 +94,7 @@ class RouteProbeTest : public ::testing::Test {
     options.limits = {100, 100};
     options.quiet = true;
     {
-      Expected<sqlite::Database> db = OpenLeaderboardDatabase(options.db_path);
+      Expected<sql::Database> db = OpenLeaderboardDatabase(options.db_path);
       ASSERT_TRUE(db.ok()) << db.message();
       ann_ = AddUser(*db, "ann", 0)->token;
       ben_ = AddUser(*db, "ben", 0)->token;
@@ -237,7 +244,7 @@ std::string SchemaOf(const std::string& label, int status) {
   return "";
 }
 
-TEST_F(RouteProbeTest, NoRouteRevealsTestGroundTruthOrTestPerFrameErrors) {
+TEST_P(RouteProbeTest, NoRouteRevealsTestGroundTruthOrTestPerFrameErrors) {
   const std::string test_file = TestPredictionWithErrors(world_);
   // Ann: test public and private, val public and private; ben: a public test entry.
   const std::int64_t test_public = UploadAndScore("ann", test_file, "test", "Probe T", true);
@@ -521,7 +528,7 @@ namespace {
 
 // Browsers accept br: the leaderboard must come back as the gzip body compressed once per
 // rebuild (httplib would brotli-compress every answer at quality 11, ~360 ms for 57 KB).
-TEST_F(RouteProbeTest, LeaderboardIsPrecompressedGzipNotBrotliPerRequest) {
+TEST_P(RouteProbeTest, LeaderboardIsPrecompressedGzipNotBrotliPerRequest) {
   for (int i = 0; i < 3; ++i) {
     UploadAndScore(i % 2 ? "ann" : "ben", testing::ValPrediction(world_, 0.01 * (i + 1)), "val",
                    "Zip " + std::to_string(i), true);
@@ -548,6 +555,11 @@ TEST_F(RouteProbeTest, LeaderboardIsPrecompressedGzipNotBrotliPerRequest) {
   ASSERT_TRUE(health);
   EXPECT_TRUE(health->get_header_value("Content-Encoding").empty());
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, RouteProbeTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
 
 }  // namespace
 }  // namespace rio10

@@ -27,7 +27,7 @@ struct Readable {
 // The submission if the caller may read it: the owner always, others only public finished
 // ones. Answers 404 otherwise (existence is not revealed).
 std::optional<Readable> FindReadable(const httplib::Request& req, httplib::Response& res,
-                                     sqlite::Database& db) {
+                                     sql::Database& db) {
   const AuthOutcome auth = Authenticate(req, res, db, Access::kAnyone);
   if (auth.refused) return std::nullopt;
   const std::optional<std::int64_t> id = ParseId(req.matches[1]);
@@ -46,7 +46,7 @@ std::optional<Readable> FindReadable(const httplib::Request& req, httplib::Respo
 
 // The submission of the path if it is the caller's; 404 for anyone else's.
 std::optional<SubmissionRow> FindOwned(const httplib::Request& req, httplib::Response& res,
-                                       sqlite::Database& db, const Caller& caller) {
+                                       sql::Database& db, const Caller& caller) {
   const std::optional<std::int64_t> id = ParseId(req.matches[1]);
   Expected<std::optional<SubmissionRow>> row =
       id ? LoadSubmission(db, *id) : Expected<std::optional<SubmissionRow>>(std::nullopt);
@@ -171,7 +171,7 @@ std::optional<OwnedWrite> OpenOwnedForWrite(ServerState& state, const httplib::R
 void PatchSubmission(ServerState& state, const httplib::Request& req, httplib::Response& res) {
   std::optional<OwnedWrite> owned = OpenOwnedForWrite(state, req, res);
   if (!owned) return;
-  sqlite::Database& db = *owned->db;
+  sql::Database& db = *owned->db;
   const SubmissionRow& row = owned->row;
   if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0) {
     SendError(res, 415, "unsupported_media_type", "send the changes as application/json");

@@ -90,7 +90,7 @@ class UploadRouteTest : public ::testing::Test {
     options_.max_decompressed_bytes = 4u << 20;
     options_.quiet = true;
     options_.debug_upload_hook = [this](std::int64_t user_id) { gate_.OnUpload(user_id); };
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(options_.db_path);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(options_.db_path);
     ASSERT_TRUE(db.ok()) << db.message();
     Expected<NewToken> ann = AddUser(*db, "ann", 0);
     Expected<NewToken> ben = AddUser(*db, "ben", 0);
@@ -205,7 +205,7 @@ TEST_F(UploadRouteTest, TheUploadIsStoredCompressedAndScored) {
     testing::WriteTextFile(
         dir_ / "store" / "objects" / Sha256Hex(old_text).substr(0, 2) / Sha256Hex(old_text),
         old_text);
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(options_.db_path);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(options_.db_path);
     ASSERT_TRUE(db.ok());
     NewSubmission old;
     old.user_id = ben_.user.id;

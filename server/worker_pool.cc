@@ -15,6 +15,7 @@
 #include "server/accounts.h"
 #include "server/unix_time.h"
 #include "submissions/crypto.h"
+#include "submissions/deployment_facts.h"
 #include "submissions/leaderboard_db.h"
 #include "submissions/upload_store.h"
 
@@ -22,6 +23,8 @@ namespace rio10 {
 namespace {
 
 constexpr int kScoringNice = 10;
+constexpr std::int64_t kFingerprintRecheckS = 10;
+constexpr int kRecordRetries = 5;
 
 std::string HostName() {
   char name[256] = {};
@@ -43,7 +46,7 @@ std::string MakeLeaseOwner(std::string_view role, int index) {
   return owner;
 }
 
-Expected<int> RequeueJobsOfDeadProcesses(sqlite::Database& db, const QueueOptions& options) {
+Expected<int> RequeueJobsOfDeadProcesses(sql::Database& db, const QueueOptions& options) {
   Expected<std::vector<std::string>> owners = RunningOwners(db);
   if (!owners.ok()) return owners.error();
   const std::string host = HostName();
@@ -101,15 +104,35 @@ struct WorkerPool::Impl {
       Log("worker " + owner + ": cannot lower the scoring priority to nice " +
           std::to_string(kScoringNice));
     }
-    Expected<sqlite::Database> opened = OpenLeaderboardDatabase(options.db_path);
-    if (!opened.ok()) {
-      Log("worker " + owner + ": " + opened.message());
-      return;
-    }
-    sqlite::Database db = std::move(*opened);
+    std::optional<sql::Database> db;
+    std::int64_t fingerprint_checked_s = 0;
+    std::string refusal;  // the last reason not to claim, logged once
     while (!Stopping()) {
+      // (Re)connects: at start, and after the database restarted.
+      if (!db || db->Broken()) {
+        db.reset();
+        Expected<sql::Database> opened = OpenLeaderboardDatabase(options.db_path);
+        if (!opened.ok()) {
+          Log("worker " + owner + ": " + opened.message());
+          if (SleepOrStop(options.poll_interval_ms * 5)) return;
+          continue;
+        }
+        db.emplace(std::move(*opened));
+      }
+      if (NowSeconds() - fingerprint_checked_s >= kFingerprintRecheckS) {
+        Status same = CheckFingerprint(*db);
+        if (!same.ok()) {
+          if (same.message() != refusal)
+            Log("worker " + owner + ": not claiming jobs: " + same.message());
+          refusal = same.message();
+          if (SleepOrStop(options.poll_interval_ms * 5)) return;
+          continue;
+        }
+        refusal.clear();
+        fingerprint_checked_s = NowSeconds();
+      }
       Expected<std::optional<ClaimedJob>> claimed =
-          ClaimNextJob(db, owner, NowSeconds(), options.queue);
+          ClaimNextJob(*db, owner, NowSeconds(), options.queue);
       if (!claimed.ok()) {
         Log("worker " + owner + ": cannot claim a job: " + claimed.message());
         if (SleepOrStop(options.poll_interval_ms * 5)) return;
@@ -120,30 +143,68 @@ struct WorkerPool::Impl {
         continue;
       }
       busy.fetch_add(1);
-      Process(db, owner, **claimed);
+      Process(*db, owner, **claimed);
       busy.fetch_sub(1);
     }
   }
 
-  void Process(sqlite::Database& db, const std::string& owner, const ClaimedJob& job) {
+  Status CheckFingerprint(sql::Database& db) {
+    if (options.dataset_fingerprint.empty()) return OkStatus();
+    Expected<std::optional<std::string>> recorded = ReadDeploymentFact(db, kDatasetFingerprintKey);
+    if (!recorded.ok()) return recorded.error();
+    if (!recorded->has_value()) {
+      return Error{"no `rio10 serve` has recorded its dataset in " + db.location() + " yet"};
+    }
+    if (**recorded != options.dataset_fingerprint) {
+      return Error{"this worker's --data/--hidden-gt (fingerprint " +
+                   options.dataset_fingerprint.substr(0, 12) +
+                   ") differ from those of `rio10 serve` (" + (*recorded)->substr(0, 12) +
+                   "): give every process the same dataset, depth maps and ground truth"};
+    }
+    return OkStatus();
+  }
+
+  // Records a result, reconnecting after a database restart (a few tries, then the lease
+  // ends and another attempt scores the job again).
+  Expected<RecordOutcome> Record(sql::Database& db, const ClaimedJob& job, const std::string& owner,
+                                 const JobResult& result) {
+    Expected<RecordOutcome> recorded =
+        RecordResult(db, job.submission_id, owner, result, NowSeconds());
+    for (int attempt = 0; attempt < kRecordRetries && !recorded.ok() && db.Broken(); ++attempt) {
+      if (SleepOrStop(1000)) break;
+      Expected<sql::Database> reopened = OpenLeaderboardDatabase(options.db_path);
+      if (!reopened.ok()) continue;
+      db = std::move(*reopened);
+      recorded = RecordResult(db, job.submission_id, owner, result, NowSeconds());
+    }
+    return recorded;
+  }
+
+  void Process(sql::Database& db, const std::string& owner, const ClaimedJob& job) {
     // Keeps the lease alive while scoring runs (its own connection: this thread is busy).
     std::mutex beat_mutex;
     std::condition_variable beat_wake;
     bool done = false;
     std::thread heartbeat([&] {
-      Expected<sqlite::Database> beat_db = OpenLeaderboardDatabase(options.db_path);
-      if (!beat_db.ok()) return;
+      std::optional<sql::Database> beat_db;
       const auto period =
           std::chrono::seconds(std::max<std::int64_t>(1, options.queue.lease_s / 3));
       std::unique_lock<std::mutex> lock(beat_mutex);
-      while (!beat_wake.wait_for(lock, period, [&] { return done; })) {
-        (void)RenewLease(*beat_db, job.submission_id, owner, NowSeconds(), options.queue);
-      }
+      do {
+        if (!beat_db || beat_db->Broken()) {
+          beat_db.reset();
+          Expected<sql::Database> opened = OpenLeaderboardDatabase(options.db_path);
+          if (opened.ok()) beat_db.emplace(std::move(*opened));
+        }
+        if (beat_db) {
+          (void)RenewLease(*beat_db, job.submission_id, owner, NowSeconds(), options.queue);
+        }
+      } while (!beat_wake.wait_for(lock, period, [&] { return done; }));
     });
     if (options.debug_score_delay_ms > 0) {
       std::this_thread::sleep_for(std::chrono::milliseconds(options.debug_score_delay_ms));
     }
-    Expected<std::string> contents = store.Get(job.content_sha256);
+    Expected<std::string> contents = store.Get(job.content_sha256, &db);
     Expected<JobResult> result =
         contents.ok() ? scorer(job, *contents)
                       : Expected<JobResult>(Error{
@@ -159,7 +220,7 @@ struct WorkerPool::Impl {
       Log("submission " + std::to_string(job.submission_id) + ": " + contents.message());
     const std::int64_t now = NowSeconds();
     if (result.ok()) {
-      Expected<RecordOutcome> recorded = RecordResult(db, job.submission_id, owner, *result, now);
+      Expected<RecordOutcome> recorded = Record(db, job, owner, *result);
       if (!recorded.ok()) {
         // Left running: the lease ends and another attempt records it.
         Log("submission " + std::to_string(job.submission_id) +
@@ -180,11 +241,30 @@ struct WorkerPool::Impl {
 
 Expected<std::unique_ptr<WorkerPool>> WorkerPool::Start(const WorkerPoolOptions& options,
                                                         Scorer scorer) {
-  Expected<UploadStore> store = UploadStore::Open(options.store_dir, options.max_text_bytes);
+  Expected<UploadStore> store =
+      IsPostgresLocation(options.db_path)
+          ? Expected<UploadStore>(UploadStore::InDatabase(options.max_text_bytes))
+          : UploadStore::Open(options.store_dir, options.max_text_bytes);
   if (!store.ok()) return store.error();
   {
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(options.db_path);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(options.db_path);
     if (!db.ok()) return db.error();
+    if (!options.dataset_fingerprint.empty()) {
+      // A recorded fingerprint that differs refuses the start; a missing one (serve not
+      // started yet) is waited for by the threads.
+      Expected<std::optional<std::string>> recorded =
+          ReadDeploymentFact(*db, kDatasetFingerprintKey);
+      if (!recorded.ok()) return recorded.error();
+      if (recorded->has_value() && **recorded != options.dataset_fingerprint) {
+        return Error{
+            "refusing to claim jobs: this worker's --data/--hidden-gt differ from "
+            "those `rio10 serve` recorded in " +
+            db->location() + " (dataset fingerprint " + options.dataset_fingerprint.substr(0, 12) +
+            " here, " + (*recorded)->substr(0, 12) +
+            " there): give every process the same dataset, depth maps and ground "
+            "truth"};
+      }
+    }
     Expected<int> requeued = RequeueJobsOfDeadProcesses(*db, options.queue);
     if (!requeued.ok()) return requeued.error();
     if (*requeued > 0 && !options.quiet) {

@@ -13,7 +13,7 @@
 
 #include "metrics/base/expected.h"
 #include "submissions/job_queue.h"
-#include "submissions/sqlite_db.h"
+#include "submissions/sql_db.h"
 #include "submissions/upload_store.h"
 
 namespace rio10 {
@@ -24,8 +24,11 @@ using Scorer =
     std::function<Expected<JobResult>(const ClaimedJob& job, const std::string& contents)>;
 
 struct WorkerPoolOptions {
-  std::filesystem::path db_path;
-  std::filesystem::path store_dir;
+  std::filesystem::path db_path;    // an SQLite file or a postgresql:// URI
+  std::filesystem::path store_dir;  // SQLite only: PostgreSQL keeps the uploads
+  // When set (`rio10 worker`): jobs are claimed only while the database's dataset fingerprint
+  // (recorded by `rio10 serve`, dataset_fingerprint.h) equals it.
+  std::string dataset_fingerprint;
   int threads = 1;
   QueueOptions queue;
   int poll_interval_ms = 200;
@@ -41,7 +44,7 @@ std::string MakeLeaseOwner(std::string_view role, int index);
 
 // Re-queues running jobs whose lease owner is a process of this host that no longer exists
 // (a killed server or worker), without waiting for the lease to end.
-Expected<int> RequeueJobsOfDeadProcesses(sqlite::Database& db, const QueueOptions& options);
+Expected<int> RequeueJobsOfDeadProcesses(sql::Database& db, const QueueOptions& options);
 
 class WorkerPool {
  public:

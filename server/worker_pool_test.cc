@@ -27,7 +27,7 @@ class WorkerPoolTest : public ::testing::Test {
     options_.store_dir = dir_ / "store";
     options_.poll_interval_ms = 10;
     options_.quiet = true;
-    Expected<sqlite::Database> db = testing::OpenLeaderboardWithUsers(options_.db_path);
+    Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(options_.db_path);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
     Expected<UploadStore> store = UploadStore::Open(options_.store_dir);
@@ -68,7 +68,7 @@ class WorkerPoolTest : public ::testing::Test {
   }
 
   std::string StatusOf(std::int64_t id) {
-    sqlite::Query q(db_->Prepare(
+    sql::Query q(db_->Prepare(
         "SELECT status || ':' || attempts || ':' || COALESCE(reason, '') FROM submissions "
         "WHERE id = ?1"));
     q.Bind(1, id);
@@ -77,7 +77,7 @@ class WorkerPoolTest : public ::testing::Test {
   }
 
   std::int64_t Count(const std::string& where) {
-    sqlite::Query q(db_->Prepare("SELECT COUNT(*) FROM submissions WHERE " + where));
+    sql::Query q(db_->Prepare("SELECT COUNT(*) FROM submissions WHERE " + where));
     EXPECT_TRUE(*q.Step());
     return q.GetInt64(0);
   }
@@ -98,7 +98,7 @@ class WorkerPoolTest : public ::testing::Test {
 
   testing::TempDir dir_;
   WorkerPoolOptions options_;
-  std::optional<sqlite::Database> db_;
+  std::optional<sql::Database> db_;
   std::optional<UploadStore> store_;
   std::mutex mutex_;
   std::map<std::int64_t, int> calls_;
@@ -118,7 +118,7 @@ TEST_F(WorkerPoolTest, ScoresEveryQueuedJobExactlyOnce) {
     EXPECT_EQ(calls.at(id), 1) << "submission " << id;
     EXPECT_EQ(StatusOf(id), "finished:1:");
   }
-  sqlite::Query q(db_->Prepare("SELECT COUNT(*) FROM results"));
+  sql::Query q(db_->Prepare("SELECT COUNT(*) FROM results"));
   ASSERT_TRUE(*q.Step());
   EXPECT_EQ(q.GetInt64(0), 8);
   EXPECT_EQ((*pool)->jobs_finished(), 8);

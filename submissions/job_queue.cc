@@ -1,12 +1,13 @@
 #include "submissions/job_queue.h"
 
+#include <chrono>
 #include <string>
 
 namespace rio10 {
 namespace {
 
-using sqlite::Query;
-using sqlite::Transaction;
+using sql::Query;
+using sql::Transaction;
 
 std::string AttemptsReason(int max_attempts) {
   return "scoring stopped unexpectedly " + std::to_string(max_attempts) +
@@ -14,15 +15,29 @@ std::string AttemptsReason(int max_attempts) {
          "your file: contact the administrators with this submission id";
 }
 
+std::int64_t WallClockSeconds() {
+  return std::chrono::duration_cast<std::chrono::seconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
 }  // namespace
 
 std::int64_t UtcDayStart(std::int64_t now_s) { return now_s - now_s % 86400; }
 
-Expected<EnqueueOutcome> EnqueueSubmission(sqlite::Database& db, const NewSubmission& submission,
+Expected<EnqueueOutcome> EnqueueSubmission(sql::Database& db, const NewSubmission& submission,
                                            std::int64_t now_s, const SubmissionLimits& limits) {
   Expected<Transaction> transaction = Transaction::Begin(db, Transaction::Mode::kImmediate);
   if (!transaction.ok()) return transaction.error();
   EnqueueOutcome outcome;
+  {
+    // PostgreSQL: the user's row lock makes the uploads of one user count and insert in turn
+    // (SQLite's write transaction already does).
+    Query lock(db.Prepare("SELECT id FROM users WHERE id = ?1" +
+                          std::string(db.connection().RowLockClause())));
+    lock.Bind(1, submission.user_id);
+    if (Status locked = lock.Run(); !locked.ok()) return locked.error();
+  }
   {
     Query active(db.Prepare(
         "SELECT COUNT(*) FROM submissions WHERE user_id = ?1 AND status IN ('queued', 'running') "
@@ -65,7 +80,7 @@ Expected<EnqueueOutcome> EnqueueSubmission(sqlite::Database& db, const NewSubmis
   Query insert(db.Prepare(
       "INSERT INTO submissions (user_id, split, method, description, paper_url, code_url, "
       "public, content_sha256, file_name, validation_json, status, created_at, convention) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, 'queued', ?11, ?12)"));
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, 'queued', ?11, ?12) RETURNING id"));
   insert.Bind(1, submission.user_id)
       .Bind(2, submission.split)
       .Bind(3, submission.method)
@@ -78,16 +93,16 @@ Expected<EnqueueOutcome> EnqueueSubmission(sqlite::Database& db, const NewSubmis
       .Bind(10, submission.validation_json)
       .Bind(11, now_s)
       .Bind(12, PoseConventionName(submission.convention));
-  Status inserted = insert.Run();
+  Expected<bool> inserted = insert.Step();
   if (!inserted.ok()) return inserted.error();
-  outcome.id = insert.LastInsertRowId();
+  outcome.id = insert.GetInt64(0);
+  if (Status rest = insert.Run(); !rest.ok()) return rest.error();  // SQLite: end the statement
   Status committed = transaction->Commit();
   if (!committed.ok()) return committed.error();
   return outcome;
 }
 
-Expected<int> RequeueExpired(sqlite::Database& db, std::int64_t now_s,
-                             const QueueOptions& options) {
+Expected<int> RequeueExpired(sql::Database& db, std::int64_t now_s, const QueueOptions& options) {
   Query query(
       db.Prepare("UPDATE submissions SET "
                  "status = CASE WHEN attempts >= ?2 THEN 'failed' ELSE 'queued' END, "
@@ -101,22 +116,24 @@ Expected<int> RequeueExpired(sqlite::Database& db, std::int64_t now_s,
   return static_cast<int>(query.Changes());
 }
 
-Expected<int> RequeueOwner(sqlite::Database& db, std::string_view owner,
-                           const QueueOptions& options) {
+Expected<int> RequeueOwner(sql::Database& db, std::string_view owner, const QueueOptions& options) {
   Query query(
       db.Prepare("UPDATE submissions SET "
                  "status = CASE WHEN attempts >= ?2 THEN 'failed' ELSE 'queued' END, "
                  "reason = CASE WHEN attempts >= ?2 THEN ?3 ELSE NULL END, "
-                 "finished_at = CASE WHEN attempts >= ?2 THEN strftime('%s', 'now') ELSE NULL END, "
+                 "finished_at = CASE WHEN attempts >= ?2 THEN ?4 ELSE NULL END, "
                  "lease_owner = NULL, lease_expires_at = NULL "
                  "WHERE status = 'running' AND lease_owner = ?1"));
-  query.Bind(1, owner).Bind(2, options.max_attempts).Bind(3, AttemptsReason(options.max_attempts));
+  query.Bind(1, owner)
+      .Bind(2, options.max_attempts)
+      .Bind(3, AttemptsReason(options.max_attempts))
+      .Bind(4, WallClockSeconds());
   Status run = query.Run();
   if (!run.ok()) return run.error();
   return static_cast<int>(query.Changes());
 }
 
-Expected<std::vector<std::string>> RunningOwners(sqlite::Database& db) {
+Expected<std::vector<std::string>> RunningOwners(sql::Database& db) {
   Query query(
       db.Prepare("SELECT DISTINCT lease_owner FROM submissions WHERE status = 'running' "
                  "AND lease_owner IS NOT NULL"));
@@ -130,16 +147,19 @@ Expected<std::vector<std::string>> RunningOwners(sqlite::Database& db) {
   return owners;
 }
 
-Expected<std::optional<ClaimedJob>> ClaimNextJob(sqlite::Database& db, std::string_view worker,
+Expected<std::optional<ClaimedJob>> ClaimNextJob(sql::Database& db, std::string_view worker,
                                                  std::int64_t now_s, const QueueOptions& options) {
   Expected<int> requeued = RequeueExpired(db, now_s, options);
   if (!requeued.ok()) return requeued.error();
   // One statement: the row is claimed by exactly one connection (SQLite serialises writers).
+  // PostgreSQL: the row picked is locked, and other claimers skip it for the next one.
   Query claim(db.Prepare(
       "UPDATE submissions SET status = 'running', attempts = attempts + 1, lease_owner = ?1, "
       "lease_expires_at = ?2 + ?3, started_at = ?2 "
       "WHERE id = (SELECT id FROM submissions WHERE status = 'queued' AND deleted_at IS NULL "
-      "ORDER BY id LIMIT 1) AND status = 'queued' "
+      "ORDER BY id LIMIT 1" +
+      std::string(db.connection().SkipLockedClause()) +
+      ") AND status = 'queued' "
       "RETURNING id, split, content_sha256, file_name, attempts, convention"));
   claim.Bind(1, worker).Bind(2, now_s).Bind(3, options.lease_s);
   Expected<bool> row = claim.Step();
@@ -159,7 +179,7 @@ Expected<std::optional<ClaimedJob>> ClaimNextJob(sqlite::Database& db, std::stri
   return std::optional<ClaimedJob>(std::move(job));
 }
 
-Expected<bool> RenewLease(sqlite::Database& db, std::int64_t submission_id, std::string_view worker,
+Expected<bool> RenewLease(sql::Database& db, std::int64_t submission_id, std::string_view worker,
                           std::int64_t now_s, const QueueOptions& options) {
   Query query(
       db.Prepare("UPDATE submissions SET lease_expires_at = ?3 + ?4 "
@@ -170,14 +190,14 @@ Expected<bool> RenewLease(sqlite::Database& db, std::int64_t submission_id, std:
   return query.Changes() == 1;
 }
 
-Expected<RecordOutcome> RecordResult(sqlite::Database& db, std::int64_t submission_id,
+Expected<RecordOutcome> RecordResult(sql::Database& db, std::int64_t submission_id,
                                      std::string_view worker, const JobResult& result,
                                      std::int64_t now_s) {
   Expected<Transaction> transaction = Transaction::Begin(db, Transaction::Mode::kImmediate);
   if (!transaction.ok()) return transaction.error();
-  Query insert(db.Prepare(
-      "INSERT OR IGNORE INTO results (submission_id, summary_json, summary_text, errors_text, "
-      "worker, created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6)"));
+  Query insert(
+      db.Prepare("INSERT INTO results (submission_id, summary_json, summary_text, errors_text, "
+                 "worker, created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6) ON CONFLICT DO NOTHING"));
   insert.Bind(1, submission_id)
       .Bind(2, result.summary_json)
       .Bind(3, result.summary_text)
@@ -199,7 +219,7 @@ Expected<RecordOutcome> RecordResult(sqlite::Database& db, std::int64_t submissi
   return fresh ? RecordOutcome::kRecorded : RecordOutcome::kAlreadyRecorded;
 }
 
-Status FailJob(sqlite::Database& db, std::int64_t submission_id, std::string_view reason,
+Status FailJob(sql::Database& db, std::int64_t submission_id, std::string_view reason,
                std::int64_t now_s) {
   Query query(
       db.Prepare("UPDATE submissions SET status = 'failed', reason = ?2, finished_at = ?3, "

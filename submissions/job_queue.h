@@ -18,7 +18,7 @@
 
 #include "eval/formats/pose_file.h"
 #include "metrics/base/expected.h"
-#include "submissions/sqlite_db.h"
+#include "submissions/sql_db.h"
 
 namespace rio10 {
 
@@ -50,7 +50,7 @@ struct EnqueueOutcome {
 
 // Checks the limits and inserts the queued submission in one BEGIN IMMEDIATE transaction,
 // so two uploads racing for the last quota slot cannot both get it.
-Expected<EnqueueOutcome> EnqueueSubmission(sqlite::Database& db, const NewSubmission& submission,
+Expected<EnqueueOutcome> EnqueueSubmission(sql::Database& db, const NewSubmission& submission,
                                            std::int64_t now_s, const SubmissionLimits& limits);
 
 struct QueueOptions {
@@ -69,11 +69,11 @@ struct ClaimedJob {
 
 // Re-queues expired leases, then atomically claims the oldest queued job for `worker`.
 // nullopt when the queue is empty.
-Expected<std::optional<ClaimedJob>> ClaimNextJob(sqlite::Database& db, std::string_view worker,
+Expected<std::optional<ClaimedJob>> ClaimNextJob(sql::Database& db, std::string_view worker,
                                                  std::int64_t now_s, const QueueOptions& options);
 
 // Extends the lease while a long job runs; false when the job is no longer this worker's.
-Expected<bool> RenewLease(sqlite::Database& db, std::int64_t submission_id, std::string_view worker,
+Expected<bool> RenewLease(sql::Database& db, std::int64_t submission_id, std::string_view worker,
                           std::int64_t now_s, const QueueOptions& options);
 
 struct JobResult {
@@ -86,22 +86,22 @@ enum class RecordOutcome { kRecorded, kAlreadyRecorded };
 
 // Writes the result and marks the submission finished, in one transaction. A second write for
 // the same submission (a re-run after a lost lease) changes nothing.
-Expected<RecordOutcome> RecordResult(sqlite::Database& db, std::int64_t submission_id,
+Expected<RecordOutcome> RecordResult(sql::Database& db, std::int64_t submission_id,
                                      std::string_view worker, const JobResult& result,
                                      std::int64_t now_s);
 
 // Marks a job failed with a reason a user can act on (unless a result already exists).
-Status FailJob(sqlite::Database& db, std::int64_t submission_id, std::string_view reason,
+Status FailJob(sql::Database& db, std::int64_t submission_id, std::string_view reason,
                std::int64_t now_s);
 
 // Puts running jobs back in the queue: those whose lease ended (RequeueExpired) or those held
 // by given owners (a restarted process's previous identity, a worker known dead). A job at
 // max_attempts is failed instead, with a reason. Returns how many rows changed.
-Expected<int> RequeueExpired(sqlite::Database& db, std::int64_t now_s, const QueueOptions& options);
-Expected<int> RequeueOwner(sqlite::Database& db, std::string_view owner,
+Expected<int> RequeueExpired(sql::Database& db, std::int64_t now_s, const QueueOptions& options);
+Expected<int> RequeueOwner(sql::Database& db, std::string_view owner,
                            const QueueOptions& options);
 // Owners of running jobs (for a liveness check by the caller).
-Expected<std::vector<std::string>> RunningOwners(sqlite::Database& db);
+Expected<std::vector<std::string>> RunningOwners(sql::Database& db);
 
 // Start of the UTC day containing `now_s`.
 std::int64_t UtcDayStart(std::int64_t now_s);

@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <mutex>
 #include <set>
 #include <thread>
 
 #include "submissions/leaderboard_db.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
@@ -14,10 +16,15 @@ namespace {
 
 constexpr std::int64_t kNoon = 1'700'000'000 - 1'700'000'000 % 86400 + 43200;  // 12:00 UTC
 
-class JobQueueTest : public ::testing::Test {
+class JobQueueTest : public ::testing::TestWithParam<testing::DbBackend> {
  protected:
   void SetUp() override {
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(dir_ / "lb.sqlite");
+    std::string why;
+    std::optional<std::string> location =
+        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
+    if (!location) GTEST_SKIP() << why;
+    location_ = *location;
+    Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
     ASSERT_TRUE(db_->Exec("INSERT INTO users (id, name, created_at) VALUES (1, 'ann', 0), "
@@ -41,7 +48,7 @@ class JobQueueTest : public ::testing::Test {
     return outcome->id.value_or(0);
   }
   std::string Status(std::int64_t id) {
-    sqlite::Query q(
+    sql::Query q(
         db_->Prepare("SELECT status || ':' || attempts || ':' || "
                      "COALESCE(reason, '') FROM submissions WHERE id = ?1"));
     q.Bind(1, id);
@@ -49,12 +56,13 @@ class JobQueueTest : public ::testing::Test {
     return q.GetString(0);
   }
   testing::TempDir dir_;
-  std::optional<sqlite::Database> db_;
+  std::string location_;  // the SQLite file or the PostgreSQL URI
+  std::optional<sql::Database> db_;
   EnqueueOutcome last_;
 };
 
 // The worker reads each upload with the convention it was uploaded with.
-TEST_F(JobQueueTest, AClaimCarriesTheStoredConvention) {
+TEST_P(JobQueueTest, AClaimCarriesTheStoredConvention) {
   const std::int64_t a = Submit(1, "val", kNoon, {100, 100}, PoseConvention::kWorldToCamera);
   const std::int64_t b = Submit(1, "val", kNoon);
   Expected<std::optional<ClaimedJob>> first = ClaimNextJob(*db_, "w1", kNoon + 5, {});
@@ -67,7 +75,7 @@ TEST_F(JobQueueTest, AClaimCarriesTheStoredConvention) {
   EXPECT_EQ((*second)->convention, PoseConvention::kCameraToWorld);
 }
 
-TEST_F(JobQueueTest, ClaimsOldestFirstWithALeaseAndAnAttemptCount) {
+TEST_P(JobQueueTest, ClaimsOldestFirstWithALeaseAndAnAttemptCount) {
   const std::int64_t a = Submit(1, "val", kNoon);
   const std::int64_t b = Submit(2, "test", kNoon + 1);
   Expected<std::optional<ClaimedJob>> job = ClaimNextJob(*db_, "w1", kNoon + 5, {});
@@ -81,7 +89,7 @@ TEST_F(JobQueueTest, ClaimsOldestFirstWithALeaseAndAnAttemptCount) {
   EXPECT_FALSE(ClaimNextJob(*db_, "w3", kNoon + 5, {})->has_value());
 }
 
-TEST_F(JobQueueTest, ConcurrentClaimersOverSeparateConnectionsNeverShareAJob) {
+TEST_P(JobQueueTest, ConcurrentClaimersOverSeparateConnectionsNeverShareAJob) {
   constexpr int kJobs = 40;
   for (int i = 0; i < kJobs; ++i) Submit(1, "val", kNoon);
   std::mutex mutex;
@@ -89,7 +97,7 @@ TEST_F(JobQueueTest, ConcurrentClaimersOverSeparateConnectionsNeverShareAJob) {
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t) {
     threads.emplace_back([&, t] {
-      Expected<sqlite::Database> db = OpenLeaderboardDatabase(dir_ / "lb.sqlite");
+      Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
       ASSERT_TRUE(db.ok());
       while (true) {
         Expected<std::optional<ClaimedJob>> job =
@@ -107,7 +115,7 @@ TEST_F(JobQueueTest, ConcurrentClaimersOverSeparateConnectionsNeverShareAJob) {
             static_cast<std::size_t>(kJobs));
 }
 
-TEST_F(JobQueueTest, ExpiredLeaseIsRequeuedAndFailsAfterMaxAttempts) {
+TEST_P(JobQueueTest, ExpiredLeaseIsRequeuedAndFailsAfterMaxAttempts) {
   QueueOptions options;
   options.lease_s = 10;
   options.max_attempts = 2;
@@ -127,7 +135,7 @@ TEST_F(JobQueueTest, ExpiredLeaseIsRequeuedAndFailsAfterMaxAttempts) {
   EXPECT_EQ(status.rfind("failed:2:scoring stopped unexpectedly 2 times", 0), 0u) << status;
 }
 
-TEST_F(JobQueueTest, RequeueOwnerPutsADeadProcessesJobsBack) {
+TEST_P(JobQueueTest, RequeueOwnerPutsADeadProcessesJobsBack) {
   const std::int64_t id = Submit(1, "val", kNoon);
   ASSERT_TRUE(ClaimNextJob(*db_, "host:123:abc", kNoon, {})->has_value());
   EXPECT_EQ(*RunningOwners(*db_), std::vector<std::string>{"host:123:abc"});
@@ -136,14 +144,14 @@ TEST_F(JobQueueTest, RequeueOwnerPutsADeadProcessesJobsBack) {
   EXPECT_EQ((*ClaimNextJob(*db_, "host:456:def", kNoon, {}))->attempt, 2);
 }
 
-TEST_F(JobQueueTest, ResultIsWrittenOnceEvenWhenTwoWorkersFinish) {
+TEST_P(JobQueueTest, ResultIsWrittenOnceEvenWhenTwoWorkersFinish) {
   const std::int64_t id = Submit(1, "val", kNoon);
   ASSERT_TRUE(ClaimNextJob(*db_, "w1", kNoon, {})->has_value());
   JobResult first{"{\"n\":1}", "table 1", std::string("f 0 0 0\n")};
   JobResult second{"{\"n\":2}", "table 2", std::nullopt};
   EXPECT_EQ(*RecordResult(*db_, id, "w1", first, kNoon + 1), RecordOutcome::kRecorded);
   EXPECT_EQ(*RecordResult(*db_, id, "w2", second, kNoon + 2), RecordOutcome::kAlreadyRecorded);
-  sqlite::Query q(db_->Prepare("SELECT COUNT(*), MAX(summary_json), MAX(worker) FROM results"));
+  sql::Query q(db_->Prepare("SELECT COUNT(*), MAX(summary_json), MAX(worker) FROM results"));
   ASSERT_TRUE(*q.Step());
   EXPECT_EQ(q.GetInt64(0), 1);
   EXPECT_EQ(q.GetString(1), "{\"n\":1}");
@@ -154,14 +162,14 @@ TEST_F(JobQueueTest, ResultIsWrittenOnceEvenWhenTwoWorkersFinish) {
   EXPECT_EQ(Status(id), "finished:1:");
 }
 
-TEST_F(JobQueueTest, FailJobRecordsTheReason) {
+TEST_P(JobQueueTest, FailJobRecordsTheReason) {
   const std::int64_t id = Submit(1, "val", kNoon);
   ASSERT_TRUE(ClaimNextJob(*db_, "w1", kNoon, {})->has_value());
   ASSERT_TRUE(FailJob(*db_, id, "frame seq01_02/frame-000003 has no valid depth", kNoon).ok());
   EXPECT_EQ(Status(id), "failed:1:frame seq01_02/frame-000003 has no valid depth");
 }
 
-TEST_F(JobQueueTest, DailyTestQuotaCountsScoredAndDeletedButNotFailedOrVal) {
+TEST_P(JobQueueTest, DailyTestQuotaCountsScoredAndDeletedButNotFailedOrVal) {
   const SubmissionLimits limits{3, 100};
   const std::int64_t a = Submit(1, "test", kNoon, limits);
   Submit(1, "test", kNoon + 1, limits);
@@ -186,7 +194,7 @@ TEST_F(JobQueueTest, DailyTestQuotaCountsScoredAndDeletedButNotFailedOrVal) {
   EXPECT_NE(Submit(1, "test", kNoon + 43200, limits), 0);
 }
 
-TEST_F(JobQueueTest, ConcurrentJobsPerUserAreCapped) {
+TEST_P(JobQueueTest, ConcurrentJobsPerUserAreCapped) {
   const SubmissionLimits limits{100, 2};
   const std::int64_t a = Submit(1, "val", kNoon, limits);
   Submit(1, "val", kNoon, limits);
@@ -197,6 +205,41 @@ TEST_F(JobQueueTest, ConcurrentJobsPerUserAreCapped) {
   ASSERT_TRUE(RecordResult(*db_, a, "w", {"{}", "", std::nullopt}, kNoon).ok());
   EXPECT_NE(Submit(1, "val", kNoon, limits), 0);
 }
+
+// Parallel uploads of one user over separate connections: the quota check and the insert
+// share one transaction, so exactly the quota is accepted.
+TEST_P(JobQueueTest, ParallelUploadsNeverExceedTheDailyTestQuota) {
+  const SubmissionLimits limits{3, 100};
+  std::atomic<int> accepted{0};
+  std::atomic<int> refused{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 8; ++t) {
+    threads.emplace_back([&] {
+      Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
+      ASSERT_TRUE(db.ok()) << db.message();
+      for (int i = 0; i < 3; ++i) {
+        NewSubmission s;
+        s.user_id = 1;
+        s.split = "test";
+        s.method = "m";
+        s.content_sha256 = std::string(64, 'b');
+        s.file_name = "pred.txt";
+        s.validation_json = "{}";
+        Expected<EnqueueOutcome> outcome = EnqueueSubmission(*db, s, kNoon, limits);
+        ASSERT_TRUE(outcome.ok()) << outcome.message();
+        (outcome->id ? accepted : refused).fetch_add(1);
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  EXPECT_EQ(accepted.load(), 3);
+  EXPECT_EQ(refused.load(), 21);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, JobQueueTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
 
 }  // namespace
 }  // namespace rio10

@@ -19,8 +19,8 @@ std::filesystem::path CopyFixture(const testing::TempDir& dir, const std::string
   return target;
 }
 
-std::int64_t Count(sqlite::Database& db, const std::string& sql) {
-  sqlite::Query query(db.Prepare(sql));
+std::int64_t Count(sql::Database& db, const std::string& sql) {
+  sql::Query query(db.Prepare(sql));
   EXPECT_TRUE(*query.Step());
   return query.GetInt64(0);
 }
@@ -33,20 +33,20 @@ TEST(LeaderboardDb, CompiledMigrationsMatchTheSqlFiles) {
                                                    std::string(migration.file)))
         << migration.file << " differs from its compiled copy";
   }
-  EXPECT_EQ(LatestLeaderboardSchemaVersion(), 2);
+  EXPECT_EQ(LatestLeaderboardSchemaVersion(), 3);
 }
 
 TEST(LeaderboardDb, MigratesAnEmptyVersion0Fixture) {
   testing::TempDir dir;
   const auto path = CopyFixture(dir, "v0_empty.sqlite");
-  Expected<sqlite::Database> db = OpenLeaderboardDatabase(path);
+  Expected<sql::Database> db = OpenLeaderboardDatabase(path);
   ASSERT_TRUE(db.ok()) << db.message();
-  EXPECT_EQ(*ReadSchemaVersion(*db), 2);
+  EXPECT_EQ(*ReadSchemaVersion(*db), 3);
   EXPECT_EQ(Count(*db,
                   "SELECT COUNT(*) FROM sqlite_master WHERE type = 'table' AND name IN "
                   "('users', 'api_tokens', 'sessions', 'submissions', 'results')"),
             5);
-  sqlite::Query mode(db->Prepare("PRAGMA journal_mode"));
+  sql::Query mode(db->Prepare("PRAGMA journal_mode"));
   ASSERT_TRUE(*mode.Step());
   EXPECT_EQ(mode.GetString(0), "wal");
 }
@@ -55,10 +55,10 @@ TEST(LeaderboardDb, MigratesAnEmptyVersion0Fixture) {
 TEST(LeaderboardDb, MigratesAVersion1FixtureKeepingItsRows) {
   testing::TempDir dir;
   const auto path = CopyFixture(dir, "v1_with_data.sqlite");
-  Expected<sqlite::Database> db = OpenLeaderboardDatabase(path);
+  Expected<sql::Database> db = OpenLeaderboardDatabase(path);
   ASSERT_TRUE(db.ok()) << db.message();
-  EXPECT_EQ(*ReadSchemaVersion(*db), 2);
-  sqlite::Query query(
+  EXPECT_EQ(*ReadSchemaVersion(*db), 3);
+  sql::Query query(
       db->Prepare("SELECT u.name, s.method, s.status, s.convention FROM submissions s JOIN users "
                   "u ON u.id = s.user_id WHERE s.id = 7"));
   ASSERT_TRUE(*query.Step());
@@ -76,10 +76,10 @@ TEST(LeaderboardDb, RefusesANewerVersionAndLeavesTheFileUntouched) {
   testing::TempDir dir;
   const auto path = CopyFixture(dir, "v99_future.sqlite");
   const std::string before = testing::ReadTextFile(path);
-  Expected<sqlite::Database> db = OpenLeaderboardDatabase(path);
+  Expected<sql::Database> db = OpenLeaderboardDatabase(path);
   ASSERT_FALSE(db.ok());
   EXPECT_NE(db.message().find("schema version 99"), std::string::npos) << db.message();
-  EXPECT_NE(db.message().find("up to 2"), std::string::npos) << db.message();
+  EXPECT_NE(db.message().find("up to 3"), std::string::npos) << db.message();
   EXPECT_NE(db.message().find("Refusing to start"), std::string::npos) << db.message();
   EXPECT_EQ(testing::ReadTextFile(path), before);
   EXPECT_TRUE(std::filesystem::exists(path));
@@ -88,11 +88,11 @@ TEST(LeaderboardDb, RefusesANewerVersionAndLeavesTheFileUntouched) {
 TEST(LeaderboardDb, CreatesAFreshDatabaseAndReopensIt) {
   testing::TempDir dir;
   {
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(dir / "new.sqlite");
+    Expected<sql::Database> db = OpenLeaderboardDatabase(dir / "new.sqlite");
     ASSERT_TRUE(db.ok()) << db.message();
     ASSERT_TRUE(db->Exec("INSERT INTO users (name, created_at) VALUES ('bob', 1)").ok());
   }
-  Expected<sqlite::Database> again = OpenLeaderboardDatabase(dir / "new.sqlite");
+  Expected<sql::Database> again = OpenLeaderboardDatabase(dir / "new.sqlite");
   ASSERT_TRUE(again.ok()) << again.message();
   EXPECT_EQ(Count(*again, "SELECT COUNT(*) FROM users"), 1);
 }

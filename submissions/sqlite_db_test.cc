@@ -7,14 +7,22 @@
 namespace rio10::sqlite {
 namespace {
 
+using sql::Database;
+using sql::Query;
+using sql::Statement;
+using sql::Transaction;
+
 TEST(SqliteDb, BindsAndReadsTypedValuesIncludingNull) {
   testing::TempDir dir;
-  Expected<Database> db = Database::Open(dir / "a.sqlite");
+  Expected<Database> db = Open(dir / "a.sqlite");
   ASSERT_TRUE(db.ok()) << db.message();
   ASSERT_TRUE(db->Exec("CREATE TABLE t (i INTEGER, d REAL, s TEXT, b BLOB)").ok());
   {
     Query insert(db->Prepare("INSERT INTO t VALUES (?1, ?2, ?3, ?4)"));
-    insert.Bind(1, std::int64_t{1} << 40).Bind(2, 0.25).Bind(3, "x'y").BindBlob(4, std::string("a\0b", 3));
+    insert.Bind(1, std::int64_t{1} << 40)
+        .Bind(2, 0.25)
+        .Bind(3, "x'y")
+        .BindBlob(4, std::string("a\0b", 3));
     ASSERT_TRUE(insert.Run().ok());
     EXPECT_EQ(insert.Changes(), 1);
   }
@@ -38,7 +46,7 @@ TEST(SqliteDb, BindsAndReadsTypedValuesIncludingNull) {
 
 TEST(SqliteDb, StatementsAreCachedBySqlText) {
   testing::TempDir dir;
-  Expected<Database> db = Database::Open(dir / "a.sqlite");
+  Expected<Database> db = Open(dir / "a.sqlite");
   ASSERT_TRUE(db.ok());
   Statement& first = db->Prepare("SELECT 1");
   Statement& second = db->Prepare("SELECT 1");
@@ -49,7 +57,7 @@ TEST(SqliteDb, StatementsAreCachedBySqlText) {
 
 TEST(SqliteDb, TransactionRollsBackUnlessCommitted) {
   testing::TempDir dir;
-  Expected<Database> db = Database::Open(dir / "a.sqlite");
+  Expected<Database> db = Open(dir / "a.sqlite");
   ASSERT_TRUE(db.ok());
   ASSERT_TRUE(db->Exec("CREATE TABLE t (i INTEGER)").ok());
   {
@@ -70,8 +78,8 @@ TEST(SqliteDb, TransactionRollsBackUnlessCommitted) {
 
 TEST(SqliteDb, ImmediateTransactionsExcludeEachOther) {
   testing::TempDir dir;
-  Expected<Database> a = Database::Open(dir / "a.sqlite");
-  Expected<Database> b = Database::Open(dir / "a.sqlite");
+  Expected<Database> a = Open(dir / "a.sqlite");
+  Expected<Database> b = Open(dir / "a.sqlite");
   ASSERT_TRUE(a.ok() && b.ok());
   b->SetBusyTimeout(std::chrono::milliseconds(0));
   Expected<Transaction> first = Transaction::Begin(*a, Transaction::Mode::kImmediate);
@@ -83,7 +91,7 @@ TEST(SqliteDb, ImmediateTransactionsExcludeEachOther) {
 
 TEST(SqliteDb, ConstraintViolationIsAnErrorValue) {
   testing::TempDir dir;
-  Expected<Database> db = Database::Open(dir / "a.sqlite");
+  Expected<Database> db = Open(dir / "a.sqlite");
   ASSERT_TRUE(db.ok());
   ASSERT_TRUE(db->Exec("CREATE TABLE t (i INTEGER PRIMARY KEY)").ok());
   ASSERT_TRUE(db->Exec("INSERT INTO t VALUES (1)").ok());
@@ -96,7 +104,7 @@ TEST(SqliteDb, ConstraintViolationIsAnErrorValue) {
 
 TEST(SqliteDb, OpeningAMissingFileReadOnlyFails) {
   testing::TempDir dir;
-  Expected<Database> db = Database::Open(dir / "missing.sqlite", OpenMode::kReadOnly);
+  Expected<Database> db = Open(dir / "missing.sqlite", OpenMode::kReadOnly);
   ASSERT_FALSE(db.ok());
   EXPECT_NE(db.message().find("missing.sqlite"), std::string::npos);
 }

@@ -83,7 +83,7 @@ ValidationReport Validate(const std::string& text, const std::string& file_name,
                           ground_truth, options);
 }
 
-IntakeOutcome Enqueue(sqlite::Database& db, const NewSubmission& submission,
+IntakeOutcome Enqueue(sql::Database& db, const NewSubmission& submission,
                       const IntakeContext& context, std::int64_t now_s, IntakeOutcome validated) {
   Expected<EnqueueOutcome> queued = EnqueueSubmission(db, submission, now_s, context.limits);
   if (!queued.ok()) {
@@ -147,7 +147,7 @@ std::optional<bool> ParseBoolField(std::string_view text) {
   return std::nullopt;
 }
 
-IntakeOutcome TakeUpload(sqlite::Database& db, UploadRequest request, const IntakeContext& context,
+IntakeOutcome TakeUpload(sql::Database& db, UploadRequest request, const IntakeContext& context,
                          std::int64_t now_s) {
   if (!request.file) {
     return Refusal(IntakeVerdict::kMissingFile,
@@ -195,7 +195,7 @@ IntakeOutcome TakeUpload(sqlite::Database& db, UploadRequest request, const Inta
                         " error(s); see `validation` (nothing was stored, your quota is unchanged)";
     return validated;
   }
-  Expected<std::string> digest = context.store->Put(decoded.text);
+  Expected<std::string> digest = context.store->Put(decoded.text, &db);
   if (!digest.ok()) {
     return Refusal(IntakeVerdict::kStoreUnavailable,
                    "cannot store the upload: " + digest.message());

@@ -20,7 +20,7 @@
 #include "eval/formats/pose_file.h"
 #include "metrics/base/expected.h"
 #include "submissions/job_queue.h"
-#include "submissions/sqlite_db.h"
+#include "submissions/sql_db.h"
 #include "submissions/upload_store.h"
 
 namespace rio10 {
@@ -85,7 +85,7 @@ struct IntakeOutcome {
 // Checks, decodes (one gzip layer), bounds the lines by the split, validates, stores (gzip,
 // upload_store.h) and enqueues. Nothing is stored and no quota is used unless the verdict is
 // kAccepted.
-IntakeOutcome TakeUpload(sqlite::Database& db, UploadRequest request, const IntakeContext& context,
+IntakeOutcome TakeUpload(sql::Database& db, UploadRequest request, const IntakeContext& context,
                          std::int64_t now_s);
 
 }  // namespace rio10

@@ -35,7 +35,7 @@ class UploadIntakeTest : public ::testing::Test {
     Expected<UploadStore> store = UploadStore::Open(dir_ / "store");
     ASSERT_TRUE(store.ok()) << store.message();
     store_.emplace(std::move(*store));
-    Expected<sqlite::Database> db = testing::OpenLeaderboardWithUsers(dir_ / "lb.sqlite");
+    Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(dir_ / "lb.sqlite");
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
     context_.benchmark = &dataset_->benchmark();
@@ -57,7 +57,7 @@ class UploadIntakeTest : public ::testing::Test {
   }
 
   std::int64_t Count(const std::string& sql) {
-    sqlite::Query q(db_->Prepare(sql));
+    sql::Query q(db_->Prepare(sql));
     EXPECT_TRUE(*q.Step());
     return q.GetInt64(0);
   }
@@ -78,7 +78,7 @@ class UploadIntakeTest : public ::testing::Test {
   std::vector<FrameId> test_frames_;
   std::vector<PoseRecord> val_ground_truth_;
   std::optional<UploadStore> store_;
-  std::optional<sqlite::Database> db_;
+  std::optional<sql::Database> db_;
   IntakeContext context_;
 };
 
@@ -91,7 +91,7 @@ TEST_F(UploadIntakeTest, AcceptsAUsableFileStoresItAndQueuesOneSubmission) {
   EXPECT_TRUE(outcome.validation["usable"].get<bool>());
   EXPECT_NE(outcome.validation_text.find("pred.txt"), std::string::npos);
   EXPECT_TRUE(store_->Contains(Sha256Hex(text)));
-  sqlite::Query q(db_->Prepare(
+  sql::Query q(db_->Prepare(
       "SELECT split, method, public, status, content_sha256, paper_url FROM submissions "
       "WHERE id = ?1"));
   q.Bind(1, outcome.id);
@@ -265,7 +265,7 @@ class ConventionHintsTest : public UploadIntakeTest {
 
   // The codes of the stored validation report's problems.
   std::vector<std::string> StoredCodes(std::int64_t id) {
-    sqlite::Query q(db_->Prepare("SELECT validation_json FROM submissions WHERE id = ?"));
+    sql::Query q(db_->Prepare("SELECT validation_json FROM submissions WHERE id = ?"));
     q.Bind(1, id);
     EXPECT_TRUE(*q.Step());
     std::vector<std::string> codes;

@@ -1,5 +1,6 @@
 #include "submissions/upload_store.h"
 
+#include <ctime>
 #include <system_error>
 
 #include "metrics/base/file_io.h"
@@ -30,7 +31,11 @@ Expected<UploadStore> UploadStore::Open(const std::filesystem::path& root,
   std::filesystem::create_directories(root / "objects", ec);
   if (!ec) std::filesystem::create_directories(root / "tmp", ec);
   if (ec) return Error{"cannot create the upload store " + root.string() + ": " + ec.message()};
-  return UploadStore(root, max_text_bytes);
+  return UploadStore(root, max_text_bytes, false);
+}
+
+UploadStore UploadStore::InDatabase(std::size_t max_text_bytes) {
+  return UploadStore({}, max_text_bytes, true);
 }
 
 std::filesystem::path UploadStore::PathOf(std::string_view sha256_hex) const {
@@ -42,8 +47,19 @@ bool UploadStore::Contains(std::string_view sha256_hex) const {
   return IsHexDigest(sha256_hex) && std::filesystem::exists(PathOf(sha256_hex));
 }
 
-Expected<std::string> UploadStore::Put(std::string_view text) const {
+Expected<std::string> UploadStore::Put(std::string_view text, sql::Database* db) const {
   const std::string digest = Sha256Hex(text);
+  if (in_database_) {
+    if (db == nullptr) return Error{"the upload store is in the database: no connection given"};
+    const std::string compressed = Gzip(text, kStoreGzipLevel);
+    if (compressed.empty()) return Error{"cannot compress the upload (zlib failed)"};
+    sql::Query insert(db->Prepare(
+        "INSERT INTO uploads (content_sha256, gzip_bytes, created_at) VALUES (?1, ?2, ?3) "
+        "ON CONFLICT DO NOTHING"));
+    insert.Bind(1, digest).BindBlob(2, compressed).Bind(3, std::int64_t{std::time(nullptr)});
+    if (Status stored = insert.Run(); !stored.ok()) return stored.error();
+    return digest;
+  }
   const std::filesystem::path target = PathOf(digest);
   if (std::filesystem::exists(target)) return digest;
   const std::string compressed = Gzip(text, kStoreGzipLevel);
@@ -55,31 +71,42 @@ Expected<std::string> UploadStore::Put(std::string_view text) const {
   return digest;
 }
 
-Expected<std::string> UploadStore::Get(std::string_view sha256_hex) const {
+Expected<std::string> UploadStore::Get(std::string_view sha256_hex, sql::Database* db) const {
   if (!IsHexDigest(sha256_hex)) {
     return Error{Quoted(sha256_hex, '\'') + " is not a SHA-256 hex digest"};
+  }
+  if (in_database_) {
+    if (db == nullptr) return Error{"the upload store is in the database: no connection given"};
+    sql::Query select(db->Prepare("SELECT gzip_bytes FROM uploads WHERE content_sha256 = ?1"));
+    select.Bind(1, sha256_hex);
+    Expected<bool> row = select.Step();
+    if (!row.ok()) return row.error();
+    const std::string where = "stored upload " + std::string(sha256_hex) + " (database)";
+    if (!*row) return Error{where + " is missing"};
+    return Decode(select.GetString(0), sha256_hex, where);
   }
   const std::filesystem::path path = PathOf(sha256_hex);
   Expected<std::string> read = ReadFile(path);
   if (!read) return Error{"stored upload " + path.string() + " is missing"};
-  std::string text = std::move(*read);
+  return Decode(std::move(*read), sha256_hex, "stored upload " + path.string());
+}
+
+Expected<std::string> UploadStore::Decode(std::string text, std::string_view sha256_hex,
+                                          const std::string& where) const {
   if (IsGzip(text)) {
     if (Sha256Hex(text) == sha256_hex) {
       // Stored plain by an older version, and itself gzip: never decoded twice.
-      return Error{"stored upload " + path.string() +
+      return Error{where +
                    " holds a gzip file inside a gzip upload (accepted before one gzip layer "
                    "was the rule); it is not scored"};
     }
     Gunzipped inflated = Gunzip(text, max_text_bytes_);
     if (!inflated.ok()) {
-      return Error{"stored upload " + path.string() + ": " +
-                   GunzipFailureMessage(inflated, max_text_bytes_)};
+      return Error{where + ": " + GunzipFailureMessage(inflated, max_text_bytes_)};
     }
     text = std::move(inflated.bytes);
   }
-  if (Sha256Hex(text) != sha256_hex) {
-    return Error{"stored upload " + path.string() + " is corrupt (digest mismatch)"};
-  }
+  if (Sha256Hex(text) != sha256_hex) return Error{where + " is corrupt (digest mismatch)"};
   return text;
 }
 

@@ -4,7 +4,8 @@
 // name; Get reads both (the text of a pose file never starts with the gzip magic). Written to
 // STORE/tmp first and renamed into place, so a crash never leaves a half-written object;
 // storing the same text twice is a no-op. Also the gzip decoding of uploads with a cap on the
-// decompressed size.
+// decompressed size. With PostgreSQL the same gzip objects live in the database's uploads table
+// instead (UploadStore::InDatabase), so workers on other hosts read them.
 #pragma once
 
 #include <cstddef>
@@ -13,6 +14,7 @@
 #include <string_view>
 
 #include "metrics/base/expected.h"
+#include "submissions/sql_db.h"
 
 namespace rio10 {
 
@@ -24,21 +26,28 @@ class UploadStore {
   // Creates ROOT/objects and ROOT/tmp when missing. Get inflates at most `max_text_bytes`.
   static Expected<UploadStore> Open(const std::filesystem::path& root,
                                     std::size_t max_text_bytes = kDefaultMaxUploadTextBytes);
+  // Objects in the uploads table of the database passed to Put and Get (PostgreSQL).
+  static UploadStore InDatabase(std::size_t max_text_bytes = kDefaultMaxUploadTextBytes);
 
-  // Stores the text compressed and returns the digest of the text.
-  Expected<std::string> Put(std::string_view text) const;
+  // Stores the text compressed and returns the digest of the text. `db` is the connection
+  // of a database store (ignored by a folder store).
+  Expected<std::string> Put(std::string_view text, sql::Database* db = nullptr) const;
   // The text of a stored object, inflated (one gzip layer, at most max_text_bytes) or as stored
   // by older versions; fails when it is missing, does not decode, or its digest does not match.
-  Expected<std::string> Get(std::string_view sha256_hex) const;
-  bool Contains(std::string_view sha256_hex) const;
+  Expected<std::string> Get(std::string_view sha256_hex, sql::Database* db = nullptr) const;
+  bool Contains(std::string_view sha256_hex) const;  // folder stores
   std::filesystem::path PathOf(std::string_view sha256_hex) const;
   const std::filesystem::path& root() const { return root_; }
+  bool in_database() const { return in_database_; }
 
  private:
-  UploadStore(std::filesystem::path root, std::size_t max_text_bytes)
-      : root_(std::move(root)), max_text_bytes_(max_text_bytes) {}
+  UploadStore(std::filesystem::path root, std::size_t max_text_bytes, bool in_database)
+      : root_(std::move(root)), max_text_bytes_(max_text_bytes), in_database_(in_database) {}
+  Expected<std::string> Decode(std::string stored, std::string_view sha256_hex,
+                               const std::string& where) const;
   std::filesystem::path root_;
   std::size_t max_text_bytes_;
+  bool in_database_ = false;
 };
 
 enum class DecodeFailure {

@@ -2,6 +2,10 @@
 add_library(rio10_testing STATIC testing/temp_dir.cc testing/fixture_files.cc)
 target_include_directories(rio10_testing PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rio10_testing PUBLIC rio10_base opencv_core opencv_imgcodecs GTest::gtest)
+# A PostgreSQL cluster per test executable, for the tests that run on both database backends.
+add_library(rio10_testing_postgres STATIC testing/postgres_cluster.cc)
+target_include_directories(rio10_testing_postgres PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rio10_testing_postgres PUBLIC PkgConfig::LIBPQ)
 if(RIO10_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

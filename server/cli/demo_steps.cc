@@ -64,7 +64,7 @@ Expected<std::string> DemoToken(const fs::path& db_path, const fs::path& token_p
     while (!token.empty() && (token.back() == '\n' || token.back() == '\r')) token.pop_back();
     if (!token.empty()) return token;
   }
-  Expected<sqlite::Database> db = OpenLeaderboardDatabase(db_path.string());
+  Expected<sql::Database> db = OpenLeaderboardDatabase(db_path.string());
   if (!db.ok()) return db.error();
   const std::int64_t now_s = std::chrono::duration_cast<std::chrono::seconds>(
                                  std::chrono::system_clock::now().time_since_epoch())

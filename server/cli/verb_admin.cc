@@ -19,7 +19,10 @@ int RunAdmin(int argc, char** argv) {
   std::string db_path;
   std::string name;
   bool quiet = false, json = false;
-  app.add_option("--db", db_path, "leaderboard SQLite database (created if missing)")->required();
+  app.add_option("--db", db_path,
+                 "leaderboard database: an SQLite file (created if missing) or a PostgreSQL "
+                 "URI postgresql://USER@HOST/DB")
+      ->required();
   cli::AddQuiet(app, quiet);
   cli::AddJson(app, json, "list: the users");
   app.require_subcommand(1);
@@ -34,7 +37,7 @@ int RunAdmin(int argc, char** argv) {
   password->add_option("NAME", name)->required();
   CLI::App* list = app.add_subcommand("list", "list users");
   if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
-  Expected<sqlite::Database> db = OpenLeaderboardDatabase(db_path);
+  Expected<sql::Database> db = OpenLeaderboardDatabase(db_path);
   if (!db.ok()) {
     std::fprintf(stderr, "rio10 admin: %s\n", db.message().c_str());
     return cli::kExitFailed;

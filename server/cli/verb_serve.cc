@@ -10,6 +10,7 @@
 #include "server/leaderboard_server.h"
 #include "server/scoring.h"
 #include "server/signal_wait.h"
+#include "submissions/leaderboard_db.h"
 
 namespace rio10 {
 namespace {
@@ -42,10 +43,17 @@ void AddServeOptions(CLI::App& app, ServerOptions& options, ServeArguments& args
                  "folder with test_gt.txt (and optional val_gt.txt, stats.txt); never served")
       ->required()
       ->check(CLI::ExistingDirectory);
-  app.add_option("--db", options.db_path, "leaderboard SQLite database (created if missing)")
+  app.add_option("--db", options.db_path,
+                 "leaderboard database: an SQLite file (created if missing) or a PostgreSQL "
+                 "URI postgresql://USER@HOST/DB (docs/DEPLOYMENT.md)")
       ->required();
-  app.add_option("--store", options.store_dir, "folder for uploaded files (by content hash)")
-      ->required();
+  app.add_option("--store", options.store_dir,
+                 "folder for uploaded files (by content hash); required with SQLite, unused "
+                 "with PostgreSQL (uploads live in the database)");
+  app.add_option("--db-connections", options.db_connections,
+                 "database connections of the HTTP threads, at most (then 503 with Retry-After)")
+      ->check(CLI::Range(1, 1024))
+      ->capture_default_str();
   app.add_option("--web", args.web_dir,
                  "folder of the built pages (pages/*.html, *.js, *.css: `node web/build.mjs "
                  "--outdir DIR`); default: web/ next to the rio10 executable (the CMake build "
@@ -150,6 +158,10 @@ int RunServe(int argc, char** argv) {
   ServeArguments args;
   AddServeOptions(app, options, args);
   if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
+  if (!IsPostgresLocation(options.db_path) && options.store_dir.empty()) {
+    std::fprintf(stderr, "rio10 serve: --store is required with an SQLite --db\n");
+    return cli::kExitUsage;
+  }
   if (std::optional<std::string> bad = ResolveWebDir(args, options)) {
     std::fprintf(stderr, "rio10 serve: %s\n", bad->c_str());
     return cli::kExitUsage;

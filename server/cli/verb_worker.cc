@@ -1,4 +1,5 @@
-// `rio10 worker`: a scoring process next to `rio10 serve` (same database and store).
+// `rio10 worker`: a scoring process beside `rio10 serve` (same SQLite database and store on
+// one host, or the same PostgreSQL database from any host).
 #include <CLI/CLI.hpp>
 #include <condition_variable>
 #include <cstdio>
@@ -7,11 +8,22 @@
 
 #include "eval/cli_grammar/cli_grammar.h"
 #include "server/cli/verbs.h"
+#include "server/dataset_fingerprint.h"
 #include "server/scoring.h"
 #include "server/signal_wait.h"
 #include "server/worker_pool.h"
+#include "submissions/leaderboard_db.h"
 
 namespace rio10 {
+namespace {
+
+Expected<std::string> WorkerFingerprint(const ScoringConfig& scoring) {
+  Expected<Dataset> dataset = Dataset::Open(scoring.data_root);
+  if (!dataset.ok()) return dataset.error();
+  return DatasetFingerprint(*dataset, scoring.hidden_gt_dir);
+}
+
+}  // namespace
 
 int RunWorker(int argc, char** argv) {
   CLI::App app{
@@ -20,17 +32,24 @@ int RunWorker(int argc, char** argv) {
       "rio10 worker"};
   WorkerPoolOptions options;
   ScoringConfig scoring;
-  app.add_option("--db", options.db_path, "leaderboard SQLite database")
+  app.add_option("--db", options.db_path,
+                 "leaderboard database: the SQLite file of `rio10 serve`, or its PostgreSQL URI "
+                 "postgresql://USER@HOST/DB (workers on other hosts)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            if (IsPostgresLocation(value) || std::filesystem::is_regular_file(value)) return "";
+            return "no such file: " + value;
+          },
+          "FILE|URI"));
   app.add_option("--data", scoring.data_root, "dataset root")
       ->required()
       ->check(CLI::ExistingDirectory);
   app.add_option("--hidden-gt", scoring.hidden_gt_dir, "folder with test_gt.txt")
       ->required()
       ->check(CLI::ExistingDirectory);
-  app.add_option("--store", options.store_dir, "folder of uploaded files")
-      ->required()
+  app.add_option("--store", options.store_dir,
+                 "folder of uploaded files; required with SQLite, unused with PostgreSQL")
       ->check(CLI::ExistingDirectory);
   app.add_option("--threads", options.threads, "jobs scored at once")
       ->capture_default_str()
@@ -56,6 +75,16 @@ int RunWorker(int argc, char** argv) {
   cli::AddQuiet(app, options.quiet);
   if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   options.max_text_bytes = max_text_mb << 20;
+  if (!IsPostgresLocation(options.db_path) && options.store_dir.empty()) {
+    std::fprintf(stderr, "rio10 worker: --store is required with an SQLite --db\n");
+    return cli::kExitUsage;
+  }
+  if (Expected<std::string> fingerprint = WorkerFingerprint(scoring); fingerprint.ok()) {
+    options.dataset_fingerprint = *fingerprint;
+  } else {
+    std::fprintf(stderr, "rio10 worker: %s\n", fingerprint.message().c_str());
+    return cli::kExitFailed;
+  }
   scoring.quiet = options.quiet;
   Expected<Scorer> scorer = MakeEvaluationScorer(scoring);
   if (!scorer.ok()) {

@@ -128,13 +128,13 @@ std::vector<double> ReadLoad(int port, const std::string& path, int connections,
 }
 
 std::int64_t CountStatus(const fs::path& db_path, const std::string& where) {
-  thread_local std::optional<sqlite::Database> db;
+  thread_local std::optional<sql::Database> db;
   if (!db) {
-    Expected<sqlite::Database> opened = OpenLeaderboardDatabase(db_path);
+    Expected<sql::Database> opened = OpenLeaderboardDatabase(db_path);
     Check(opened.ok(), "open " + db_path.string());
     db.emplace(std::move(*opened));
   }
-  sqlite::Query q(db->Prepare("SELECT COUNT(*) FROM submissions WHERE " + where));
+  sql::Query q(db->Prepare("SELECT COUNT(*) FROM submissions WHERE " + where));
   Expected<bool> row = q.Step();
   return row.ok() && *row ? q.GetInt64(0) : -1;
 }
@@ -208,7 +208,7 @@ void LeaderboardLatency(const fs::path& dir, const LatencyOptions& bench) {
   const fs::path db_path = dir / "lb.sqlite";
   std::vector<std::string> tokens;
   {
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(db_path);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(db_path);
     Check(db.ok(), "db");
     Expected<UploadStore> store = UploadStore::Open(dir / "store");
     Check(store.ok(), "store");
@@ -435,7 +435,7 @@ void UploadAndValidate(const fs::path& dir) {
   const fs::path db_path = dir / "upload.sqlite";
   std::string token;
   {
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(db_path);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(db_path);
     token = AddUser(*db, "uploader", 0)->token;
   }
   ServerOptions options;

@@ -165,7 +165,7 @@ void ScoreQueued(const Fixture& fixture) {
   pool.quiet = true;
   std::unique_ptr<WorkerPool> workers =
       Must(WorkerPool::Start(pool, Must(MakeEvaluationScorer(scoring), "scorer")), "workers");
-  sqlite::Database db = Must(OpenLeaderboardDatabase(options.db_path), "database");
+  sql::Database db = Must(OpenLeaderboardDatabase(options.db_path), "database");
   for (int waited_ms = 0;; waited_ms += 10) {
     const auto counts = Must(CountSubmissionsByStatus(db), "submission counts");
     const bool done = std::all_of(counts.begin(), counts.end(), [](const auto& count) {
@@ -204,7 +204,7 @@ void SetUp(Fixture& fixture) {
   options.max_upload_bytes = std::size_t{1} << 20;
   options.max_decompressed_bytes = std::size_t{4} << 20;
   {
-    sqlite::Database db = Must(OpenLeaderboardDatabase(options.db_path), "database");
+    sql::Database db = Must(OpenLeaderboardDatabase(options.db_path), "database");
     const NewToken ann = Must(AddUser(db, "ann", 0), "user ann");
     fixture.secrets.ann_token = ann.token;
     fixture.secrets.ben_token = Must(AddUser(db, "ben", 0), "user ben").token;

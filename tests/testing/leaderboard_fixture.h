@@ -8,8 +8,8 @@
 
 namespace rio10::testing {
 
-inline Expected<sqlite::Database> OpenLeaderboardWithUsers(const std::filesystem::path& path) {
-  Expected<sqlite::Database> db = OpenLeaderboardDatabase(path);
+inline Expected<sql::Database> OpenLeaderboardWithUsers(const std::filesystem::path& path) {
+  Expected<sql::Database> db = OpenLeaderboardDatabase(path);
   if (!db.ok()) return db;
   const Status users =
       db->Exec("INSERT INTO users (id, name, created_at) VALUES (1, 'ann', 0), (2, 'ben', 0)");
