@@ -124,10 +124,12 @@ PostgresCluster* PostgresCluster::Shared(std::string& why) {
 }
 
 bool PostgresCluster::Start() {
-  // Unix socket only (no TCP port to collide with), durability off: a test cluster.
+  // Unix socket only (no TCP port to collide with). fsync off (the machine does not crash in a
+  // test), but commits stay synchronous: Stop() kills the server, and a committed row must
+  // survive that as in production.
   const std::string options = "-k " + root_.string() +
                               " -c listen_addresses= -c fsync=off -c full_page_writes=off "
-                              "-c synchronous_commit=off -c max_connections=200";
+                              "-c max_connections=200";
   const std::string command = AsServerUser() + Quote((bin_ / "pg_ctl").string()) + " -D " +
                               Quote((root_ / "data").string()) + " -l " +
                               Quote((root_ / "server.log").string()) + " -w -t 60 -o " +
