@@ -189,5 +189,24 @@ TEST_F(SharedDatabaseTest, TwoServersFourWorkersKillsAndADatabaseRestartLoseNoth
   for (auto& serve : serves) EXPECT_TRUE(serve->running()) << serve->Stderr();
 }
 
+// A worker on a host whose dataset copy differs from the server's (here: more frames) refuses
+// to start instead of scoring against other ground truth or depth maps.
+TEST_F(SharedDatabaseTest, AWorkerWithAnotherDatasetRefusesToClaimJobs) {
+  int port = 0;
+  auto serve = StartServe(0, port);
+  ASSERT_GT(port, 1);
+  testing::TempDir other_dir;
+  const testing::TestWorld other = testing::WriteTestWorld(other_dir.path(), 6);
+  const testing::CliRun refused =
+      testing::RunRio10(other_dir.path(), {"worker", "--db", uri_, "--data", other.data.string(),
+                                           "--hidden-gt", other.hidden.string()});
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_NE(refused.errors.find("refusing to claim jobs"), std::string::npos) << refused.errors;
+  // The same dataset is accepted: the worker runs until stopped.
+  auto same = StartWorker(0);
+  std::this_thread::sleep_for(seconds(2));
+  EXPECT_TRUE(same->running()) << same->Stderr();
+}
+
 }  // namespace
 }  // namespace rio10
