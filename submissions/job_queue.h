@@ -1,7 +1,8 @@
 // The scoring queue, kept in the submissions table of the leaderboard database (schema in
 // schemas/migrations/). Any number of processes and threads claim jobs concurrently:
-//   queued --Claim (UPDATE ... RETURNING, attempts+1, lease)--> running
-//   running --RecordResult (INSERT OR IGNORE keyed by submission id)--> finished
+//   queued --Claim (UPDATE ... RETURNING, attempts+1, lease; PostgreSQL: the row picked FOR
+//            UPDATE SKIP LOCKED)--> running
+//   running --RecordResult (INSERT ... ON CONFLICT DO NOTHING keyed by submission id)--> finished
 //   running --FailJob (a reason the user can act on)--> failed
 //   running, lease expired or owner dead --Requeue--> queued (or failed after max attempts)
 // A kill -9 at any moment leaves either no result (the job is re-queued when its lease ends)
@@ -48,8 +49,9 @@ struct EnqueueOutcome {
   std::int64_t retry_after_s = 0;
 };
 
-// Checks the limits and inserts the queued submission in one BEGIN IMMEDIATE transaction,
-// so two uploads racing for the last quota slot cannot both get it.
+// Checks the limits and inserts the queued submission in one transaction (SQLite: BEGIN
+// IMMEDIATE; PostgreSQL: holding the user's row lock), so two uploads racing for the last
+// quota slot cannot both get it, whichever server process they reach.
 Expected<EnqueueOutcome> EnqueueSubmission(sql::Database& db, const NewSubmission& submission,
                                            std::int64_t now_s, const SubmissionLimits& limits);
 
