@@ -138,14 +138,14 @@ std::vector<double> ReadLoad(int port, const std::string& path, int connections,
 }
 
 std::int64_t CountStatus(const fs::path& db_path, const std::string& where) {
-  thread_local std::map<fs::path, sqlite::Database> open;  // one connection per thread and file
+  thread_local std::map<fs::path, sql::Database> open;  // one connection per thread and file
   auto db = open.find(db_path);
   if (db == open.end()) {
-    Expected<sqlite::Database> opened = OpenLeaderboardDatabase(db_path);
+    Expected<sql::Database> opened = OpenLeaderboardDatabase(db_path);
     Check(opened.ok(), "open " + db_path.string());
     db = open.emplace(db_path, std::move(*opened)).first;
   }
-  sqlite::Query q(db->second.Prepare("SELECT COUNT(*) FROM submissions WHERE " + where));
+  sql::Query q(db->second.Prepare("SELECT COUNT(*) FROM submissions WHERE " + where));
   Expected<bool> row = q.Step();
   return row.ok() && *row ? q.GetInt64(0) : -1;
 }
@@ -220,7 +220,7 @@ void LeaderboardLatency(const fs::path& dir, const LatencyOptions& bench) {
   const fs::path db_path = dir / "lb.sqlite";
   std::vector<std::string> tokens;
   {
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(db_path);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(db_path);
     Check(db.ok(), "db");
     Expected<UploadStore> store = UploadStore::Open(dir / "store");
     Check(store.ok(), "store");
@@ -505,7 +505,7 @@ void BoardWhileScoring(const fs::path& dir, const LatencyOptions& bench,
   std::vector<std::string> tokens;
   std::mt19937 random(5);
   {
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(seed_db);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(seed_db);
     Check(db.ok(), "db");
     Expected<UploadStore> store = UploadStore::Open(dir / "store");
     Check(store.ok(), "store");
@@ -720,7 +720,7 @@ void UploadAndValidate(const fs::path& dir) {
   const fs::path db_path = dir / "upload.sqlite";
   std::string token;
   {
-    Expected<sqlite::Database> db = OpenLeaderboardDatabase(db_path);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(db_path);
     token = AddUser(*db, "uploader", 0)->token;
   }
   ServerOptions options;
