@@ -100,7 +100,9 @@ Expected<RenderJobSummary> RenderFramesToFolder(const RenderScene& scene,
                                frame.color, outputs.jpeg_quality))) {
       return;
     }
-    if (outputs.instances) {
+    if (outputs.instances && outputs.semantics_names) {
+      if (!write(WritePng16(out_dir / (job.name + ".instances.png"), frame.instance_ids))) return;
+    } else if (outputs.instances) {
       if (!write(
               WritePng16(RenderedPath(out_dir, job.name, "instances.png"), frame.instance_ids)) ||
           !write(WritePng16(RenderedPath(out_dir, job.name, "classes.png"), frame.class_ids))) {

@@ -1,9 +1,10 @@
 // Renders many frames of one mesh to files (names: docs/FORMATS.md#meshes-and-rendered-views):
 //   DIR/<name>.rendered.depth.png        16-bit, camera z in mm, 0 = no surface
 //   DIR/<name>.rendered.color.jpg|png    8-bit RGB (texture or vertex colour)
-//   DIR/<name>.rendered.instances.png    16-bit instance ids, 0 = none
-//   DIR/<name>.rendered.classes.png      16-bit class ids, 0 = none (with instances)
-//   DIR/<name>.rendered.visibility.txt   per-instance visibility table (FormatVisibilityTable)
+//   DIR/<name>.rendered.instances.png    16-bit instance ids, 0 = none (or
+//   DIR/<name>.instances.png) DIR/<name>.rendered.classes.png      16-bit class ids, 0 = none (with
+//   instances) DIR/<name>.rendered.visibility.txt   per-instance visibility table
+//   (FormatVisibilityTable)
 // where <name> is a frame id such as "seq01_02/frame-000007" (a sub-folder per sequence).
 // Frames run in parallel (TBB), each frame's tiles too.
 #pragma once
@@ -26,6 +27,9 @@ struct RenderOutputs {
   bool color = false;
   bool instances = false;
   bool visibility = false;
+  // Instance images as DIR/<name>.instances.png (the semantics/ name the evaluation reads,
+  // docs/METRICS.md "Object-aligned failures"), without the classes image.
+  bool semantics_names = false;
   std::string color_extension = ".jpg";  // ".jpg" or ".png"
   int jpeg_quality = 95;
 };

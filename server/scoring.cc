@@ -6,6 +6,7 @@
 #include "eval/dataset/dataset.h"
 #include "eval/formats/json_file.h"
 #include "eval/formats/pose_file.h"
+#include "eval/scoring/object_aligned_labels_render.h"
 #include "eval/scoring/sequence_scores.h"
 
 namespace rio10 {
@@ -42,7 +43,8 @@ Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config) {
         }
         options.threads = config.threads_per_job;
         options.quiet = true;
-        options.sequence_lengths = DefaultSequenceLengths();  // the method page's Fig. 8.7
+        options.sequence_lengths = DefaultSequenceLengths();       // the method page's Fig. 8.7
+        options.instance_renderer = RenderInstancesFromLabelsPly;  // test: no semantics/
         Expected<EvaluationResult> result = Evaluate(*shared, predictions, options);
         if (!result.ok()) {
           if (!config.quiet) {

@@ -38,6 +38,7 @@ std::optional<Intrinsics> ParseIntrinsicsOption(const std::string& text, int wid
 // The options as typed; RenderJob gets them once they are checked.
 struct RenderArguments {
   std::string intrinsics_text, sequence_text, what = "depth", color_format = "jpg";
+  bool semantics_names = false;
   std::string poses_path, sequence_dir;
 };
 
@@ -82,6 +83,10 @@ void AddRenderOptions(CLI::App& app, RenderJob& job, RenderArguments& args) {
   app.add_option("--out", job.out_dir, "output folder (created)")->required();
   app.add_option("--what", args.what, "comma-separated outputs: depth,color,instances,visibility")
       ->capture_default_str();
+  app.add_flag("--semantics-names", args.semantics_names,
+               "instance images as OUT/<frame id>.instances.png, no classes image: with --out "
+               "ROOT/semantics and --sequence ROOT/seqXX/seqXX_YY, the images `rio10 eval` reads "
+               "for the object-aligned failures");
   app.add_option("--color-format", args.color_format, "colour image format")
       ->check(CLI::IsMember({"jpg", "png"}))
       ->capture_default_str();
@@ -114,6 +119,10 @@ std::optional<std::string> FinishRenderJob(const RenderArguments& args, RenderJo
     return "--color-format must be jpg or png, not '" + args.color_format + "'";
   }
   job.outputs = *outputs;
+  job.outputs.semantics_names = args.semantics_names;
+  if (args.semantics_names && !job.outputs.instances) {
+    return "--semantics-names names instance images: add instances to --what";
+  }
   job.outputs.color_extension = "." + args.color_format;
   if (!args.intrinsics_text.empty()) {
     job.intrinsics = ParseIntrinsicsOption(args.intrinsics_text, job.width_px, job.height_px);

@@ -5,12 +5,15 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "eval/cli/verbs.h"
 #include "eval/dataset/dataset.h"
+#include "eval/dataset/ground_truth.h"
 #include "eval/synth/synth_dataset.h"
 #include "render/mesh_io.h"
 #include "render/render_scene.h"
@@ -274,6 +277,80 @@ TEST(VerbRender, SynthWorldInstancesEqualItsOwnImages) {
   }
   EXPECT_GT(labelled, pixels / 2);
   EXPECT_EQ(differ, 0u) << "of " << pixels << " pixels";
+}
+
+// summary.json's object_aligned block of `rio10 eval` on the validation split of `root`.
+nlohmann::json ObjectAligned(const std::filesystem::path& root, const std::filesystem::path& pred,
+                             const std::filesystem::path& out) {
+  std::vector<std::string> args = {"eval",  pred.string(), "--data", root.string(),
+                                   "--out", out.string(),  "--quiet"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  EXPECT_EQ(RunEval(static_cast<int>(argv.size()), argv.data()), 0);
+  std::ifstream in(out / "summary.json");
+  return nlohmann::json::parse(in, nullptr, false)["object_aligned"];
+}
+
+TEST(VerbRender, SemanticsNamesWriteTheInstanceImagesEvalAsksFor) {
+  // `rio10 eval` renders nothing: without semantics/ its object-aligned figure is not available
+  // and the reason is a command; run as given, it writes the images the world came with.
+  testing::TempDir dir;
+  SynthOptions synth;
+  synth.root = dir / "world";
+  synth.scenes = 1;
+  synth.rescans = 2;
+  synth.frames = 12;
+  synth.seed = 8;
+  synth.width_px = 270;
+  synth.height_px = 480;
+  synth.quiet = true;
+  ASSERT_TRUE(GenerateSynthDataset(synth));
+  const auto dataset = Dataset::Open(synth.root);
+  ASSERT_TRUE(dataset) << dataset.message();
+  const SequenceId sequence{1, 2};
+  const auto truth = LoadGroundTruth(*dataset, Split::kVal, std::nullopt);
+  ASSERT_TRUE(truth) << truth.message();
+  std::ofstream pred(dir / "pred.txt");
+  for (const PoseRecord& g : *truth) {  // 1 m off: every frame fails globally
+    const Eigen::Quaterniond& q = g.world_from_cam.rotation;
+    const Eigen::Vector3d& t = g.world_from_cam.translation;
+    pred.precision(17);
+    pred << g.frame.ToString() << " " << q.w() << " " << q.x() << " " << q.y() << " " << q.z()
+         << " " << t.x() + 1.0 << " " << t.y() << " " << t.z() << "\n";
+  }
+  pred.close();
+  const auto semantics = synth.root / "semantics" / sequence.ToString();
+  std::filesystem::rename(semantics, dir / "own");
+  std::filesystem::create_directories(semantics);
+
+  const nlohmann::json missing = ObjectAligned(synth.root, dir / "pred.txt", dir / "out1");
+  ASSERT_TRUE(missing["not_available"].is_string()) << missing.dump(1);
+  const std::string why = missing["not_available"];
+  const std::size_t begin = why.find("`rio10 render "), end = why.rfind('`');
+  ASSERT_NE(begin, std::string::npos) << why;
+  std::istringstream command(why.substr(begin + 14, end - begin - 14));
+  std::vector<std::string> args{std::istream_iterator<std::string>(command), {}};
+  args.push_back("--quiet");
+  ASSERT_EQ(RunVerb(args), 0) << why;
+
+  std::size_t frames = 0, differ = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "own")) {
+    if (entry.path().extension() != ".png") continue;
+    const auto own = ReadInstancePng(entry.path());
+    const auto rendered = ReadInstancePng(semantics / entry.path().filename());
+    ASSERT_TRUE(own && rendered) << entry.path();
+    ASSERT_EQ(own->pixels.size(), rendered->pixels.size());
+    for (std::size_t p = 0; p < own->pixels.size(); ++p) {
+      differ += own->pixels[p] != rendered->pixels[p];
+    }
+    ++frames;
+  }
+  EXPECT_EQ(frames, 12u);
+  EXPECT_EQ(differ, 0u);
+  EXPECT_FALSE(std::filesystem::exists(semantics / "frame-000000.rendered.classes.png"));
+  const nlohmann::json found = ObjectAligned(synth.root, dir / "pred.txt", dir / "out2");
+  EXPECT_TRUE(found["not_available"].is_null()) << found.dump(1);
+  EXPECT_EQ(found["instance_images"]["read"], found["candidates"]);
 }
 
 }  // namespace

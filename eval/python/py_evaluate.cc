@@ -14,6 +14,7 @@
 #include "eval/python/py_support.h"
 #include "eval/scoring/evaluate.h"
 #include "eval/scoring/filter_scores.h"
+#include "eval/scoring/object_aligned_labels_render.h"
 
 namespace rio10::python {
 namespace {
@@ -62,6 +63,7 @@ py::dict EvaluateLoaded(const PoseFile& predictions, const Path& data, const std
   options.behind_camera_counts_as_failure = behind_camera_fails;
   options.threads = jobs;
   options.quiet = true;
+  options.instance_renderer = RenderInstancesFromLabelsPly;  // the test split: no semantics/
   EvaluationResult result;
   {
     // Scoring runs on the TBB arena of Evaluate (options.threads) without the GIL.

@@ -256,8 +256,12 @@ Expected<EvaluationResult> Evaluate(const Dataset& dataset, const PoseFile& pred
   result.summary_text = std::move(summary.text);
   const ObjectAlignedOptions aligned_options{
       options.annotations_file.value_or(dataset.root() / "3RScan.json"),
-      kObjectAlignedMinObjectShare, kObjectAlignedDcre, options.behind_camera_counts_as_failure,
-      options.quiet};
+      kObjectAlignedMinObjectShare,
+      kObjectAlignedDcre,
+      options.behind_camera_counts_as_failure,
+      options.quiet,
+      options.instance_renderer,
+      options.ground_truth_file};
   const DepthSource depth_source{dataset, *store};
   Expected<ObjectAlignedResult> aligned = Error{""};
   arena.execute([&] {

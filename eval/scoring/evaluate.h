@@ -15,6 +15,7 @@
 #include "eval/formats/convention_checks.h"
 #include "eval/formats/errors_file.h"
 #include "eval/formats/pose_file.h"
+#include "eval/scoring/object_aligned_failures.h"
 #include "eval/scoring/public_release.h"
 #include "metrics/base/expected.h"
 
@@ -41,6 +42,10 @@ struct EvaluateOptions {
   // 3RScan.json with the moved objects, for the object-aligned failures (docs/METRICS.md);
   // default ROOT/3RScan.json.
   std::optional<std::filesystem::path> annotations_file;
+  // Renders the instance images semantics/ lacks (e.g. RenderInstancesFromLabelsPly of
+  // object_aligned_labels_render.h, set by the leaderboard and the Python module); empty: such
+  // frames make the object-aligned figure not available (`rio10 eval` links no renderer).
+  InstanceImageRenderer instance_renderer;
 };
 
 struct EvaluationResult {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <system_error>
@@ -12,30 +13,11 @@
 #include "eval/formats/object_annotations_io.h"
 #include "metrics/base/progress.h"
 #include "metrics/dcre.h"
-#include "render/mesh_io.h"
-#include "render/render_scene.h"
 
 namespace rio10 {
 namespace fs = std::filesystem;
 
 namespace object_aligned_internal {
-
-std::map<int, Eigen::AlignedBox3d> InstanceBoxes(const Mesh& rendered) {
-  const Mesh& mesh = rendered.labels_mesh ? *rendered.labels_mesh : rendered;
-  std::map<int, Eigen::AlignedBox3d> boxes;
-  if (mesh.vertex_instance_ids.size() != mesh.vertices.size()) return boxes;
-  for (const Eigen::Vector3i& t : mesh.triangles) {
-    for (int c = 0; c < 3; ++c) {
-      const int id = mesh.vertex_instance_ids[static_cast<std::size_t>(t[c])];
-      if (id == 0) continue;
-      Eigen::AlignedBox3d& box = boxes[id];
-      for (int v = 0; v < 3; ++v) {
-        box.extend(mesh.vertices[static_cast<std::size_t>(t[v])].cast<double>());
-      }
-    }
-  }
-  return boxes;
-}
 
 std::optional<std::int64_t> ValidPixelsInProjectedBox(const DepthImage& depth, const Intrinsics& k,
                                                       const Pose& world_from_cam,
@@ -69,7 +51,6 @@ std::optional<std::int64_t> ValidPixelsInProjectedBox(const DepthImage& depth, c
 
 namespace {
 
-using object_aligned_internal::InstanceBoxes;
 using object_aligned_internal::ValidPixelsInProjectedBox;
 
 // Paths in messages relative to the dataset root when inside it (the leaderboard's summary
@@ -85,47 +66,16 @@ bool Exists(const fs::path& path) {
   return fs::is_regular_file(path, ec);
 }
 
-// The ids of a sequence's labels.ply, to render instance images from: its own triangles (the
-// label rule of AttachLabels for a labels.ply with faces), or for a point list the ids
-// transferred onto mesh.obj.
-Expected<RenderScene> LabelsScene(const Dataset& dataset, SequenceId sequence) {
-  const fs::path dir = dataset.ModelDir(sequence);
-  const fs::path labels_path = dir / "labels.ply";
-  auto labels = ReadPlyLabels(labels_path);
-  if (!labels) return labels.error();
-  Mesh mesh;
-  if (!labels->triangles.empty()) {
-    mesh.vertices = std::move(labels->positions);
-    mesh.triangles = std::move(labels->triangles);
-    mesh.vertex_instance_ids = std::move(labels->instance_ids);
-    mesh.vertex_class_ids = std::move(labels->class_ids);
-  } else {
-    auto obj = ReadObjMesh(dir / "mesh.obj");
-    if (!obj) return obj.error();
-    auto attached = AttachLabels(*obj, *labels);
-    if (!attached) return attached.error();
-    mesh = std::move(*obj);
-  }
-  auto scene = RenderScene::Create(std::move(mesh));
-  if (!scene) return Error{labels_path.string() + ": " + scene.message()};
-  return scene;
-}
-
-// What renders a sequence's instance images, and its InstanceBoxes.
-struct LabelsRender {
-  RenderScene scene;
-  std::map<int, Eigen::AlignedBox3d> boxes;
-};
-
 // Whether some moved instance may reach the minimum share in a render (else no render needed).
 bool SomeMovedObjectMayBeLargeEnough(const DepthImage& depth, const Intrinsics& k,
                                      const Pose& world_from_cam, const RescanAnnotation& rescan,
-                                     const LabelsRender& labels, double min_object_share) {
+                                     const SequenceInstanceRenderer& renderer,
+                                     double min_object_share) {
   std::int64_t valid = 0;
   for (const std::uint16_t d : depth.pixels) valid += d != 0;
   for (const RigidChange& change : rescan.rigid) {
-    const auto it = labels.boxes.find(change.instance_rescan);
-    if (it == labels.boxes.end()) continue;  // not in the mesh: never rendered
+    const auto it = renderer.InstanceBoxes().find(change.instance_rescan);
+    if (it == renderer.InstanceBoxes().end()) continue;  // not in the mesh: never rendered
     const auto bound = ValidPixelsInProjectedBox(depth, k, world_from_cam, it->second);
     if (!bound || static_cast<double>(*bound) >= min_object_share * static_cast<double>(valid)) {
       return true;
@@ -149,6 +99,27 @@ InstanceImage AtDepthSize(InstanceImage image, int width, int height) {
   return out;
 }
 
+// Why the frames of `sequence` without instance image cannot be rendered; nullopt: they can.
+std::optional<std::string> WhyNoRenderer(const Dataset& dataset, SequenceId sequence,
+                                         const FrameId& missing, Intrinsics intrinsics,
+                                         const ReadFrameDepth& read_depth,
+                                         const ObjectAlignedOptions& options) {
+  const std::string png = Shown(dataset, dataset.InstancesPath(missing));
+  if (!options.instance_renderer) {
+    // At the depth map's size: the very images the evaluation would render.
+    DepthImage depth;
+    if (read_depth(missing, &depth)) {
+      intrinsics = IntrinsicsForDepth(intrinsics, depth.width, depth.height);
+    }
+    return "no instance image " + png + "; render them with `" +
+           RenderInstancesCommand(dataset, sequence, intrinsics, options.ground_truth_file) + "`";
+  }
+  const fs::path labels = dataset.ModelDir(sequence) / "labels.ply";
+  if (Exists(labels)) return std::nullopt;
+  return "no instance images in " + Shown(dataset, dataset.InstancesPath(missing).parent_path()) +
+         " and no " + Shown(dataset, labels) + " to render them from (" + sequence.ToString() + ")";
+}
+
 struct FrameOutcome {
   std::optional<ObjectAlignedFrame> detected;
   bool rendered = false;
@@ -159,7 +130,8 @@ struct FrameOutcome {
 Expected<FrameOutcome> DecideFrame(const Dataset& dataset, const PoseRecord& truth,
                                    const PoseRecord& prediction, double dcre,
                                    const Intrinsics& intrinsics, const RescanAnnotation& rescan,
-                                   const LabelsRender* labels, const ReadFrameDepth& read_depth,
+                                   const SequenceInstanceRenderer* renderer,
+                                   const ReadFrameDepth& read_depth,
                                    const ObjectAlignedOptions& options) {
   DepthImage depth;
   if (auto s = read_depth(truth.frame, &depth); !s) return s.error();
@@ -170,19 +142,16 @@ Expected<FrameOutcome> DecideFrame(const Dataset& dataset, const PoseRecord& tru
     auto read = ReadInstancePng(png);
     if (!read) return read.error();
     instances = AtDepthSize(std::move(*read), depth.width, depth.height);
-  } else if (!labels) {
+  } else if (!renderer) {
     return Error{png.string() + ": the instance image has disappeared during the evaluation"};
   } else {
     const Intrinsics k = IntrinsicsForDepth(intrinsics, depth.width, depth.height);
-    if (!SomeMovedObjectMayBeLargeEnough(depth, k, truth.world_from_cam, rescan, *labels,
+    if (!SomeMovedObjectMayBeLargeEnough(depth, k, truth.world_from_cam, rescan, *renderer,
                                          options.min_object_share)) {
       outcome.ruled_out = true;
       return outcome;
     }
-    RenderOptions render;
-    render.depth = false;
-    render.instances = true;
-    instances = labels->scene.Render(k, truth.world_from_cam, render).instance_ids;
+    instances = renderer->Render(k, truth.world_from_cam);
     outcome.rendered = true;
   }
   if (instances.pixels.size() != depth.pixels.size()) {
@@ -225,6 +194,28 @@ Expected<FrameOutcome> DecideFrame(const Dataset& dataset, const PoseRecord& tru
 }
 
 }  // namespace
+
+std::string RenderInstancesCommand(const Dataset& dataset, SequenceId sequence,
+                                   const Intrinsics& intrinsics,
+                                   const std::optional<fs::path>& ground_truth_file) {
+  const fs::path models = fs::absolute(dataset.ModelDir(sequence));
+  char k[192];
+  std::snprintf(k, sizeof k, "%.17g,%.17g,%.17g,%.17g --width %d --height %d", intrinsics.fx,
+                intrinsics.fy, intrinsics.cx, intrinsics.cy, intrinsics.width_px,
+                intrinsics.height_px);
+  std::string poses = " --sequence " + fs::absolute(dataset.SequenceDir(sequence)).string();
+  std::string before;
+  if (ground_truth_file) {  // a pose file of many sequences: this one's lines
+    const std::string file = sequence.ToString() + ".poses.txt";
+    before = "grep '^" + sequence.ToString() + "/' " + fs::absolute(*ground_truth_file).string() +
+             " > " + file + " && ";
+    poses = " --poses " + file;
+  }
+  return before + "rio10 render --mesh " + (models / "mesh.obj").string() + " --labels " +
+         (models / "labels.ply").string() + poses + " --intrinsics " + k +
+         " --what instances --semantics-names --out " +
+         fs::absolute(dataset.root() / "semantics").string();
+}
 
 Pose ObjectAlignedPose(const Pose& world_from_cam, const Eigen::Matrix4d& rescan_from_reference) {
   Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
@@ -300,24 +291,21 @@ Expected<ObjectAlignedResult> FindObjectAlignedFailures(
     const bool every_image_on_disk = std::all_of(frames.begin(), frames.end(), [&](std::size_t i) {
       return Exists(dataset.InstancesPath(truth[i].frame));
     });
-    std::optional<LabelsRender> labels_render;
+    std::unique_ptr<SequenceInstanceRenderer> renderer;
     if (!every_image_on_disk) {
-      const fs::path labels = dataset.ModelDir(sequence) / "labels.ply";
-      if (!Exists(labels)) {
+      const std::size_t first_missing = *std::find_if(frames.begin(), frames.end(), [&](auto i) {
+        return !Exists(dataset.InstancesPath(truth[i].frame));
+      });
+      auto why = WhyNoRenderer(dataset, sequence, truth[first_missing].frame,
+                               intrinsics.at(sequence), read_depth, options);
+      if (why) {
         progress.Advance(frames.size());
-        if (!scene.not_available) {
-          scene.not_available =
-              "no instance images in " +
-              Shown(dataset, dataset.InstancesPath(truth[frames[0]].frame).parent_path()) +
-              " and no " + Shown(dataset, labels) + " to render them from (" + sequence.ToString() +
-              ")";
-        }
+        if (!scene.not_available) scene.not_available = std::move(*why);
         continue;
       }
-      auto loaded = LabelsScene(dataset, sequence);
-      if (!loaded) return loaded.error();
-      std::map<int, Eigen::AlignedBox3d> boxes = InstanceBoxes(loaded->mesh());
-      labels_render.emplace(LabelsRender{std::move(*loaded), std::move(boxes)});
+      auto made = options.instance_renderer(dataset, sequence);
+      if (!made) return made.error();
+      renderer = std::move(*made);
     }
     const Intrinsics& k = intrinsics.at(sequence);
     std::vector<std::optional<Expected<FrameOutcome>>> outcomes(frames.size());
@@ -326,7 +314,7 @@ Expected<ObjectAlignedResult> FindObjectAlignedFailures(
       if (stop.load(std::memory_order_relaxed)) return;
       const std::size_t i = frames[n];
       outcomes[n] = DecideFrame(dataset, truth[i], *prediction_of[i], scores[i].dcre, k, rescan,
-                                labels_render ? &*labels_render : nullptr, read_depth, options);
+                                renderer.get(), read_depth, options);
       if (!*outcomes[n]) stop = true;
       progress.Advance();
     });

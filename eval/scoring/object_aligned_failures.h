@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,7 +29,6 @@
 #include "metrics/base/image.h"
 #include "metrics/camera.h"
 #include "metrics/recall_summary.h"
-#include "render/mesh.h"
 
 namespace rio10 {
 
@@ -37,12 +37,34 @@ namespace rio10 {
 inline constexpr double kObjectAlignedMinObjectShare = 0.05;
 inline constexpr double kObjectAlignedDcre = 0.15;  // DCRE(0.15), globally and on the object
 
+// Instance images of one sequence's frames that have none on disk (rendered at the true pose).
+// Render() is called from several threads at once.
+class SequenceInstanceRenderer {
+ public:
+  virtual ~SequenceInstanceRenderer() = default;
+  // The instance id of each pixel of a width x height image (k in those pixels), 0 = none.
+  virtual InstanceImage Render(const Intrinsics& k, const Pose& world_from_cam) const = 0;
+  // Per instance id, a box holding every point of the instance a rendered pixel can show; an
+  // id without box is never rendered.
+  virtual const std::map<int, Eigen::AlignedBox3d>& InstanceBoxes() const = 0;
+};
+// Makes the renderer of a sequence whose models/seqXX_YY/labels.ply exists; errors: an
+// unreadable mesh. Injected so that the pipeline links no renderer (`rio10 eval` stays lean):
+// object_aligned_labels_render.h has the one of labels.ply.
+using InstanceImageRenderer =
+    std::function<Expected<std::unique_ptr<SequenceInstanceRenderer>>(const Dataset&, SequenceId)>;
+
 struct ObjectAlignedOptions {
   std::filesystem::path annotations;  // 3RScan.json; a missing file: not available
   double min_object_share = kObjectAlignedMinObjectShare;
   double dcre_threshold = kObjectAlignedDcre;
   bool behind_camera_counts_as_failure = false;  // the DCRE option of the evaluation
   bool quiet = true;                             // no progress line
+  // Renders what semantics/ lacks; empty: such frames make the figure not available.
+  InstanceImageRenderer instance_renderer;
+  // Where the ground truth came from (nullopt: the per-frame pose.txt files), for the render
+  // command named when an instance image is missing and no renderer is set.
+  std::optional<std::filesystem::path> ground_truth_file;
 };
 
 // P_obj = inv(T) * P for the camera-to-world pose P and T = rescan_from_reference.
@@ -86,9 +108,9 @@ using ReadFrameDepth = std::function<Status(const FrameId&, DepthImage*)>;
 
 // `prediction_of` and `scores` are parallel to `truth` (null / not predicted: not scored).
 // Instance images: ROOT/semantics/seqXX_YY/frame-NNNNNN.instances.png when present (nearest
-// pixel when its size differs from the depth map), else rendered at the true pose from
-// ROOT/models/seqXX_YY/labels.ply by the label rule of render/mesh_io.h AttachLabels.
-// Errors: 3RScan.json present but malformed, an unreadable instance image or labels.ply.
+// pixel when its size differs from the depth map), else, when ROOT/models/seqXX_YY/labels.ply
+// exists, from options.instance_renderer at the true pose; without either: not available.
+// Errors: 3RScan.json present but malformed, an unreadable instance image, a renderer error.
 // Runs in the calling TBB arena.
 Expected<ObjectAlignedResult> FindObjectAlignedFailures(
     const Dataset& dataset, const std::vector<PoseRecord>& truth,
@@ -96,11 +118,14 @@ Expected<ObjectAlignedResult> FindObjectAlignedFailures(
     const std::map<SequenceId, Intrinsics>& intrinsics, const ReadFrameDepth& read_depth,
     const ObjectAlignedOptions& options);
 
+// The command that writes the instance images of `sequence` where the evaluation reads them
+// (`rio10 render --semantics-names`, at the poses of `ground_truth_file` or of the sequence
+// folder, at `intrinsics` and its image size); full paths, so it runs from any folder.
+std::string RenderInstancesCommand(const Dataset& dataset, SequenceId sequence,
+                                   const Intrinsics& intrinsics,
+                                   const std::optional<std::filesystem::path>& ground_truth_file);
+
 namespace object_aligned_internal {
-// Per instance id, the box of every vertex of a triangle of `rendered` (or of its labels mesh)
-// with a corner of that id: a rendered pixel of the instance is a hit on such a triangle (the
-// label rule takes the id of one corner of the hit triangle), so it lies inside the box.
-std::map<int, Eigen::AlignedBox3d> InstanceBoxes(const Mesh& rendered);
 // An upper bound on the valid-depth pixels that can show what lies in `box`: those in the
 // rectangle around its projected corners (one pixel of margin for rounding); nullopt when a
 // corner is not in front of the camera (the projection is then unbounded). Frames without an

@@ -17,6 +17,7 @@
 #include "eval/formats/object_annotations_io.h"
 #include "eval/scoring/evaluate.h"
 #include "eval/scoring/evaluation_report.h"
+#include "eval/scoring/object_aligned_labels_render.h"
 #include "eval/scoring/object_aligned_summary.h"
 #include "eval/synth/synth_dataset.h"
 #include "metrics/dcre.h"
@@ -184,8 +185,10 @@ Pose Shifted(Pose pose, double dx_m) {
 json Evaluated(const Dataset& dataset, const std::string& predictions, Split split,
                const std::optional<fs::path>& gt,
                const std::optional<fs::path>& annotations = std::nullopt,
-               std::size_t* failed = nullptr) {
+               std::size_t* failed = nullptr,
+               InstanceImageRenderer renderer = RenderInstancesFromLabelsPly) {
   EvaluateOptions options;
+  options.instance_renderer = std::move(renderer);
   options.split = split;
   options.ground_truth_file = gt;
   options.annotations_file = annotations;
@@ -367,6 +370,29 @@ TEST_F(ObjectAlignedFailures, TestSplitRendersTheInstanceImagesFromLabelsPly) {
                                           " and no models/" + sequence +
                                           "/labels.ply to render them from (" + sequence + ")");
   EXPECT_EQ(SchemaProblems(without), "");
+}
+
+TEST_F(ObjectAlignedFailures, WithoutRendererAFrameLackingItsInstanceImageNamesTheRenderCommand) {
+  // `rio10 eval` injects no renderer: the test split's figure is not available, and the reason
+  // is a command that writes the missing images where the evaluation reads them.
+  const Dataset dataset = Dataset::Open(Root()).value();
+  const fs::path gt = Hidden() / "test_gt.txt";
+  std::string predictions;
+  for (const PoseRecord& g : Truth(dataset, Split::kTest, gt)) {
+    predictions += Line(g.frame, Shifted(g.world_from_cam, 1.0));
+  }
+  const json summary = Evaluated(dataset, predictions, Split::kTest, gt, std::nullopt, nullptr, {});
+  const json& block = summary["object_aligned"];
+  EXPECT_TRUE(block["count"].is_null()) << block.dump(1);
+  EXPECT_EQ(block["instance_images"]["rendered"], 0);
+  EXPECT_EQ(SchemaProblems(summary), "");
+  const std::string why = block["not_available"].get<std::string>();
+  const std::string prefix = "no instance image semantics/seq01_03/frame-";
+  EXPECT_EQ(why.substr(0, prefix.size()), prefix) << why;
+  const std::string command = RenderInstancesCommand(
+      dataset, kTest, dataset.IntrinsicsOf(kTest).value().ScaledTo(270, 480), gt);
+  EXPECT_NE(why.find("; render them with `" + command + "`"), std::string::npos) << why;
+  EXPECT_NE(command.find("--semantics-names"), std::string::npos);
 }
 
 TEST_F(ObjectAlignedFailures, TheProjectedBoxBoundsTheRenderedPixelsOfEveryMovedObject) {
