@@ -5,7 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
 
+#include "eval/formats/object_annotations_io.h"
+#include "eval/synth/synth_dataset.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
@@ -72,6 +76,58 @@ TEST(Scoring, PublicSummariesNameNoServerPath) {
   EXPECT_NE(served->summary_json.find("\"stats.txt\""), std::string::npos) << served->summary_json;
   EXPECT_EQ(served->summary_json.find(world.hidden.string()), std::string::npos)
       << served->summary_json;
+}
+
+// The test split carries no instance images: the leaderboard renders them from labels.ply, so
+// its object-aligned figure is given (`rio10 eval` on the same job reports not available).
+TEST(Scoring, TestJobsRenderTheInstanceImagesOfTheObjectAlignedFailures) {
+  testing::TempDir dir;
+  SynthOptions synth;
+  synth.root = dir / "world";
+  synth.scenes = 1;
+  synth.rescans = 2;
+  synth.frames = 12;
+  synth.width_px = 108;
+  synth.quiet = true;
+  ASSERT_TRUE(GenerateSynthDataset(synth));
+  const auto annotations = ReadObjectAnnotations(synth.root / "3RScan.json");
+  ASSERT_TRUE(annotations) << annotations.message();
+  std::size_t moved = 0;  // else no frame would need an instance image
+  for (const SceneAnnotation& scene : annotations->scenes) {
+    for (const RescanAnnotation& rescan : scene.rescans) {
+      if (rescan.id == "seq01_03") moved += rescan.rigid.size();
+    }
+  }
+  ASSERT_GT(moved, 0u);
+  ScoringConfig config;
+  config.data_root = synth.root;
+  config.hidden_gt_dir = SynthHiddenGtDir(synth);
+  config.test_release.min_frames = 1;
+  config.quiet = true;
+  const Expected<Scorer> scorer = MakeEvaluationScorer(config);
+  ASSERT_TRUE(scorer.ok()) << scorer.message();
+  const PoseFile truth =
+      ParsePoseFile(testing::ReadTextFile(config.hidden_gt_dir / "test_gt.txt"), "test_gt.txt");
+  std::string contents;
+  for (const PoseRecord& g : truth.records) {  // 1 m off: every frame fails globally
+    const Eigen::Quaterniond& q = g.world_from_cam.rotation;
+    const Eigen::Vector3d& t = g.world_from_cam.translation;
+    char line[256];
+    std::snprintf(line, sizeof line, "%s %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                  g.frame.ToString().c_str(), q.w(), q.x(), q.y(), q.z(), t.x() + 1.0, t.y(),
+                  t.z());
+    contents += line;
+  }
+  ASSERT_FALSE(contents.empty());
+  ClaimedJob job;
+  job.submission_id = 1;
+  job.split = "test";
+  job.file_name = "PRED.txt";
+  const Expected<JobResult> served = (*scorer)(job, contents);
+  ASSERT_TRUE(served.ok()) << served.message();
+  const nlohmann::json block = nlohmann::json::parse(served->summary_json)["object_aligned"];
+  EXPECT_TRUE(block["not_available"].is_null()) << block.dump(1);
+  EXPECT_TRUE(block["count"].is_number_integer()) << block.dump(1);
 }
 
 }  // namespace

@@ -176,3 +176,31 @@ def test_read_stats_arrays(stats):
     expected = np.array([[float(v) for v in line.split("\t")[1:]] for line in lines[1:]])
     np.testing.assert_array_equal(table.values, expected)
     np.testing.assert_array_equal(table.column("VoL"), expected[:, 4])
+
+
+def test_test_split_instance_images_are_rendered_where_the_cli_names_a_command(world, work):
+    # The test split has no semantics/: the module renders its instance images from labels.ply
+    # (as the leaderboard does), `rio10 eval` renders nothing and names the render command.
+    gt = work / "world.hidden" / "test_gt.txt"
+    path = work / "test_shifted.txt"
+    lines = []
+    for line in gt.read_text().splitlines():
+        if line.startswith("#"):
+            continue
+        cols = line.split()
+        cols[5] = repr(float(cols[5]) + 1.0)  # 1 m off: every frame fails globally
+        lines.append(" ".join(cols))
+    path.write_text("\n".join(lines) + "\n")
+    block = rio10.evaluate(path, data=world, split="test", ground_truth=gt).summary[
+        "object_aligned"]
+    assert block["candidates"] > 0, block
+    assert block["not_available"] is None, block
+    images = block["instance_images"]
+    assert images["read"] == 0 and images["rendered"] > 0, block
+    assert images["rendered"] + images["ruled_out"] == block["candidates"], block
+    run_cli("eval", path, "--data", world, "--split", "test", "--ground-truth", gt, "--out",
+            work / "cli_test_split", "--quiet")
+    cli = read_json(work / "cli_test_split" / "summary.json")["object_aligned"]
+    assert cli["count"] is None and cli["instance_images"]["rendered"] == 0, cli
+    assert "render them with `grep '^seq01_03/' " in cli["not_available"], cli
+    assert "--what instances --semantics-names --out " in cli["not_available"], cli
