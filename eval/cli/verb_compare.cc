@@ -21,7 +21,8 @@ int RunCompare(int argc, char** argv) {
       "nothing re-scored). The files are scored together, reading each frame's depth map once; "
       "every method's figures equal its own `rio10 eval`. Writes DIR/report.html (every method "
       "overlaid), DIR/table.{tex,csv,md} (thesis Tbl. 8.1, best value per column in bold), "
-      "DIR/filters.{tex,csv,md} (Tbl. 8.4, with --stats), DIR/compare.json and "
+      "DIR/filters.{tex,csv,md} (Tbl. 8.4, with --stats), DIR/object_aligned.{tex,csv,md} "
+      "(Tbl. 8.2, the object-aligned failures), DIR/compare.json and "
       "DIR/methods/NAME/ (each method's eval outputs). Exit code 0: written, 1: an input is "
       "unusable (the message names the file and line), 2: bad arguments (also a missing PRED, "
       "a --name count that does not match the methods, two methods with one name).",
@@ -78,7 +79,9 @@ int RunCompare(int argc, char** argv) {
                   m.input.reuses_eval_output ? "eval output reused" : "scored");
     }
     std::printf(
-        "\nwrote %s/{report.html,table.{tex,csv,md},filters.{tex,csv,md},compare.json,"
+        "\nwrote "
+        "%s/{report.html,table.{tex,csv,md},filters.{tex,csv,md},object_aligned.{tex,csv,md},"
+        "compare.json,"
         "methods/NAME/}\n",
         out.c_str());
   }

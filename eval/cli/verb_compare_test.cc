@@ -149,6 +149,14 @@ TEST_F(VerbCompareTest, ThreeMethodsEqualThreeEvalsExactly) {
   const json manifest = json::parse(testing::ReadTextFile(out / "compare.json"));
   EXPECT_EQ(manifest["methods"].size(), 3u);
   EXPECT_EQ(manifest["methods"][0]["name"], "partial");
+  // Tbl. 8.2: one row per method with its object-aligned failures, over all frames and per scene.
+  const std::vector<std::string> aligned = Lines(testing::ReadTextFile(out / "object_aligned.csv"));
+  ASSERT_EQ(aligned.size(), 4u);
+  EXPECT_EQ(aligned[0].rfind("method,all", 0), 0u) << aligned[0];
+  const json all = near["object_aligned"]["fraction"];
+  const std::string near_row = "near," + (all.is_null() ? std::string() : all.dump());
+  EXPECT_EQ(aligned[2].rfind(near_row, 0), 0u) << aligned[2];
+  EXPECT_THAT(testing::ReadTextFile(out / "object_aligned.tex"), HasSubstr("\\toprule"));
 }
 
 TEST_F(VerbCompareTest, AFolderOfFilesIsOneMethodPerFileByName) {

@@ -289,6 +289,14 @@ Status WriteComparison(const std::vector<ComparedMethod>& methods, const fs::pat
   if (any_filters) {
     if (auto s = WriteTable(dir, "filters", FiltersComparisonTable(summaries)); !s) return fail(s);
   }
+  const bool any_aligned = std::any_of(methods.begin(), methods.end(), [](const ComparedMethod& m) {
+    return m.summary.contains("object_aligned") && m.summary["object_aligned"].is_object();
+  });
+  if (any_aligned) {
+    if (auto s = WriteTable(dir, "object_aligned", ObjectAlignedComparisonTable(summaries)); !s) {
+      return fail(s);
+    }
+  }
   if (auto s = WriteReportHtml(dir / "report.html", ComparisonReportDocument(summaries)); !s) {
     return fail(s);
   }

@@ -292,4 +292,52 @@ ComparisonTable FiltersComparisonTable(const std::vector<MethodSummary>& methods
   return {Tex(t), Csv(methods, filters, value_of), Md(t)};
 }
 
+ComparisonTable ObjectAlignedComparisonTable(const std::vector<MethodSummary>& methods) {
+  std::vector<std::string> columns = {"all"};
+  for (const MethodSummary& m : methods) {
+    const json scenes = Get(Get(m.summary, "object_aligned"), "per_scene");
+    if (!scenes.is_array()) continue;
+    for (const json& s : scenes) {
+      const json scene = Get(s, "scene");
+      if (scene.is_string() &&
+          std::find(columns.begin(), columns.end(), scene.get<std::string>()) == columns.end()) {
+        columns.push_back(scene.get<std::string>());
+      }
+    }
+  }
+  auto value_of = [](const MethodSummary& m, const std::string& column) {
+    const json aligned = Get(m.summary, "object_aligned");
+    if (column == "all") return Get(aligned, "fraction");
+    const json scenes = Get(aligned, "per_scene");
+    if (scenes.is_array()) {
+      for (const json& s : scenes) {
+        if (Get(s, "scene") == json(column)) return Get(s, "fraction");
+      }
+    }
+    return json(nullptr);
+  };
+  std::vector<std::vector<Cell>> cells;
+  for (const MethodSummary& m : methods) {
+    std::vector<Cell> row;
+    for (const std::string& c : columns) row.push_back(Printed(value_of(m, c), 4));
+    cells.push_back(std::move(row));
+  }
+  // Bold marks the fewest object-aligned failures.
+  const std::vector<std::vector<bool>> bold =
+      BestCells(cells, std::vector<Better>(columns.size(), Better::kLower));
+  TableText t;
+  t.header = columns;
+  for (std::size_t r = 0; r < methods.size(); ++r) {
+    t.names.push_back(methods[r].name);
+    std::vector<std::string> tex, md;
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      tex.push_back(TexCell(cells[r][c], bold[r][c]));
+      md.push_back(MdCell(cells[r][c], bold[r][c]));
+    }
+    t.tex_cells.push_back(std::move(tex));
+    t.md_cells.push_back(std::move(md));
+  }
+  return {Tex(t), Csv(methods, columns, value_of), Md(t)};
+}
+
 }  // namespace rio10

@@ -32,6 +32,11 @@ ComparisonTable MetricsComparisonTable(const std::vector<MethodSummary>& methods
 // method without filters (scored without --stats) has "--" / empty cells.
 ComparisonTable FiltersComparisonTable(const std::vector<MethodSummary>& methods);
 
+// Tbl. 8.2: the object-aligned failures of each method (summary.json `object_aligned`), the
+// fraction over all frames and per scene; "--" where a summary has none or it is not available;
+// bold marks the fewest.
+ComparisonTable ObjectAlignedComparisonTable(const std::vector<MethodSummary>& methods);
+
 // `text` with LaTeX's special characters escaped (plot.py's table).
 std::string LatexEscape(const std::string& text);
 

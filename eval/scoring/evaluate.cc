@@ -316,7 +316,7 @@ Expected<std::vector<EvaluationResult>> EvaluateEach(const Dataset& dataset,
   const ObjectAlignedOptions aligned_options{
       options.annotations_file.value_or(dataset.root() / "3RScan.json"),
       kObjectAlignedMinObjectShare, kObjectAlignedDcre, options.behind_camera_counts_as_failure,
-      options.quiet};
+      options.quiet, options.instance_renderer, options.ground_truth_file};
   std::vector<EvaluationResult> results;
   std::size_t next_refined = files.size();
   for (std::size_t k = 0; k < files.size(); ++k) {
