@@ -137,6 +137,26 @@ std::vector<double> ReadLoad(int port, const std::string& path, int connections,
   return all;
 }
 
+// One public, scored board entry "Method U.M" of `user_id`, as a worker would leave it.
+void SeedScoredEntry(sql::Database& db, std::int64_t user_id, const std::string& split, int u,
+                     int m, const std::string& digest, const JobResult& result) {
+  NewSubmission s;
+  s.user_id = user_id;
+  s.split = split;
+  s.method = "Method " + std::to_string(u) + "." + std::to_string(m);
+  s.description = "A method description of a reasonable length for the board.";
+  s.paper_url = "https://example.org/paper";
+  s.is_public = true;
+  s.content_sha256 = digest;
+  s.file_name = "pred.txt";
+  s.validation_json = "{}";
+  Expected<EnqueueOutcome> queued = EnqueueSubmission(db, s, Now(), {100000, 100000});
+  Check(queued.ok() && queued->id, "enqueue");
+  Expected<std::optional<ClaimedJob>> claimed = ClaimNextJob(db, "seed", Now(), {});
+  Check(claimed.ok() && claimed->has_value(), "claim");
+  Check(RecordResult(db, (*claimed)->submission_id, "seed", result, Now()).ok(), "record");
+}
+
 std::int64_t CountStatus(const fs::path& db_path, const std::string& where) {
   thread_local std::map<fs::path, sql::Database> open;  // one connection per thread and file
   auto db = open.find(db_path);
@@ -237,21 +257,7 @@ void LeaderboardLatency(const fs::path& dir, const LatencyOptions& bench) {
     for (int u = 0; u < 10; ++u) {
       tokens.push_back(AddUser(*db, "user" + std::to_string(u), 0)->token);
       for (int m = 0; m < 10; ++m) {
-        NewSubmission s;
-        s.user_id = u + 1;
-        s.split = "val";
-        s.method = "Method " + std::to_string(u) + "." + std::to_string(m);
-        s.description = "A method description of a reasonable length for the board.";
-        s.paper_url = "https://example.org/paper";
-        s.is_public = true;
-        s.content_sha256 = digest;
-        s.file_name = "pred.txt";
-        s.validation_json = "{}";
-        Expected<EnqueueOutcome> queued = EnqueueSubmission(*db, s, Now(), {1000, 1000});
-        Check(queued.ok() && queued->id, "enqueue");
-        Expected<std::optional<ClaimedJob>> claimed = ClaimNextJob(*db, "seed", Now(), {});
-        Check(claimed.ok() && claimed->has_value(), "claim");
-        Check(RecordResult(*db, (*claimed)->submission_id, "seed", *result, Now()).ok(), "record");
+        SeedScoredEntry(*db, u + 1, "val", u, m, digest, *result);
       }
     }
   }
@@ -524,22 +530,7 @@ void BoardWhileScoring(const fs::path& dir, const LatencyOptions& bench,
       const std::string digest = *store->Put(prediction);
       for (int u = 0; u < 10; ++u) {
         for (int m = 0; m < 10; ++m) {
-          NewSubmission s;
-          s.user_id = u + 1;
-          s.split = split;
-          s.method = "Method " + std::to_string(u) + "." + std::to_string(m);
-          s.description = "A method description of a reasonable length for the board.";
-          s.paper_url = "https://example.org/paper";
-          s.is_public = true;
-          s.content_sha256 = digest;
-          s.file_name = "pred.txt";
-          s.validation_json = "{}";
-          Expected<EnqueueOutcome> queued = EnqueueSubmission(*db, s, Now(), {100000, 100000});
-          Check(queued.ok() && queued->id, "enqueue");
-          Expected<std::optional<ClaimedJob>> claimed = ClaimNextJob(*db, "seed", Now(), {});
-          Check(claimed.ok() && claimed->has_value(), "claim");
-          Check(RecordResult(*db, (*claimed)->submission_id, "seed", *result, Now()).ok(),
-                "record");
+          SeedScoredEntry(*db, u + 1, split, u, m, digest, *result);
         }
       }
     }
