@@ -72,9 +72,14 @@ int RunWorker(int argc, char** argv) {
   app.add_option("--debug-score-delay-ms", options.debug_score_delay_ms,
                  "testing only: hold every job this long before scoring")
       ->check(CLI::Range(0, 3600000));
+  bool all_cores = false;
+  app.add_flag("--all-cores", all_cores,
+               "score on every core (a host without `rio10 serve`); by default scoring leaves "
+               "the first core to the HTTP threads of a server on the same host");
   cli::AddQuiet(app, options.quiet);
   if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
   options.max_text_bytes = max_text_mb << 20;
+  options.leave_core_for_http = !all_cores;
   if (!IsPostgresLocation(options.db_path) && options.store_dir.empty()) {
     std::fprintf(stderr, "rio10 worker: --store is required with an SQLite --db\n");
     return cli::kExitUsage;

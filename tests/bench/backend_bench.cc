@@ -4,9 +4,10 @@
 // PostgreSQL (tests/testing/postgres_cluster.h) with the server scoring nothing and 1, 2 and 4
 // `rio10 worker` processes. Per variant: N val uploads from a few users, the wall time from
 // the first upload until all are scored (submissions scored per minute), while 64 keep-alive
-// connections read GET /api/v1/leaderboard (p50, p99, max).
+// connections read GET /api/v1/leaderboard (p50, p99, max). Each worker count runs twice:
+// as deployed beside a server (scoring leaves the first core to HTTP) and with --all-cores.
 // Each connection reads 5 times a second (--reads-per-s), 320 requests/s in all.
-// Usage: backend_bench [--uploads 24] [--connections 64] [--reads-per-s 5] [--frames 282]
+// Usage: backend_bench [--uploads 24] [--connections 64] [--reads-per-s 5] [--frames 150]
 //                      [--sqlite-workers 2] [--workers 1,2,4]
 #include <unistd.h>
 
@@ -61,7 +62,7 @@ struct BenchOptions {
   int connections = 64;
   // Each connection's requests per second: unpaced readers would take both cores from scoring.
   double reads_per_s = 5;
-  int frames = 282;
+  int frames = 150;  // a val job of ~1 s alone
   int sqlite_workers = 2;
   std::vector<int> worker_processes = {1, 2, 4};
 };
@@ -69,7 +70,8 @@ struct BenchOptions {
 struct Variant {
   std::string name;
   bool postgres = false;
-  int workers = 0;  // server threads (SQLite) or worker processes (PostgreSQL)
+  int workers = 0;         // server threads (SQLite) or worker processes (PostgreSQL)
+  bool all_cores = false;  // `rio10 worker --all-cores`
 };
 
 struct Row {
@@ -143,11 +145,11 @@ Row RunVariant(const Variant& variant, const fs::path& dir, const fs::path& data
   std::vector<std::unique_ptr<ChildProcess>> workers;
   if (variant.postgres) {
     for (int w = 0; w < variant.workers; ++w) {
+      std::vector<std::string> args = {
+          "worker", "--db", db, "--data", data.string(), "--hidden-gt", hidden.string(), "--quiet"};
+      if (variant.all_cores) args.push_back("--all-cores");
       std::fflush(stdout);
-      workers.push_back(std::make_unique<ChildProcess>(
-          std::vector<std::string>{"worker", "--db", db, "--data", data.string(), "--hidden-gt",
-                                   hidden.string(), "--quiet"},
-          dir / ("worker" + std::to_string(w))));
+      workers.push_back(std::make_unique<ChildProcess>(args, dir / ("worker" + std::to_string(w))));
     }
   }
 
@@ -261,8 +263,9 @@ int Run(const BenchOptions& bench) {
        bench.sqlite_workers}};
   if (cluster != nullptr) {
     for (int n : bench.worker_processes) {
-      variants.push_back(
-          {"PostgreSQL, " + std::to_string(n) + " worker" + (n > 1 ? "s" : ""), true, n});
+      const std::string name = "PostgreSQL, " + std::to_string(n) + " worker" + (n > 1 ? "s" : "");
+      variants.push_back({name, true, n, false});
+      variants.push_back({name + " --all-cores", true, n, true});
     }
   }
   std::vector<Row> rows;
