@@ -275,7 +275,10 @@ Expected<ObjectAlignedResult> FindObjectAlignedFailures(
     if (it != rescan_of.end() && !it->second->rigid.empty()) work += frames.size();
   }
   Progress progress("object-aligned", work, options.quiet);
-  for (const auto& [sequence, frames] : failed) {
+  for (const auto& entry : failed) {
+    // Named references, not a structured binding: clang 14 (the fuzz build) cannot capture one.
+    const SequenceId& sequence = entry.first;
+    const auto& frames = entry.second;
     ObjectAlignedScene& scene = scenes[sequence.scene];
     const auto it = rescan_of.find(sequence.ToString());
     if (it == rescan_of.end()) {
