@@ -199,6 +199,10 @@ void SetUp(Fixture& fixture) {
   options.store_dir = root / "store";
   options.web_dir = root / "web";
   options.scoring_workers = 0;
+  // The board built on the request path, with no refresher thread: Reset swaps the database
+  // pool between inputs (a refresher could use it meanwhile) and an input's answers must not
+  // depend on a thread's timing.
+  options.legacy_board_and_scoring = true;
   options.quiet = true;
   // Smaller than `rio10 serve`'s 64 and 256 MiB, so oversized bodies stay quick to fuzz.
   options.max_upload_bytes = std::size_t{1} << 20;
