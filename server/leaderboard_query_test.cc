@@ -1,12 +1,14 @@
-// The board query and the submission reads over a real SQLite file filled through the job
-// queue (enqueue, claim, record): ordering by each metric, best entry per user and method,
-// ties, and what is left out (private, unfinished, deleted, other split, test errors).
+// The board query and the submission reads over a real database (an SQLite file and a fresh
+// PostgreSQL database) filled through the job queue (enqueue, claim, record): ordering by each
+// metric, best entry per user and method, ties, and what is left out (private, unfinished,
+// deleted, other split, test errors).
 #include "server/leaderboard_query.h"
 
 #include <gtest/gtest.h>
 
 #include "submissions/job_queue.h"
 #include "tests/testing/leaderboard_fixture.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
@@ -15,10 +17,14 @@ namespace {
 using Json = nlohmann::json;
 constexpr std::int64_t kNow = 1'700'000'000;
 
-class LeaderboardQueryTest : public ::testing::Test {
+class LeaderboardQueryTest : public ::testing::TestWithParam<testing::DbBackend> {
  protected:
   void SetUp() override {
-    Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(dir_ / "lb.sqlite");
+    std::string why;
+    const std::optional<std::string> location =
+        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
+    if (!location) GTEST_SKIP() << why;
+    Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(*location);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
   }
@@ -74,7 +80,7 @@ class LeaderboardQueryTest : public ::testing::Test {
   std::optional<sql::Database> db_;
 };
 
-TEST_F(LeaderboardQueryTest, RanksByTheSortMetricInItsDirection) {
+TEST_P(LeaderboardQueryTest, RanksByTheSortMetricInItsDirection) {
   const std::int64_t low = Finished(1, "test", "A", true, 0.2);
   const std::int64_t high = Finished(2, "test", "B", true, 0.9);
   const std::int64_t mid = Finished(1, "test", "C", true, 0.5);
@@ -88,7 +94,7 @@ TEST_F(LeaderboardQueryTest, RanksByTheSortMetricInItsDirection) {
   EXPECT_EQ(Ids(Board("test", "median_dt_m")), (std::vector<std::int64_t>{high, mid, low}));
 }
 
-TEST_F(LeaderboardQueryTest, KeepsTheBestEntryPerUserAndMethodAndTheEarlierOnTies) {
+TEST_P(LeaderboardQueryTest, KeepsTheBestEntryPerUserAndMethodAndTheEarlierOnTies) {
   (void)Finished(1, "test", "A", true, 0.4);
   const std::int64_t better = Finished(1, "test", "A", true, 0.6);
   (void)Finished(1, "test", "A", true, 0.5);
@@ -98,14 +104,14 @@ TEST_F(LeaderboardQueryTest, KeepsTheBestEntryPerUserAndMethodAndTheEarlierOnTie
   EXPECT_EQ(Ids(Board("test", "median_dt_m")), (std::vector<std::int64_t>{better, ben_same_name}));
 }
 
-TEST_F(LeaderboardQueryTest, EntriesWithoutTheSortMetricGoLast) {
+TEST_P(LeaderboardQueryTest, EntriesWithoutTheSortMetricGoLast) {
   const std::int64_t none = Finished(1, "test", "A", true, std::nullopt);
   const std::int64_t some = Finished(2, "test", "B", true, 0.1);
   EXPECT_EQ(Ids(Board("test")), (std::vector<std::int64_t>{some, none}));
   EXPECT_TRUE(Board("test")["entries"][1]["metrics"].empty());
 }
 
-TEST_F(LeaderboardQueryTest, OnlyPublicFinishedUndeletedEntriesOfTheSplit) {
+TEST_P(LeaderboardQueryTest, OnlyPublicFinishedUndeletedEntriesOfTheSplit) {
   const std::int64_t shown = Finished(1, "test", "Shown", true, 0.3);
   (void)Finished(1, "test", "Private", false, 0.9);
   (void)Finished(2, "val", "Other split", true, 0.9);
@@ -125,7 +131,7 @@ TEST_F(LeaderboardQueryTest, OnlyPublicFinishedUndeletedEntriesOfTheSplit) {
   EXPECT_TRUE(Board("test")["entries"].empty());
 }
 
-TEST_F(LeaderboardQueryTest, AnEntryCarriesMetadataMetricsAndFiltersOnly) {
+TEST_P(LeaderboardQueryTest, AnEntryCarriesMetadataMetricsAndFiltersOnly) {
   const std::int64_t id = Finished(1, "test", "A", true, 0.7);
   MetadataPatch patch;
   patch.description = "what it does";
@@ -144,7 +150,7 @@ TEST_F(LeaderboardQueryTest, AnEntryCarriesMetadataMetricsAndFiltersOnly) {
   }
 }
 
-TEST_F(LeaderboardQueryTest, SubmissionReadsAndTheirJson) {
+TEST_P(LeaderboardQueryTest, SubmissionReadsAndTheirJson) {
   const std::int64_t val = Finished(1, "val", "V", false, 0.5);
   const std::int64_t test = Finished(1, "test", "T", false, 0.5);
   Expected<std::optional<SubmissionRow>> row = LoadSubmission(*db_, val);
@@ -182,7 +188,7 @@ TEST_F(LeaderboardQueryTest, SubmissionReadsAndTheirJson) {
   EXPECT_TRUE(ListUserSubmissions(*db_, 2)->empty());
 }
 
-TEST_F(LeaderboardQueryTest, CountsPerStatusIncludeEveryStatus) {
+TEST_P(LeaderboardQueryTest, CountsPerStatusIncludeEveryStatus) {
   (void)Finished(1, "val", "V", true, 0.5);
   (void)Queue(2, "val", "Q", true);
   Expected<std::vector<std::pair<std::string, std::int64_t>>> counts =
@@ -192,6 +198,11 @@ TEST_F(LeaderboardQueryTest, CountsPerStatusIncludeEveryStatus) {
       {"queued", 1}, {"running", 0}, {"finished", 1}, {"failed", 0}};
   EXPECT_EQ(*counts, expected);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, LeaderboardQueryTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
 
 TEST(LeaderboardMetrics, KnowTheirKeysAndDirections) {
   ASSERT_NE(FindLeaderboardMetric("e_a_0.05m_5deg"), nullptr);

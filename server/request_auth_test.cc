@@ -1,5 +1,6 @@
-// Authenticate on hand-built requests against a real SQLite file: the one path every route
-// uses for tokens, session cookies and CSRF (docs/API.md, "Authentication").
+// Authenticate on hand-built requests against a real database (an SQLite file and a fresh
+// PostgreSQL database): the one path every route uses for tokens, session cookies and CSRF
+// (docs/API.md, "Authentication").
 #include "server/request_auth.h"
 
 #include <gtest/gtest.h>
@@ -7,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "submissions/leaderboard_db.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 
 #include "server/http.h"
@@ -16,10 +18,14 @@ namespace {
 
 using Json = nlohmann::json;
 
-class RequestAuthTest : public ::testing::Test {
+class RequestAuthTest : public ::testing::TestWithParam<testing::DbBackend> {
  protected:
   void SetUp() override {
-    Expected<sql::Database> db = OpenLeaderboardDatabase(dir_ / "lb.sqlite");
+    std::string why;
+    const std::optional<std::string> location =
+        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
+    if (!location) GTEST_SKIP() << why;
+    Expected<sql::Database> db = OpenLeaderboardDatabase(*location);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
     Expected<NewToken> ann = AddUser(*db_, "ann", 0);
@@ -48,7 +54,7 @@ class RequestAuthTest : public ::testing::Test {
   Session session_;
 };
 
-TEST_F(RequestAuthTest, ATokenOrASessionNamesTheCaller) {
+TEST_P(RequestAuthTest, ATokenOrASessionNamesTheCaller) {
   httplib::Response res;
   const AuthOutcome by_token =
       Authenticate(With("Authorization", "Bearer " + token_), res, *db_, Access::kUserWrite);
@@ -61,7 +67,7 @@ TEST_F(RequestAuthTest, ATokenOrASessionNamesTheCaller) {
   EXPECT_EQ(by_cookie.caller->csrf_token, session_.csrf_token);
 }
 
-TEST_F(RequestAuthTest, ABadTokenIsRefusedEvenWhereAnonymousCallersAreWelcome) {
+TEST_P(RequestAuthTest, ABadTokenIsRefusedEvenWhereAnonymousCallersAreWelcome) {
   for (const std::string& header : {std::string("Bearer rio10_") + std::string(64, '0'),
                                     std::string("Basic YW5uOng="), "Bearer " + token_ + "x"}) {
     for (const Access access : {Access::kAnyone, Access::kUser, Access::kUserWrite}) {
@@ -74,7 +80,7 @@ TEST_F(RequestAuthTest, ABadTokenIsRefusedEvenWhereAnonymousCallersAreWelcome) {
   }
 }
 
-TEST_F(RequestAuthTest, AnonymousCallersPassOnlyWhereAllowed) {
+TEST_P(RequestAuthTest, AnonymousCallersPassOnlyWhereAllowed) {
   httplib::Response res;
   const AuthOutcome anyone = Authenticate(With("", ""), res, *db_, Access::kAnyone);
   EXPECT_FALSE(anyone.refused);
@@ -93,7 +99,7 @@ TEST_F(RequestAuthTest, AnonymousCallersPassOnlyWhereAllowed) {
   EXPECT_FALSE(unknown.caller);
 }
 
-TEST_F(RequestAuthTest, CookieWritesNeedTheSessionsCsrfToken) {
+TEST_P(RequestAuthTest, CookieWritesNeedTheSessionsCsrfToken) {
   httplib::Response res;
   EXPECT_TRUE(Authenticate(WithSession(), res, *db_, Access::kUserWrite).refused);
   EXPECT_EQ(res.status, 403);
@@ -109,6 +115,11 @@ TEST_F(RequestAuthTest, CookieWritesNeedTheSessionsCsrfToken) {
   httplib::Response ok;
   EXPECT_FALSE(Authenticate(header, ok, *db_, Access::kUserWrite).refused);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, RequestAuthTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
 
 TEST(CookieFlags, AreStrictAndSecureOnRequest) {
   EXPECT_EQ(CookieFlags(60, false), "; Path=/; HttpOnly; SameSite=Strict; Max-Age=60");

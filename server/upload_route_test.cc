@@ -1,6 +1,7 @@
 // The resource bounds of POST /api/v1/submissions over a real socket on 127.0.0.1: one gzip
 // layer, lines bounded by the split, one upload per user at a time, and the upload stored
-// compressed (and read back by the worker, also from stores written uncompressed).
+// compressed (and read back by the worker, also from stores written uncompressed). On an SQLite
+// file (uploads in the store folder) and a fresh PostgreSQL database (uploads in its table).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -17,6 +18,7 @@
 #include "submissions/crypto.h"
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/fixture_files.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
 
@@ -74,13 +76,17 @@ class UploadGate {
   bool released_ = false;
 };
 
-class UploadRouteTest : public ::testing::Test {
+class UploadRouteTest : public ::testing::TestWithParam<testing::DbBackend> {
  protected:
   void SetUp() override {
+    std::string why;
+    const std::optional<std::string> location =
+        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
+    if (!location) GTEST_SKIP() << why;
     world_ = testing::WriteTestWorld(dir_.path());
     options_.data_root = world_.data;
     options_.hidden_gt_dir = world_.hidden;
-    options_.db_path = dir_ / "lb.sqlite";
+    options_.db_path = *location;
     options_.store_dir = dir_ / "store";
     options_.port = 0;
     options_.http_threads = 8;
@@ -151,12 +157,37 @@ class UploadRouteTest : public ::testing::Test {
     }
     return body;
   }
+  bool OnPostgres() const { return GetParam() == testing::DbBackend::kPostgres; }
+  // The stored uploads: files of the store folder, or rows of PostgreSQL's uploads table.
   std::size_t StoredObjects() const {
+    if (OnPostgres()) {
+      Expected<sql::Database> db = OpenLeaderboardDatabase(options_.db_path);
+      EXPECT_TRUE(db.ok()) << db.message();
+      if (!db.ok()) return 0;
+      Expected<std::int64_t> rows = sql::QueryInt64(*db, "SELECT COUNT(*) FROM uploads");
+      EXPECT_TRUE(rows.ok()) << rows.message();
+      return rows.ok() ? static_cast<std::size_t>(*rows) : 0;
+    }
     std::size_t files = 0;
     for (const auto& entry : fs::recursive_directory_iterator(dir_ / "store" / "objects")) {
       files += entry.is_regular_file() ? 1 : 0;
     }
     return files;
+  }
+  // The bytes stored for the text of that digest (a file, or the row's gzip_bytes).
+  std::string StoredBytes(const std::string& sha256_hex) const {
+    if (!OnPostgres()) {
+      return testing::ReadTextFile(dir_ / "store" / "objects" / sha256_hex.substr(0, 2) /
+                                   sha256_hex);
+    }
+    Expected<sql::Database> db = OpenLeaderboardDatabase(options_.db_path);
+    EXPECT_TRUE(db.ok()) << db.message();
+    if (!db.ok()) return {};
+    sql::Query select(db->Prepare("SELECT gzip_bytes FROM uploads WHERE content_sha256 = ?1"));
+    select.Bind(1, sha256_hex);
+    Expected<bool> row = select.Step();
+    EXPECT_TRUE(row.ok() && *row) << sha256_hex;
+    return row.ok() && *row ? select.GetString(0) : std::string();
   }
 
   testing::TempDir dir_;
@@ -171,7 +202,7 @@ class UploadRouteTest : public ::testing::Test {
 
 // Replays the findings: a 4 KB gzip of a gzip (600 MiB of text behind the cap) was accepted,
 // and a gzip of newlines reserved 28 GB (500 bad_alloc). Both are 4xx JSON answers now.
-TEST_F(UploadRouteTest, NestedGzipIs422AndFarMoreLinesThanTheSplitIs413) {
+TEST_P(UploadRouteTest, NestedGzipIs422AndFarMoreLinesThanTheSplitIs413) {
   StartServer();
   const std::string inner = ValFile(0.5) + std::string(32u << 20, '\n');
   const std::string nested = Gzip(Gzip(inner, 9), 9);
@@ -199,14 +230,21 @@ TEST_F(UploadRouteTest, NestedGzipIs422AndFarMoreLinesThanTheSplitIs413) {
 
 // The stored object is the text compressed (it was the decompressed text), and the worker
 // scores it; an object of an older store (plain text) still scores.
-TEST_F(UploadRouteTest, TheUploadIsStoredCompressedAndScored) {
+TEST_P(UploadRouteTest, TheUploadIsStoredCompressedAndScored) {
   const std::string old_text = ValFile(0.25);
   {
-    testing::WriteTextFile(
-        dir_ / "store" / "objects" / Sha256Hex(old_text).substr(0, 2) / Sha256Hex(old_text),
-        old_text);
     Expected<sql::Database> db = OpenLeaderboardDatabase(options_.db_path);
     ASSERT_TRUE(db.ok());
+    if (OnPostgres()) {  // the plain text in the uploads row: the same decoding path
+      sql::Query insert(db->Prepare(
+          "INSERT INTO uploads (content_sha256, gzip_bytes, created_at) VALUES (?1, ?2, 0)"));
+      insert.Bind(1, Sha256Hex(old_text)).BindBlob(2, old_text);
+      ASSERT_TRUE(insert.Run().ok());
+    } else {
+      testing::WriteTextFile(
+          dir_ / "store" / "objects" / Sha256Hex(old_text).substr(0, 2) / Sha256Hex(old_text),
+          old_text);
+    }
     NewSubmission old;
     old.user_id = ben_.user.id;
     old.split = "val";
@@ -223,9 +261,7 @@ TEST_F(UploadRouteTest, TheUploadIsStoredCompressedAndScored) {
   auto res = Upload(*client_, ann_, text);
   ASSERT_TRUE(res);
   ASSERT_EQ(res->status, 202) << res->body;
-  const fs::path stored =
-      dir_ / "store" / "objects" / Sha256Hex(text).substr(0, 2) / Sha256Hex(text);
-  const std::string on_disk = testing::ReadTextFile(stored);
+  const std::string on_disk = StoredBytes(Sha256Hex(text));
   EXPECT_TRUE(IsGzip(on_disk));
   EXPECT_LT(on_disk.size(), text.size() / 2);
   const Json done = WaitFinished(Json::parse(res->body)["id"], ann_);
@@ -239,7 +275,7 @@ TEST_F(UploadRouteTest, TheUploadIsStoredCompressedAndScored) {
 // Replays "four 18 MB uploads at once take 5.9 GB": while one upload of ann is validating
 // (held in the test hook), her second one is refused at once with 429 and Retry-After; ben's
 // upload is validated and accepted meanwhile; once the first is answered ann may upload again.
-TEST_F(UploadRouteTest, OneUploadPerUserAtATimeOtherUsersInParallel) {
+TEST_P(UploadRouteTest, OneUploadPerUserAtATimeOtherUsersInParallel) {
   StartServer();
   gate_.HoldFirstUploadOf(ann_.user.id);
   int first_status = 0;
@@ -279,7 +315,7 @@ namespace {
 
 // `convention` (issue 12, item 2) as a multipart field and as a query parameter of a raw body:
 // stored and returned by GET; an unknown name is 400 bad_field naming the accepted ones.
-TEST_F(UploadRouteTest, TheConventionFieldIsStoredAndAnUnknownOneIs400) {
+TEST_P(UploadRouteTest, TheConventionFieldIsStoredAndAnUnknownOneIs400) {
   StartServer();
   auto Get = [&](std::int64_t id, const NewToken& user) {
     auto res = client_->Get("/api/v1/submissions/" + std::to_string(id),
@@ -318,6 +354,11 @@ TEST_F(UploadRouteTest, TheConventionFieldIsStoredAndAnUnknownOneIs400) {
             "`convention` must be camera-to-world, world-to-camera or kapture, not 'cam2world'");
   EXPECT_EQ(StoredObjects(), objects);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, UploadRouteTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
 
 }  // namespace
 }  // namespace rio10
