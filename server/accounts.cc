@@ -31,6 +31,12 @@ Expected<std::optional<User>> FindUser(sql::Database& db, std::string_view name)
   return std::optional<User>(ReadUser(query));
 }
 
+Error UserExists(std::string_view name) {
+  std::string message = "a user named '";
+  message.append(name).append("' already exists (use reset-token for a new token)");
+  return Error{std::move(message)};
+}
+
 Error NoSuchUser(std::string_view name) {
   std::string message = "no user named '";
   message.append(name).append("' (see `rio10 admin list`)");
@@ -74,16 +80,14 @@ Expected<NewToken> AddUser(sql::Database& db, std::string_view name, std::int64_
   if (!tx.ok()) return tx.error();
   Expected<std::optional<User>> existing = FindUser(db, name);
   if (!existing.ok()) return existing.error();
-  if (existing->has_value()) {
-    std::string message = "a user named '";
-    message.append(name).append("' already exists (use reset-token for a new token)");
-    return Error{std::move(message)};
-  }
+  if (existing->has_value()) return UserExists(name);
   NewToken result;
   {
     Query insert(db.Prepare("INSERT INTO users (name, created_at) VALUES (?1, ?2) RETURNING id"));
     insert.Bind(1, name).Bind(2, now_s);
     Expected<bool> row = insert.Step();
+    // PostgreSQL: a concurrent AddUser of the name committed after our FindUser.
+    if (!row.ok() && insert.ViolatedUnique()) return UserExists(name);
     if (!row.ok()) return row.error();
     result.user.id = insert.GetInt64(0);
   }

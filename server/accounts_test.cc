@@ -1,15 +1,19 @@
-// Accounts on a real SQLite file in a temp dir: users and API tokens (issued, stored hashed,
-// revoked), passwords (argon2id hashes, verification) and sessions (created, looked up,
-// expired, deleted), plus the secret helpers.
+// Accounts on a real database, an SQLite file in a temp dir and a fresh PostgreSQL database:
+// users and API tokens (issued, stored hashed, revoked), passwords (argon2id hashes,
+// verification) and sessions (created, looked up, expired, deleted), two creations of one
+// name racing, plus the secret helpers.
 #include "server/accounts.h"
 
 #include <gtest/gtest.h>
 
 #include <set>
+#include <thread>
+#include <vector>
 
 #include "submissions/crypto.h"
 #include "submissions/leaderboard_db.h"
 #include "submissions/upload_store.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
@@ -21,10 +25,15 @@ bool IsLowerHex(const std::string& text) {
   return text.find_first_not_of("0123456789abcdef") == std::string::npos;
 }
 
-class AccountsTest : public ::testing::Test {
+class AccountsTest : public ::testing::TestWithParam<testing::DbBackend> {
  protected:
   void SetUp() override {
-    Expected<sql::Database> db = OpenLeaderboardDatabase(dir_ / "lb.sqlite");
+    std::string why;
+    const std::optional<std::string> location =
+        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
+    if (!location) GTEST_SKIP() << why;
+    location_ = *location;
+    Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
   }
@@ -50,6 +59,7 @@ class AccountsTest : public ::testing::Test {
   }
 
   testing::TempDir dir_;
+  std::string location_;  // the SQLite file or the PostgreSQL URI
   std::optional<sql::Database> db_;
 };
 
@@ -63,7 +73,7 @@ TEST(UserNames, AllowLettersDigitsAndPunctuationWithinForty) {
   EXPECT_FALSE(IsValidUserName("ann smith"));
 }
 
-TEST_F(AccountsTest, AddUserIssuesATokenThatIsStoredOnlyAsItsDigest) {
+TEST_P(AccountsTest, AddUserIssuesATokenThatIsStoredOnlyAsItsDigest) {
   Expected<NewToken> ann = AddUser(*db_, "ann", kNow);
   ASSERT_TRUE(ann.ok()) << ann.message();
   EXPECT_EQ(ann->user.name, "ann");
@@ -84,7 +94,7 @@ TEST_F(AccountsTest, AddUserIssuesATokenThatIsStoredOnlyAsItsDigest) {
   EXPECT_FALSE(ByToken(""));
 }
 
-TEST_F(AccountsTest, NamesAreUniqueAndChecked) {
+TEST_P(AccountsTest, NamesAreUniqueAndChecked) {
   ASSERT_TRUE(AddUser(*db_, "ann", kNow).ok());
   const Expected<NewToken> again = AddUser(*db_, "ann", kNow);
   ASSERT_FALSE(again.ok());
@@ -96,7 +106,55 @@ TEST_F(AccountsTest, NamesAreUniqueAndChecked) {
   EXPECT_FALSE((*users)[0].has_password);
 }
 
-TEST_F(AccountsTest, ResetTokenRevokesEveryOldTokenAndIssuesANewOne) {
+// Two `rio10 admin add-user ann` at once, each on its own connection: exactly one creates ann,
+// the other gets the message of a name that exists (PostgreSQL used to give libpq's raw
+// "duplicate key value violates unique constraint").
+TEST_P(AccountsTest, TwoCreationsOfOneNameAtOnceMakeOneUserAndOneClearRefusal) {
+  const bool postgres = GetParam() == testing::DbBackend::kPostgres;
+  std::vector<sql::Database> connections;
+  for (int i = 0; i < 3; ++i) {
+    Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
+    ASSERT_TRUE(db.ok()) << db.message();
+    connections.push_back(std::move(*db));
+  }
+  sql::Database& holder = connections[2];
+  // PostgreSQL: both must find no 'ann' before either inserts. A SHARE lock on users lets their
+  // reads through and holds their INSERTs until both wait (SQLite's BEGIN IMMEDIATE serialises
+  // the two whatever the timing).
+  if (postgres) {
+    ASSERT_TRUE(holder.Exec("BEGIN; LOCK TABLE users IN SHARE MODE").ok());
+  }
+  std::optional<Expected<NewToken>> outcomes[2];
+  std::vector<std::thread> creators;
+  for (int i = 0; i < 2; ++i) {
+    creators.emplace_back([&, i] { outcomes[i].emplace(AddUser(connections[i], "ann", kNow)); });
+  }
+  if (postgres) {
+    std::int64_t waiting = 0;
+    for (int poll = 0; poll < 800 && waiting < 2; ++poll) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      waiting = *sql::QueryInt64(
+          holder,
+          "SELECT COUNT(*) FROM pg_locks WHERE NOT granted AND relation = 'users'::regclass");
+    }
+    EXPECT_EQ(waiting, 2) << "both INSERTs should wait for the lock";
+    ASSERT_TRUE(holder.Exec("COMMIT").ok());
+  }
+  for (std::thread& creator : creators) creator.join();
+  ASSERT_TRUE(outcomes[0] && outcomes[1]);
+  const int created = (outcomes[0]->ok() ? 1 : 0) + (outcomes[1]->ok() ? 1 : 0);
+  ASSERT_EQ(created, 1);
+  const Expected<NewToken>& refused = outcomes[0]->ok() ? *outcomes[1] : *outcomes[0];
+  EXPECT_EQ(refused.message(),
+            "a user named 'ann' already exists (use reset-token for a new token)");
+  Expected<std::vector<User>> users = ListUsers(*db_);
+  ASSERT_TRUE(users.ok());
+  EXPECT_EQ(users->size(), 1u);
+  const Expected<NewToken>& made = outcomes[0]->ok() ? *outcomes[0] : *outcomes[1];
+  EXPECT_TRUE(ByToken(made->token));
+}
+
+TEST_P(AccountsTest, ResetTokenRevokesEveryOldTokenAndIssuesANewOne) {
   Expected<NewToken> first = AddUser(*db_, "ann", kNow);
   ASSERT_TRUE(first.ok());
   Expected<NewToken> second = ResetToken(*db_, "ann", kNow + 10);
@@ -111,7 +169,7 @@ TEST_F(AccountsTest, ResetTokenRevokesEveryOldTokenAndIssuesANewOne) {
   EXPECT_FALSE(ResetToken(*db_, "nobody", kNow).ok());
 }
 
-TEST_F(AccountsTest, PasswordsAreHashedWithArgon2idAndVerified) {
+TEST_P(AccountsTest, PasswordsAreHashedWithArgon2idAndVerified) {
   ASSERT_TRUE(AddUser(*db_, "ann", kNow).ok());
   ASSERT_TRUE(AddUser(*db_, "ben", kNow).ok());
   EXPECT_FALSE(SetPassword(*db_, "ann", "short").ok());
@@ -130,7 +188,7 @@ TEST_F(AccountsTest, PasswordsAreHashedWithArgon2idAndVerified) {
   EXPECT_FALSE(ByPassword("nobody", "correct horse"));  // unknown name
 }
 
-TEST_F(AccountsTest, SessionsAreFoundUntilTheyExpireOrAreDeleted) {
+TEST_P(AccountsTest, SessionsAreFoundUntilTheyExpireOrAreDeleted) {
   Expected<NewToken> ann = AddUser(*db_, "ann", kNow);
   ASSERT_TRUE(ann.ok());
   Expected<Session> session = CreateSession(*db_, ann->user, kNow, 3600);
@@ -158,7 +216,7 @@ TEST_F(AccountsTest, SessionsAreFoundUntilTheyExpireOrAreDeleted) {
   EXPECT_TRUE(Lookup(other->cookie_value, kNow));  // only that session ended
 }
 
-TEST_F(AccountsTest, DisablingAUserRefusesTokensSessionsAndLogins) {
+TEST_P(AccountsTest, DisablingAUserRefusesTokensSessionsAndLogins) {
   Expected<NewToken> ann = AddUser(*db_, "ann", kNow);
   ASSERT_TRUE(ann.ok());
   ASSERT_TRUE(SetPassword(*db_, "ann", "correct horse").ok());
@@ -173,7 +231,7 @@ TEST_F(AccountsTest, DisablingAUserRefusesTokensSessionsAndLogins) {
 }
 
 // A new password or a new token ends the web sessions (they used to survive both).
-TEST_F(AccountsTest, NewCredentialsEndTheSessions) {
+TEST_P(AccountsTest, NewCredentialsEndTheSessions) {
   Expected<NewToken> ann = AddUser(*db_, "ann", kNow);
   ASSERT_TRUE(ann.ok());
   Expected<Session> before_password = CreateSession(*db_, ann->user, kNow, 3600);
@@ -187,6 +245,11 @@ TEST_F(AccountsTest, NewCredentialsEndTheSessions) {
   EXPECT_FALSE(Lookup(before_token->cookie_value, kNow));
   EXPECT_TRUE(ByPassword("ann", "correct horse"));
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, AccountsTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
 
 TEST(Secrets, CompareInFullAndAreRandomHex) {
   EXPECT_TRUE(SecretsEqual("abc", "abc"));

@@ -18,6 +18,7 @@ constexpr Oid kByteaOid = 17;
 constexpr Oid kInt8Oid = 20;
 constexpr Oid kTextOid = 25;
 constexpr Oid kFloat8Oid = 701;
+constexpr std::string_view kUniqueViolation = "23505";  // SQLSTATE unique_violation
 
 std::string Trimmed(const char* message) {
   std::string text = message ? message : "";
@@ -94,8 +95,10 @@ class PgStatement final : public sql::Statement {
     return out;
   }
   std::int64_t Changes() const override { return changes_; }
+  bool ViolatedUnique() const override { return violated_unique_; }
   void Reset() override {
     Clear();
+    violated_unique_ = false;
     std::fill(values_.begin(), values_.end(), std::nullopt);
     std::fill(types_.begin(), types_.end(), Oid{0});
     std::fill(formats_.begin(), formats_.end(), 0);
@@ -123,6 +126,7 @@ class PgStatement final : public sql::Statement {
   PGresult* result_ = nullptr;
   int row_ = -1;
   std::int64_t changes_ = 0;
+  bool violated_unique_ = false;
 };
 
 class PgConnection final : public sql::Connection {
@@ -232,6 +236,7 @@ PgStatement::PgStatement(PgConnection& connection, std::string sql)
 
 Expected<bool> PgStatement::Step() {
   if (result_ == nullptr) {
+    violated_unique_ = false;
     std::vector<const char*> values(values_.size(), nullptr);
     std::vector<int> lengths(values_.size(), 0);
     for (std::size_t i = 0; i < values_.size(); ++i) {
@@ -243,6 +248,8 @@ Expected<bool> PgStatement::Step() {
                            types_.data(), values.data(), lengths.data(), formats_.data(), 0);
     const ExecStatusType status = result_ ? PQresultStatus(result_) : PGRES_FATAL_ERROR;
     if (status != PGRES_COMMAND_OK && status != PGRES_TUPLES_OK) {
+      const char* state = result_ ? PQresultErrorField(result_, PG_DIAG_SQLSTATE) : nullptr;
+      violated_unique_ = state != nullptr && std::string_view(state) == kUniqueViolation;
       Error error = connection_.Failure("SQL '" + sql_.substr(0, 60) + "'", result_);
       Clear();
       changes_ = 0;

@@ -39,6 +39,9 @@ class Statement {
   virtual std::string GetString(int column) const = 0;  // text or blob bytes
   virtual std::int64_t Changes() const = 0;             // rows changed by the last run
   virtual void Reset() = 0;                             // ends the run, clears the bindings
+  // True when the last Step failed on a UNIQUE or PRIMARY KEY constraint (PostgreSQL: SQLSTATE
+  // 23505; SQLite: SQLITE_CONSTRAINT_UNIQUE or _PRIMARYKEY), decided from the code, not the text.
+  virtual bool ViolatedUnique() const = 0;
 };
 
 enum class TransactionMode {
@@ -148,6 +151,9 @@ class Query {
   std::optional<double> GetOptionalDouble(int column) const;
   std::optional<std::string> GetOptionalString(int column) const;
   std::int64_t Changes() const { return statement_.Changes(); }
+  // After a failed Step or Run: the row would have duplicated a unique key (a concurrent
+  // writer got there first), so the caller can answer "already exists".
+  bool ViolatedUnique() const { return statement_.ViolatedUnique(); }
 
  private:
   Statement& statement_;

@@ -33,6 +33,7 @@ class SqliteStatement final : public sql::Statement {
 
   Expected<bool> Step() override {
     const int rc = sqlite3_step(stmt_);
+    violated_unique_ = rc == SQLITE_CONSTRAINT_UNIQUE || rc == SQLITE_CONSTRAINT_PRIMARYKEY;
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
     return SqliteError(db_, "SQL '" + sql_.substr(0, 60) + "'");
@@ -50,15 +51,18 @@ class SqliteStatement final : public sql::Statement {
     return std::string(static_cast<const char*>(data), static_cast<std::size_t>(size));
   }
   std::int64_t Changes() const override { return sqlite3_changes64(db_); }
+  bool ViolatedUnique() const override { return violated_unique_; }
   void Reset() override {
     sqlite3_reset(stmt_);
     sqlite3_clear_bindings(stmt_);
+    violated_unique_ = false;
   }
 
  private:
   sqlite3* db_;
   sqlite3_stmt* stmt_;
   std::string sql_;
+  bool violated_unique_ = false;  // of the last Step (extended result codes are on)
 };
 
 class SqliteConnection final : public sql::Connection {
