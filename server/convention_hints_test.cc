@@ -2,16 +2,19 @@
 // world's own ground truth (quaternions as qx qy qz qw, poses world-to-camera) are accepted and
 // their hint is stored with the submission (`validation.problems`, what the submission's page
 // shows), on val with numbers and on test (hidden ground truth) without; correct files raise
-// nothing.
+// nothing. On both database backends (tests/testing/postgres_cluster.h).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include "server/accounts.h"
 #include "server/leaderboard_server.h"
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/fixture_files.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/running_server.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
@@ -30,14 +33,18 @@ Expected<JobResult> NoScore(const ClaimedJob&, const std::string&) {
   return result;
 }
 
-class ConventionHintsServerTest : public ::testing::Test {
+class ConventionHintsServerTest : public ::testing::TestWithParam<testing::DbBackend> {
  protected:
   void SetUp() override {
+    std::string why;
+    std::optional<std::string> location =
+        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
+    if (!location) GTEST_SKIP() << why;
     world_ = testing::WriteTestWorld(dir_.path(), 6);
     ServerOptions options;
     options.data_root = world_.data;
     options.hidden_gt_dir = world_.hidden;
-    options.db_path = dir_ / "lb.sqlite";
+    options.db_path = *location;
     options.store_dir = dir_ / "store";
     options.port = 0;
     options.scoring_workers = 0;
@@ -85,7 +92,7 @@ class ConventionHintsServerTest : public ::testing::Test {
   std::unique_ptr<httplib::Client> client_;
 };
 
-TEST_F(ConventionHintsServerTest, ValAndTestUploadsStoreTheHint) {
+TEST_P(ConventionHintsServerTest, ValAndTestUploadsStoreTheHint) {
   const Json val_xyzw =
       UploadAndRead(testing::ValGroundTruthWith(world_, PoseMistake::kXyzwQuaternion), "val");
   EXPECT_EQ(Codes(val_xyzw), std::vector<std::string>{"quaternion-order"}) << val_xyzw.dump();
@@ -112,6 +119,11 @@ TEST_F(ConventionHintsServerTest, ValAndTestUploadsStoreTheHint) {
   EXPECT_TRUE(
       Codes(UploadAndRead(testing::ReadTextFile(world_.hidden / "test_gt.txt"), "test")).empty());
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, ConventionHintsServerTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
 
 }  // namespace
 }  // namespace rio10

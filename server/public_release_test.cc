@@ -1,12 +1,15 @@
 // The trial's reconstruction attack through the real service: a public test submission over
 // 240 hidden frames with confidences 1..N and a known outcome per frame, scored by the
 // Evaluate-backed scorer on a real socket, its answer read anonymously
-// (GET /api/v1/submissions/ID) and attacked with tests/testing/outcome_attack.h.
+// (GET /api/v1/submissions/ID) and attacked with tests/testing/outcome_attack.h. On both
+// database backends (tests/testing/postgres_cluster.h).
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include "eval/scoring/public_release.h"
@@ -16,6 +19,7 @@
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/outcome_attack.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/running_server.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
@@ -31,10 +35,15 @@ constexpr int kTestFrames = 240;
 // See eval/scoring/evaluation_summary_test.cc: one group's spread at 100 frames.
 constexpr double kChanceMargin = 0.05;
 
-class PublicReleaseTest : public ::testing::Test {
+class PublicReleaseTest : public ::testing::TestWithParam<testing::DbBackend> {
  protected:
   // The test world with seq01_03 grown to kTestFrames frames (all hidden ground truth).
   void SetUp() override {
+    std::string why;
+    std::optional<std::string> location =
+        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
+    if (!location) GTEST_SKIP() << why;
+    db_location_ = *location;
     world_ = testing::WriteTestWorld(dir_.path());
     const DepthImage depth(54, 96, 2000);
     std::string test_gt = "# hidden test ground truth\n";
@@ -57,7 +66,7 @@ class PublicReleaseTest : public ::testing::Test {
     ServerOptions options;
     options.data_root = world_.data;
     options.hidden_gt_dir = world_.hidden;
-    options.db_path = dir_ / "lb.sqlite";
+    options.db_path = db_location_;
     options.store_dir = dir_ / "store";
     options.port = 0;
     options.http_threads = 4;
@@ -124,6 +133,7 @@ class PublicReleaseTest : public ::testing::Test {
   }
 
   testing::TempDir dir_;
+  std::string db_location_;
   testing::TestWorld world_;
   std::string token_;
   std::vector<bool> correct_;
@@ -133,7 +143,7 @@ class PublicReleaseTest : public ::testing::Test {
   std::unique_ptr<httplib::Client> client_;
 };
 
-TEST_F(PublicReleaseTest, TheTrialAttackOnAPublicTestSubmissionIsNoBetterThanChance) {
+TEST_P(PublicReleaseTest, TheTrialAttackOnAPublicTestSubmissionIsNoBetterThanChance) {
   StartServer(kPublicReleaseMinFrames);
   Json answer = SubmitAndReadAnonymously();
   ASSERT_EQ(answer.value("status", ""), "finished") << answer.dump();
@@ -160,7 +170,7 @@ TEST_F(PublicReleaseTest, TheTrialAttackOnAPublicTestSubmissionIsNoBetterThanCha
 
 // The same attack where every point is published (as `rio10 eval` writes it): the channel and
 // the attacker are real, so the test above can fail.
-TEST_F(PublicReleaseTest, TheSameAttackRecoversEveryFrameFromAFullResolutionCurve) {
+TEST_P(PublicReleaseTest, TheSameAttackRecoversEveryFrameFromAFullResolutionCurve) {
   StartServer(1);
   const Json answer = SubmitAndReadAnonymously();
   ASSERT_EQ(answer.value("status", ""), "finished") << answer.dump();
@@ -169,6 +179,11 @@ TEST_F(PublicReleaseTest, TheSameAttackRecoversEveryFrameFromAFullResolutionCurv
   EXPECT_EQ(outcome.accuracy, 1.0);
   EXPECT_LT(outcome.baseline, 0.6);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, PublicReleaseTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
 
 }  // namespace
 }  // namespace rio10

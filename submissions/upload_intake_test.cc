@@ -1,17 +1,22 @@
-// TakeUpload on real inputs without HTTP: a real SQLite file and store in a temp dir, the
-// split frames of a tiny dataset on disk, real pose files (plain and gzip).
+// TakeUpload on real inputs without HTTP, on both database backends: a real SQLite file and
+// store folder in a temp dir, or a real PostgreSQL database holding the uploads
+// (tests/testing/postgres_cluster.h); the split frames of a tiny dataset on disk, real pose
+// files (plain and gzip).
 #include "submissions/upload_intake.h"
 #include "metrics/base/gzip.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <optional>
+#include <string>
 
 #include "eval/dataset/dataset.h"
 #include "eval/dataset/ground_truth.h"
 #include "submissions/crypto.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/leaderboard_fixture.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
 
@@ -20,9 +25,13 @@ namespace {
 
 constexpr std::int64_t kNoon = 1'700'000'000 - 1'700'000'000 % 86400 + 43200;  // 12:00 UTC
 
-class UploadIntakeTest : public ::testing::Test {
+class UploadIntakeTest : public ::testing::TestWithParam<testing::DbBackend> {
  protected:
   void SetUp() override {
+    std::string why;
+    const std::optional<std::string> location =
+        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
+    if (!location) GTEST_SKIP() << why;
     world_ = testing::WriteTestWorld(dir_.path());
     Expected<Dataset> dataset = Dataset::Open(world_.data);
     ASSERT_TRUE(dataset.ok()) << dataset.message();
@@ -32,10 +41,14 @@ class UploadIntakeTest : public ::testing::Test {
     ASSERT_TRUE(val.ok() && test.ok());
     val_frames_ = *val;
     test_frames_ = *test;
-    Expected<UploadStore> store = UploadStore::Open(dir_ / "store");
-    ASSERT_TRUE(store.ok()) << store.message();
-    store_.emplace(std::move(*store));
-    Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(dir_ / "lb.sqlite");
+    if (in_database()) {
+      store_.emplace(UploadStore::InDatabase());
+    } else {
+      Expected<UploadStore> store = UploadStore::Open(dir_ / "store");
+      ASSERT_TRUE(store.ok()) << store.message();
+      store_.emplace(std::move(*store));
+    }
+    Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(*location);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
     context_.benchmark = &dataset_->benchmark();
@@ -62,13 +75,31 @@ class UploadIntakeTest : public ::testing::Test {
     return q.GetInt64(0);
   }
 
-  std::size_t StoredObjects() const {
+  bool in_database() const { return GetParam() == testing::DbBackend::kPostgres; }
+
+  // The stored objects: files of the store folder, or rows of the uploads table.
+  std::size_t StoredObjects() {
+    if (in_database()) return static_cast<std::size_t>(Count("SELECT COUNT(*) FROM uploads"));
     std::size_t files = 0;
     for (const auto& entry :
          std::filesystem::recursive_directory_iterator(store_->root() / "objects")) {
       files += entry.is_regular_file() ? 1 : 0;
     }
     return files;
+  }
+
+  bool Stored(const std::string& sha256_hex) {
+    if (!in_database()) return store_->Contains(sha256_hex);
+    return Count("SELECT COUNT(*) FROM uploads WHERE content_sha256 = '" + sha256_hex + "'") == 1;
+  }
+
+  // The bytes as stored: the object's file, or its uploads row.
+  std::string StoredBytes(const std::string& sha256_hex) {
+    if (!in_database()) return testing::ReadTextFile(store_->PathOf(sha256_hex));
+    sql::Query q(db_->Prepare("SELECT gzip_bytes FROM uploads WHERE content_sha256 = ?1"));
+    q.Bind(1, sha256_hex);
+    EXPECT_TRUE(*q.Step()) << sha256_hex;
+    return q.GetString(0);
   }
 
   testing::TempDir dir_;
@@ -82,7 +113,7 @@ class UploadIntakeTest : public ::testing::Test {
   IntakeContext context_;
 };
 
-TEST_F(UploadIntakeTest, AcceptsAUsableFileStoresItAndQueuesOneSubmission) {
+TEST_P(UploadIntakeTest, AcceptsAUsableFileStoresItAndQueuesOneSubmission) {
   const std::string text = testing::ValPrediction(world_, 0.01);
   const IntakeOutcome outcome =
       Take(text, {{"method", "Mine"}, {"public", "true"}, {"paper_url", "https://a.org/p"}});
@@ -90,7 +121,7 @@ TEST_F(UploadIntakeTest, AcceptsAUsableFileStoresItAndQueuesOneSubmission) {
   EXPECT_GT(outcome.id, 0);
   EXPECT_TRUE(outcome.validation["usable"].get<bool>());
   EXPECT_NE(outcome.validation_text.find("pred.txt"), std::string::npos);
-  EXPECT_TRUE(store_->Contains(Sha256Hex(text)));
+  EXPECT_TRUE(Stored(Sha256Hex(text)));
   sql::Query q(db_->Prepare(
       "SELECT split, method, public, status, content_sha256, paper_url FROM submissions "
       "WHERE id = ?1"));
@@ -104,19 +135,19 @@ TEST_F(UploadIntakeTest, AcceptsAUsableFileStoresItAndQueuesOneSubmission) {
   EXPECT_EQ(q.GetString(5), "https://a.org/p");
 }
 
-TEST_F(UploadIntakeTest, GzipIsDecodedAndTheTextIsStoredCompressed) {
+TEST_P(UploadIntakeTest, GzipIsDecodedAndTheTextIsStoredCompressed) {
   const std::string text = testing::TestPrediction(world_);
   const IntakeOutcome outcome = Take(Gzip(text), {{"method", "Mine"}, {"split", "test"}});
   ASSERT_EQ(outcome.verdict, IntakeVerdict::kAccepted) << outcome.message;
-  EXPECT_TRUE(store_->Contains(Sha256Hex(text)));
-  const std::string on_disk = testing::ReadTextFile(store_->PathOf(Sha256Hex(text)));
-  EXPECT_TRUE(IsGzip(on_disk));
-  EXPECT_LT(on_disk.size(), text.size());
-  EXPECT_EQ(*store_->Get(Sha256Hex(text)), text);
+  EXPECT_TRUE(Stored(Sha256Hex(text)));
+  const std::string stored = StoredBytes(Sha256Hex(text));
+  EXPECT_TRUE(IsGzip(stored));
+  EXPECT_LT(stored.size(), text.size());
+  EXPECT_EQ(*store_->Get(Sha256Hex(text), &*db_), text);
   EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions WHERE split = 'test'"), 1);
 }
 
-TEST_F(UploadIntakeTest, RefusesBrokenRequestsBeforeLookingAtTheFile) {
+TEST_P(UploadIntakeTest, RefusesBrokenRequestsBeforeLookingAtTheFile) {
   EXPECT_EQ(Take(std::nullopt).verdict, IntakeVerdict::kMissingFile);
   const IntakeOutcome split = Take("x", {{"method", "Mine"}, {"split", "train"}});
   EXPECT_EQ(split.verdict, IntakeVerdict::kBadSplit);
@@ -131,7 +162,7 @@ TEST_F(UploadIntakeTest, RefusesBrokenRequestsBeforeLookingAtTheFile) {
   EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions"), 0);
 }
 
-TEST_F(UploadIntakeTest, CorruptOrOversizedGzipIsRefused) {
+TEST_P(UploadIntakeTest, CorruptOrOversizedGzipIsRefused) {
   std::string truncated = Gzip(testing::ValPrediction(world_, 0.0));
   truncated.resize(truncated.size() / 2);
   const IntakeOutcome corrupt = Take(truncated);
@@ -145,7 +176,7 @@ TEST_F(UploadIntakeTest, CorruptOrOversizedGzipIsRefused) {
 
 // Replays the nested-gzip finding: a 4 KB upload of gzip(gzip(text)) passed the text cap on the
 // outer layer and the parser inflated the inner layer (up to 1 GiB) and accepted it.
-TEST_F(UploadIntakeTest, AGzipFileInsideTheGzipFileIsRefusedNamingTheFile) {
+TEST_P(UploadIntakeTest, AGzipFileInsideTheGzipFileIsRefusedNamingTheFile) {
   context_.max_decompressed_bytes = 1u << 20;
   const std::string text = testing::ValPrediction(world_, 0.0) + std::string(8u << 20, '\n');
   const std::string nested = Gzip(Gzip(text, 9), 9);
@@ -161,7 +192,7 @@ TEST_F(UploadIntakeTest, AGzipFileInsideTheGzipFileIsRefusedNamingTheFile) {
 // Replays "a 255 KB gzip of newlines reserves about 28 GB" and "a gzip of 7.3 M unique lines
 // takes 1.7 GB to validate": far more lines than the split has frames are refused after
 // decoding, before parsing, with the count and the limit.
-TEST_F(UploadIntakeTest, FarMoreLinesThanTheSplitHasFramesAreRefusedBeforeParsing) {
+TEST_P(UploadIntakeTest, FarMoreLinesThanTheSplitHasFramesAreRefusedBeforeParsing) {
   const std::size_t frames = val_frames_.size() + test_frames_.size();  // both splits count
   const std::size_t limit = MaxPoseFileLines(frames);
   const IntakeOutcome newlines = Take(Gzip(std::string(64u << 20, '\n'), 9));
@@ -191,7 +222,7 @@ TEST_F(UploadIntakeTest, FarMoreLinesThanTheSplitHasFramesAreRefusedBeforeParsin
   EXPECT_EQ(StoredObjects(), 1u);  // only the file within the bound
 }
 
-TEST_F(UploadIntakeTest, AnUnusableFileGetsTheReportAndNothingIsStored) {
+TEST_P(UploadIntakeTest, AnUnusableFileGetsTheReportAndNothingIsStored) {
   const IntakeOutcome outcome = Take("seq01_02/frame-000000 1 0 0\n");
   ASSERT_EQ(outcome.verdict, IntakeVerdict::kValidationFailed);
   EXPECT_FALSE(outcome.validation["usable"].get<bool>());
@@ -202,7 +233,7 @@ TEST_F(UploadIntakeTest, AnUnusableFileGetsTheReportAndNothingIsStored) {
   EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions"), 0);
 }
 
-TEST_F(UploadIntakeTest, QuotasRefuseWithWhenToRetry) {
+TEST_P(UploadIntakeTest, QuotasRefuseWithWhenToRetry) {
   context_.limits = {1, 5};
   const std::map<std::string, std::string> test = {{"method", "Mine"}, {"split", "test"}};
   ASSERT_EQ(Take(testing::TestPrediction(world_), test).verdict, IntakeVerdict::kAccepted);
@@ -218,14 +249,14 @@ TEST_F(UploadIntakeTest, QuotasRefuseWithWhenToRetry) {
   EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions"), 1);
 }
 
-TEST_F(UploadIntakeTest, AFailingDatabaseIsReportedAsSuch) {
+TEST_P(UploadIntakeTest, AFailingDatabaseIsReportedAsSuch) {
   // No user 99: the foreign key makes the insert fail.
   const IntakeOutcome outcome = Take(testing::ValPrediction(world_, 0.0), {{"method", "M"}}, 99);
   EXPECT_EQ(outcome.verdict, IntakeVerdict::kDatabaseUnavailable);
   EXPECT_FALSE(outcome.message.empty());
 }
 
-TEST_F(UploadIntakeTest, OnlyValUploadsGetTheInvertedPosesHint) {
+TEST_P(UploadIntakeTest, OnlyValUploadsGetTheInvertedPosesHint) {
   for (const FrameId& frame : val_frames_) {
     Expected<Pose> pose = ReadPoseMatrixFile(dataset_->PosePath(frame));
     ASSERT_TRUE(pose.ok());
@@ -250,6 +281,7 @@ class ConventionHintsTest : public UploadIntakeTest {
  protected:
   void SetUp() override {
     UploadIntakeTest::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
     world_ = testing::WriteTestWorld(dir_ / "six", 6);
     Expected<Dataset> dataset = Dataset::Open(world_.data);
     ASSERT_TRUE(dataset.ok()) << dataset.message();
@@ -279,7 +311,7 @@ class ConventionHintsTest : public UploadIntakeTest {
   std::vector<PoseRecord> test_ground_truth_;
 };
 
-TEST_F(ConventionHintsTest, ValUploadsGetTheHintsWithNumbers) {
+TEST_P(ConventionHintsTest, ValUploadsGetTheHintsWithNumbers) {
   using testing::PoseMistake;
   const IntakeOutcome xyzw =
       Take(testing::ValGroundTruthWith(world_, PoseMistake::kXyzwQuaternion));
@@ -297,7 +329,7 @@ TEST_F(ConventionHintsTest, ValUploadsGetTheHintsWithNumbers) {
   EXPECT_TRUE(StoredCodes(right.id).empty());
 }
 
-TEST_F(ConventionHintsTest, TestUploadsGetTheHintsWithoutNumbers) {
+TEST_P(ConventionHintsTest, TestUploadsGetTheHintsWithoutNumbers) {
   using testing::PoseMistake;
   const std::map<std::string, std::string> test = {{"method", "Mine"}, {"split", "test"}};
   for (const auto& [mistake, code] : {std::pair{PoseMistake::kXyzwQuaternion, "quaternion-order"},
@@ -319,7 +351,7 @@ TEST_F(ConventionHintsTest, TestUploadsGetTheHintsWithoutNumbers) {
 }
 
 // The `convention` field (issue 12, item 2): the file is validated and stored as read with it.
-TEST_F(UploadIntakeTest, TheConventionFieldReadsTheFileAndIsStored) {
+TEST_P(UploadIntakeTest, TheConventionFieldReadsTheFileAndIsStored) {
   const std::string world_to_camera =
       FormatPoseFile(ParsePoseFile(testing::ValPrediction(world_, 0.01), "pred.txt").records,
                      PoseConvention::kWorldToCamera);
@@ -341,7 +373,7 @@ TEST_F(UploadIntakeTest, TheConventionFieldReadsTheFileAndIsStored) {
   EXPECT_EQ(kapture.verdict, IntakeVerdict::kValidationFailed) << kapture.message;
 }
 
-TEST_F(UploadIntakeTest, AnUnknownConventionIsABadFieldListingTheNames) {
+TEST_P(UploadIntakeTest, AnUnknownConventionIsABadFieldListingTheNames) {
   const IntakeOutcome bad =
       Take(testing::ValPrediction(world_, 0.01), {{"method", "Mine"}, {"convention", "cam2world"}});
   EXPECT_EQ(bad.verdict, IntakeVerdict::kBadField);
@@ -350,6 +382,15 @@ TEST_F(UploadIntakeTest, AnUnknownConventionIsABadFieldListingTheNames) {
   EXPECT_EQ(StoredObjects(), 0u);
   EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions"), 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, UploadIntakeTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
+INSTANTIATE_TEST_SUITE_P(Backends, ConventionHintsTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
 
 TEST(MetadataRules, NameTheFieldAndTheRule) {
   EXPECT_TRUE(CheckMethodName("My method").ok());
