@@ -18,6 +18,13 @@ if(RIO10_BUILD_TESTS)
   set_tests_properties(e2e/demo_test PROPERTIES
     ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR};RIO10_EXE=$<TARGET_FILE:rio10>;RIO10_CHROMIUM=/usr/bin/chromium"
     LABELS "e2e;browser" TIMEOUT 900)
+  # The same flow with `rio10 demo --db postgresql://...` on a PostgreSQL cluster the test
+  # starts (tests/e2e/postgres_cluster.mjs); reported as skipped only without the binaries.
+  add_test(NAME e2e/demo_postgres_test COMMAND ${RIO10_NODE} --test ${PROJECT_SOURCE_DIR}/tests/e2e/demo_test.mjs)
+  set_tests_properties(e2e/demo_postgres_test PROPERTIES
+    ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR};RIO10_EXE=$<TARGET_FILE:rio10>;RIO10_CHROMIUM=/usr/bin/chromium;RIO10_E2E_DB=postgres"
+    SKIP_REGULAR_EXPRESSION "PostgreSQL server binaries not found"
+    LABELS "e2e;browser;postgres" TIMEOUT 900)
   # No text points to a document the repository does not contain (docs/METRICS.md instead).
   add_test(NAME docs/self_contained_test
            COMMAND ${RIO10_NODE} --test ${PROJECT_SOURCE_DIR}/tests/docs/self_contained_test.mjs)

@@ -21,7 +21,9 @@
 #include "server/accounts.h"
 #include "server/cli/verbs.h"
 #include "server/signal_wait.h"
+#include "submissions/crypto.h"
 #include "submissions/leaderboard_db.h"
+#include "submissions/postgres_db.h"
 
 extern char** environ;
 
@@ -54,7 +56,34 @@ int RunStep(int (*verb)(int, char**), std::vector<std::string> args) {
   return verb(static_cast<int>(args.size()), argv.data());
 }
 
-Expected<std::string> DemoToken(const fs::path& db_path, const fs::path& token_path) {
+// The leaderboard database of a run, with the token file and the markers of the submitted
+// baselines that belong to it: a rerun with another --db makes a token and submits again there.
+struct DemoDatabase {
+  std::string location;  // a file path or a postgresql:// URI
+  bool postgres = false;
+  fs::path token_file;
+  fs::path submitted_dir;
+};
+
+DemoDatabase DemoDatabaseOf(const DemoPaths& paths, const DemoOptions& options) {
+  DemoDatabase db;
+  const fs::path default_file = (paths.work / "leaderboard.sqlite").lexically_normal();
+  db.postgres = IsPostgresLocation(options.db);
+  db.location = options.db.empty() ? default_file.string()
+                : db.postgres      ? options.db
+                                   : fs::absolute(options.db).lexically_normal().string();
+  std::string suffix;
+  if (db.location != default_file.string()) {
+    suffix = Sha256Hex(db.location);
+    suffix.resize(12);
+    suffix.insert(suffix.begin(), '-');
+  }
+  db.token_file = paths.work / ("baselines-token" + suffix + ".txt");
+  db.submitted_dir = paths.work / ("submitted" + suffix);
+  return db;
+}
+
+Expected<std::string> DemoToken(const std::string& db_location, const fs::path& token_path) {
   if (fs::exists(token_path)) {
     std::FILE* in = std::fopen(token_path.c_str(), "r");
     char buffer[256] = {};
@@ -64,7 +93,7 @@ Expected<std::string> DemoToken(const fs::path& db_path, const fs::path& token_p
     while (!token.empty() && (token.back() == '\n' || token.back() == '\r')) token.pop_back();
     if (!token.empty()) return token;
   }
-  Expected<sql::Database> db = OpenLeaderboardDatabase(db_path.string());
+  Expected<sql::Database> db = OpenLeaderboardDatabase(db_location);
   if (!db.ok()) return db.error();
   const std::int64_t now_s = std::chrono::duration_cast<std::chrono::seconds>(
                                  std::chrono::system_clock::now().time_since_epoch())
@@ -123,11 +152,12 @@ std::vector<std::string> WithQuiet(const DemoOptions& options, std::vector<std::
 }
 
 // Submits every baseline prediction file not submitted by an earlier run; the failures.
-int SubmitDemoBaselines(const DemoPaths& paths, const std::string& url, const std::string& token) {
+int SubmitDemoBaselines(const DemoPaths& paths, const DemoDatabase& db, const std::string& url,
+                        const std::string& token) {
   int failures = 0;
   for (const std::string& method : kMethods) {
     for (const std::string split : {"val", "test"}) {
-      const fs::path marker = paths.work / "submitted" / (method + "_" + split);
+      const fs::path marker = db.submitted_dir / (method + "_" + split);
       if (fs::exists(marker)) continue;
       const int rc = RunStep(
           RunSubmit, {"submit", "--server", url, "--token", token, "--split", split, "--method",
@@ -144,21 +174,28 @@ int SubmitDemoBaselines(const DemoPaths& paths, const std::string& url, const st
 }
 
 // `rio10 serve ...` as a child process of this executable, once /healthz answers.
-Expected<pid_t> StartDemoServer(const DemoPaths& paths, const DemoOptions& options) {
+Expected<pid_t> StartDemoServer(const DemoPaths& paths, const DemoOptions& options,
+                                const DemoDatabase& db) {
   char exe[4096] = {};
   const ssize_t exe_length = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
   if (exe_length <= 0) return Error{"cannot find the rio10 executable"};
-  std::vector<std::string> serve_args = {
-      exe,           "serve",
-      "--data",      paths.world.string(),
-      "--hidden-gt", paths.hidden.string(),
-      "--db",        (paths.work / "leaderboard.sqlite").string(),
-      "--store",     (paths.work / "uploads").string(),
-      "--host",      options.host,
-      "--port",      std::to_string(options.port)};
+  std::vector<std::string> serve_args = {exe,           "serve",
+                                         "--data",      paths.world.string(),
+                                         "--hidden-gt", paths.hidden.string(),
+                                         "--db",        db.location,
+                                         "--host",      options.host,
+                                         "--port",      std::to_string(options.port)};
+  // With PostgreSQL the uploads live in the database.
+  if (!db.postgres) {
+    serve_args.push_back("--store");
+    serve_args.push_back((paths.work / "uploads").string());
+  }
   std::fprintf(stderr, "\n[demo] rio10");
-  for (std::size_t i = 1; i < serve_args.size(); ++i)
-    std::fprintf(stderr, " %s", serve_args[i].c_str());
+  for (std::size_t i = 1; i < serve_args.size(); ++i) {
+    const bool uri = serve_args[i - 1] == "--db" && db.postgres;
+    std::fprintf(stderr, " %s",
+                 uri ? postgres::RedactedUri(serve_args[i]).c_str() : serve_args[i].c_str());
+  }
   std::fprintf(stderr, "\n");
   std::vector<char*> serve_argv;
   for (std::string& arg : serve_args) serve_argv.push_back(arg.data());
@@ -366,13 +403,13 @@ Expected<std::vector<fs::path>> ScoreDemoRetrievalAndObjects(const DemoPaths& pa
 
 Status ServeDemoLeaderboard(const DemoPaths& paths, const DemoOptions& options,
                             const std::vector<fs::path>& reports) {
-  Expected<std::string> token =
-      DemoToken(paths.work / "leaderboard.sqlite", paths.work / "baselines-token.txt");
+  const DemoDatabase db = DemoDatabaseOf(paths, options);
+  Expected<std::string> token = DemoToken(db.location, db.token_file);
   if (!token) return token.error();
-  Expected<pid_t> server_pid = StartDemoServer(paths, options);
+  Expected<pid_t> server_pid = StartDemoServer(paths, options, db);
   if (!server_pid) return server_pid.error();
   const std::string url = "http://" + options.host + ":" + std::to_string(options.port);
-  const int failures = SubmitDemoBaselines(paths, url, *token);
+  const int failures = SubmitDemoBaselines(paths, db, url, *token);
   if (stop_signal == 0) {
     // The board shows a result within a second of it landing (docs/API.md).
     std::this_thread::sleep_for(std::chrono::seconds(1));

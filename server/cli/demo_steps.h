@@ -17,6 +17,9 @@ struct DemoOptions {
   int frames = 100;          // per sequence
   std::string host = "127.0.0.1";
   int port = 8010;
+  // The leaderboard database: "" is DIR/leaderboard.sqlite; another SQLite file or a
+  // postgresql:// URI (uploads then live in the database, no DIR/uploads).
+  std::string db;
   bool no_serve = false;           // stop after the offline reports
   bool exit_after_submit = false;  // stop the leaderboard once the baselines are scored
   bool quiet = false;              // no progress lines in the steps

@@ -27,6 +27,9 @@ void AddDemoOptions(CLI::App& app, DemoOptions& options) {
   app.add_option("--port", options.port, "leaderboard port")
       ->check(CLI::Range(1, 65535))
       ->capture_default_str();
+  app.add_option("--db", options.db,
+                 "leaderboard database: an SQLite file or a PostgreSQL URI "
+                 "postgresql://USER@HOST/DB (default: DIR/leaderboard.sqlite)");
   app.add_flag("--no-serve", options.no_serve, "stop after the offline reports (no leaderboard)");
   app.add_flag("--exit-after-submit", options.exit_after_submit,
                "start the leaderboard, submit the baselines, print the table, then stop it");

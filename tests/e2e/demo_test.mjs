@@ -1,10 +1,14 @@
 // `rio10 demo` end to end, as a new user runs it: a small synthetic world, both baselines,
 // stats, offline reports (each opened in headless Chromium), scene retrieval, object scoring,
 // the leaderboard with the baselines submitted; then a rerun that must reuse every output, and
-// the leaderboard served again from the demo's database. Run by CTest as e2e/demo_test.
+// the leaderboard served again from the demo's database. Run by CTest as e2e/demo_test
+// (SQLite: DIR/leaderboard.sqlite, uploads in DIR/uploads) and, with RIO10_E2E_DB=postgres, as
+// e2e/demo_postgres_test: the same flow with `--db postgresql://...` on a PostgreSQL cluster
+// started here (postgres_cluster.mjs), which holds the uploads; skipped, printing why, only
+// without PostgreSQL's binaries.
 import assert from 'node:assert/strict';
 import { execFile, spawn } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync, rmSync, statSync } from 'node:fs';
+import { existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync } from 'node:fs';
 import { createServer } from 'node:net';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -14,9 +18,18 @@ import { promisify } from 'node:util';
 
 import { inspectReportPage } from '../browser/check_report_page.mjs';
 import { launchChromium, sourceDir, watchPage } from '../browser/chromium.mjs';
+import { startPostgresCluster } from './postgres_cluster.mjs';
 
 const rio10 = process.env.RIO10_EXE ?? join(sourceDir, 'build', 'rio10');
 const run = promisify(execFile);
+
+const onPostgres = process.env.RIO10_E2E_DB === 'postgres';
+const cluster = onPostgres ? await startPostgresCluster() : null;
+const skip = cluster?.skipReason ?? false;
+if (skip) console.log(`# e2e/demo_postgres_test skipped: ${skip}`);
+const flowTest = (name, fn) => test(name, { skip }, fn);
+// The demo's database: its default SQLite file, or a fresh PostgreSQL database.
+const dbUri = onPostgres && !skip ? cluster.newDatabase() : null;
 
 function freePort() {
   return new Promise((resolvePort, reject) => {
@@ -31,7 +44,7 @@ function freePort() {
 
 async function demo(dir, port) {
   const args = ['demo', '--dir', dir, '--scenes', '1', '--frames', '40', '--port', String(port),
-    '--exit-after-submit', '--quiet'];
+    '--exit-after-submit', '--quiet', ...(dbUri ? ['--db', dbUri] : [])];
   return run(rio10, args, { maxBuffer: 64 << 20, timeout: 600_000 });
 }
 
@@ -40,6 +53,7 @@ let port;
 let first;
 
 before(async () => {
+  if (skip) return;
   work = mkdtempSync(join(tmpdir(), 'rio10-demo-test-'));
   port = await freePort();
   first = await demo(join(work, 'demo'), port);
@@ -47,9 +61,10 @@ before(async () => {
 
 after(() => {
   if (work) rmSync(work, { recursive: true, force: true });
+  if (cluster && !skip) cluster.stop();
 });
 
-test('the demo prints where to look: the leaderboard URL and every offline report', () => {
+flowTest('the demo prints where to look: the leaderboard URL and every offline report', () => {
   const { stdout } = first;
   assert.match(stdout, new RegExp(`Leaderboard: http://127\\.0\\.0\\.1:${port}/`));
   const reports = [...stdout.matchAll(/file:\/\/(\S+report\.html)/g)].map((m) => m[1]);
@@ -62,7 +77,7 @@ test('the demo prints where to look: the leaderboard URL and every offline repor
   assert.equal(stdout.split('Offline reports:').length, 2, 'the report list is printed once');
 });
 
-test('the baselines side by side: rio10 compare reuses their eval summaries', () => {
+flowTest('the baselines side by side: rio10 compare reuses their eval summaries', () => {
   const dir = join(work, 'demo', 'compare');
   for (const method of ['retrieval', 'pnp']) {
     assert.equal(readFileSync(join(dir, 'methods', method, 'summary.json'), 'utf8'),
@@ -73,17 +88,21 @@ test('the baselines side by side: rio10 compare reuses their eval summaries', ()
   assert.match(readFileSync(join(dir, 'filters.tex'), 'utf8'), /well-textured/);
 });
 
-test('--exit-after-submit prints the leaderboard tables, and the log shows no API token', () => {
+flowTest('--exit-after-submit prints the leaderboard tables, and the log shows no API token', () => {
   const { stdout, stderr } = first;
   assert.match(stdout, /val leaderboard:\nrank +method +user .*\n1 +baseline-(pnp|retrieval) +baselines /);
   assert.match(stdout, /test leaderboard:\n/);
-  const token = readFileSync(join(work, 'demo', 'baselines-token.txt'), 'utf8').trim();
+  // The token file belongs to the database: baselines-token.txt for the default one.
+  const tokenFiles = readdirSync(join(work, 'demo')).filter((f) => f.startsWith('baselines-token'));
+  assert.deepEqual(tokenFiles.map((f) => /^baselines-token(-[0-9a-f]{12})?\.txt$/.test(f) &&
+    (f === 'baselines-token.txt') === !onPostgres), [true], tokenFiles.join());
+  const token = readFileSync(join(work, 'demo', tokenFiles[0]), 'utf8').trim();
   assert.ok(token.length > 10);
   assert.ok(!stdout.includes(token) && !stderr.includes(token), 'the token is not in the log');
   assert.match(stderr, /--token <token>/);
 });
 
-test('the challenge breakdown is computed from the regenerated stats', () => {
+flowTest('the challenge breakdown is computed from the regenerated stats', () => {
   const summary = JSON.parse(readFileSync(join(work, 'demo', 'eval', 'pnp_val', 'summary.json'), 'utf8'));
   const text = JSON.stringify(summary);
   for (const name of ['well-textured', 'high context', 'easy changes']) assert.ok(text.includes(name), name);
@@ -100,7 +119,7 @@ test('the challenge breakdown is computed from the regenerated stats', () => {
   assert.equal(hidden, stats.join('\n') + '\n', 'the scorer gets the same stats.txt');
 });
 
-test('every camera re-localization report draws in headless Chromium without errors', async () => {
+flowTest('every camera re-localization report draws in headless Chromium without errors', async () => {
   const browser = await launchChromium();
   try {
     for (const method of ['retrieval', 'pnp']) {
@@ -122,7 +141,7 @@ test('every camera re-localization report draws in headless Chromium without err
   }
 });
 
-test('a rerun reuses the world, the predictions and the submissions', async () => {
+flowTest('a rerun reuses the world, the predictions and the submissions', async () => {
   const world = join(work, 'demo', 'world', 'metadata.json');
   const prediction = join(work, 'demo', 'predictions', 'pnp_test.txt');
   const before = [statSync(world).mtimeMs, statSync(prediction).mtimeMs];
@@ -132,10 +151,28 @@ test('a rerun reuses the world, the predictions and the submissions', async () =
   assert.match(second.stderr, /reusing the world/);
 });
 
-test('the leaderboard holds both baselines on both splits, once each', async () => {
+flowTest('the uploads are kept where the backend keeps them, each scored once', () => {
   const dir = join(work, 'demo');
+  if (!onPostgres) {
+    const objects = join(dir, 'uploads', 'objects');
+    const files = readdirSync(objects, { recursive: true }).filter((f) => statSync(join(objects, f)).isFile());
+    assert.equal(files.length, 4, 'one stored file per baseline and split');
+    return;
+  }
+  assert.ok(!existsSync(join(dir, 'uploads')), 'no upload folder with PostgreSQL');
+  assert.ok(!existsSync(join(dir, 'leaderboard.sqlite')), 'no SQLite file with PostgreSQL');
+  assert.equal(cluster.query(dbUri, 'SELECT COUNT(*) FROM uploads'), '4');
+  assert.equal(cluster.query(dbUri,
+    "SELECT split || ' ' || method || ' ' || status FROM submissions ORDER BY split, method"),
+  ['test baseline-pnp finished', 'test baseline-retrieval finished',
+    'val baseline-pnp finished', 'val baseline-retrieval finished'].join('\n'));
+});
+
+flowTest('the leaderboard holds both baselines on both splits, once each', async () => {
+  const dir = join(work, 'demo');
+  const db = dbUri ? ['--db', dbUri] : ['--db', join(dir, 'leaderboard.sqlite'), '--store', join(dir, 'uploads')];
   const server = spawn(rio10, ['serve', '--data', join(dir, 'world'), '--hidden-gt', join(dir, 'world.hidden'),
-    '--db', join(dir, 'leaderboard.sqlite'), '--store', join(dir, 'uploads'), '--port', String(port)],
+    ...db, '--port', String(port)],
   { stdio: 'ignore' });
   try {
     const url = `http://127.0.0.1:${port}`;
