@@ -25,24 +25,15 @@ std::int64_t WallClockSeconds() {
 
 std::int64_t UtcDayStart(std::int64_t now_s) { return now_s - now_s % 86400; }
 
-Expected<EnqueueOutcome> EnqueueSubmission(sql::Database& db, const NewSubmission& submission,
-                                           std::int64_t now_s, const SubmissionLimits& limits) {
-  Expected<Transaction> transaction = Transaction::Begin(db, Transaction::Mode::kImmediate);
-  if (!transaction.ok()) return transaction.error();
+Expected<EnqueueOutcome> CheckSubmissionLimits(sql::Database& db, std::int64_t user_id,
+                                               const std::string& split, std::int64_t now_s,
+                                               const SubmissionLimits& limits) {
   EnqueueOutcome outcome;
-  {
-    // PostgreSQL: the user's row lock makes the uploads of one user count and insert in turn
-    // (SQLite's write transaction already does).
-    Query lock(db.Prepare("SELECT id FROM users WHERE id = ?1" +
-                          std::string(db.connection().RowLockClause())));
-    lock.Bind(1, submission.user_id);
-    if (Status locked = lock.Run(); !locked.ok()) return locked.error();
-  }
   {
     Query active(db.Prepare(
         "SELECT COUNT(*) FROM submissions WHERE user_id = ?1 AND status IN ('queued', 'running') "
         "AND deleted_at IS NULL"));
-    active.Bind(1, submission.user_id);
+    active.Bind(1, user_id);
     Expected<bool> row = active.Step();
     if (!row.ok()) return row.error();
     const std::int64_t count = active.GetInt64(0);
@@ -56,13 +47,13 @@ Expected<EnqueueOutcome> EnqueueSubmission(sql::Database& db, const NewSubmissio
       return outcome;
     }
   }
-  if (submission.split == "test") {
+  if (split == "test") {
     // Deleted submissions still count: deleting must not refill the quota.
     Query today(
         db.Prepare("SELECT COUNT(*) FROM submissions WHERE user_id = ?1 AND split = 'test' "
                    "AND status != 'failed' AND created_at >= ?2"));
     const std::int64_t day_start = UtcDayStart(now_s);
-    today.Bind(1, submission.user_id).Bind(2, day_start);
+    today.Bind(1, user_id).Bind(2, day_start);
     Expected<bool> row = today.Step();
     if (!row.ok()) return row.error();
     const std::int64_t count = today.GetInt64(0);
@@ -77,6 +68,25 @@ Expected<EnqueueOutcome> EnqueueSubmission(sql::Database& db, const NewSubmissio
       return outcome;
     }
   }
+  return outcome;
+}
+
+Expected<EnqueueOutcome> EnqueueSubmission(sql::Database& db, const NewSubmission& submission,
+                                           std::int64_t now_s, const SubmissionLimits& limits) {
+  Expected<Transaction> transaction = Transaction::Begin(db, Transaction::Mode::kImmediate);
+  if (!transaction.ok()) return transaction.error();
+  {
+    // PostgreSQL: the user's row lock makes the uploads of one user count and insert in turn
+    // (SQLite's write transaction already does).
+    Query lock(db.Prepare("SELECT id FROM users WHERE id = ?1" +
+                          std::string(db.connection().RowLockClause())));
+    lock.Bind(1, submission.user_id);
+    if (Status locked = lock.Run(); !locked.ok()) return locked.error();
+  }
+  Expected<EnqueueOutcome> checked =
+      CheckSubmissionLimits(db, submission.user_id, submission.split, now_s, limits);
+  if (!checked.ok() || checked->refusal != EnqueueOutcome::Refusal::kNone) return checked;
+  EnqueueOutcome outcome;
   Query insert(db.Prepare(
       "INSERT INTO submissions (user_id, split, method, description, paper_url, code_url, "
       "public, content_sha256, file_name, validation_json, status, created_at, convention) "

@@ -49,6 +49,13 @@ struct EnqueueOutcome {
   std::int64_t retry_after_s = 0;
 };
 
+// The limits of EnqueueSubmission checked without inserting: a refusal, or an outcome without
+// id or refusal when `user_id` may submit to `split` now. TakeUpload asks before it stores the
+// file, so that refused uploads are not kept (EnqueueSubmission checks again, atomically).
+Expected<EnqueueOutcome> CheckSubmissionLimits(sql::Database& db, std::int64_t user_id,
+                                               const std::string& split, std::int64_t now_s,
+                                               const SubmissionLimits& limits);
+
 // Checks the limits and inserts the queued submission in one transaction (SQLite: BEGIN
 // IMMEDIATE; PostgreSQL: holding the user's row lock), so two uploads racing for the last
 // quota slot cannot both get it, whichever server process they reach.
@@ -100,8 +107,7 @@ Status FailJob(sql::Database& db, std::int64_t submission_id, std::string_view r
 // by given owners (a restarted process's previous identity, a worker known dead). A job at
 // max_attempts is failed instead, with a reason. Returns how many rows changed.
 Expected<int> RequeueExpired(sql::Database& db, std::int64_t now_s, const QueueOptions& options);
-Expected<int> RequeueOwner(sql::Database& db, std::string_view owner,
-                           const QueueOptions& options);
+Expected<int> RequeueOwner(sql::Database& db, std::string_view owner, const QueueOptions& options);
 // Owners of running jobs (for a liveness check by the caller).
 Expected<std::vector<std::string>> RunningOwners(sql::Database& db);
 

@@ -83,20 +83,31 @@ ValidationReport Validate(const std::string& text, const std::string& file_name,
                           ground_truth, options);
 }
 
-IntakeOutcome Enqueue(sql::Database& db, const NewSubmission& submission,
-                      const IntakeContext& context, std::int64_t now_s, IntakeOutcome validated) {
-  Expected<EnqueueOutcome> queued = EnqueueSubmission(db, submission, now_s, context.limits);
+// The refusal an enqueue (or the limits checked before storing) answers: the database failed
+// or a limit is reached; nullopt when neither.
+std::optional<IntakeOutcome> RefusalOf(const Expected<EnqueueOutcome>& queued,
+                                       IntakeOutcome validated) {
   if (!queued.ok()) {
     validated.verdict = IntakeVerdict::kDatabaseUnavailable;
     validated.message = queued.message();
     return validated;
   }
+  if (queued->refusal == EnqueueOutcome::Refusal::kNone) return std::nullopt;
+  validated.verdict = queued->refusal == EnqueueOutcome::Refusal::kDailyQuota
+                          ? IntakeVerdict::kDailyQuotaExceeded
+                          : IntakeVerdict::kTooManyActiveJobs;
+  validated.message = queued->message;
+  validated.retry_after_s = queued->retry_after_s;
+  return validated;
+}
+
+IntakeOutcome Enqueue(sql::Database& db, const NewSubmission& submission,
+                      const IntakeContext& context, std::int64_t now_s, IntakeOutcome validated) {
+  Expected<EnqueueOutcome> queued = EnqueueSubmission(db, submission, now_s, context.limits);
+  if (std::optional<IntakeOutcome> refused = RefusalOf(queued, validated)) return *refused;
   if (!queued->id) {
-    validated.verdict = queued->refusal == EnqueueOutcome::Refusal::kDailyQuota
-                            ? IntakeVerdict::kDailyQuotaExceeded
-                            : IntakeVerdict::kTooManyActiveJobs;
-    validated.message = queued->message;
-    validated.retry_after_s = queued->retry_after_s;
+    validated.verdict = IntakeVerdict::kDatabaseUnavailable;
+    validated.message = "the submission was not queued";
     return validated;
   }
   validated.verdict = IntakeVerdict::kAccepted;
@@ -194,6 +205,12 @@ IntakeOutcome TakeUpload(sql::Database& db, UploadRequest request, const IntakeC
     validated.message = request.file_name + " cannot be scored: " + std::to_string(report.errors) +
                         " error(s); see `validation` (nothing was stored, your quota is unchanged)";
     return validated;
+  }
+  // Before storing: an upload refused by a limit leaves nothing behind (the enqueue below
+  // checks again in its transaction).
+  if (std::optional<IntakeOutcome> refused = RefusalOf(
+          CheckSubmissionLimits(db, request.user_id, split, now_s, context.limits), validated)) {
+    return *refused;
   }
   Expected<std::string> digest = context.store->Put(decoded.text, &db);
   if (!digest.ok()) {

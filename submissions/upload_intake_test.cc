@@ -242,11 +242,16 @@ TEST_P(UploadIntakeTest, QuotasRefuseWithWhenToRetry) {
   EXPECT_GT(second.retry_after_s, 0);
   EXPECT_LE(second.retry_after_s, 86400);
   EXPECT_TRUE(second.validation["usable"].get<bool>());  // validated before the quota check
+  const IntakeOutcome other = Take(testing::TestPrediction(world_) + "# another file\n", test);
+  EXPECT_EQ(other.verdict, IntakeVerdict::kDailyQuotaExceeded);
+  EXPECT_EQ(StoredObjects(), 1u) << "a file refused by the quota is not kept";
 
   context_.limits = {5, 1};
   const IntakeOutcome busy = Take(testing::ValPrediction(world_, 0.0));
   EXPECT_EQ(busy.verdict, IntakeVerdict::kTooManyActiveJobs);
   EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions"), 1);
+  // A refused file is not kept: refusals cannot fill the store.
+  EXPECT_EQ(StoredObjects(), 1u);
 }
 
 TEST_P(UploadIntakeTest, AFailingDatabaseIsReportedAsSuch) {
