@@ -42,9 +42,9 @@ function freePort() {
   });
 }
 
-async function demo(dir, port) {
+async function demo(dir, port, db = dbUri) {
   const args = ['demo', '--dir', dir, '--scenes', '1', '--frames', '40', '--port', String(port),
-    '--exit-after-submit', '--quiet', ...(dbUri ? ['--db', dbUri] : [])];
+    '--exit-after-submit', '--quiet', ...(db ? ['--db', db] : [])];
   return run(rio10, args, { maxBuffer: 64 << 20, timeout: 600_000 });
 }
 
@@ -190,6 +190,29 @@ flowTest('the leaderboard holds both baselines on both splits, once each', async
       assert.deepEqual(methods, ['baseline-pnp', 'baseline-retrieval'], text);
     }
   } finally {
-    server.kill('SIGTERM');
+    const exited = new Promise((resolveExit) => server.once('exit', resolveExit));
+    if (server.exitCode === null && server.signalCode === null) {
+      server.kill('SIGTERM');
+      await exited;  // the port is free again for the next run
+    }
+  }
+});
+
+flowTest('a rerun with another --db makes a token there and submits the baselines again', async () => {
+  const dir = join(work, 'demo');
+  const other = onPostgres ? cluster.newDatabase() : join(work, 'other.sqlite');
+  const rerun = await demo(dir, port, other);
+  assert.equal([...rerun.stderr.matchAll(/\[demo\] rio10 submit /g)].length, 4, rerun.stderr);
+  for (const split of ['val', 'test']) {
+    const table = rerun.stdout.split(`${split} leaderboard:\n`)[1].split('\n\n')[0];
+    for (const method of ['baseline-pnp', 'baseline-retrieval']) {
+      assert.match(table, new RegExp(`^\\d+ +${method} +baselines `, 'm'), `${split}: ${table}`);
+    }
+  }
+  if (onPostgres) {
+    assert.equal(cluster.query(other, "SELECT COUNT(*) FROM submissions WHERE status = 'finished'"), '4');
+    assert.equal(cluster.query(dbUri, 'SELECT COUNT(*) FROM submissions'), '4', 'the first database is unchanged');
+  } else {
+    assert.ok(existsSync(other));
   }
 });
