@@ -21,6 +21,10 @@ struct ViewContextResult {
   double volume_m3 = 0;
   std::size_t points = 0;      // valid pixels + the camera centre
   std::size_t hull_input = 0;  // points passed to Qhull after the prefilter
+  // The prefilter's inside tests, and of those the ones too close to the tolerance for the 2D
+  // form, decided by the 3D definition.
+  std::size_t side_tests = 0;
+  std::size_t exact_side_tests = 0;
 };
 
 // `depth_mm` W x H (0 = none); `intrinsics` the sequence's, scaled to the depth map's width as
