@@ -40,44 +40,48 @@ bool InsideCentreTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& p_mid
 // the 2D values, rounding included): the 3D side differs from the 2D one by at most 6.1u (P (A +
 // M) N + A M P^2) (Y is t Z only to 3 roundings), 13u A M P^2 (the 3D arithmetic) and (8.1 +
 // 6.1 sqrt(g)) u A M P^2 (the 2D arithmetic); the tolerance is at most 1.0001e-12 A M (N +
-// 3.5u P^2). The band below is 10x or more each of these, so a 2D side above it proves
-// "inside", one below minus it "outside"; in between the definition decides, on the
-// back-projected points (recomputed: BackProject is deterministic).
-constexpr double kBandTolerance = 1e-11, kBandPoints = 1e-13, kBandArithmetic = 1e-13;
+// 3.5u P^2). The band, with A M <= (A + M)^2 / 4 and N <= sqrt(g) P^2, is
+// (A + M) P^2 ((A + M) (1.1e-11 sqrt(g) + 1e-13 (1 + sqrt(g))) / 4 + 1.1e-13 P sqrt(g)),
+// 10x or more each of these, so a 2D side above it proves "inside", one below minus it
+// "outside"; in between the definition decides, on the back-projected points (recomputed:
+// BackProject is deterministic).
 
-// One line (an image row or column) being walked: the in-plane coordinates of its valid
-// pixels in order (u, z), a bound of each point's norm (r = |u| + sqrt(g) z >= |p|), the pixel
-// index along the line, and the chain's stack of kept indices.
+// A point of a line (an image row or column): its in-plane coordinates (u, z), a bound of its
+// norm (r = |u| + sqrt(g) z >= |p|) and its pixel index along the line (the column of a row's
+// point, the row of a column's).
+struct LinePoint {
+  double u = 0, z = 0, r = 0;
+  int along = 0;
+};
+
+// One line being walked: its valid pixels in order and the chain's stack of kept points.
 struct Chain {
-  std::vector<double> u, z, r;
-  std::vector<int> along;           // the column of a row's point, the row of a column's
-  std::vector<std::uint32_t> kept;  // kept[0, size); one slot more for the branch-free push
+  std::vector<LinePoint> points;
+  std::vector<LinePoint> kept;  // kept[0, size); one slot more for the branch-free push
   std::uint32_t count = 0, size = 0, next = 0;
   int line = 0;  // the row (of a row chain) or column
-  double g = 1, sqrt_g = 1, band_rounding = 0;
+  double sqrt_g = 1;
+  double band_length = 0, band_norm = 0;  // the band's constants (above), divided by g
 
-  void Reserve(std::size_t points) {
-    u.resize(points);
-    z.resize(points);
-    r.resize(points);
-    along.resize(points);
-    kept.resize(points + 1);
+  void Reserve(std::size_t size_points) {
+    points.resize(size_points);
+    kept.resize(size_points + 1);
   }
+  // `t`: w's component off the line's axis, (row - cy) / fy for a row.
   void Start(int line_index, double t) {
     line = line_index;
-    g = 1 + t * t;
+    const double g = 1 + t * t;
     sqrt_g = std::sqrt(g);
-    band_rounding = kBandArithmetic * (1 + sqrt_g);
+    band_length = (1.1e-11 * sqrt_g + 1e-13 * (1 + sqrt_g)) / (4 * g);
+    band_norm = 1.1e-13 / sqrt_g;
     count = size = next = 0;
   }
   void Add(int index, double u_m, double z_m) {
-    u[count] = u_m;
-    z[count] = z_m;
-    r[count] = std::abs(u_m) + sqrt_g * z_m;
-    along[count] = index;
-    ++count;
+    points[count++] = {u_m, z_m, std::abs(u_m) + sqrt_g * z_m, index};
   }
 };
+
+constexpr std::size_t kChainsAtOnce = 4, kMaxChainsAtOnce = 4;
 
 struct ChainCounters {
   std::size_t steps = 0;  // inside tests made
@@ -88,50 +92,72 @@ struct ChainCounters {
 // triangle (centre, the one below it, the next point), else pushes the next point, which is the
 // decision sequence of "for each point: pop while inside, then push". Several independent
 // chains interleaved, without a branch on the decision, keep the core busy while one waits for
-// its arithmetic. kept[0, size) holds the indices of the points that may be hull vertices.
-// `back_project(chain, i)` gives the 3D point of chain's point i, for the steps in the margin.
+// its arithmetic. kept[0, size) holds the points that may be hull vertices.
+// `back_project(chain, point)` gives a point's 3D coordinates, for the steps in the margin.
 template <typename BackProjectFn>
 void RunChains(Chain* chains, std::size_t count, const BackProjectFn& back_project,
                ChainCounters& counters) {
+  // Each chain's walk as pointers (held in registers, not reloaded from the Chain): the next
+  // point, the end, and the slot above the stack's top.
+  struct Walk {
+    const LinePoint* next;
+    const LinePoint* end;
+    LinePoint* above_top;
+    LinePoint* two_kept;  // above_top >= two_kept: at least two kept
+    double sqrt_g, band_length, band_norm;
+  };
+  Walk walks[kMaxChainsAtOnce];
+  for (std::size_t k = 0; k < kMaxChainsAtOnce; ++k) {
+    Chain& c = chains[std::min(k, count - 1)];
+    const bool real = k < count;
+    walks[k] = {c.points.data(), c.points.data() + (real ? c.count : 0),
+                c.kept.data(),   c.kept.data() + 2,
+                c.sqrt_g,        c.band_length,
+                c.band_norm};
+  }
+  std::size_t steps = 0, exact = 0;
+  const auto step = [&](Walk& w, std::size_t k) {
+    if (w.next == w.end) return false;
+    const bool two = w.above_top >= w.two_kept;
+    const LinePoint& a = two ? w.above_top[-2] : *w.next;
+    const LinePoint& m = two ? w.above_top[-1] : *w.next;
+    const LinePoint& b = *w.next;
+    const double dum = m.u - a.u, dzm = m.z - a.z;
+    const double dub = b.u - a.u, dzb = b.z - a.z;
+    const double side = (dub * dzm - dzb * dum) * (a.u * b.z - a.z * b.u);  // over g
+    const double p = std::max(std::max(a.r, m.r), b.r);
+    const double length =
+        std::abs(dub) + std::abs(dum) + w.sqrt_g * (std::abs(dzb) + std::abs(dzm));
+    const double band = length * p * p * (length * w.band_length + p * w.band_norm);
+    // Equal depths: a row's (column's) Y (X) is then the same too, so the 3D side is 0.
+    bool inside = (side > band) | ((a.z == m.z) & (m.z == b.z));
+    const bool unsure = two & !inside & !(side < -band);
+    steps += two;
+    if (unsure) {
+      ++exact;
+      const Chain& c = chains[k];
+      inside = InsideCentreTriangle(back_project(c, a), back_project(c, m), back_project(c, b));
+    }
+    const std::ptrdiff_t pop = two & inside;  // arithmetic, not a branch on the decision
+    *w.above_top = b;
+    w.above_top += 1 - 2 * pop;
+    w.next += 1 - pop;
+    return true;
+  };
+  static_assert(kMaxChainsAtOnce == 4);
   bool running = true;
   while (running) {
-    running = false;
-    for (std::size_t k = 0; k < count; ++k) {
-      Chain& c = chains[k];
-      if (c.next == c.count) continue;
-      running = true;
-      const bool two = c.size >= 2;
-      const std::uint32_t below = two ? c.kept[c.size - 2] : 0, top = two ? c.kept[c.size - 1] : 0;
-      const std::uint32_t next = c.next;
-      const double ua = c.u[below], za = c.z[below], zm = c.z[top], zb = c.z[next];
-      const double dum = c.u[top] - ua, dzm = zm - za;
-      const double dub = c.u[next] - ua, dzb = zb - za;
-      const double d_ab = ua * zb - za * c.u[next];
-      const double side = (dub * dzm - dzb * dum) * d_ab * c.g;
-      const double p = std::max(std::max(c.r[below], c.r[top]), c.r[next]);
-      const double len_ab = std::abs(dub) + c.sqrt_g * std::abs(dzb);
-      const double len_am = std::abs(dum) + c.sqrt_g * std::abs(dzm);
-      const double n = c.sqrt_g * (std::abs(d_ab) + 1e-15 * p * p);
-      const double band = len_ab * len_am * (kBandTolerance * n + c.band_rounding * p * p) +
-                          kBandPoints * p * (len_ab + len_am) * n;
-      // Equal depths: a row's (column's) Y (X) is then the same too, so the 3D side is 0.
-      bool inside = (side > band) | ((za == zm) & (zm == zb));
-      const bool unsure = two & !inside & !(side < -band);
-      counters.steps += two;
-      if (unsure) {
-        ++counters.exact;
-        inside = InsideCentreTriangle(back_project(c, below), back_project(c, top),
-                                      back_project(c, next));
-      }
-      const bool pop = two & inside;
-      c.kept[c.size] = next;
-      c.size = pop ? c.size - 1 : c.size + 1;
-      c.next += pop ? 0 : 1;
-    }
+    running = step(walks[0], 0);
+    running |= step(walks[1], 1);
+    running |= step(walks[2], 2);
+    running |= step(walks[3], 3);
   }
+  for (std::size_t k = 0; k < count; ++k) {
+    chains[k].size = static_cast<std::uint32_t>(walks[k].above_top - chains[k].kept.data());
+  }
+  counters.steps += steps;
+  counters.exact += exact;
 }
-
-constexpr std::size_t kChainsAtOnce = 4;
 
 // Qhull's volume of the hull of `coords` (x y z triples). Singular input -> 0.
 Expected<double> QhullVolume(std::vector<double>& coords) {
@@ -187,11 +213,11 @@ Expected<ViewContextResult> ViewContext(DepthView depth_mm, const Intrinsics& in
     std::vector<Chain> chains(kChainsAtOnce);
     for (Chain& c : chains) c.Reserve(static_cast<std::size_t>(std::max(depth_mm.width, height)));
     const auto z_m = [&](int col, int row) { return depth_mm.at(col, row) / 1000.0; };
-    const auto row_point = [&](const Chain& c, std::uint32_t i) {
-      return k.BackProject(c.along[i], c.line, z_m(c.along[i], c.line));
+    const auto row_point = [&](const Chain& c, const LinePoint& q) {
+      return k.BackProject(q.along, c.line, z_m(q.along, c.line));
     };
-    const auto column_point = [&](const Chain& c, std::uint32_t i) {
-      return k.BackProject(c.line, c.along[i], z_m(c.line, c.along[i]));
+    const auto column_point = [&](const Chain& c, const LinePoint& q) {
+      return k.BackProject(c.line, q.along, z_m(c.line, q.along));
     };
     ChainCounters counters;
     std::vector<std::uint32_t> column_size(width + 1, 0);
@@ -214,7 +240,7 @@ Expected<ViewContextResult> ViewContext(DepthView depth_mm, const Intrinsics& in
       for (int i = 0; i < rows; ++i) {
         const Chain& c = chains[static_cast<std::size_t>(i)];
         for (std::uint32_t j = 0; j < c.size; ++j) {
-          const int col = c.along[c.kept[j]];
+          const int col = c.kept[j].along;
           kept_cols.push_back(static_cast<std::uint32_t>(col));
           kept_rows.push_back(static_cast<std::uint32_t>(c.line));
           ++column_size[static_cast<std::size_t>(col) + 1];
