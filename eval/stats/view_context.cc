@@ -10,6 +10,8 @@
 
 #include "metrics/dcre.h"
 
+#include <emmintrin.h>
+
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
 }
@@ -50,7 +52,7 @@ bool InsideCentreTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& p_mid
 // norm (r = |u| + sqrt(g) z >= |p|) and its pixel index along the line (the column of a row's
 // point, the row of a column's).
 struct LinePoint {
-  double u = 0, z = 0, r = 0;
+  double u = 0, z = 0, z_scaled = 0, r = 0;  // z_scaled = sqrt(g) z
   int along = 0;
 };
 
@@ -77,11 +79,12 @@ struct Chain {
     count = size = next = 0;
   }
   void Add(int index, double u_m, double z_m) {
-    points[count++] = {u_m, z_m, std::abs(u_m) + sqrt_g * z_m, index};
+    const double z_scaled = sqrt_g * z_m;
+    points[count++] = {u_m, z_m, z_scaled, std::abs(u_m) + z_scaled, index};
   }
 };
 
-constexpr std::size_t kChainsAtOnce = 4, kMaxChainsAtOnce = 4;
+constexpr std::size_t kChainsAtOnce = 8;  // even: two per SIMD register
 
 struct ChainCounters {
   std::size_t steps = 0;  // inside tests made
@@ -94,63 +97,109 @@ struct ChainCounters {
 // chains interleaved, without a branch on the decision, keep the core busy while one waits for
 // its arithmetic. kept[0, size) holds the points that may be hull vertices.
 // `back_project(chain, point)` gives a point's 3D coordinates, for the steps in the margin.
+// A chain's walk as pointers (held in registers, not reloaded from the Chain): the next
+// point, the end, and the slot above the stack's top.
+struct Walk {
+  const LinePoint* next;
+  const LinePoint* end;
+  LinePoint* above_top;
+  LinePoint* two_kept;  // above_top >= two_kept: at least two kept
+};
+
+// Two chains' steps at once, one per SSE2 lane (the same operations as one chain's, lane by
+// lane). Returns whether either chain was still running.
+template <typename BackProjectFn>
+bool StepPair(Walk* w, const Chain* chains, __m128d band_length, __m128d band_norm,
+              const BackProjectFn& back_project, std::size_t& steps, std::size_t& exact) {
+  static const LinePoint kIdle[1] = {};
+  const bool active[2] = {w[0].next != w[0].end, w[1].next != w[1].end};
+  if (!(active[0] | active[1])) return false;
+  bool two[2];
+  const LinePoint *a[2], *m[2], *b[2];
+  for (int i = 0; i < 2; ++i) {
+    two[i] = active[i] & (w[i].above_top >= w[i].two_kept);
+    b[i] = active[i] ? w[i].next : kIdle;
+    a[i] = two[i] ? w[i].above_top - 2 : b[i];
+    m[i] = two[i] ? w[i].above_top - 1 : b[i];
+  }
+  const auto load = [](const LinePoint* const q[2], __m128d& u, __m128d& z, __m128d& z_scaled,
+                       __m128d& r) {
+    const __m128d q0 = _mm_loadu_pd(&q[0]->u), q1 = _mm_loadu_pd(&q[1]->u);
+    u = _mm_unpacklo_pd(q0, q1);
+    z = _mm_unpackhi_pd(q0, q1);
+    z_scaled = _mm_loadh_pd(_mm_load_sd(&q[0]->z_scaled), &q[1]->z_scaled);
+    r = _mm_loadh_pd(_mm_load_sd(&q[0]->r), &q[1]->r);
+  };
+  __m128d ua, za, sa, ra, um, zm, sm, rm, ub, zb, sb, rb;
+  load(a, ua, za, sa, ra);
+  load(m, um, zm, sm, rm);
+  load(b, ub, zb, sb, rb);
+  const __m128d sign = _mm_set1_pd(-0.0);
+  const __m128d dum = _mm_sub_pd(um, ua), dzm = _mm_sub_pd(zm, za);
+  const __m128d dub = _mm_sub_pd(ub, ua), dzb = _mm_sub_pd(zb, za);
+  const __m128d side = _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(dub, dzm), _mm_mul_pd(dzb, dum)),
+                                  _mm_sub_pd(_mm_mul_pd(ua, zb), _mm_mul_pd(za, ub)));
+  const __m128d p = _mm_max_pd(_mm_max_pd(ra, rm), rb);
+  // |ab| + |am| <= |du_b| + |du_m| + sqrt(g) (|dz_b| + |dz_m|) (to rounding, in the band's slack)
+  const __m128d length = _mm_add_pd(
+      _mm_add_pd(_mm_andnot_pd(sign, dub), _mm_andnot_pd(sign, dum)),
+      _mm_add_pd(_mm_andnot_pd(sign, _mm_sub_pd(sb, sa)), _mm_andnot_pd(sign, _mm_sub_pd(sm, sa))));
+  const __m128d band =
+      _mm_mul_pd(_mm_mul_pd(length, _mm_mul_pd(p, p)),
+                 _mm_add_pd(_mm_mul_pd(length, band_length), _mm_mul_pd(p, band_norm)));
+  const __m128d flat = _mm_and_pd(_mm_cmpeq_pd(za, zm), _mm_cmpeq_pd(zm, zb));
+  const __m128d in = _mm_or_pd(_mm_cmpgt_pd(side, band), flat);
+  const __m128d out = _mm_cmplt_pd(side, _mm_xor_pd(band, sign));
+  const int inside_bits = _mm_movemask_pd(in), sure_bits = _mm_movemask_pd(_mm_or_pd(in, out));
+  for (int i = 0; i < 2; ++i) {
+    if (!active[i]) continue;
+    bool inside = (inside_bits >> i) & 1;
+    steps += two[i];
+    if (two[i] & !((sure_bits >> i) & 1)) {
+      ++exact;
+      inside = InsideCentreTriangle(back_project(chains[i], *a[i]), back_project(chains[i], *m[i]),
+                                    back_project(chains[i], *b[i]));
+    }
+    const std::ptrdiff_t pop = two[i] & inside;  // arithmetic, not a branch on the decision
+    *w[i].above_top = *b[i];
+    w[i].above_top += 1 - 2 * pop;
+    w[i].next += 1 - pop;
+  }
+  return true;
+}
+
+// Runs the chains to the end, one step of each in turn: a step pops the top when it lies in the
+// triangle (centre, the one below it, the next point), else pushes the next point, which is the
+// decision sequence of "for each point: pop while inside, then push". Several independent
+// chains interleaved (two per SIMD register), without a branch on the decision, keep the core
+// busy while one waits for its arithmetic. kept[0, size) holds the points that may be hull
+// vertices. `back_project(chain, point)` gives a point's 3D coordinates, for the steps in the
+// margin.
 template <typename BackProjectFn>
 void RunChains(Chain* chains, std::size_t count, const BackProjectFn& back_project,
                ChainCounters& counters) {
-  // Each chain's walk as pointers (held in registers, not reloaded from the Chain): the next
-  // point, the end, and the slot above the stack's top.
-  struct Walk {
-    const LinePoint* next;
-    const LinePoint* end;
-    LinePoint* above_top;
-    LinePoint* two_kept;  // above_top >= two_kept: at least two kept
-    double sqrt_g, band_length, band_norm;
-  };
-  Walk walks[kMaxChainsAtOnce];
-  for (std::size_t k = 0; k < kMaxChainsAtOnce; ++k) {
-    Chain& c = chains[std::min(k, count - 1)];
-    const bool real = k < count;
-    walks[k] = {c.points.data(), c.points.data() + (real ? c.count : 0),
-                c.kept.data(),   c.kept.data() + 2,
-                c.sqrt_g,        c.band_length,
-                c.band_norm};
+  Walk walks[kChainsAtOnce];
+  double band_length[kChainsAtOnce], band_norm[kChainsAtOnce];
+  for (std::size_t k = 0; k < kChainsAtOnce; ++k) {
+    Chain& c = chains[std::min(k, count - 1)];  // beyond count: an idle walk
+    walks[k] = {c.points.data(), c.points.data() + (k < count ? c.count : 0), c.kept.data(),
+                c.kept.data() + 2};
+    band_length[k] = c.band_length;
+    band_norm[k] = c.band_norm;
+  }
+  __m128d pair_length[kChainsAtOnce / 2], pair_norm[kChainsAtOnce / 2];
+  for (std::size_t j = 0; j < kChainsAtOnce / 2; ++j) {
+    pair_length[j] = _mm_loadu_pd(band_length + 2 * j);
+    pair_norm[j] = _mm_loadu_pd(band_norm + 2 * j);
   }
   std::size_t steps = 0, exact = 0;
-  const auto step = [&](Walk& w, std::size_t k) {
-    if (w.next == w.end) return false;
-    const bool two = w.above_top >= w.two_kept;
-    const LinePoint& a = two ? w.above_top[-2] : *w.next;
-    const LinePoint& m = two ? w.above_top[-1] : *w.next;
-    const LinePoint& b = *w.next;
-    const double dum = m.u - a.u, dzm = m.z - a.z;
-    const double dub = b.u - a.u, dzb = b.z - a.z;
-    const double side = (dub * dzm - dzb * dum) * (a.u * b.z - a.z * b.u);  // over g
-    const double p = std::max(std::max(a.r, m.r), b.r);
-    const double length =
-        std::abs(dub) + std::abs(dum) + w.sqrt_g * (std::abs(dzb) + std::abs(dzm));
-    const double band = length * p * p * (length * w.band_length + p * w.band_norm);
-    // Equal depths: a row's (column's) Y (X) is then the same too, so the 3D side is 0.
-    bool inside = (side > band) | ((a.z == m.z) & (m.z == b.z));
-    const bool unsure = two & !inside & !(side < -band);
-    steps += two;
-    if (unsure) {
-      ++exact;
-      const Chain& c = chains[k];
-      inside = InsideCentreTriangle(back_project(c, a), back_project(c, m), back_project(c, b));
-    }
-    const std::ptrdiff_t pop = two & inside;  // arithmetic, not a branch on the decision
-    *w.above_top = b;
-    w.above_top += 1 - 2 * pop;
-    w.next += 1 - pop;
-    return true;
-  };
-  static_assert(kMaxChainsAtOnce == 4);
   bool running = true;
   while (running) {
-    running = step(walks[0], 0);
-    running |= step(walks[1], 1);
-    running |= step(walks[2], 2);
-    running |= step(walks[3], 3);
+    running = false;
+    for (std::size_t j = 0; j < kChainsAtOnce / 2; ++j) {
+      running |= StepPair(walks + 2 * j, chains + std::min(2 * j, count - 1), pair_length[j],
+                          pair_norm[j], back_project, steps, exact);
+    }
   }
   for (std::size_t k = 0; k < count; ++k) {
     chains[k].size = static_cast<std::uint32_t>(walks[k].above_top - chains[k].kept.data());
