@@ -208,6 +208,28 @@ void RunChains(Chain* chains, std::size_t count, const BackProjectFn& back_proje
   counters.exact += exact;
 }
 
+// Chain c's points from one depth row: those of k.BackProject(col, row, raw / 1000.0), X and Z,
+// two pixels per SSE2 register (the same IEEE operations in each lane).
+void AddRow(const std::uint16_t* raw_mm, int width, const Intrinsics& k, Chain& c) {
+  const __m128d thousand = _mm_set1_pd(1000.0), cx = _mm_set1_pd(k.cx), fx = _mm_set1_pd(k.fx);
+  int col = 0;
+  for (; col + 1 < width; col += 2) {
+    if ((raw_mm[col] | raw_mm[col + 1]) == 0) continue;
+    const __m128d z = _mm_div_pd(_mm_set_pd(raw_mm[col + 1], raw_mm[col]), thousand);
+    const __m128d x = _mm_div_pd(_mm_mul_pd(z, _mm_sub_pd(_mm_set_pd(col + 1, col), cx)), fx);
+    double xs[2], zs[2];
+    _mm_storeu_pd(xs, x);
+    _mm_storeu_pd(zs, z);
+    if (raw_mm[col] != 0) c.Add(col, xs[0], zs[0]);
+    if (raw_mm[col + 1] != 0) c.Add(col + 1, xs[1], zs[1]);
+  }
+  for (; col < width; ++col) {
+    if (raw_mm[col] == 0) continue;
+    const Eigen::Vector3d p = k.BackProject(col, 0, raw_mm[col] / 1000.0);
+    c.Add(col, p.x(), p.z());
+  }
+}
+
 // Qhull's volume of the hull of `coords` (x y z triples). Singular input -> 0.
 Expected<double> QhullVolume(std::vector<double>& coords) {
   const int n = static_cast<int>(coords.size() / 3);
@@ -277,12 +299,8 @@ Expected<ViewContextResult> ViewContext(DepthView depth_mm, const Intrinsics& in
         Chain& c = chains[static_cast<std::size_t>(i)];
         const int row = row0 + i;
         c.Start(row, (row - k.cy) / k.fy);
-        for (int col = 0; col < depth_mm.width; ++col) {
-          const std::uint16_t raw = depth_mm.at(col, row);
-          if (raw == 0) continue;
-          const Eigen::Vector3d p = k.BackProject(col, row, raw / 1000.0);
-          c.Add(col, p.x(), p.z());
-        }
+        AddRow(depth_mm.pixels.data() + static_cast<std::size_t>(row) * width, depth_mm.width, k,
+               c);
         result.points += c.count;
       }
       RunChains(chains.data(), static_cast<std::size_t>(rows), row_point, counters);
