@@ -1,9 +1,13 @@
 // Context's prefilter against the first implementation of the same rule (kept here as the
-// reference: points behind pointers, the tolerance test with its three norms, one chain at a
-// time): the points handed to Qhull and the volume must be the same to the bit, on the depth
-// maps of a synthetic world and on noisy ones where near-ties are common.
+// reference: points behind pointers, the tolerance test in 3D with its three norms, one chain
+// at a time): the points handed to Qhull and the volume must be the same to the bit, on the
+// depth maps of a synthetic world and on ones built for near-ties (flat walls, depth steps,
+// sparse rows, the rows and columns through the optical axis), where the 2D form of the test
+// must hand the close calls to the 3D definition.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -95,12 +99,31 @@ ViewContextResult ReferenceViewContext(DepthView depth_mm, const Intrinsics& int
   return result;
 }
 
-void ExpectSameAsReference(const DepthImage& depth, const Intrinsics& k, const std::string& what) {
+// Returns the prefilter's result (for its counters).
+ViewContextResult ExpectSameAsReference(const DepthImage& depth, const Intrinsics& k,
+                                        const std::string& what) {
   const ViewContextResult fast = ViewContext(depth, k).value();
   const ViewContextResult reference = ReferenceViewContext(depth, k);
   EXPECT_EQ(fast.points, reference.points) << what;
   EXPECT_EQ(fast.hull_input, reference.hull_input) << what;
   EXPECT_EQ(fast.volume_m3, reference.volume_m3) << what;  // to the bit
+  EXPECT_LE(fast.exact_side_tests, fast.side_tests) << what;
+  return fast;
+}
+
+// Depth in mm of the plane n . p = d seen at each pixel (0 where it is behind the camera or
+// beyond 65 m), rounded as a renderer's depth is.
+DepthImage PlaneDepth(int w, int h, const Intrinsics& k, const Eigen::Vector3d& n, double d_m) {
+  DepthImage depth(w, h);
+  for (int row = 0; row < h; ++row) {
+    for (int col = 0; col < w; ++col) {
+      const Eigen::Vector3d ray((col - k.cx) / k.fx, (row - k.cy) / k.fy, 1.0);
+      const double z_mm = 1000 * d_m / n.dot(ray);
+      if (z_mm > 0.5 && z_mm < 65000)
+        depth.at(col, row) = static_cast<std::uint16_t>(std::lround(z_mm));
+    }
+  }
+  return depth;
 }
 
 TEST(ViewContextReference, SyntheticWorldDepthMapsGiveTheSameHullToTheBit) {
@@ -137,6 +160,69 @@ TEST(ViewContextReference, NoisyAndFlatDepthMapsGiveTheSameHullToTheBit) {
     }
     ExpectSameAsReference(depth, k, "trial " + std::to_string(trial));
   }
+}
+
+// Integer cx, cy: row cy's plane and column cx's plane contain the optical axis (t = 0, and X
+// = 0 exactly down column cx).
+const Intrinsics kAxisIntrinsics{300.0, 310.0, 80.0, 60.0, 161, 121};
+
+TEST(ViewContextReference, FlatWallsGiveTheSameHullToTheBit) {
+  // Fronto-parallel walls (equal depths: exact ties, the 3D side is 0), walls turned about
+  // either axis or both (collinear runs in every row or column), far and near.
+  const Intrinsics& k = kAxisIntrinsics;
+  std::size_t tests = 0, exact = 0;
+  int wall = 0;
+  for (const double d_m : {0.5, 2.0, 7.3}) {
+    for (const Eigen::Vector3d& n :
+         {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.3, 0, 1), Eigen::Vector3d(0, -0.45, 1),
+          Eigen::Vector3d(0.2, 0.1, 1), Eigen::Vector3d(-0.9, 0.05, 0.4),
+          Eigen::Vector3d(0.01, 0.002, 1)}) {
+      const auto result = ExpectSameAsReference(PlaneDepth(k.width_px, k.height_px, k, n, d_m), k,
+                                                "wall " + std::to_string(wall++));
+      tests += result.side_tests;
+      exact += result.exact_side_tests;
+    }
+  }
+  // The margin hands over some close calls, and only a few.
+  EXPECT_GT(exact, 0u);
+  EXPECT_LT(exact * 100, tests);
+}
+
+TEST(ViewContextReference, StepsSparseRowsAndTheAxisGiveTheSameHullToTheBit) {
+  const Intrinsics& k = kAxisIntrinsics;
+  std::mt19937 rng(23);
+  std::uniform_int_distribution<int> level(0, 3), coin(0, 1), narrow(0, 3);
+  for (int trial = 0; trial < 8; ++trial) {
+    DepthImage depth(k.width_px, k.height_px);
+    for (int row = 0; row < depth.height; ++row) {
+      const int kind = row % 7;
+      for (int col = 0; col < depth.width; ++col) {
+        int z_mm = 2000 + 250 * ((col / 9 + row / 11 + trial) % 4);          // depth steps
+        if (trial % 2 == 1) z_mm = 1500 + narrow(rng);                       // near-equal depths
+        if (kind == 1 && col != (row * 13 + trial) % depth.width) z_mm = 0;  // one pixel
+        if (kind == 2) z_mm = 0;                                             // empty row
+        if (kind == 3 && col % 2 == 1) z_mm = 0;                             // every other
+        if (kind == 4 && col % 17 == 0) z_mm += 400 * level(rng) - 600;      // spikes
+        if (row == 60 || col == 80) z_mm = 3000 + coin(rng);  // the rows/columns on the axis
+        depth.at(col, row) = static_cast<std::uint16_t>(std::max(z_mm, 0));
+      }
+    }
+    ExpectSameAsReference(depth, k, "trial " + std::to_string(trial));
+  }
+  // Only the axis row and column: a cross of points through the axis.
+  DepthImage cross(k.width_px, k.height_px);
+  for (int col = 0; col < cross.width; ++col) cross.at(col, 60) = 2500;
+  for (int row = 0; row < cross.height; ++row)
+    cross.at(80, row) = static_cast<std::uint16_t>(1800 + row);
+  ExpectSameAsReference(cross, k, "cross");
+  // One row, one column and a single pixel.
+  DepthImage one_row(k.width_px, k.height_px);
+  for (int col = 0; col < one_row.width; ++col)
+    one_row.at(col, 17) = static_cast<std::uint16_t>(900 + 3 * col);
+  ExpectSameAsReference(one_row, k, "one row");
+  DepthImage one_pixel(k.width_px, k.height_px);
+  one_pixel.at(5, 9) = 1234;
+  ExpectSameAsReference(one_pixel, k, "one pixel");
 }
 
 }  // namespace
