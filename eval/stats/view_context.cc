@@ -23,7 +23,7 @@ namespace {
 // between those of a and b): on the origin's side of the segment a-b or on it, to 1e-12
 // relative (so that the collinear points of a flat surface go too; what that can move is far
 // below Qhull's own precision). This is the rule's definition, on the back-projected points;
-// the chains below decide most steps without it (SurelyInside/SurelyOutside).
+// the chains below decide nearly all steps from a 2D form of it (next) and call it for the rest.
 bool InsideCentreTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& p_mid,
                           const Eigen::Vector3d& b) {
   const Eigen::Vector3d n = a.cross(b);  // origin side: (b - a) x (0 - a) = a x b
@@ -42,7 +42,8 @@ bool InsideCentreTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& p_mid
 // the 2D values, rounding included): the 3D side differs from the 2D one by at most 6.1u (P (A +
 // M) N + A M P^2) (Y is t Z only to 3 roundings), 13u A M P^2 (the 3D arithmetic) and (8.1 +
 // 6.1 sqrt(g)) u A M P^2 (the 2D arithmetic); the tolerance is at most 1.0001e-12 A M (N +
-// 3.5u P^2). The band, with A M <= (A + M)^2 / 4 and N <= sqrt(g) P^2, is
+// 3.5u P^2). The band, with A M <= (A + M)^2 / 4 and N <= sqrt(g) P^2 (compared with the 2D
+// side without its factor g, so divided by g below), is
 // (A + M) P^2 ((A + M) (1.1e-11 sqrt(g) + 1e-13 (1 + sqrt(g))) / 4 + 1.1e-13 P sqrt(g)),
 // 10x or more each of these, so a 2D side above it proves "inside", one below minus it
 // "outside"; in between the definition decides, on the back-projected points (recomputed:
@@ -91,12 +92,6 @@ struct ChainCounters {
   std::size_t exact = 0;  // of which decided by InsideCentreTriangle (within the margin)
 };
 
-// Runs the chains to the end, one step of each in turn: a step pops the top when it lies in the
-// triangle (centre, the one below it, the next point), else pushes the next point, which is the
-// decision sequence of "for each point: pop while inside, then push". Several independent
-// chains interleaved, without a branch on the decision, keep the core busy while one waits for
-// its arithmetic. kept[0, size) holds the points that may be hull vertices.
-// `back_project(chain, point)` gives a point's 3D coordinates, for the steps in the margin.
 // A chain's walk as pointers (held in registers, not reloaded from the Chain): the next
 // point, the end, and the slot above the stack's top.
 struct Walk {
@@ -147,6 +142,7 @@ bool StepPair(Walk* w, const Chain* chains, __m128d band_length, __m128d band_no
   const __m128d band =
       _mm_mul_pd(_mm_mul_pd(length, _mm_mul_pd(p, p)),
                  _mm_add_pd(_mm_mul_pd(length, band_length), _mm_mul_pd(p, band_norm)));
+  // Equal depths: a row's (column's) Y (X) is then the same too, so the 3D side is exactly 0.
   const __m128d flat = _mm_and_pd(_mm_cmpeq_pd(za, zm), _mm_cmpeq_pd(zm, zb));
   const __m128d in = _mm_or_pd(_mm_cmpgt_pd(side, band), flat);
   const __m128d out = _mm_cmplt_pd(side, _mm_xor_pd(band, sign));
@@ -230,6 +226,12 @@ void AddRow(const std::uint16_t* raw_mm, int width, const Intrinsics& k, Chain& 
   }
 }
 
+// The prefilter's buffers.
+struct Scratch {
+  std::vector<Chain> chains;
+  std::vector<std::uint32_t> column_size, kept_cols, kept_rows, by_column, fill;
+};
+
 // Qhull's volume of the hull of `coords` (x y z triples). Singular input -> 0.
 Expected<double> QhullVolume(std::vector<double>& coords) {
   const int n = static_cast<int>(coords.size() / 3);
@@ -281,7 +283,11 @@ Expected<ViewContextResult> ViewContext(DepthView depth_mm, const Intrinsics& in
     // Rows first (in row order), then the columns of what the rows kept, each in row order;
     // kChainsAtOnce lines at a time, their survivors appended in line order.
     const int height = depth_mm.height;
-    std::vector<Chain> chains(kChainsAtOnce);
+    // Buffers kept per thread across frames (a frame's chains alone are ~0.6 MB: allocated
+    // afresh they cost page faults each frame).
+    thread_local Scratch scratch;
+    std::vector<Chain>& chains = scratch.chains;
+    chains.resize(kChainsAtOnce);
     for (Chain& c : chains) c.Reserve(static_cast<std::size_t>(std::max(depth_mm.width, height)));
     const auto z_m = [&](int col, int row) { return depth_mm.at(col, row) / 1000.0; };
     const auto row_point = [&](const Chain& c, const LinePoint& q) {
@@ -291,8 +297,12 @@ Expected<ViewContextResult> ViewContext(DepthView depth_mm, const Intrinsics& in
       return k.BackProject(c.line, q.along, z_m(c.line, q.along));
     };
     ChainCounters counters;
-    std::vector<std::uint32_t> column_size(width + 1, 0);
-    std::vector<std::uint32_t> kept_cols, kept_rows;  // the rows' survivors, in row order
+    std::vector<std::uint32_t>& column_size = scratch.column_size;
+    column_size.assign(width + 1, 0);
+    std::vector<std::uint32_t>& kept_cols = scratch.kept_cols;  // the rows' survivors, in row order
+    std::vector<std::uint32_t>& kept_rows = scratch.kept_rows;
+    kept_cols.clear();
+    kept_rows.clear();
     for (int row0 = 0; row0 < height; row0 += static_cast<int>(kChainsAtOnce)) {
       const int rows = std::min(static_cast<int>(kChainsAtOnce), height - row0);
       for (int i = 0; i < rows; ++i) {
@@ -316,9 +326,11 @@ Expected<ViewContextResult> ViewContext(DepthView depth_mm, const Intrinsics& in
     }
     // Stable counting sort by column: each column's points stay in row order.
     for (std::size_t col = 0; col < width; ++col) column_size[col + 1] += column_size[col];
-    std::vector<std::uint32_t> by_column(kept_rows.size());
+    std::vector<std::uint32_t>& by_column = scratch.by_column;
+    by_column.resize(kept_rows.size());
     {
-      std::vector<std::uint32_t> fill(column_size.begin(), column_size.end() - 1);
+      std::vector<std::uint32_t>& fill = scratch.fill;
+      fill.assign(column_size.begin(), column_size.end() - 1);
       for (std::size_t i = 0; i < kept_rows.size(); ++i)
         by_column[fill[kept_cols[i]]++] = kept_rows[i];
     }

@@ -40,6 +40,10 @@ struct ViewContextResult {
 // so it is not a hull vertex and dropping it leaves the hull unchanged (a Graham-style pass
 // from the centre; points on the segment to 1e-12 relative count as inside). The same
 // pass then runs over the columns of what is left. Qhull computes the hull of the rest.
+// Each test is decided from the points' 2D coordinates in their row's (column's) plane when a
+// proven error bound puts it clear of the tolerance, else by the 3D formula on the
+// back-projected points, so the decisions are those of the 3D rule (side_tests counts them,
+// exact_side_tests the ones the 3D formula made).
 Expected<ViewContextResult> ViewContext(DepthView depth_mm, const Intrinsics& intrinsics,
                                         const ViewContextOptions& options = {});
 

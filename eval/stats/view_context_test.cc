@@ -20,8 +20,13 @@ TEST(ViewContext, ConstantDepthGivesTheFrustumPyramid) {
     EXPECT_NEAR(result.volume_m3, expected, 1e-12 * expected) << prefilter;
     EXPECT_EQ(result.points, static_cast<std::size_t>(w * h + 1));
   }
-  // The prefilter leaves only the 4 corners and the centre.
-  EXPECT_EQ(ViewContext(DepthImage(w, h, 2000), k).value().hull_input, 5u);
+  // The prefilter leaves only the 4 corners and the centre. Equal depths in a row (column) are
+  // exact ties that need no 3D test: the 3D side is exactly 0 there.
+  const auto filtered = ViewContext(DepthImage(w, h, 2000), k).value();
+  EXPECT_EQ(filtered.hull_input, 5u);
+  EXPECT_GE(filtered.side_tests, static_cast<std::size_t>((w - 2) * h));
+  EXPECT_EQ(filtered.exact_side_tests, 0u);
+  EXPECT_EQ(ViewContext(DepthImage(w, h, 2000), k, {false}).value().side_tests, 0u);
 }
 
 TEST(ViewContext, UsesTheIntrinsicsScaledToTheDepthMap) {
