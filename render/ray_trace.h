@@ -135,12 +135,10 @@ void TraceTilePackets(RTCScene scene, RTCIntersectContext& context, const RayCam
   }
 }
 
-// Traces every pixel of `rect` against `scene`, calling shade(col, row, hit) for pixels that hit
-// a surface with near <= z <= far (in parallel over 8x8 tiles; `shade` must be thread-safe for
-// distinct pixels).
-template <typename Shade>
-void Trace(RTCScene scene, const RayCamera& cam, const PixelRect& rect, RayMode mode,
-           const Shade& shade) {
+// Calls trace_tile(context, tile) for every 8x8 tile of `rect`, in parallel over the tiles, each
+// TBB task with denormals flushed and its own intersect context (coherent for packets).
+template <typename TraceTile>
+void ForEachTile(const PixelRect& rect, RayMode mode, const TraceTile& trace_tile) {
   if (rect.empty()) return;
   const int tiles_x = (rect.col1 - rect.col0 + kTilePx - 1) / kTilePx;
   const int tiles_y = (rect.row1 - rect.row0 + kTilePx - 1) / kTilePx;
@@ -157,13 +155,24 @@ void Trace(RTCScene scene, const RayCamera& cam, const PixelRect& rect, RayMode 
                         const int tr0 = rect.row0 + (tile / tiles_x) * kTilePx;
                         const PixelRect tile_rect{tc0, tr0, std::min(tc0 + kTilePx, rect.col1),
                                                   std::min(tr0 + kTilePx, rect.row1)};
-                        if (mode == RayMode::kSingleRays) {
-                          TraceTileSingleRays(scene, context, cam, tile_rect, shade);
-                        } else {
-                          TraceTilePackets(scene, context, cam, tile_rect, shade);
-                        }
+                        trace_tile(context, tile_rect);
                       }
                     });
+}
+
+// Traces every pixel of `rect` against `scene`, calling shade(col, row, hit) for pixels that hit
+// a surface with near <= z <= far (in parallel over 8x8 tiles; `shade` must be thread-safe for
+// distinct pixels).
+template <typename Shade>
+void Trace(RTCScene scene, const RayCamera& cam, const PixelRect& rect, RayMode mode,
+           const Shade& shade) {
+  ForEachTile(rect, mode, [&](RTCIntersectContext& context, const PixelRect& tile) {
+    if (mode == RayMode::kSingleRays) {
+      TraceTileSingleRays(scene, context, cam, tile, shade);
+    } else {
+      TraceTilePackets(scene, context, cam, tile, shade);
+    }
+  });
 }
 
 // Depth in millimetres, rounded to nearest (halves away from zero, as std::round, but inline:

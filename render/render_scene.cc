@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "render/lane_shading.h"
 #include "render/ray_trace.h"
 #include "render/render_scene_state.h"
 #include "render/texture_sampling.h"
@@ -61,6 +62,30 @@ std::string ValidateMesh(const Mesh& mesh) {
   return {};
 }
 
+// Whether `state`'s packets are shaded in SIMD lanes (render/lane_shading.h).
+bool LanesApply(const RenderSceneState& state, const RenderOptions& options) {
+  return options.ray_mode == RayMode::kPackets16 && options.shade_mode == ShadeMode::kSimdLanes &&
+         !state.mesh.triangles.empty() && lane_shading::Available() &&
+         lane_shading::Addressable(state.mesh.triangles.size(), state.texture);
+}
+
+// Sizes an asked image to w x h, reusing its buffer when it has the right size (zeroed when
+// `zero`); empties an image not asked.
+template <typename T>
+void Prepare(Image<T>& image, bool asked, int w, int h, bool zero) {
+  if (!asked) {
+    image = Image<T>();
+    return;
+  }
+  if (image.pixels.size() != static_cast<std::size_t>(w) * static_cast<std::size_t>(h)) {
+    image = Image<T>(w, h, T{});
+    return;
+  }
+  image.width = w;
+  image.height = h;
+  if (zero) std::fill(image.pixels.begin(), image.pixels.end(), T{});
+}
+
 }  // namespace
 
 Expected<RenderScene> RenderScene::Create(const Mesh& mesh) { return Create(Mesh(mesh)); }
@@ -89,7 +114,10 @@ Expected<RenderScene> RenderScene::Create(Mesh&& mesh) {
   return RenderScene(std::move(impl));
 }
 
-RenderScene::RenderScene(std::unique_ptr<RenderSceneState> impl) : impl_(std::move(impl)) {}
+RenderScene::RenderScene(std::unique_ptr<RenderSceneState> impl)
+    : impl_(std::move(impl)),
+      corners_(std::make_unique<const lane_shading::CornerTables>(
+          lane_shading::MakeCornerTables(impl_->mesh, impl_->index_buffer))) {}
 RenderScene::RenderScene(RenderScene&&) noexcept = default;
 RenderScene& RenderScene::operator=(RenderScene&&) noexcept = default;
 RenderScene::~RenderScene() = default;
@@ -98,16 +126,42 @@ const Mesh& RenderScene::mesh() const { return impl_->mesh; }
 
 RenderedFrame RenderScene::Render(const Intrinsics& intrinsics, const Pose& world_from_cam,
                                   const RenderOptions& options) const {
+  RenderedFrame frame;
+  Render(intrinsics, world_from_cam, options, frame);
+  return frame;
+}
+
+void RenderScene::Render(const Intrinsics& intrinsics, const Pose& world_from_cam,
+                         const RenderOptions& options, RenderedFrame& frame) const {
+  ray_trace::MakeRayCamera(intrinsics, world_from_cam, options.near_m, options.far_m);  // throws
+  const int w = intrinsics.width_px, h = intrinsics.height_px;
+  // The SIMD lanes write every pixel, the scalar shading only the hits (on zeros).
+  const bool lanes = LanesApply(*impl_, options);
+  Prepare(frame.depth_mm, options.depth, w, h, !lanes);
+  Prepare(frame.color, options.color, w, h, !lanes);
+  const RenderScene* labels_scene = impl_->labels_scene.get();
+  const Mesh& ids_mesh = labels_scene != nullptr ? labels_scene->mesh() : impl_->mesh;
+  const bool ids_traced =
+      !ids_mesh.vertex_instance_ids.empty() || !ids_mesh.vertex_class_ids.empty();
+  const bool ids_zero =
+      !ids_traced || !LanesApply(labels_scene != nullptr ? *labels_scene->impl_ : *impl_, options);
+  Prepare(frame.instance_ids, options.instances, w, h, ids_zero);
+  Prepare(frame.class_ids, options.instances, w, h, ids_zero);
+  Shade(intrinsics, world_from_cam, options, frame);
+  if (options.instances && labels_scene != nullptr) {
+    // The ids from the labels mesh's own triangles: a second ray cast, ids only.
+    RenderOptions ids_only = options;
+    ids_only.depth = false;
+    ids_only.color = false;
+    labels_scene->Shade(intrinsics, world_from_cam, ids_only, frame);
+  }
+}
+
+void RenderScene::Shade(const Intrinsics& intrinsics, const Pose& world_from_cam,
+                        const RenderOptions& options, RenderedFrame& frame) const {
   const ray_trace::RayCamera cam =
       ray_trace::MakeRayCamera(intrinsics, world_from_cam, options.near_m, options.far_m);
   const int w = intrinsics.width_px, h = intrinsics.height_px;
-  RenderedFrame frame;
-  if (options.depth) frame.depth_mm = DepthImage(w, h, 0);
-  if (options.color) frame.color = ColorImage(w, h, Rgb8{0, 0, 0});
-  if (options.instances) {
-    frame.instance_ids = InstanceImage(w, h, 0);
-    frame.class_ids = Image<std::uint16_t>(w, h, 0);
-  }
   const Mesh& mesh = impl_->mesh;
   const std::vector<unsigned>& idx = impl_->index_buffer;
   const texture_sampling::PackedTexture& texture = impl_->texture;
@@ -116,9 +170,30 @@ RenderedFrame RenderScene::Render(const Intrinsics& intrinsics, const Pose& worl
   const bool has_instances = !mesh.vertex_instance_ids.empty();
   const bool has_classes = !mesh.vertex_class_ids.empty();
   const bool want_depth = options.depth, want_color = options.color;
-  const RenderScene* labels_scene = impl_->labels_scene.get();
   const bool want_ids =
-      options.instances && labels_scene == nullptr && (has_instances || has_classes);
+      options.instances && impl_->labels_scene == nullptr && (has_instances || has_classes);
+  if (!want_depth && !want_color && !want_ids) return;
+  const ray_trace::PixelRect rect{0, 0, w, h};
+  if (LanesApply(*impl_, options)) {
+    lane_shading::ShadeSource source;
+    if (textured) {
+      source.corner_uvs = mesh.corner_uvs.front().data();
+      source.texture = &texture;
+    }
+    if (vertex_coloured) source.corner_colors = corners_->colors.data();
+    if (want_ids) source.corner_ids = corners_->ids.data();
+    lane_shading::ShadeTarget target;
+    target.width = w;
+    if (want_depth) target.depth_mm = frame.depth_mm.pixels.data();
+    if (want_color) target.color = frame.color.pixels.data();
+    if (want_ids) {
+      target.instance_ids = frame.instance_ids.pixels.data();
+      target.class_ids = frame.class_ids.pixels.data();
+    }
+    lane_shading::TracePackets(impl_->scene, cam, rect, source, target);
+    return;
+  }
+  // The scalar shading: the reference of the SIMD lanes (render/lane_shading_test.cc).
   auto shade = [&](int col, int row, const Hit& hit) {
     const std::size_t p = static_cast<std::size_t>(row) * w + col;
     const std::uint16_t depth = DepthMm(hit.t);
@@ -148,19 +223,7 @@ RenderedFrame RenderScene::Render(const Intrinsics& intrinsics, const Pose& worl
       if (has_classes) frame.class_ids.pixels[p] = mesh.vertex_class_ids[vertex];
     }
   };
-  if (want_depth || want_color || want_ids) {
-    ray_trace::Trace(impl_->scene, cam, ray_trace::PixelRect{0, 0, w, h}, options.ray_mode, shade);
-  }
-  if (options.instances && labels_scene != nullptr) {
-    // The ids from the labels mesh's own triangles: a second ray cast, ids only.
-    RenderOptions ids_only = options;
-    ids_only.depth = false;
-    ids_only.color = false;
-    RenderedFrame ids = labels_scene->Render(intrinsics, world_from_cam, ids_only);
-    frame.instance_ids = std::move(ids.instance_ids);
-    frame.class_ids = std::move(ids.class_ids);
-  }
-  return frame;
+  ray_trace::Trace(impl_->scene, cam, rect, options.ray_mode, shade);
 }
 
 }  // namespace rio10

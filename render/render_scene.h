@@ -21,6 +21,11 @@ namespace rio10 {
 // Both give the same images.
 enum class RayMode { kPackets16, kSingleRays };
 
+// How hits of packets are shaded: eight SIMD lanes at a time (AVX2, when the CPU has it; the
+// default) or one hit at a time (the reference the lanes are tested against, and the path of
+// CPUs without AVX2 and of kSingleRays). Both give the same images.
+enum class ShadeMode { kSimdLanes, kScalar };
+
 struct RenderOptions {
   double near_m = 0.1;  // hits with camera z < near are ignored (the ray starts there)
   double far_m = 10.0;  // hits with camera z > far are a miss (depth 0)
@@ -36,6 +41,7 @@ struct RenderOptions {
   // (render/mesh_io.h AttachLabels).
   bool instances = false;
   RayMode ray_mode = RayMode::kPackets16;
+  ShadeMode shade_mode = ShadeMode::kSimdLanes;
 };
 
 // One row of the visibility table (like the 3RScan renderer's visibility.txt and bb.txt).
@@ -66,6 +72,9 @@ struct RenderedFrame {
 };
 
 struct RenderSceneState;  // render/render_scene_state.h
+namespace lane_shading {
+struct CornerTables;  // render/lane_shading.h
+}
 
 class RenderScene {
  public:
@@ -81,6 +90,10 @@ class RenderScene {
   // std::invalid_argument for non-positive focal lengths or image size, or near >= far.
   RenderedFrame Render(const Intrinsics& intrinsics, const Pose& world_from_cam,
                        const RenderOptions& options = {}) const;
+  // The same images, rendered into `frame`: buffers of the right size are reused (a caller that
+  // renders frame after frame allocates once), the others resized; images not asked are emptied.
+  void Render(const Intrinsics& intrinsics, const Pose& world_from_cam,
+              const RenderOptions& options, RenderedFrame& frame) const;
   // Per-instance visibility table (visible pixels, box, truncation, occlusion), sorted by
   // instance id; lists the instances with at least one visible pixel. Empty when the mesh has
   // no instance ids. With mesh.labels_mesh, all of it is measured on the labels mesh. Uses
@@ -95,7 +108,11 @@ class RenderScene {
 
  private:
   explicit RenderScene(std::unique_ptr<RenderSceneState> impl);
+  // Traces this scene's mesh into the frame's images (sized already; ids only when asked).
+  void Shade(const Intrinsics& intrinsics, const Pose& world_from_cam, const RenderOptions& options,
+             RenderedFrame& frame) const;
   std::unique_ptr<RenderSceneState> impl_;
+  std::unique_ptr<const lane_shading::CornerTables> corners_;  // what the SIMD lanes gather
 };
 
 }  // namespace rio10
