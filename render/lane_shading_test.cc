@@ -1,0 +1,207 @@
+// The SIMD lanes (render/lane_shading.h) against the scalar shading they replace, pixel for
+// pixel, on the synthetic world's scan meshes: several poses and image sizes (packets partly
+// outside the image on the right and at the bottom), texture coordinates pushed past the edges
+// (clamped lookups), vertex colours, grey, ids of one kind, a labels mesh, depth beyond 16 bits,
+// and renders into reused, dirty frames.
+#include "render/lane_shading.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <functional>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "eval/synth/synth_rescan.h"
+#include "eval/synth/synth_room.h"
+#include "eval/synth/synth_trajectory.h"
+#include "render/render_scene.h"
+
+namespace rio10 {
+namespace {
+
+constexpr std::uint64_t kSeed = 7;
+
+const Mesh& ScanMesh() {
+  static const Mesh mesh = [] {
+    const SynthRoom room = MakeSynthRoom(1, kSeed);
+    return BuildScanMesh(room, MakeSynthScan(room, 2, kSeed));
+  }();
+  return mesh;
+}
+
+std::vector<Pose> Poses() {
+  const SynthRoom room = MakeSynthRoom(1, kSeed);
+  std::vector<Pose> poses;
+  for (const SynthFrame& f : MakeSynthTrajectory(room, 2, 5, kSeed))
+    poses.push_back(f.world_from_cam);
+  // From 66 m away, looking back at the room: misses around it and depths past 65.535 m.
+  Pose far = poses.front();
+  far.translation -= far.rotation.toRotationMatrix().col(2) * 66.0;
+  poses.push_back(far);
+  return poses;
+}
+
+Intrinsics Camera(int width_px, int height_px) {
+  const double s = width_px / 540.0;
+  return {720 * s, 715 * s, 270.3 * s, 479.6 * height_px / 960.0, width_px, height_px};
+}
+
+RenderOptions AllImages(ShadeMode mode) {
+  RenderOptions options;
+  options.color = options.instances = true;
+  options.far_m = 80;
+  options.shade_mode = mode;
+  return options;
+}
+
+template <typename T>
+std::string FirstDifference(const Image<T>& simd, const Image<T>& scalar, const char* what) {
+  if (simd.width != scalar.width || simd.height != scalar.height) {
+    return std::string(what) + ": sizes differ";
+  }
+  for (int row = 0; row < simd.height; ++row) {
+    for (int col = 0; col < simd.width; ++col) {
+      if (!(simd.at(col, row) == scalar.at(col, row))) {
+        return std::string(what) + " differs at pixel (" + std::to_string(col) + ", " +
+               std::to_string(row) + ")";
+      }
+    }
+  }
+  return {};
+}
+
+std::string FirstDifference(const RenderedFrame& simd, const RenderedFrame& scalar) {
+  for (const std::string& d : {FirstDifference(simd.depth_mm, scalar.depth_mm, "depth"),
+                               FirstDifference(simd.color, scalar.color, "colour"),
+                               FirstDifference(simd.instance_ids, scalar.instance_ids, "instance"),
+                               FirstDifference(simd.class_ids, scalar.class_ids, "class")}) {
+    if (!d.empty()) return d;
+  }
+  return {};
+}
+
+// Renders every pose at several sizes both ways and expects the same bytes; returns how many
+// distinct colours and instance ids the scalar renders had (so a test sees it shaded something).
+void ExpectLanesMatchScalar(const Mesh& mesh, std::size_t min_colors = 2) {
+  if (!lane_shading::Available()) GTEST_SKIP() << "no AVX2 on this CPU";
+  const auto scene = RenderScene::Create(mesh);
+  ASSERT_TRUE(scene.ok()) << scene.message();
+  std::set<std::uint32_t> colors;
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{540, 960}, {97, 61}, {13, 3}}) {
+    const Intrinsics k = Camera(w, h);
+    int pose_index = 0;
+    for (const Pose& pose : Poses()) {
+      const RenderedFrame scalar = scene->Render(k, pose, AllImages(ShadeMode::kScalar));
+      const RenderedFrame simd = scene->Render(k, pose, AllImages(ShadeMode::kSimdLanes));
+      EXPECT_EQ(FirstDifference(simd, scalar), "") << w << "x" << h << " pose " << pose_index;
+      for (const Rgb8& c : scalar.color.pixels) colors.insert(c.r | c.g << 8 | c.b << 16);
+      ++pose_index;
+    }
+  }
+  EXPECT_GE(colors.size(), min_colors);
+}
+
+TEST(LaneShading, TexturedScanMeshMatchesScalar) { ExpectLanesMatchScalar(ScanMesh(), 1000); }
+
+TEST(LaneShading, TextureCoordinatesPastTheEdgesClampLikeScalar) {
+  Mesh mesh = ScanMesh();
+  for (Eigen::Vector2f& uv : mesh.corner_uvs) uv = uv * 1.7f - Eigen::Vector2f(0.35f, 0.4f);
+  ExpectLanesMatchScalar(mesh, 1000);
+}
+
+TEST(LaneShading, TexelCentresAndExactEdgesMatchScalar) {
+  // Coordinates on texel centres, 0 and 1 exactly, so that bilinear weights hit 0 and 0.5.
+  Mesh mesh = ScanMesh();
+  const float w = static_cast<float>(mesh.texture.width);
+  for (std::size_t i = 0; i < mesh.corner_uvs.size(); ++i) {
+    Eigen::Vector2f& uv = mesh.corner_uvs[i];
+    if (i % 3 == 0) uv = Eigen::Vector2f(0.0f, 1.0f);
+    if (i % 3 == 1) uv.x() = (std::floor(uv.x() * w) + 0.5f) / w;
+    if (i % 3 == 2) uv.y() = 1.0f;
+  }
+  ExpectLanesMatchScalar(mesh);
+}
+
+TEST(LaneShading, VertexColoursMatchScalar) {
+  Mesh mesh = ScanMesh();
+  ASSERT_FALSE(mesh.vertex_colors.empty());
+  mesh.corner_uvs.clear();
+  mesh.texture = ColorImage();
+  ExpectLanesMatchScalar(mesh, 100);
+}
+
+TEST(LaneShading, GreyAndClassIdsOnlyMatchScalar) {
+  Mesh mesh = ScanMesh();
+  mesh.corner_uvs.clear();
+  mesh.texture = ColorImage();
+  mesh.vertex_colors.clear();
+  mesh.vertex_instance_ids.clear();
+  ExpectLanesMatchScalar(mesh, 2);  // grey and black
+}
+
+TEST(LaneShading, LabelsMeshIdsMatchScalar) {
+  Mesh mesh = ScanMesh();
+  auto labels = std::make_shared<Mesh>();
+  labels->vertices = mesh.vertices;
+  labels->triangles = mesh.triangles;
+  labels->vertex_instance_ids = mesh.vertex_instance_ids;
+  // Shift the ids so that they differ from anything the main mesh could give.
+  for (std::uint16_t& id : labels->vertex_instance_ids) id = static_cast<std::uint16_t>(id + 100);
+  mesh.vertex_instance_ids.clear();
+  mesh.vertex_class_ids.clear();
+  mesh.labels_mesh = labels;
+  ExpectLanesMatchScalar(mesh, 1000);
+}
+
+TEST(LaneShading, RenderIntoReusedDirtyFramesGivesTheFreshImages) {
+  const auto scene = RenderScene::Create(ScanMesh());
+  ASSERT_TRUE(scene.ok()) << scene.message();
+  const std::vector<Pose> poses = Poses();
+  for (const ShadeMode mode : {ShadeMode::kSimdLanes, ShadeMode::kScalar}) {
+    RenderedFrame reused;
+    for (const auto& [w, h] : std::vector<std::pair<int, int>>{{97, 61}, {97, 61}, {540, 960}}) {
+      for (const Pose& pose : poses) {
+        // Dirty every buffer the next render may reuse.
+        std::fill(reused.depth_mm.pixels.begin(), reused.depth_mm.pixels.end(), 0xABCD);
+        std::fill(reused.color.pixels.begin(), reused.color.pixels.end(), Rgb8{1, 2, 3});
+        std::fill(reused.instance_ids.pixels.begin(), reused.instance_ids.pixels.end(), 77);
+        std::fill(reused.class_ids.pixels.begin(), reused.class_ids.pixels.end(), 78);
+        const RenderOptions options = AllImages(mode);
+        scene->Render(Camera(w, h), pose, options, reused);
+        EXPECT_EQ(FirstDifference(reused, scene->Render(Camera(w, h), pose, options)), "");
+      }
+    }
+    // Images no longer asked are emptied, as a fresh render leaves them.
+    RenderOptions depth_only = AllImages(mode);
+    depth_only.color = depth_only.instances = false;
+    scene->Render(Camera(97, 61), poses.front(), depth_only, reused);
+    EXPECT_TRUE(reused.color.empty());
+    EXPECT_TRUE(reused.instance_ids.empty());
+    EXPECT_EQ(reused.depth_mm.width, 97);
+  }
+}
+
+TEST(LaneShading, DepthOnlyAndIdsOnlyMatchScalar) {
+  if (!lane_shading::Available()) GTEST_SKIP() << "no AVX2 on this CPU";
+  const auto scene = RenderScene::Create(ScanMesh());
+  ASSERT_TRUE(scene.ok()) << scene.message();
+  for (const Pose& pose : Poses()) {
+    for (const int which : {0, 2}) {
+      RenderOptions simd = AllImages(ShadeMode::kSimdLanes);
+      simd.color = false;
+      simd.depth = which == 0;
+      simd.instances = which == 2;
+      RenderOptions scalar = simd;
+      scalar.shade_mode = ShadeMode::kScalar;
+      EXPECT_EQ(FirstDifference(scene->Render(Camera(97, 61), pose, simd),
+                                scene->Render(Camera(97, 61), pose, scalar)),
+                "");
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rio10
