@@ -115,7 +115,8 @@ void ClearRow(std::size_t p, int count, const ShadeTarget& target) {
 }
 
 // Shades lanes [lane0, lane0 + 8) of a traced packet: pixels (col0 + i, row) for i < count.
-RIO10_AVX2 void ShadeRow(const RTCRayHit16& rh, const int* valid, int lane0, int col0, int row,
+template <typename RayHit>
+RIO10_AVX2 void ShadeRow(const RayHit& rh, const int* valid, int lane0, int col0, int row,
                          int count, const ShadeSource& source, const ShadeTarget& target) {
   const __m256i invalid = _mm256_set1_epi32(static_cast<int>(RTC_INVALID_GEOMETRY_ID));
   const __m256i geom = _mm256_load_si256(reinterpret_cast<const __m256i*>(&rh.hit.geomID[lane0]));
@@ -187,16 +188,15 @@ RIO10_AVX2 void ShadeRow(const RTCRayHit16& rh, const int* valid, int lane0, int
       _mm_storeu_si128(reinterpret_cast<__m128i*>(target.depth_mm + p), PackU16(depth));
     }
     if (target.color != nullptr) {
-      // Four 3-byte pixels per 128-bit half, stored without touching the pixels after these 8.
+      // 3 bytes per pixel: 12 per 128-bit half, then the halves' dwords moved together.
       const __m256i shuffle =
           _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1, 0, 1, 2, 4, 5, 6,
                            8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
-      const __m256i bytes = _mm256_shuffle_epi8(rgb, shuffle);
-      alignas(32) unsigned char row_bytes[32];
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(row_bytes), _mm256_castsi256_si128(bytes));
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(row_bytes + 12),
-                       _mm256_extracti128_si256(bytes, 1));
-      std::memcpy(target.color + p, row_bytes, 24);
+      const __m256i bytes = _mm256_permutevar8x32_epi32(_mm256_shuffle_epi8(rgb, shuffle),
+                                                        _mm256_setr_epi32(0, 1, 2, 4, 5, 6, 7, 7));
+      auto* out = reinterpret_cast<unsigned char*>(target.color + p);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm256_castsi256_si128(bytes));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(out + 16), _mm256_extracti128_si256(bytes, 1));
     }
     if (target.instance_ids != nullptr) {
       _mm_storeu_si128(reinterpret_cast<__m128i*>(target.instance_ids + p), PackU16(instance));
@@ -228,6 +228,46 @@ RIO10_AVX2 void ShadeRow(const RTCRayHit16& rh, const int* valid, int lane0, int
   }
 }
 
+// Rays of pixels (col0 .. col0 + 7, row) into lanes [o, o + 8) of a packet, as
+// ray_trace::TraceTilePackets sets them up; `inside` is all ones for the columns inside the tile.
+template <typename RayHit>
+RIO10_AVX2 inline void SetUpRow(const RayCamera& cam, int col0, int row, __m256i inside, int o,
+                                RayHit& rh, int* valid) {
+  const __m256 fc = _mm256_cvtepi32_ps(
+      _mm256_add_epi32(_mm256_set1_epi32(col0), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+  const __m256 fr = _mm256_set1_ps(static_cast<float>(row));
+  const __m256 invalid_id =
+      _mm256_castsi256_ps(_mm256_set1_epi32(static_cast<int>(RTC_INVALID_GEOMETRY_ID)));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(&valid[o]), inside);
+  _mm256_store_ps(&rh.ray.org_x[o], _mm256_set1_ps(cam.org[0]));
+  _mm256_store_ps(&rh.ray.org_y[o], _mm256_set1_ps(cam.org[1]));
+  _mm256_store_ps(&rh.ray.org_z[o], _mm256_set1_ps(cam.org[2]));
+  // (col * dir_col + row * dir_row) + dir_base
+  auto dir = [&](int k) RIO10_AVX2 {
+    return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(fc, _mm256_set1_ps(cam.dir_col[k])),
+                                       _mm256_mul_ps(fr, _mm256_set1_ps(cam.dir_row[k]))),
+                         _mm256_set1_ps(cam.dir_base[k]));
+  };
+  _mm256_store_ps(&rh.ray.dir_x[o], dir(0));
+  _mm256_store_ps(&rh.ray.dir_y[o], dir(1));
+  _mm256_store_ps(&rh.ray.dir_z[o], dir(2));
+  _mm256_store_ps(&rh.ray.tnear[o], _mm256_set1_ps(cam.near_m));
+  _mm256_store_ps(&rh.ray.tfar[o], _mm256_set1_ps(cam.far_m));
+  _mm256_store_ps(&rh.ray.time[o], _mm256_setzero_ps());
+  _mm256_store_si256(reinterpret_cast<__m256i*>(&rh.ray.mask[o]), _mm256_set1_epi32(-1));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(&rh.ray.id[o]), _mm256_setzero_si256());
+  _mm256_store_si256(reinterpret_cast<__m256i*>(&rh.ray.flags[o]), _mm256_setzero_si256());
+  _mm256_store_ps(reinterpret_cast<float*>(&rh.hit.geomID[o]), invalid_id);
+  _mm256_store_ps(reinterpret_cast<float*>(&rh.hit.primID[o]), invalid_id);
+  _mm256_store_ps(reinterpret_cast<float*>(&rh.hit.instID[0][o]), invalid_id);
+}
+
+RIO10_AVX2 inline __m256i ColumnsInside(int col0, int col1) {
+  const __m256i cols =
+      _mm256_add_epi32(_mm256_set1_epi32(col0), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  return _mm256_cmpgt_epi32(_mm256_set1_epi32(col1), cols);
+}
+
 // ray_trace::TraceTilePackets with the rays generated and the hits shaded in lanes: a packet's
 // lanes 0-7 are pixels (pc0 .. pc0 + 7, pr0), lanes 8-15 the same columns of row pr0 + 1.
 RIO10_AVX2 void TraceTile(RTCScene scene, RTCIntersectContext& context, const RayCamera& cam,
@@ -235,43 +275,13 @@ RIO10_AVX2 void TraceTile(RTCScene scene, RTCIntersectContext& context, const Ra
                           const ShadeTarget& target) {
   static_assert(ray_trace::kPacketCols == 8 && ray_trace::kPacketRows == 2);
   const int col1 = tile.col1, row1 = tile.row1;
-  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  const __m256 invalid_id =
-      _mm256_castsi256_ps(_mm256_set1_epi32(static_cast<int>(RTC_INVALID_GEOMETRY_ID)));
   for (int pr0 = tile.row0; pr0 < row1; pr0 += ray_trace::kPacketRows) {
     for (int pc0 = tile.col0; pc0 < col1; pc0 += ray_trace::kPacketCols) {
       alignas(64) RTCRayHit16 rh;
       alignas(64) int valid[16];
-      const __m256i cols = _mm256_add_epi32(_mm256_set1_epi32(pc0), lane);
-      const __m256i col_inside = _mm256_cmpgt_epi32(_mm256_set1_epi32(col1), cols);
-      const __m256 fc = _mm256_cvtepi32_ps(cols);
-      for (int half = 0; half < 2; ++half) {
-        const int row = pr0 + half, o = 8 * half;
-        const __m256 fr = _mm256_set1_ps(static_cast<float>(row));
-        _mm256_store_si256(reinterpret_cast<__m256i*>(&valid[o]),
-                           row < row1 ? col_inside : _mm256_setzero_si256());
-        _mm256_store_ps(&rh.ray.org_x[o], _mm256_set1_ps(cam.org[0]));
-        _mm256_store_ps(&rh.ray.org_y[o], _mm256_set1_ps(cam.org[1]));
-        _mm256_store_ps(&rh.ray.org_z[o], _mm256_set1_ps(cam.org[2]));
-        // (col * dir_col + row * dir_row) + dir_base, as ray_trace::TraceTilePackets.
-        auto dir = [&](int k) RIO10_AVX2 {
-          return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(fc, _mm256_set1_ps(cam.dir_col[k])),
-                                             _mm256_mul_ps(fr, _mm256_set1_ps(cam.dir_row[k]))),
-                               _mm256_set1_ps(cam.dir_base[k]));
-        };
-        _mm256_store_ps(&rh.ray.dir_x[o], dir(0));
-        _mm256_store_ps(&rh.ray.dir_y[o], dir(1));
-        _mm256_store_ps(&rh.ray.dir_z[o], dir(2));
-        _mm256_store_ps(&rh.ray.tnear[o], _mm256_set1_ps(cam.near_m));
-        _mm256_store_ps(&rh.ray.tfar[o], _mm256_set1_ps(cam.far_m));
-        _mm256_store_ps(&rh.ray.time[o], _mm256_setzero_ps());
-        _mm256_store_si256(reinterpret_cast<__m256i*>(&rh.ray.mask[o]), _mm256_set1_epi32(-1));
-        _mm256_store_si256(reinterpret_cast<__m256i*>(&rh.ray.id[o]), _mm256_setzero_si256());
-        _mm256_store_si256(reinterpret_cast<__m256i*>(&rh.ray.flags[o]), _mm256_setzero_si256());
-        _mm256_store_ps(reinterpret_cast<float*>(&rh.hit.geomID[o]), invalid_id);
-        _mm256_store_ps(reinterpret_cast<float*>(&rh.hit.primID[o]), invalid_id);
-        _mm256_store_ps(reinterpret_cast<float*>(&rh.hit.instID[0][o]), invalid_id);
-      }
+      const __m256i inside = ColumnsInside(pc0, col1);
+      SetUpRow(cam, pc0, pr0, inside, 0, rh, valid);
+      SetUpRow(cam, pc0, pr0 + 1, pr0 + 1 < row1 ? inside : _mm256_setzero_si256(), 8, rh, valid);
       rtcIntersect16(valid, scene, &context, &rh);
       const int count = std::min(ray_trace::kPacketCols, col1 - pc0);
       ShadeRow(rh, valid, 0, pc0, pr0, count, source, target);

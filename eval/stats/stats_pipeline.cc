@@ -18,6 +18,7 @@
 #include "metrics/change_measures.h"
 #include "metrics/dcre.h"
 #include "metrics/variance_of_laplacian.h"
+#include "render/frame_pool.h"
 #include "render/mesh_io.h"
 
 namespace rio10 {
@@ -36,8 +37,13 @@ Expected<ChangeStats> ComputeFrameStats(const StatsSceneInputs& scene,
   render.depth = true;
   render.color = true;
   render.instances = true;
-  const RenderedFrame own = scene.scan->Render(k, frame.world_from_cam, render);
-  const RenderedFrame ref = scene.reference->Render(k, frame.world_from_cam, render);
+  // The two renders reuse buffers of earlier frames (no fresh 4.7 MB per render to fault in).
+  static RenderedFramePool frames(16);
+  const RenderedFramePool::Lease own_lease = frames.Take(), ref_lease = frames.Take();
+  RenderedFrame& own = own_lease.frame();
+  RenderedFrame& ref = ref_lease.frame();
+  scene.scan->Render(k, frame.world_from_cam, render, own);
+  scene.reference->Render(k, frame.world_from_cam, render, ref);
 
   ChangeStats stats;
   const ColorChange color_change = NssdAndNccoeff(own.color, ref.color);
