@@ -2,7 +2,8 @@
 // Mrays/s at 540x960 on a generated ~300k-triangle room, 16-ray packets over 8x8 tiles versus
 // one rtcIntersect1 call per pixel on the same scene and threads, plus a plain serial
 // rtcIntersect1 loop written directly against Embree; and the encode cost of the 16-bit PNG
-// writer alone (OpenCV at zlib level 1).
+// writer alone (OpenCV at zlib level 1); and the depth + colour + ids render of `rio10 stats`
+// with scalar shading or SIMD lanes, into fresh or reused frames (BM_StatsRender).
 //   build/bench/render_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
@@ -136,6 +137,51 @@ void BM_DepthSingleRays(benchmark::State& state) { RenderDepth(state, RayMode::k
 // Argument: worker threads (0 = all cores).
 BENCHMARK(BM_DepthPackets16)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DepthSingleRays)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// What `rio10 stats` renders (depth, texture colour, ids) on the room with a 2048 x 896 texture
+// and planar UVs, one thread. Args: shading (0 scalar, 1 SIMD lanes), frame (0 fresh per render,
+// 1 one frame rendered into again and again). CPU time.
+void BM_StatsRender(benchmark::State& state) {
+  static const RenderScene scene = [] {
+    Mesh m = RoomMesh();
+    std::mt19937 rng(3);
+    m.texture = ColorImage(2048, 896);
+    for (Rgb8& c : m.texture.pixels) {
+      c = {static_cast<std::uint8_t>(rng()), static_cast<std::uint8_t>(rng()),
+           static_cast<std::uint8_t>(rng())};
+    }
+    for (const Eigen::Vector3i& t : m.triangles) {
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3f& v = m.vertices[t[k]];
+        m.corner_uvs.emplace_back(0.17f * v.x() + 0.05f * v.z(), 0.13f * v.y() + 0.11f * v.z());
+      }
+    }
+    m.vertex_instance_ids.assign(m.vertices.size(), 1);
+    m.vertex_class_ids.assign(m.vertices.size(), 3);
+    return std::move(RenderScene::Create(std::move(m)).value());
+  }();
+  const tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+  const std::vector<Pose> views = Views();
+  RenderOptions options;
+  options.color = options.instances = true;
+  options.shade_mode = state.range(0) == 1 ? ShadeMode::kSimdLanes : ShadeMode::kScalar;
+  RenderedFrame reused;
+  std::size_t frame = 0;
+  for (auto _ : state) {
+    const Pose& pose = views[frame++ % views.size()];
+    if (state.range(1) == 1) {
+      scene.Render(kCamera, pose, options, reused);
+      benchmark::DoNotOptimize(reused.color.pixels.data());
+    } else {
+      RenderedFrame out = scene.Render(kCamera, pose, options);
+      benchmark::DoNotOptimize(out.color.pixels.data());
+    }
+  }
+}
+BENCHMARK(BM_StatsRender)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
 
 // The plain reference: one thread, one rtcIntersect1 per pixel, depth written per pixel, on a
 // scene of the same Embree build with default flags (no tiles, no packets, no TBB).
