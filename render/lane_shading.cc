@@ -1,20 +1,22 @@
 #include "render/lane_shading.h"
 
+#include "render/lane_rows.h"
+
 #include <immintrin.h>
 
 #include <algorithm>
 #include <cstring>
 #include <limits>
 
-// Only the functions marked RIO10_AVX2 use AVX2 (the rest of the binary stays baseline x86-64);
-// "fma" is never enabled, so no multiply-add is contracted and the lanes round as the scalar code.
-#define RIO10_AVX2 __attribute__((target("avx2")))
-
 namespace rio10::lane_shading {
 namespace {
 
 using ray_trace::PixelRect;
 using ray_trace::RayCamera;
+using rows::ClearRow;
+using rows::ColumnsInside;
+using rows::SetUpRow;
+using rows::StoreRow;
 
 // texture_sampling::RoundToByte on eight lanes, as 32-bit integers.
 RIO10_AVX2 inline __m256i RoundToBytes(__m256 x) {
@@ -102,18 +104,6 @@ RIO10_AVX2 inline __m256i NearestCorner(__m256 w0, __m256 u, __m256 v) {
   return _mm256_blendv_epi8(best, two, _mm256_castps_si256(v_wins));
 }
 
-RIO10_AVX2 inline __m128i PackU16(__m256i x) {
-  return _mm_packus_epi32(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1));
-}
-
-// Zeros pixels [p, p + count) of every target (a packet row without a shaded hit).
-void ClearRow(std::size_t p, int count, const ShadeTarget& target) {
-  if (target.depth_mm != nullptr) std::fill_n(target.depth_mm + p, count, std::uint16_t{0});
-  if (target.color != nullptr) std::fill_n(target.color + p, count, Rgb8{});
-  if (target.instance_ids != nullptr) std::fill_n(target.instance_ids + p, count, std::uint16_t{0});
-  if (target.class_ids != nullptr) std::fill_n(target.class_ids + p, count, std::uint16_t{0});
-}
-
 // Shades lanes [lane0, lane0 + 8) of a traced packet: pixels (col0 + i, row) for i < count.
 template <typename RayHit>
 RIO10_AVX2 void ShadeRow(const RayHit& rh, const int* valid, int lane0, int col0, int row,
@@ -182,90 +172,8 @@ RIO10_AVX2 void ShadeRow(const RayHit& rh, const int* valid, int lane0, int col0
   const __m256i low16 = _mm256_set1_epi32(0xFFFF);
   const __m256i instance = _mm256_and_si256(ids, low16), klass = _mm256_srli_epi32(ids, 16);
 
-  const std::size_t p = static_cast<std::size_t>(row) * target.width + col0;
-  if (count == 8) {
-    if (target.depth_mm != nullptr) {
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(target.depth_mm + p), PackU16(depth));
-    }
-    if (target.color != nullptr) {
-      // 3 bytes per pixel: 12 per 128-bit half, then the halves' dwords moved together.
-      const __m256i shuffle =
-          _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1, 0, 1, 2, 4, 5, 6,
-                           8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
-      const __m256i bytes = _mm256_permutevar8x32_epi32(_mm256_shuffle_epi8(rgb, shuffle),
-                                                        _mm256_setr_epi32(0, 1, 2, 4, 5, 6, 7, 7));
-      auto* out = reinterpret_cast<unsigned char*>(target.color + p);
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm256_castsi256_si128(bytes));
-      _mm_storel_epi64(reinterpret_cast<__m128i*>(out + 16), _mm256_extracti128_si256(bytes, 1));
-    }
-    if (target.instance_ids != nullptr) {
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(target.instance_ids + p), PackU16(instance));
-    }
-    if (target.class_ids != nullptr) {
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(target.class_ids + p), PackU16(klass));
-    }
-    return;
-  }
-  alignas(32) std::uint32_t lanes[4][8];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(lanes[0]), depth);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(lanes[1]), rgb);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(lanes[2]), instance);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(lanes[3]), klass);
-  for (int i = 0; i < count; ++i) {
-    if (target.depth_mm != nullptr)
-      target.depth_mm[p + i] = static_cast<std::uint16_t>(lanes[0][i]);
-    if (target.color != nullptr) {
-      const std::uint32_t c = lanes[1][i];
-      target.color[p + i] = {static_cast<std::uint8_t>(c), static_cast<std::uint8_t>(c >> 8),
-                             static_cast<std::uint8_t>(c >> 16)};
-    }
-    if (target.instance_ids != nullptr) {
-      target.instance_ids[p + i] = static_cast<std::uint16_t>(lanes[2][i]);
-    }
-    if (target.class_ids != nullptr) {
-      target.class_ids[p + i] = static_cast<std::uint16_t>(lanes[3][i]);
-    }
-  }
-}
-
-// Rays of pixels (col0 .. col0 + 7, row) into lanes [o, o + 8) of a packet, as
-// ray_trace::TraceTilePackets sets them up; `inside` is all ones for the columns inside the tile.
-template <typename RayHit>
-RIO10_AVX2 inline void SetUpRow(const RayCamera& cam, int col0, int row, __m256i inside, int o,
-                                RayHit& rh, int* valid) {
-  const __m256 fc = _mm256_cvtepi32_ps(
-      _mm256_add_epi32(_mm256_set1_epi32(col0), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
-  const __m256 fr = _mm256_set1_ps(static_cast<float>(row));
-  const __m256 invalid_id =
-      _mm256_castsi256_ps(_mm256_set1_epi32(static_cast<int>(RTC_INVALID_GEOMETRY_ID)));
-  _mm256_store_si256(reinterpret_cast<__m256i*>(&valid[o]), inside);
-  _mm256_store_ps(&rh.ray.org_x[o], _mm256_set1_ps(cam.org[0]));
-  _mm256_store_ps(&rh.ray.org_y[o], _mm256_set1_ps(cam.org[1]));
-  _mm256_store_ps(&rh.ray.org_z[o], _mm256_set1_ps(cam.org[2]));
-  // (col * dir_col + row * dir_row) + dir_base
-  auto dir = [&](int k) RIO10_AVX2 {
-    return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(fc, _mm256_set1_ps(cam.dir_col[k])),
-                                       _mm256_mul_ps(fr, _mm256_set1_ps(cam.dir_row[k]))),
-                         _mm256_set1_ps(cam.dir_base[k]));
-  };
-  _mm256_store_ps(&rh.ray.dir_x[o], dir(0));
-  _mm256_store_ps(&rh.ray.dir_y[o], dir(1));
-  _mm256_store_ps(&rh.ray.dir_z[o], dir(2));
-  _mm256_store_ps(&rh.ray.tnear[o], _mm256_set1_ps(cam.near_m));
-  _mm256_store_ps(&rh.ray.tfar[o], _mm256_set1_ps(cam.far_m));
-  _mm256_store_ps(&rh.ray.time[o], _mm256_setzero_ps());
-  _mm256_store_si256(reinterpret_cast<__m256i*>(&rh.ray.mask[o]), _mm256_set1_epi32(-1));
-  _mm256_store_si256(reinterpret_cast<__m256i*>(&rh.ray.id[o]), _mm256_setzero_si256());
-  _mm256_store_si256(reinterpret_cast<__m256i*>(&rh.ray.flags[o]), _mm256_setzero_si256());
-  _mm256_store_ps(reinterpret_cast<float*>(&rh.hit.geomID[o]), invalid_id);
-  _mm256_store_ps(reinterpret_cast<float*>(&rh.hit.primID[o]), invalid_id);
-  _mm256_store_ps(reinterpret_cast<float*>(&rh.hit.instID[0][o]), invalid_id);
-}
-
-RIO10_AVX2 inline __m256i ColumnsInside(int col0, int col1) {
-  const __m256i cols =
-      _mm256_add_epi32(_mm256_set1_epi32(col0), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-  return _mm256_cmpgt_epi32(_mm256_set1_epi32(col1), cols);
+  StoreRow(static_cast<std::size_t>(row) * target.width + col0, count, depth, rgb, instance, klass,
+           target);
 }
 
 // ray_trace::TraceTilePackets with the rays generated and the hits shaded in lanes: a packet's
