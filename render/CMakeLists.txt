@@ -3,4 +3,4 @@
 rio10_library(render DEPS rio10_metrics embree TBB::tbb PNG::PNG PkgConfig::TURBOJPEG
               tinyobjloader::tinyobjloader TEST_DEPS rio10_synth)
 # The SIMD lanes must round as the scalar shading: no contraction into fused multiply-adds.
-set_source_files_properties(lane_shading.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(lane_shading.cc lane_shading_avx512.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

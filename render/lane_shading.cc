@@ -223,9 +223,15 @@ CornerTables MakeCornerTables(const Mesh& mesh, const std::vector<unsigned>& ind
   return tables;
 }
 
-bool Available() {
-  static const bool available = __builtin_cpu_supports("avx2");
-  return available;
+int AvailableLanes() {
+  static const int lanes = [] {
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+        __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl")) {
+      return 16;
+    }
+    return __builtin_cpu_supports("avx2") ? 8 : 0;
+  }();
+  return lanes;
 }
 
 bool Addressable(std::size_t triangle_count, const texture_sampling::PackedTexture& texture) {
@@ -234,10 +240,14 @@ bool Addressable(std::size_t triangle_count, const texture_sampling::PackedTextu
 }
 
 void TracePackets(RTCScene scene, const RayCamera& cam, const PixelRect& rect,
-                  const ShadeSource& source, const ShadeTarget& target) {
+                  const ShadeSource& source, const ShadeTarget& target, int lanes) {
   ray_trace::ForEachTile(rect, RayMode::kPackets16,
                          [&](RTCIntersectContext& context, const PixelRect& tile) {
-                           TraceTile(scene, context, cam, tile, source, target);
+                           if (lanes == 16) {
+                             rows::TraceTileAvx512(scene, context, cam, tile, source, target);
+                           } else {
+                             TraceTile(scene, context, cam, tile, source, target);
+                           }
                          });
 }
 

@@ -1,6 +1,7 @@
 // RenderScene::Render's packet loop with the hits shaded in SIMD lanes (render/render_scene.h):
-// 16-ray packets as in ray_trace::TraceTilePackets, generated and shaded eight lanes at a time
-// with AVX2 (a packet row of 8 pixels), texels and corner attributes fetched by gathers. Every
+// 16-ray packets as in ray_trace::TraceTilePackets, generated and shaded 16 lanes at a time with
+// AVX-512 (render/lane_shading_avx512.cc) or 8 with AVX2 (a packet row of 8 pixels), texels and
+// corner attributes fetched by gathers. Every
 // lane does exactly the float operations of the scalar shading in render_scene.cc, in the same
 // order and without fused multiply-adds, so the images are byte-identical (render/
 // lane_shading_test.cc compares them). Chosen at run time: CPUs without AVX2 take the scalar path.
@@ -43,15 +44,16 @@ struct ShadeTarget {
   std::uint16_t* class_ids = nullptr;
 };
 
-// True when this CPU can run TracePackets (AVX2).
-bool Available();
+// The widest SIMD shading this CPU runs: 16 lanes (AVX-512 F, BW, DQ, VL), 8 (AVX2) or 0.
+int AvailableLanes();
 
 // True when the gathers' 32-bit offsets can address the mesh's corners and the texture.
 bool Addressable(std::size_t triangle_count, const texture_sampling::PackedTexture& texture);
 
 // Traces every pixel of `rect` and writes every pixel of it in each target: the hit's values,
-// or 0 (black) for a miss and for a depth beyond 65.535 m. Needs Available().
+// or 0 (black) for a miss and for a depth beyond 65.535 m. `lanes`: 16 or 8, at most
+// AvailableLanes().
 void TracePackets(RTCScene scene, const ray_trace::RayCamera& cam, const ray_trace::PixelRect& rect,
-                  const ShadeSource& source, const ShadeTarget& target);
+                  const ShadeSource& source, const ShadeTarget& target, int lanes);
 
 }  // namespace rio10::lane_shading

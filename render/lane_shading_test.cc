@@ -85,8 +85,15 @@ std::string FirstDifference(const RenderedFrame& simd, const RenderedFrame& scal
 
 // Renders every pose at several sizes both ways and expects the same bytes; returns how many
 // distinct colours and instance ids the scalar renders had (so a test sees it shaded something).
+// The SIMD paths this CPU runs: the widest (16 lanes with AVX-512) and 8 AVX2 lanes.
+std::vector<ShadeMode> SimdModes() {
+  if (lane_shading::AvailableLanes() == 0) return {};
+  if (lane_shading::AvailableLanes() == 8) return {ShadeMode::kSimdLanes};
+  return {ShadeMode::kSimdLanes, ShadeMode::kAvx2Lanes};
+}
+
 void ExpectLanesMatchScalar(const Mesh& mesh, std::size_t min_colors = 2) {
-  if (!lane_shading::Available()) GTEST_SKIP() << "no AVX2 on this CPU";
+  if (SimdModes().empty()) GTEST_SKIP() << "no AVX2 on this CPU";
   const auto scene = RenderScene::Create(mesh);
   ASSERT_TRUE(scene.ok()) << scene.message();
   std::set<std::uint32_t> colors;
@@ -160,7 +167,7 @@ TEST(LaneShading, RenderIntoReusedDirtyFramesGivesTheFreshImages) {
   const auto scene = RenderScene::Create(ScanMesh());
   ASSERT_TRUE(scene.ok()) << scene.message();
   const std::vector<Pose> poses = Poses();
-  for (const ShadeMode mode : {ShadeMode::kSimdLanes, ShadeMode::kScalar}) {
+  for (const ShadeMode mode : {ShadeMode::kSimdLanes, ShadeMode::kAvx2Lanes, ShadeMode::kScalar}) {
     RenderedFrame reused;
     for (const auto& [w, h] : std::vector<std::pair<int, int>>{{97, 61}, {97, 61}, {540, 960}}) {
       for (const Pose& pose : poses) {
@@ -185,15 +192,15 @@ TEST(LaneShading, RenderIntoReusedDirtyFramesGivesTheFreshImages) {
 }
 
 TEST(LaneShading, DepthOnlyAndIdsOnlyMatchScalar) {
-  if (!lane_shading::Available()) GTEST_SKIP() << "no AVX2 on this CPU";
+  if (SimdModes().empty()) GTEST_SKIP() << "no AVX2 on this CPU";
   const auto scene = RenderScene::Create(ScanMesh());
   ASSERT_TRUE(scene.ok()) << scene.message();
   for (const Pose& pose : Poses()) {
-    for (const int which : {0, 2}) {
-      RenderOptions simd = AllImages(ShadeMode::kSimdLanes);
+    for (const int which : {0, 2, 4, 6}) {
+      RenderOptions simd = AllImages(which < 4 ? ShadeMode::kSimdLanes : ShadeMode::kAvx2Lanes);
       simd.color = false;
-      simd.depth = which == 0;
-      simd.instances = which == 2;
+      simd.depth = which % 4 == 0;
+      simd.instances = which % 4 == 2;
       RenderOptions scalar = simd;
       scalar.shade_mode = ShadeMode::kScalar;
       EXPECT_EQ(FirstDifference(scene->Render(Camera(97, 61), pose, simd),

@@ -62,11 +62,19 @@ std::string ValidateMesh(const Mesh& mesh) {
   return {};
 }
 
-// Whether `state`'s packets are shaded in SIMD lanes (render/lane_shading.h).
+// How many SIMD lanes shade `state`'s packets (render/lane_shading.h); 0: the scalar shading.
+int Lanes(const RenderSceneState& state, const RenderOptions& options) {
+  const int available = lane_shading::AvailableLanes();
+  if (options.ray_mode != RayMode::kPackets16 || options.shade_mode == ShadeMode::kScalar ||
+      available == 0 || state.mesh.triangles.empty() ||
+      !lane_shading::Addressable(state.mesh.triangles.size(), state.texture)) {
+    return 0;
+  }
+  return options.shade_mode == ShadeMode::kAvx2Lanes ? 8 : available;
+}
+
 bool LanesApply(const RenderSceneState& state, const RenderOptions& options) {
-  return options.ray_mode == RayMode::kPackets16 && options.shade_mode == ShadeMode::kSimdLanes &&
-         !state.mesh.triangles.empty() && lane_shading::Available() &&
-         lane_shading::Addressable(state.mesh.triangles.size(), state.texture);
+  return Lanes(state, options) != 0;
 }
 
 // Sizes an asked image to w x h, reusing its buffer when it has the right size (zeroed when
@@ -174,7 +182,7 @@ void RenderScene::Shade(const Intrinsics& intrinsics, const Pose& world_from_cam
       options.instances && impl_->labels_scene == nullptr && (has_instances || has_classes);
   if (!want_depth && !want_color && !want_ids) return;
   const ray_trace::PixelRect rect{0, 0, w, h};
-  if (LanesApply(*impl_, options)) {
+  if (const int lanes = Lanes(*impl_, options); lanes != 0) {
     lane_shading::ShadeSource source;
     if (textured) {
       source.corner_uvs = mesh.corner_uvs.front().data();
@@ -190,7 +198,7 @@ void RenderScene::Shade(const Intrinsics& intrinsics, const Pose& world_from_cam
       target.instance_ids = frame.instance_ids.pixels.data();
       target.class_ids = frame.class_ids.pixels.data();
     }
-    lane_shading::TracePackets(impl_->scene, cam, rect, source, target);
+    lane_shading::TracePackets(impl_->scene, cam, rect, source, target, lanes);
     return;
   }
   // The scalar shading: the reference of the SIMD lanes (render/lane_shading_test.cc).

@@ -21,10 +21,11 @@ namespace rio10 {
 // Both give the same images.
 enum class RayMode { kPackets16, kSingleRays };
 
-// How hits of packets are shaded: eight SIMD lanes at a time (AVX2, when the CPU has it; the
-// default) or one hit at a time (the reference the lanes are tested against, and the path of
-// CPUs without AVX2 and of kSingleRays). Both give the same images.
-enum class ShadeMode { kSimdLanes, kScalar };
+// How hits of packets are shaded: in SIMD lanes, 16 at a time with AVX-512 or 8 with AVX2,
+// whichever the CPU has (the default); 8 lanes even on an AVX-512 CPU (kAvx2Lanes, so that tests
+// cover that path too); or one hit at a time (the reference the lanes are tested against, and
+// the path of CPUs without AVX2 and of kSingleRays). All give the same images.
+enum class ShadeMode { kSimdLanes, kAvx2Lanes, kScalar };
 
 struct RenderOptions {
   double near_m = 0.1;  // hits with camera z < near are ignored (the ray starts there)
