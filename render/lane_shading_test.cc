@@ -191,6 +191,24 @@ TEST(LaneShading, RenderIntoReusedDirtyFramesGivesTheFreshImages) {
   }
 }
 
+TEST(LaneShading, WithoutClassIdsTheRestIsTheSame) {
+  const auto scene = RenderScene::Create(ScanMesh());
+  ASSERT_TRUE(scene.ok()) << scene.message();
+  for (const ShadeMode mode : {ShadeMode::kSimdLanes, ShadeMode::kAvx2Lanes, ShadeMode::kScalar}) {
+    RenderOptions no_classes = AllImages(mode);
+    no_classes.class_ids = false;
+    RenderedFrame reused = scene->Render(Camera(97, 61), Poses().front(), AllImages(mode));
+    for (const Pose& pose : Poses()) {
+      RenderedFrame all = scene->Render(Camera(97, 61), pose, AllImages(mode));
+      ASSERT_FALSE(all.class_ids.empty());
+      scene->Render(Camera(97, 61), pose, no_classes, reused);
+      EXPECT_TRUE(reused.class_ids.empty());
+      all.class_ids = {};
+      EXPECT_EQ(FirstDifference(reused, all), "");
+    }
+  }
+}
+
 TEST(LaneShading, DepthOnlyAndIdsOnlyMatchScalar) {
   if (SimdModes().empty()) GTEST_SKIP() << "no AVX2 on this CPU";
   const auto scene = RenderScene::Create(ScanMesh());

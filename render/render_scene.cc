@@ -154,7 +154,7 @@ void RenderScene::Render(const Intrinsics& intrinsics, const Pose& world_from_ca
   const bool ids_zero =
       !ids_traced || !LanesApply(labels_scene != nullptr ? *labels_scene->impl_ : *impl_, options);
   Prepare(frame.instance_ids, options.instances, w, h, ids_zero);
-  Prepare(frame.class_ids, options.instances, w, h, ids_zero);
+  Prepare(frame.class_ids, options.instances && options.class_ids, w, h, ids_zero);
   Shade(intrinsics, world_from_cam, options, frame);
   if (options.instances && labels_scene != nullptr) {
     // The ids from the labels mesh's own triangles: a second ray cast, ids only.
@@ -180,6 +180,7 @@ void RenderScene::Shade(const Intrinsics& intrinsics, const Pose& world_from_cam
   const bool want_depth = options.depth, want_color = options.color;
   const bool want_ids =
       options.instances && impl_->labels_scene == nullptr && (has_instances || has_classes);
+  const bool want_classes = options.class_ids;
   if (!want_depth && !want_color && !want_ids) return;
   const ray_trace::PixelRect rect{0, 0, w, h};
   if (const int lanes = Lanes(*impl_, options); lanes != 0) {
@@ -196,7 +197,7 @@ void RenderScene::Shade(const Intrinsics& intrinsics, const Pose& world_from_cam
     if (want_color) target.color = frame.color.pixels.data();
     if (want_ids) {
       target.instance_ids = frame.instance_ids.pixels.data();
-      target.class_ids = frame.class_ids.pixels.data();
+      if (options.class_ids) target.class_ids = frame.class_ids.pixels.data();
     }
     lane_shading::TracePackets(impl_->scene, cam, rect, source, target, lanes);
     return;
@@ -228,7 +229,7 @@ void RenderScene::Shade(const Intrinsics& intrinsics, const Pose& world_from_cam
     if (want_ids) {
       const unsigned vertex = idx[3 * hit.prim + NearestCorner(hit.u, hit.v)];
       if (has_instances) frame.instance_ids.pixels[p] = mesh.vertex_instance_ids[vertex];
-      if (has_classes) frame.class_ids.pixels[p] = mesh.vertex_class_ids[vertex];
+      if (has_classes && want_classes) frame.class_ids.pixels[p] = mesh.vertex_class_ids[vertex];
     }
   };
   ray_trace::Trace(impl_->scene, cam, rect, options.ray_mode, shade);

@@ -41,6 +41,9 @@ struct RenderOptions {
   // mesh.labels_mesh when set (a second ray cast, ids only), else this mesh with its per-vertex ids
   // (render/mesh_io.h AttachLabels).
   bool instances = false;
+  // With instances: the class ids too (RenderedFrame::class_ids; left empty when false, e.g. by
+  // `rio10 stats`, whose measures read the instance ids only).
+  bool class_ids = true;
   RayMode ray_mode = RayMode::kPackets16;
   ShadeMode shade_mode = ShadeMode::kSimdLanes;
 };

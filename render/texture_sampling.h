@@ -1,9 +1,8 @@
 // What a ray hit's colour is made of (render/render_scene.h): bilinear texture lookups and the
-// rounding of an interpolated channel to a byte. The renderer runs these once or twice per pixel
-// of every colour render (the hottest code of `rio10 stats`), so the texture is held with one
-// 32-bit word per texel and the three channels are mixed in one SSE2 vector, rounded inline.
-// Each channel gets exactly the float operations of the scalar rule (reference: the test), so
-// the bytes are the same.
+// rounding of an interpolated channel to a byte. The texture is held with one 32-bit word per
+// texel and the three channels are mixed in one SSE2 vector, rounded inline. Each channel gets
+// exactly the float operations of the scalar rule (reference: the test), so the bytes are the
+// same. This is the scalar shading; render/lane_shading.h does the same per SIMD lane.
 #pragma once
 
 #include <emmintrin.h>

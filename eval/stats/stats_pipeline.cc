@@ -37,6 +37,7 @@ Expected<ChangeStats> ComputeFrameStats(const StatsSceneInputs& scene,
   render.depth = true;
   render.color = true;
   render.instances = true;
+  render.class_ids = false;  // SemanticChange reads the instance ids only
   // The two renders reuse buffers of earlier frames (no fresh 4.7 MB per render to fault in).
   static RenderedFramePool frames(16);
   const RenderedFramePool::Lease own_lease = frames.Take(), ref_lease = frames.Take();
