@@ -1,12 +1,12 @@
+// The 8-lane (AVX2) shading, the corner tables and the run-time choice of render/lane_shading.h.
 #include "render/lane_shading.h"
-
-#include "render/lane_rows.h"
 
 #include <immintrin.h>
 
 #include <algorithm>
-#include <cstring>
 #include <limits>
+
+#include "render/lane_rows.h"
 
 namespace rio10::lane_shading {
 namespace {
