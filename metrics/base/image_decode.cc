@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "metrics/base/png_plain_decode.h"
+
 namespace rio10 {
 namespace {
 
@@ -268,8 +270,12 @@ Expected<std::size_t> DecodedSizeBytes(OpenedPng& png, std::string_view name) {
 
 // The image data as stored (SPNG_FMT_PNG: rows packed, 16-bit samples in host byte order) into
 // `out` of DecodedSizeBytes, then the chunks after it up to IEND (libpng, and so OpenCV,
-// failed a file that ends before IEND).
+// failed a file that ends before IEND). A plain intact file takes the fast path
+// (png_plain_decode.h, the same bytes); libspng decides on everything else.
 Status DecodeStored(OpenedPng& png, std::string_view name, void* out, std::size_t size_bytes) {
+  const PlainPngHeader header{png.ihdr.width, png.ihdr.height, png.ihdr.bit_depth,
+                              StoredSamples(png.ihdr.color_type), png.ihdr.interlace_method != 0};
+  if (DecodePlainPng(png.bytes, header, out, size_bytes)) return OkStatus();
   spng_ctx* ctx = png.ctx.get();
   if (int e = spng_decode_image(ctx, out, size_bytes, SPNG_FMT_PNG, 0); e) {
     return SpngError(name, e);

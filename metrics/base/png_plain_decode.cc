@@ -1,0 +1,179 @@
+#include "metrics/base/png_plain_decode.h"
+
+#define ZLIB_CONST  // next_in of const bytes
+#include <zlib.h>
+
+#include <bit>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+namespace rio10 {
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "16-bit samples are swapped to host order");
+
+std::uint32_t BigEndian32(const unsigned char* p) {
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
+         std::uint32_t{p[3]};
+}
+
+struct InflateStream {
+  z_stream z{};
+  bool open = false;
+  ~InflateStream() {
+    if (open) inflateEnd(&z);
+  }
+};
+
+// The PNG row filters (PNG spec, section 9) undone in place on `row` of `bytes` bytes, `prior`
+// the row above already unfiltered (zeros above the first), `bpp` bytes a pixel (at least 1).
+void UnfilterSub(unsigned char* row, std::size_t bytes, std::size_t bpp) {
+  for (std::size_t i = bpp; i < bytes; ++i)
+    row[i] = static_cast<unsigned char>(row[i] + row[i - bpp]);
+}
+
+void UnfilterUp(unsigned char* row, const unsigned char* prior, std::size_t bytes) {
+  for (std::size_t i = 0; i < bytes; ++i) row[i] = static_cast<unsigned char>(row[i] + prior[i]);
+}
+
+void UnfilterAverage(unsigned char* row, const unsigned char* prior, std::size_t bytes,
+                     std::size_t bpp) {
+  for (std::size_t i = 0; i < bpp && i < bytes; ++i)
+    row[i] = static_cast<unsigned char>(row[i] + (prior[i] >> 1));
+  for (std::size_t i = bpp; i < bytes; ++i)
+    row[i] = static_cast<unsigned char>(row[i] + ((row[i - bpp] + prior[i]) >> 1));
+}
+
+inline int Paeth(int a, int b, int c) {
+  const int pa = b > c ? b - c : c - b;  // |p - a| with p = a + b - c
+  const int pb = a > c ? a - c : c - a;
+  const int p2 = a + b - 2 * c;
+  const int pc = p2 < 0 ? -p2 : p2;
+  const int ab = pb < pa ? b : a;  // a if pa <= pb
+  const int min_ab = pb < pa ? pb : pa;
+  return pc < min_ab ? c : ab;
+}
+
+void UnfilterPaeth(unsigned char* row, const unsigned char* prior, std::size_t bytes,
+                   std::size_t bpp) {
+  for (std::size_t i = 0; i < bpp && i < bytes; ++i)
+    row[i] = static_cast<unsigned char>(row[i] + prior[i]);  // Paeth(0, b, 0) = b
+  for (std::size_t i = bpp; i < bytes; ++i) {
+    row[i] = static_cast<unsigned char>(row[i] + Paeth(row[i - bpp], prior[i], prior[i - bpp]));
+  }
+}
+
+bool Unfilter(unsigned char filter, unsigned char* row, const unsigned char* prior,
+              std::size_t bytes, std::size_t bpp) {
+  switch (filter) {
+    case 0:
+      return true;
+    case 1:
+      UnfilterSub(row, bytes, bpp);
+      return true;
+    case 2:
+      UnfilterUp(row, prior, bytes);
+      return true;
+    case 3:
+      UnfilterAverage(row, prior, bytes, bpp);
+      return true;
+    case 4:
+      UnfilterPaeth(row, prior, bytes, bpp);
+      return true;
+    default:
+      return false;
+  }
+}
+
+// Inflates the IDAT run of `png` into `raw` (exactly its size, plus one byte of slack that must
+// stay unwritten); false unless the file is one of the plain forms the header comment lists.
+bool InflateImageData(std::string_view png, std::vector<unsigned char>& raw) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(png.data());
+  const std::size_t size = png.size();
+  InflateStream stream;
+  stream.z.next_out = raw.data();
+  stream.z.avail_out = static_cast<uInt>(raw.size());
+  if (raw.size() != stream.z.avail_out) return false;  // more than zlib's one-call output
+  bool in_image_data = false, ended = false, header_checked = false;
+  std::size_t pos = 8;
+  while (pos + 12 <= size) {
+    const std::uint32_t length = BigEndian32(bytes + pos);
+    if (length > 0x7FFFFFFFu || length > size - pos - 12) return false;
+    const unsigned char* type = bytes + pos + 4;
+    const unsigned char* data = type + 4;
+    if (crc32(0, type, 4 + length) != BigEndian32(data + length)) return false;
+    pos += 12 + length;
+    const bool idat = std::memcmp(type, "IDAT", 4) == 0;
+    if (std::memcmp(type, "IEND", 4) == 0) {
+      return in_image_data && ended && length == 0 && pos == size;
+    }
+    if (!idat) {
+      if (in_image_data) return false;  // a chunk between or after the IDATs: libspng's call
+      continue;
+    }
+    in_image_data = true;
+    if (length == 0) continue;
+    if (ended) return false;
+    if (!header_checked) {
+      // Deflate with a 32 KiB window (CINFO 7) and no preset dictionary; zlib checks the rest.
+      if (length < 2 || data[0] != 0x78 || (data[1] & 0x20) != 0) return false;
+      if (inflateInit(&stream.z) != Z_OK) return false;
+      stream.open = true;
+      header_checked = true;
+    }
+    stream.z.next_in = data;
+    stream.z.avail_in = length;
+    const int result = inflate(&stream.z, Z_NO_FLUSH);
+    if (result == Z_STREAM_END) {
+      // Adler-32 checked by zlib; the stream must end with the chunk and fill the image.
+      if (stream.z.avail_in != 0 || stream.z.avail_out != 1) return false;
+      ended = true;
+    } else if (result != Z_OK || stream.z.avail_in != 0 || stream.z.avail_out == 0) {
+      return false;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+bool DecodePlainPng(std::string_view png, const PlainPngHeader& header, void* out,
+                    std::size_t size_bytes) {
+  if (header.interlaced || header.width == 0 || header.height == 0) return false;
+  const std::size_t bits_per_pixel = std::size_t(header.samples_per_pixel) * header.bit_depth;
+  const std::size_t row_bytes = (header.width * bits_per_pixel + 7) / 8;
+  const std::size_t bpp = bits_per_pixel < 8 ? 1 : bits_per_pixel / 8;
+  if (row_bytes * header.height != size_bytes) return false;
+  // Dataset-size images reuse a thread's buffer (a fresh 1 MB costs as much in page faults as
+  // inflating into it); larger ones (textures) get their own.
+  constexpr std::size_t kReusedBytes = std::size_t{16} << 20;
+  thread_local std::vector<unsigned char> reused;
+  std::vector<unsigned char> own;
+  const std::size_t raw_bytes = (row_bytes + 1) * header.height + 1;
+  std::vector<unsigned char>& raw = raw_bytes <= kReusedBytes ? reused : own;
+  raw.resize(raw_bytes);
+  if (!InflateImageData(png, raw)) return false;
+  const std::vector<unsigned char> zeros(row_bytes, 0);
+  const unsigned char* prior = zeros.data();
+  auto* dest = static_cast<unsigned char*>(out);
+  for (std::size_t row = 0; row < header.height; ++row) {
+    unsigned char* line = raw.data() + row * (row_bytes + 1);
+    if (!Unfilter(line[0], line + 1, prior, row_bytes, bpp)) return false;
+    const unsigned char* from = line + 1;
+    unsigned char* to = dest + row * row_bytes;
+    if (header.bit_depth == 16) {  // big-endian as stored: swapped (a loop that vectorises)
+      for (std::size_t i = 0; i + 1 < row_bytes; i += 2) {
+        to[i] = from[i + 1];
+        to[i + 1] = from[i];
+      }
+    } else {
+      std::memcpy(to, from, row_bytes);
+    }
+    prior = from;
+  }
+  return true;
+}
+
+}  // namespace rio10
