@@ -52,6 +52,7 @@ struct PngSpec {
   std::string chunks_before_idat;  // whole chunks
   bool one_idat = false;           // else the stream is split over two IDAT chunks
   int zlib_level = 6;
+  int filter = 0;  // the row filter of every row (0-4), or -1: row r uses filter r % 5
 };
 
 std::uint32_t Lcg(std::uint32_t& state) {
@@ -81,6 +82,27 @@ PngSpec MakePngSpec(int color_type, int bit_depth, bool interlaced, std::uint32_
   return spec;
 }
 
+// PNG row filter `filter` (spec section 9) of `line` given the unfiltered row above.
+std::string FilterRow(int filter, const std::string& line, const std::string& prior, int bpp) {
+  const auto at = [](const std::string& s, long i) {
+    return i < 0 ? 0 : static_cast<int>(static_cast<unsigned char>(s[i]));
+  };
+  std::string out(line.size(), '\0');
+  for (long i = 0; i < static_cast<long>(line.size()); ++i) {
+    const int a = at(line, i - bpp), b = at(prior, i), c = i >= bpp ? at(prior, i - bpp) : 0;
+    int predictor = 0;
+    if (filter == 1) predictor = a;
+    if (filter == 2) predictor = b;
+    if (filter == 3) predictor = (a + b) / 2;
+    if (filter == 4) {
+      const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+      predictor = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+    }
+    out[i] = static_cast<char>(at(line, i) - predictor);
+  }
+  return out;
+}
+
 std::string EncodePng(const PngSpec& spec) {
   std::string ihdr = BigEndian(spec.width) + BigEndian(spec.height);
   ihdr += {static_cast<char>(spec.bit_depth), static_cast<char>(spec.color_type), 0, 0,
@@ -106,8 +128,10 @@ std::string EncodePng(const PngSpec& spec) {
   std::string raw;
   for (const Pass& pass : passes) {
     if (pass.x0 >= spec.width || pass.y0 >= spec.height) continue;
+    std::string prior;  // the pass's previous row, unfiltered (zeros above the first)
     for (int row = pass.y0; row < spec.height; row += pass.dy) {
-      raw += '\0';  // filter: none
+      const int filter = spec.filter >= 0 ? spec.filter : row % 5;
+      const std::size_t line_begin = raw.size();
       int bits_used = 0;
       unsigned char partial = 0;
       for (int col = pass.x0; col < spec.width; col += pass.dx) {
@@ -130,6 +154,12 @@ std::string EncodePng(const PngSpec& spec) {
         }
       }
       if (bits_used > 0) raw += static_cast<char>(partial);
+      const std::string line = raw.substr(line_begin);
+      raw.resize(line_begin);
+      raw += static_cast<char>(filter);
+      raw += FilterRow(filter, line, prior.empty() ? std::string(line.size(), '\0') : prior,
+                       std::max(1, per_pixel * spec.bit_depth / 8));
+      prior = line;
     }
   }
   uLongf size = compressBound(raw.size());
@@ -251,6 +281,121 @@ TEST(ImageDecode, EveryPngKindDecodesAsOpenCvDid) {
           }
         }
       }
+    }
+  }
+}
+
+// Every row filter, alone and mixed, on every PNG kind and on widths of 1, 2 and 5 pixels
+// (the first bytes of a row, which have no left neighbour), plain files (the fast path) and
+// interlaced ones (libspng): the same pixels as OpenCV; and every cut of a filtered depth map
+// and every damaged byte of it behave as in OpenCV.
+TEST(ImageDecode, EveryRowFilterDecodesAsOpenCvDid) {
+  int compared = 0;
+  for (const PngKind& kind : kPngKinds) {
+    for (const int depth : kind.depths) {
+      for (const int filter : {1, 2, 3, 4, -1}) {
+        for (const int width : {1, 2, 5, 37}) {
+          for (const bool interlaced : {false, true}) {
+            PngSpec spec = MakePngSpec(kind.color_type, depth, interlaced, 11 + width);
+            spec.filter = filter;
+            if (width != 37) {
+              spec.width = width;
+              spec.samples.resize(std::size_t(width) * spec.height *
+                                  SamplesPerPixel(kind.color_type));
+            }
+            const std::string bytes = EncodePng(spec);
+            const std::string what = "type " + std::to_string(kind.color_type) + ", " +
+                                     std::to_string(depth) + "-bit, filter " +
+                                     std::to_string(filter) + ", width " + std::to_string(width) +
+                                     (interlaced ? ", Adam7" : "");
+            SCOPED_TRACE(what);
+            ExpectSameAsOpenCvColor(bytes, what);
+            const auto unchanged = OpenCvUnchangedDecode(bytes);
+            ASSERT_TRUE(unchanged.has_value());
+            const auto grey = DecodeGreyPng(bytes, what);
+            ASSERT_EQ(grey.ok(), unchanged->channels == 1) << grey.message();
+            if (grey.ok()) {
+              EXPECT_TRUE(grey->pixels == unchanged->grey.pixels);
+            }
+            ++compared;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 15 * 5 * 4 * 2);  // 15 kinds and depths
+  PngSpec depth = MakePngSpec(0, 16, false);
+  depth.filter = -1;
+  const std::string png = EncodePng(depth);
+  for (std::size_t length = 0; length < png.size(); ++length) {
+    EXPECT_FALSE(DecodeGreyPng(png.substr(0, length), "cut.png").ok()) << length;
+  }
+  for (std::size_t at = 8; at < png.size(); ++at) {
+    std::string damaged = png;
+    damaged[at] = static_cast<char>(damaged[at] ^ 0x24);
+    const auto decoded = DecodeGreyPng(damaged, "damaged.png");
+    const auto expected = OpenCvUnchangedDecode(damaged);
+    ASSERT_EQ(decoded.ok(), expected.has_value() && expected->channels == 1)
+        << at << ": " << (decoded.ok() ? "" : decoded.message());
+    if (decoded.ok()) {
+      EXPECT_TRUE(decoded->pixels == expected->grey.pixels) << at;
+    }
+  }
+}
+
+// `png` with its IHDR declaring `height` rows (the CRC made right).
+std::string WithHeight(const std::string& png, int height) {
+  std::string ihdr = png.substr(16, 13);
+  ihdr.replace(4, 4, BigEndian(height));
+  return png.substr(0, 8) + Chunk("IHDR", ihdr) + png.substr(8 + 25);
+}
+
+// `png` (its first IDAT holding the zlib header) with the header's first byte `cmf` and FCHECK
+// recomputed, the CRC made right.
+std::string WithZlibHeader(const std::string& png, unsigned char cmf) {
+  const std::size_t idat = png.find("IDAT") - 4;
+  const std::uint32_t length = (std::uint32_t(static_cast<unsigned char>(png[idat])) << 24) |
+                               (std::uint32_t(static_cast<unsigned char>(png[idat + 1])) << 16) |
+                               (std::uint32_t(static_cast<unsigned char>(png[idat + 2])) << 8) |
+                               std::uint32_t(static_cast<unsigned char>(png[idat + 3]));
+  std::string data = png.substr(idat + 8, length);
+  unsigned flg = static_cast<unsigned char>(data[1]) & 0xE0;
+  flg += 31 - (cmf * 256u + flg) % 31;
+  data[0] = static_cast<char>(cmf);
+  data[1] = static_cast<char>(flg);
+  return png.substr(0, idat) + Chunk("IDAT", data) + png.substr(idat + 12 + length);
+}
+
+// Plain files the fast path leaves to libspng: a chunk after the image data, bytes after IEND,
+// a zlib stream with a small window, extra image data: the same outcome as OpenCV.
+TEST(ImageDecode, UnusualPlainFilesDecodeAsOpenCvDid) {
+  PngSpec spec = MakePngSpec(0, 16, false);
+  spec.filter = -1;
+  const std::string png = EncodePng(spec);
+  const std::string iend = Chunk("IEND", "");
+  const std::string body = png.substr(0, png.size() - iend.size());
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"text after the image data", body + Chunk("tEXt", std::string("k\0v", 3)) + iend},
+      {"bytes after IEND", png + "trailing"},
+      {"an empty IDAT after the data", body + Chunk("IDAT", "") + iend},
+      {"an unknown critical chunk after the data", body + Chunk("CRIT", "x") + iend},
+      {"an IDAT after another chunk",
+       [&] {
+         const std::size_t last_idat = body.rfind("IDAT") - 4;
+         return body.substr(0, last_idat) + Chunk("tEXt", std::string("k\0v", 3)) +
+                body.substr(last_idat) + iend;
+       }()},
+      {"image data for one row less than the header says", WithHeight(png, spec.height + 1)},
+      {"image data for one row more than the header says", WithHeight(png, spec.height - 1)},
+      {"a zlib stream with a 256-byte window", WithZlibHeader(png, 0x08)},
+  };
+  for (const auto& [what, bytes] : cases) {
+    SCOPED_TRACE(what);
+    const auto decoded = DecodeGreyPng(bytes, what);
+    const auto expected = OpenCvUnchangedDecode(bytes);
+    ASSERT_EQ(decoded.ok(), expected.has_value()) << (decoded.ok() ? "" : decoded.message());
+    if (decoded.ok()) {
+      EXPECT_TRUE(decoded->pixels == expected->grey.pixels);
     }
   }
 }
