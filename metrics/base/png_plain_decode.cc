@@ -56,8 +56,33 @@ inline int Paeth(int a, int b, int c) {
   return pc < min_ab ? c : ab;
 }
 
+// Paeth with the left and upper-left bytes of each of the `kBpp` byte lanes kept in registers
+// (reloading a byte just stored costs a store-to-load forward in the serial chain).
+template <std::size_t kBpp>
+void UnfilterPaethFixed(unsigned char* row, const unsigned char* prior, std::size_t bytes) {
+  int left[kBpp], up_left[kBpp];
+  for (std::size_t j = 0; j < kBpp; ++j) {
+    left[j] = row[j] = static_cast<unsigned char>(row[j] + prior[j]);
+    up_left[j] = prior[j];
+  }
+  for (std::size_t i = kBpp; i + kBpp <= bytes; i += kBpp) {
+    for (std::size_t j = 0; j < kBpp; ++j) {
+      const int up = prior[i + j];
+      left[j] = static_cast<unsigned char>(row[i + j] + Paeth(left[j], up, up_left[j]));
+      row[i + j] = static_cast<unsigned char>(left[j]);
+      up_left[j] = up;
+    }
+  }
+}
+
 void UnfilterPaeth(unsigned char* row, const unsigned char* prior, std::size_t bytes,
                    std::size_t bpp) {
+  if (bytes % bpp == 0 && bytes >= bpp) {  // whole pixels (bytes-wide samples)
+    if (bpp == 2) return UnfilterPaethFixed<2>(row, prior, bytes);
+    if (bpp == 1) return UnfilterPaethFixed<1>(row, prior, bytes);
+    if (bpp == 3) return UnfilterPaethFixed<3>(row, prior, bytes);
+    if (bpp == 4) return UnfilterPaethFixed<4>(row, prior, bytes);
+  }
   for (std::size_t i = 0; i < bpp && i < bytes; ++i)
     row[i] = static_cast<unsigned char>(row[i] + prior[i]);  // Paeth(0, b, 0) = b
   for (std::size_t i = bpp; i < bytes; ++i) {

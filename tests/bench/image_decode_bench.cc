@@ -91,6 +91,11 @@ void BM_DepthPng_FastReader(benchmark::State& state) {
     benchmark::DoNotOptimize(depth.pixels.data());
   }
 }
+// What `rio10 stats` calls per frame: the file read, its layout checked, then decoded.
+void BM_DepthPng_ReadDepthPng(benchmark::State& state) {
+  const fs::path& path = TheWorld().depth;
+  for (auto _ : state) benchmark::DoNotOptimize(ReadDepthPng(path));
+}
 void BM_InstancePng_OpenCv(benchmark::State& state) {
   const std::string& bytes = TheWorld().instances_bytes;
   for (auto _ : state) {
@@ -120,6 +125,7 @@ BENCHMARK(BM_ColorJpeg_TurboJpeg)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DepthPng_OpenCv)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DepthPng_Spng)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DepthPng_FastReader)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DepthPng_ReadDepthPng)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_InstancePng_OpenCv)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_InstancePng_Spng)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Texture_OpenImageIo)->Unit(benchmark::kMillisecond);
