@@ -46,15 +46,28 @@ void UnfilterAverage(unsigned char* row, const unsigned char* prior, std::size_t
     row[i] = static_cast<unsigned char>(row[i] + ((row[i - bpp] + prior[i]) >> 1));
 }
 
-inline int Paeth(int a, int b, int c) {
-  const int pa = b > c ? b - c : c - b;  // |p - a| with p = a + b - c
-  const int pb = a > c ? a - c : c - a;
-  const int p2 = a + b - 2 * c;
-  const int pc = p2 < 0 ? -p2 : p2;
-  const int ab = pb < pa ? b : a;  // a if pa <= pb
-  const int min_ab = pb < pa ? pb : pa;
-  return pc < min_ab ? c : ab;
+// Paeth's choice as thresholds on t = a - c, with D = b - c fixed by the row above: for D >= 0
+// it is a when t >= D or t <= -2D, else b when 2t >= -D, else c (mirrored for D < 0, t and D
+// negated). Everything but the last steps is known before the left byte a: the serial chain
+// from one byte to the next is a subtraction, a sign flip, a compare and two selects.
+struct PaethAbove {
+  int b, c, flip, e, k1;
+  unsigned bound;
+};
+
+inline PaethAbove PaethSetup(int b, int c) {
+  const int d = b - c, flip = d >> 31, e = (d ^ flip) - flip;  // flip: -1 when D < 0
+  return {b, c, flip, e, 2 * e - 1, e ? static_cast<unsigned>(3 * e - 1) : 0u};
 }
+
+inline int PaethPick(const PaethAbove& above, int a) {
+  const int t = a - above.c, u = (t ^ above.flip) - above.flip;
+  const int b_or_c = 2 * u >= -above.e ? above.b : above.c;
+  // u in (-2E, E): not a (never when E = 0, bound 0).
+  return static_cast<unsigned>(u + above.k1) < above.bound ? b_or_c : a;
+}
+
+inline int Paeth(int a, int b, int c) { return PaethPick(PaethSetup(b, c), a); }
 
 // Paeth with the left and upper-left bytes of each of the `kBpp` byte lanes kept in registers
 // (reloading a byte just stored costs a store-to-load forward in the serial chain).
@@ -68,7 +81,8 @@ void UnfilterPaethFixed(unsigned char* row, const unsigned char* prior, std::siz
   for (std::size_t i = kBpp; i + kBpp <= bytes; i += kBpp) {
     for (std::size_t j = 0; j < kBpp; ++j) {
       const int up = prior[i + j];
-      left[j] = static_cast<unsigned char>(row[i + j] + Paeth(left[j], up, up_left[j]));
+      const PaethAbove above = PaethSetup(up, up_left[j]);
+      left[j] = static_cast<unsigned char>(row[i + j] + PaethPick(above, left[j]));
       row[i + j] = static_cast<unsigned char>(left[j]);
       up_left[j] = up;
     }
@@ -163,6 +177,8 @@ bool InflateImageData(std::string_view png, std::vector<unsigned char>& raw) {
 }
 
 }  // namespace
+
+int PaethPredictor(int a, int b, int c) { return Paeth(a, b, c); }
 
 bool DecodePlainPng(std::string_view png, const PlainPngHeader& header, void* out,
                     std::size_t size_bytes) {
