@@ -366,6 +366,16 @@ std::string WithZlibHeader(const std::string& png, unsigned char cmf) {
   return png.substr(0, idat) + Chunk("IDAT", data) + png.substr(idat + 12 + length);
 }
 
+// `png` with the byte `back` bytes from the end of its zlib stream (in the last IDAT, an
+// Adler-32 byte for back <= 4) changed, the CRC made right.
+std::string WithLastStreamByte(const std::string& png, std::size_t back) {
+  const std::size_t idat = png.rfind("IDAT") - 4;
+  const std::size_t length = png.size() - idat - 12 - 12;  // the IEND chunk follows
+  std::string data = png.substr(idat + 8, length);
+  data[length - back] = static_cast<char>(data[length - back] ^ 0x10);
+  return png.substr(0, idat) + Chunk("IDAT", data) + png.substr(idat + 12 + length);
+}
+
 // Plain files the fast path leaves to libspng: a chunk after the image data, bytes after IEND,
 // a zlib stream with a small window, extra image data: the same outcome as OpenCV.
 TEST(ImageDecode, UnusualPlainFilesDecodeAsOpenCvDid) {
@@ -388,6 +398,8 @@ TEST(ImageDecode, UnusualPlainFilesDecodeAsOpenCvDid) {
       {"image data for one row less than the header says", WithHeight(png, spec.height + 1)},
       {"image data for one row more than the header says", WithHeight(png, spec.height - 1)},
       {"a zlib stream with a 256-byte window", WithZlibHeader(png, 0x08)},
+      {"a wrong Adler-32 (the CRCs right)", WithLastStreamByte(png, 1)},
+      {"a wrong Adler-32 in its first byte", WithLastStreamByte(png, 4)},
   };
   for (const auto& [what, bytes] : cases) {
     SCOPED_TRACE(what);

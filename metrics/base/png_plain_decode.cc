@@ -8,6 +8,8 @@
 #include <cstring>
 #include <vector>
 
+#include "metrics/base/adler32.h"
+
 namespace rio10 {
 namespace {
 
@@ -136,6 +138,7 @@ bool InflateImageData(std::string_view png, std::vector<unsigned char>& raw) {
   stream.z.avail_out = static_cast<uInt>(raw.size());
   if (raw.size() != stream.z.avail_out) return false;  // more than zlib's one-call output
   bool in_image_data = false, ended = false, header_checked = false;
+  std::uint32_t trailer = 0;
   std::size_t pos = 8;
   while (pos + 12 <= size) {
     const std::uint32_t length = BigEndian32(bytes + pos);
@@ -160,7 +163,13 @@ bool InflateImageData(std::string_view png, std::vector<unsigned char>& raw) {
       if (length < 2 || data[0] != 0x78 || (data[1] & 0x20) != 0) return false;
       if (inflateInit(&stream.z) != Z_OK) return false;
       stream.open = true;
+      // The Adler-32 is checked below, vectorised (zlib's own loop is a third of inflating).
+      if (inflateValidate(&stream.z, 0) != Z_OK) return false;
       header_checked = true;
+    }
+    // The stream's last 4 bytes, its Adler-32, whichever chunks they are in.
+    for (std::uint32_t i = length >= 4 ? length - 4 : 0; i < length; ++i) {
+      trailer = (trailer << 8) | data[i];
     }
     stream.z.next_in = data;
     stream.z.avail_in = length;
@@ -168,6 +177,7 @@ bool InflateImageData(std::string_view png, std::vector<unsigned char>& raw) {
     if (result == Z_STREAM_END) {
       // Adler-32 checked by zlib; the stream must end with the chunk and fill the image.
       if (stream.z.avail_in != 0 || stream.z.avail_out != 1) return false;
+      if (Adler32(1, raw.data(), raw.size() - 1) != trailer) return false;
       ended = true;
     } else if (result != Z_OK || stream.z.avail_in != 0 || stream.z.avail_out == 0) {
       return false;
