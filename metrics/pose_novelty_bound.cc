@@ -71,6 +71,42 @@ __attribute__((target("sse4.1"))) TileBox ScanEightSse41(const std::uint16_t* pi
   return part;
 }
 
+// A whole 8 x 8 tile (`rows` <= 8 rows from row0, 8 columns from col) at once: per-lane min
+// and max over its rows, the rows' masks ORed (first and last column) and counted; the same box
+// as merging ScanEightSse41 row by row (minima, maxima and counts are order-free).
+__attribute__((target("sse4.1,popcnt"))) TileBox ScanTileSse41(const std::uint16_t* pixels,
+                                                               std::size_t stride, int col,
+                                                               int row0, int rows) {
+  const __m128i zero = _mm_setzero_si128();
+  __m128i lo = _mm_set1_epi16(-1), hi = zero;
+  unsigned any = 0;
+  int count = 0, first = -1, last = -1;
+  for (int r = 0; r < rows; ++r) {
+    const __m128i raw = _mm_loadu_si128(reinterpret_cast<const __m128i*>(
+        pixels + static_cast<std::size_t>(row0 + r) * stride + col));
+    const __m128i is_zero = _mm_cmpeq_epi16(raw, zero);
+    const unsigned valid = ~static_cast<unsigned>(_mm_movemask_epi8(is_zero)) & 0xFFFFu;
+    if (valid == 0) continue;
+    if (first < 0) first = row0 + r;
+    last = row0 + r;
+    any |= valid;
+    count += __builtin_popcount(valid) / 2;
+    lo = _mm_min_epu16(lo, _mm_or_si128(raw, is_zero));  // zeros as 0xFFFF
+    hi = _mm_max_epu16(hi, raw);
+  }
+  TileBox box{};
+  if (count == 0) return box;
+  box.d_lo = static_cast<std::uint16_t>(_mm_extract_epi16(_mm_minpos_epu16(lo), 0));
+  box.d_hi = static_cast<std::uint16_t>(
+      0xFFFF - _mm_extract_epi16(_mm_minpos_epu16(_mm_xor_si128(hi, _mm_set1_epi16(-1))), 0));
+  box.col_lo = col + __builtin_ctz(any) / 2;
+  box.col_hi = col + (31 - __builtin_clz(any)) / 2;
+  box.row_lo = first;
+  box.row_hi = last;
+  box.count = count;
+  return box;
+}
+
 void Append(const TileBox& box, NoveltyTiles* tiles) {
   // w as the kernel sees it, 1 / (raw * 0.001); the half width is widened by a relative 1e-12
   // against the rounding of these divisions.
@@ -316,10 +352,20 @@ void MakeNoveltyTiles(DepthView depth_mm, int fine_px, int factor, NoveltyTiles*
   std::vector<TileBox> boxes(static_cast<std::size_t>(tiles_x) * tiles_y);
   const bool fast_chunks =  // AVX2 implies SSE4.1
       pose_novelty_internal::ActiveSimdWidth() != SimdWidth::kScalar;
+  // 8-pixel tiles a whole tile at once; the right edge's narrower tiles row by row below.
+  const bool whole_tiles = fast_chunks && fine_px == 8;
+  const int whole_x = whole_tiles ? depth_mm.width / 8 : 0;
+  for (int ty = 0; ty < tiles_y && whole_x > 0; ++ty) {
+    const int rows = std::min(8, depth_mm.height - ty * 8);
+    for (int tx = 0; tx < whole_x; ++tx) {
+      boxes[static_cast<std::size_t>(ty) * tiles_x + tx] =
+          ScanTileSse41(depth_mm.pixels.data(), depth_mm.width, tx * 8, ty * 8, rows);
+    }
+  }
   for (int row = 0; row < depth_mm.height; ++row) {
     TileBox* box_row = &boxes[static_cast<std::size_t>(row / fine_px) * tiles_x];
     const std::uint16_t* pixels = &depth_mm.pixels[static_cast<std::size_t>(row) * depth_mm.width];
-    for (int tx = 0; tx < tiles_x; ++tx) {
+    for (int tx = whole_x; tx < tiles_x; ++tx) {
       // This row's part of the tile, then merged into the tile's box.
       const int begin = tx * fine_px, end = std::min(begin + fine_px, depth_mm.width);
       const TileBox part = fast_chunks && end - begin == 8 ? ScanEightSse41(pixels, begin, row)

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "metrics/dcre.h"
 #include "metrics/pose_novelty_rows.h"
@@ -74,15 +76,7 @@ TEST(PoseNoveltyBound, NeverExceedsTheExactSumOfItsPixels) {
   EXPECT_GT(bounded, 1000);  // and it is not vacuous: often above half the exact sum
 }
 
-// The eight-pixel SSE4.1 scan of the depth map builds exactly the tiles of the scalar scan.
-TEST(PoseNoveltyBound, TilesDoNotDependOnTheSimdWidth) {
-  const DepthImage depth = SceneDepth(101, 77);
-  NoveltyTiles tiles[2][2];
-  for (const int simd : {0, 1}) {
-    pose_novelty_internal::LimitSimdForTesting(simd);
-    MakeNoveltyTiles(depth, 8, 8, &tiles[simd][0], &tiles[simd][1]);
-  }
-  pose_novelty_internal::LimitSimdForTesting(-1);
+void ExpectSameTiles(const NoveltyTiles (&tiles)[2][2]) {
   for (int level = 0; level < 2; ++level) {
     const NoveltyTiles& a = tiles[0][level];
     const NoveltyTiles& b = tiles[1][level];
@@ -94,6 +88,32 @@ TEST(PoseNoveltyBound, TilesDoNotDependOnTheSimdWidth) {
     EXPECT_EQ(a.w_half, b.w_half);
     EXPECT_EQ(a.count, b.count);
     EXPECT_EQ(a.band_first, b.band_first);
+  }
+}
+
+// The SSE4.1 scans of the depth map (whole 8 x 8 tiles, eight-pixel rows at the right edge)
+// build exactly the tiles of the scalar scan: a scene with ragged edges, random depths with
+// holes (every tile shape: empty rows, single pixels), an empty map, the dataset's size.
+TEST(PoseNoveltyBound, TilesDoNotDependOnTheSimdWidth) {
+  std::vector<DepthImage> depths = {SceneDepth(101, 77), SceneDepth(540, 960), DepthImage(37, 19)};
+  std::mt19937 rng(3);
+  for (const int percent_valid : {2, 30, 97}) {
+    DepthImage random(83, 45);
+    for (std::uint16_t& d : random.pixels) {
+      d = static_cast<std::uint16_t>(
+          static_cast<int>(rng() % 100) < percent_valid ? 1 + rng() % 65535 : 0);
+    }
+    depths.push_back(random);
+  }
+  for (const DepthImage& depth : depths) {
+    SCOPED_TRACE(std::to_string(depth.width) + "x" + std::to_string(depth.height));
+    NoveltyTiles tiles[2][2];
+    for (const int simd : {0, 1}) {
+      pose_novelty_internal::LimitSimdForTesting(simd);
+      MakeNoveltyTiles(depth, 8, 8, &tiles[simd][0], &tiles[simd][1]);
+    }
+    pose_novelty_internal::LimitSimdForTesting(-1);
+    ExpectSameTiles(tiles);
   }
 }
 
