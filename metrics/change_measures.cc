@@ -1,9 +1,10 @@
 #include "metrics/change_measures.h"
 
-#include <emmintrin.h>
+#include <immintrin.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -11,6 +12,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "metrics/base/simd.h"
 
 namespace rio10 {
 namespace {
@@ -107,11 +110,78 @@ void AddSse2(Moments& m, const Rgb8* image, const Rgb8* templ, std::size_t steps
   }
 }
 
+// The same 16 pixels a step with AVX2: each 16-byte third of the step widened whole
+// (vpmovzxbw), so lane j of third v is channel (v + j) % 3; one 16-bit sum a third, at most
+// 255 a lane a step (flushed every 256 steps), squares and cross products by vpmaddwd.
+constexpr std::size_t kStepsPerFlushAvx2 = 256;
+
+__attribute__((target("avx2"))) std::int64_t LaneSumAvx2(__m256i lanes, bool sixteen_bit) {
+  alignas(32) std::uint16_t values16[16];
+  alignas(32) std::uint32_t values32[8];
+  std::int64_t sum = 0;
+  if (sixteen_bit) {
+    _mm256_store_si256(reinterpret_cast<__m256i*>(values16), lanes);
+    for (const std::uint16_t v : values16) sum += v;
+  } else {
+    _mm256_store_si256(reinterpret_cast<__m256i*>(values32), lanes);
+    for (const std::uint32_t v : values32) sum += v;
+  }
+  return sum;
+}
+
+__attribute__((target("avx2"))) void AddAvx2(Moments& m, const Rgb8* image, const Rgb8* templ,
+                                             std::size_t steps) {
+  const auto* a_bytes = reinterpret_cast<const unsigned char*>(image);
+  const auto* b_bytes = reinterpret_cast<const unsigned char*>(templ);
+  const __m256i zero = _mm256_setzero_si256();
+  for (std::size_t begin = 0; begin < steps; begin += kStepsPerFlushAvx2) {
+    const std::size_t end = std::min(steps, begin + kStepsPerFlushAvx2);
+    __m256i lin_a[3] = {zero, zero, zero}, lin_b[3] = {zero, zero, zero};
+    __m256i sq_a = zero, sq_b = zero, cross = zero;
+    for (std::size_t step = begin; step < end; ++step) {
+      const std::size_t at = step * kStepPx * 3;
+      for (int v = 0; v < 3; ++v) {
+        const __m256i x = _mm256_cvtepu8_epi16(
+            _mm_loadu_si128(reinterpret_cast<const __m128i*>(a_bytes + at + 16 * v)));
+        const __m256i y = _mm256_cvtepu8_epi16(
+            _mm_loadu_si128(reinterpret_cast<const __m128i*>(b_bytes + at + 16 * v)));
+        lin_a[v] = _mm256_add_epi16(lin_a[v], x);
+        lin_b[v] = _mm256_add_epi16(lin_b[v], y);
+        sq_a = _mm256_add_epi32(sq_a, _mm256_madd_epi16(x, x));
+        sq_b = _mm256_add_epi32(sq_b, _mm256_madd_epi16(y, y));
+        cross = _mm256_add_epi32(cross, _mm256_madd_epi16(x, y));
+      }
+    }
+    for (int v = 0; v < 3; ++v) {
+      alignas(32) std::uint16_t lanes_a[16], lanes_b[16];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(lanes_a), lin_a[v]);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(lanes_b), lin_b[v]);
+      for (int j = 0; j < 16; ++j) {
+        m.sum_i[(v + j) % 3] += lanes_a[j];
+        m.sum_t[(v + j) % 3] += lanes_b[j];
+      }
+    }
+    m.sum2_i += LaneSumAvx2(sq_a, false);
+    m.sum2_t += LaneSumAvx2(sq_b, false);
+    m.cross += LaneSumAvx2(cross, false);
+  }
+}
+
+std::atomic<int> simd_cap{-1};
+
+bool UseAvx2() {
+  return SimdWidthCappedAt(simd_cap.load(std::memory_order_relaxed)) >= SimdWidth::kAvx2;
+}
+
 Moments ComputeMoments(ImageView<Rgb8> image, ImageView<Rgb8> templ) {
   static_assert(sizeof(Rgb8) == 3, "the kernel reads pixels as packed RGB bytes");
   Moments m;
   const std::size_t n = image.pixels.size(), steps = n / kStepPx;
-  AddSse2(m, image.pixels.data(), templ.pixels.data(), steps);
+  if (UseAvx2()) {
+    AddAvx2(m, image.pixels.data(), templ.pixels.data(), steps);
+  } else {
+    AddSse2(m, image.pixels.data(), templ.pixels.data(), steps);
+  }
   AddScalar(m, image.pixels.data() + steps * kStepPx, templ.pixels.data() + steps * kStepPx,
             n - steps * kStepPx);
   return m;
@@ -177,7 +247,63 @@ std::int64_t LaneSum32(__m128i lanes) {
   return sum;
 }
 
+// SemanticChange's and GeometricChangeMm's loops 16 pixels a step with AVX2, the same counts
+// and sums; return how many pixels they did (a multiple of 16).
+__attribute__((target("avx2"))) std::size_t CountIdsAvx2(const std::uint16_t* a,
+                                                         const std::uint16_t* b, std::size_t n,
+                                                         std::int64_t& both, std::int64_t& differ) {
+  const __m256i zero = _mm256_setzero_si256(), all = _mm256_set1_epi16(-1);
+  const std::size_t whole = n - n % 16;
+  for (std::size_t k = 0; k < whole;) {
+    const std::size_t end = std::min(whole, k + 16 * kCountSteps);
+    __m256i both_lanes = zero, differ_lanes = zero;
+    for (; k < end; k += 16) {
+      const __m256i va = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a + k));
+      const __m256i vb = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(b + k));
+      const __m256i none =
+          _mm256_or_si256(_mm256_cmpeq_epi16(va, zero), _mm256_cmpeq_epi16(vb, zero));
+      const __m256i same = _mm256_or_si256(none, _mm256_cmpeq_epi16(va, vb));
+      both_lanes = _mm256_sub_epi16(both_lanes, _mm256_andnot_si256(none, all));
+      differ_lanes = _mm256_sub_epi16(differ_lanes, _mm256_andnot_si256(same, all));
+    }
+    both += LaneSumAvx2(both_lanes, true);
+    differ += LaneSumAvx2(differ_lanes, true);
+  }
+  return whole;
+}
+
+__attribute__((target("avx2"))) std::size_t SumDepthDifferencesAvx2(const std::uint16_t* a,
+                                                                    const std::uint16_t* b,
+                                                                    std::size_t n,
+                                                                    std::int64_t& both,
+                                                                    std::int64_t& sum_abs_mm) {
+  const __m256i zero = _mm256_setzero_si256(), all = _mm256_set1_epi16(-1);
+  const std::size_t whole = n - n % 16;
+  for (std::size_t k = 0; k < whole;) {
+    const std::size_t end = std::min(whole, k + 16 * kCountSteps);
+    __m256i both_lanes = zero, sum_lo = zero, sum_hi = zero;
+    for (; k < end; k += 16) {
+      const __m256i va = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a + k));
+      const __m256i vb = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(b + k));
+      const __m256i none =
+          _mm256_or_si256(_mm256_cmpeq_epi16(va, zero), _mm256_cmpeq_epi16(vb, zero));
+      const __m256i diff = _mm256_andnot_si256(
+          none, _mm256_or_si256(_mm256_subs_epu16(va, vb), _mm256_subs_epu16(vb, va)));
+      both_lanes = _mm256_sub_epi16(both_lanes, _mm256_andnot_si256(none, all));
+      sum_lo = _mm256_add_epi32(sum_lo, _mm256_unpacklo_epi16(diff, zero));
+      sum_hi = _mm256_add_epi32(sum_hi, _mm256_unpackhi_epi16(diff, zero));
+    }
+    both += LaneSumAvx2(both_lanes, true);
+    sum_abs_mm += LaneSumAvx2(sum_lo, false) + LaneSumAvx2(sum_hi, false);
+  }
+  return whole;
+}
+
 }  // namespace
+
+namespace change_measures_internal {
+void LimitSimdForTesting(int level) { simd_cap.store(level); }
+}  // namespace change_measures_internal
 
 double Nssd(ImageView<Rgb8> image, ImageView<Rgb8> templ) {
   CheckSameSize(image, templ, "Nssd");
@@ -204,7 +330,7 @@ double SemanticChange(ImageView<std::uint16_t> instance_ids, ImageView<std::uint
   // kCountSteps steps (each lane counts at most one a step).
   std::int64_t both = 0, differ = 0;
   const __m128i zero = _mm_setzero_si128();
-  std::size_t k = 0;
+  std::size_t k = UseAvx2() ? CountIdsAvx2(a, b, n, both, differ) : 0;
   while (k + 8 <= n) {
     const std::size_t end = std::min(n - n % 8, k + 8 * kCountSteps);
     __m128i both_lanes = zero, differ_lanes = zero;
@@ -236,7 +362,7 @@ double GeometricChangeMm(DepthView depth_mm, DepthView ref_depth_mm) {
   // |a - b| of valid pairs, 8 a step, into 32-bit lanes (at most 65535 a lane a step).
   std::int64_t both = 0, sum_abs_mm = 0;
   const __m128i zero = _mm_setzero_si128();
-  std::size_t k = 0;
+  std::size_t k = UseAvx2() ? SumDepthDifferencesAvx2(a, b, n, both, sum_abs_mm) : 0;
   while (k + 8 <= n) {
     const std::size_t end = std::min(n - n % 8, k + 8 * kCountSteps);
     __m128i both_lanes = zero, sum_lo = zero, sum_hi = zero;

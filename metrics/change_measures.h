@@ -37,4 +37,10 @@ double SemanticChange(ImageView<std::uint16_t> instance_ids, ImageView<std::uint
 // (> 0). NaN when no pixel is valid in both (nothing was compared).
 double GeometricChangeMm(DepthView depth_mm, DepthView ref_depth_mm);
 
+namespace change_measures_internal {
+// Tests only: cap the SIMD width of the kernels (0: SSE2, 1 or more: AVX2 where the CPU has it,
+// -1 = detect).
+void LimitSimdForTesting(int level);
+}  // namespace change_measures_internal
+
 }  // namespace rio10

@@ -170,81 +170,101 @@ Image<T> Filled(int w, int h, Fill fill, int max, std::mt19937& rng) {
 }
 
 TEST(ChangeMeasureKernels, NssdAndNccoeffEqualThePreviousScalarCodeBitForBit) {
-  std::mt19937 rng(5);
-  int compared = 0;
-  for (const auto& [w, h] : kSizes) {
-    for (const Fill fa : {Fill::kRandom, Fill::kSaturated, Fill::kZero, Fill::kSparse}) {
-      for (const Fill fb : {Fill::kRandom, Fill::kSaturated, Fill::kZero}) {
-        const ColorImage a = Filled<Rgb8>(w, h, fa, 255, rng);
-        const ColorImage b = Filled<Rgb8>(w, h, fb, 255, rng);
-        const std::string what = std::to_string(w) + "x" + std::to_string(h) + " fills " +
-                                 std::to_string(int(fa)) + "," + std::to_string(int(fb));
-        const RefMoments m = RefComputeMoments(a, b);
-        const ColorChange both = NssdAndNccoeff(a, b);
-        ExpectSameBits(both.nssd, RefNssd(m), what + " nssd");
-        ExpectSameBits(both.nccoeff, RefNccoeff(m, a.pixels.size()), what + " nccoeff");
-        ExpectSameBits(Nssd(a, b), RefNssd(m), what + " Nssd");
-        ExpectSameBits(Nccoeff(a, b), RefNccoeff(m, a.pixels.size()), what + " Nccoeff");
-        ++compared;
+  for (const int simd : {0, 1}) {  // SSE2, then AVX2 where the CPU has it
+    SCOPED_TRACE(simd ? "AVX2" : "SSE2");
+    change_measures_internal::LimitSimdForTesting(simd);
+    std::mt19937 rng(5);
+    int compared = 0;
+    for (const auto& [w, h] : kSizes) {
+      for (const Fill fa : {Fill::kRandom, Fill::kSaturated, Fill::kZero, Fill::kSparse}) {
+        for (const Fill fb : {Fill::kRandom, Fill::kSaturated, Fill::kZero}) {
+          const ColorImage a = Filled<Rgb8>(w, h, fa, 255, rng);
+          const ColorImage b = Filled<Rgb8>(w, h, fb, 255, rng);
+          const std::string what = std::to_string(w) + "x" + std::to_string(h) + " fills " +
+                                   std::to_string(int(fa)) + "," + std::to_string(int(fb));
+          const RefMoments m = RefComputeMoments(a, b);
+          const ColorChange both = NssdAndNccoeff(a, b);
+          ExpectSameBits(both.nssd, RefNssd(m), what + " nssd");
+          ExpectSameBits(both.nccoeff, RefNccoeff(m, a.pixels.size()), what + " nccoeff");
+          ExpectSameBits(Nssd(a, b), RefNssd(m), what + " Nssd");
+          ExpectSameBits(Nccoeff(a, b), RefNccoeff(m, a.pixels.size()), what + " Nccoeff");
+          ++compared;
+        }
       }
     }
+    EXPECT_EQ(compared, 11 * 12);
   }
-  EXPECT_EQ(compared, 11 * 12);
+  change_measures_internal::LimitSimdForTesting(-1);
 }
 
 // A near-identical pair (one channel of one pixel off by one, at every position of a 16-pixel
 // step and in the scalar tail): the kernel must see every byte in its own channel.
 TEST(ChangeMeasureKernels, EveryByteCountsInItsChannel) {
-  std::mt19937 rng(8);
-  const ColorImage a = Filled<Rgb8>(37, 3, Fill::kRandom, 254, rng);
-  for (std::size_t k = 0; k < a.pixels.size(); ++k) {
-    for (int c = 0; c < 3; ++c) {
-      ColorImage b = a;
-      std::uint8_t* byte = c == 0 ? &b.pixels[k].r : c == 1 ? &b.pixels[k].g : &b.pixels[k].b;
-      *byte = static_cast<std::uint8_t>(*byte + 1);
-      const RefMoments m = RefComputeMoments(a, b);
-      const ColorChange both = NssdAndNccoeff(a, b);
-      const std::string what = "pixel " + std::to_string(k) + " channel " + std::to_string(c);
-      ExpectSameBits(both.nssd, RefNssd(m), what);
-      ExpectSameBits(both.nccoeff, RefNccoeff(m, a.pixels.size()), what);
-    }
-  }
-}
-
-TEST(ChangeMeasureKernels, SemanticAndGeometricChangeEqualThePreviousScalarCodeBitForBit) {
-  std::mt19937 rng(6);
-  int compared = 0;
-  for (const auto& [w, h] : kSizes) {
-    for (const Fill fa : {Fill::kRandom, Fill::kSaturated, Fill::kZero, Fill::kSparse}) {
-      for (const Fill fb : {Fill::kRandom, Fill::kZero, Fill::kSparse}) {
-        const std::string what = std::to_string(w) + "x" + std::to_string(h) + " fills " +
-                                 std::to_string(int(fa)) + "," + std::to_string(int(fb));
-        // Ids from a small range (many equal), depths over the whole 16 bits.
-        const InstanceImage ia = Filled<std::uint16_t>(w, h, fa, 5, rng);
-        const InstanceImage ib = Filled<std::uint16_t>(w, h, fb, 5, rng);
-        ExpectSameBits(SemanticChange(ia, ib), RefSemanticChange(ia, ib), what + " semantic");
-        const DepthImage da = Filled<std::uint16_t>(w, h, fa, 65535, rng);
-        const DepthImage db = Filled<std::uint16_t>(w, h, fb, 65535, rng);
-        ExpectSameBits(GeometricChangeMm(da, db), RefGeometricChangeMm(da, db),
-                       what + " geometric");
-        ++compared;
+  for (const int simd : {0, 1}) {  // SSE2, then AVX2 where the CPU has it
+    SCOPED_TRACE(simd ? "AVX2" : "SSE2");
+    change_measures_internal::LimitSimdForTesting(simd);
+    std::mt19937 rng(8);
+    const ColorImage a = Filled<Rgb8>(37, 3, Fill::kRandom, 254, rng);
+    for (std::size_t k = 0; k < a.pixels.size(); ++k) {
+      for (int c = 0; c < 3; ++c) {
+        ColorImage b = a;
+        std::uint8_t* byte = c == 0 ? &b.pixels[k].r : c == 1 ? &b.pixels[k].g : &b.pixels[k].b;
+        *byte = static_cast<std::uint8_t>(*byte + 1);
+        const RefMoments m = RefComputeMoments(a, b);
+        const ColorChange both = NssdAndNccoeff(a, b);
+        const std::string what = "pixel " + std::to_string(k) + " channel " + std::to_string(c);
+        ExpectSameBits(both.nssd, RefNssd(m), what);
+        ExpectSameBits(both.nccoeff, RefNccoeff(m, a.pixels.size()), what);
       }
     }
   }
-  EXPECT_EQ(compared, 11 * 12);
+  change_measures_internal::LimitSimdForTesting(-1);
+}
+
+TEST(ChangeMeasureKernels, SemanticAndGeometricChangeEqualThePreviousScalarCodeBitForBit) {
+  for (const int simd : {0, 1}) {  // SSE2, then AVX2 where the CPU has it
+    SCOPED_TRACE(simd ? "AVX2" : "SSE2");
+    change_measures_internal::LimitSimdForTesting(simd);
+    std::mt19937 rng(6);
+    int compared = 0;
+    for (const auto& [w, h] : kSizes) {
+      for (const Fill fa : {Fill::kRandom, Fill::kSaturated, Fill::kZero, Fill::kSparse}) {
+        for (const Fill fb : {Fill::kRandom, Fill::kZero, Fill::kSparse}) {
+          const std::string what = std::to_string(w) + "x" + std::to_string(h) + " fills " +
+                                   std::to_string(int(fa)) + "," + std::to_string(int(fb));
+          // Ids from a small range (many equal), depths over the whole 16 bits.
+          const InstanceImage ia = Filled<std::uint16_t>(w, h, fa, 5, rng);
+          const InstanceImage ib = Filled<std::uint16_t>(w, h, fb, 5, rng);
+          ExpectSameBits(SemanticChange(ia, ib), RefSemanticChange(ia, ib), what + " semantic");
+          const DepthImage da = Filled<std::uint16_t>(w, h, fa, 65535, rng);
+          const DepthImage db = Filled<std::uint16_t>(w, h, fb, 65535, rng);
+          ExpectSameBits(GeometricChangeMm(da, db), RefGeometricChangeMm(da, db),
+                         what + " geometric");
+          ++compared;
+        }
+      }
+    }
+    EXPECT_EQ(compared, 11 * 12);
+  }
+  change_measures_internal::LimitSimdForTesting(-1);
 }
 
 // The largest differences at every pixel for longer than one flush of the lane counters.
 TEST(ChangeMeasureKernels, CountersDoNotOverflowOnExtremeImages) {
-  DepthImage near(1024, 300, 1), far(1024, 300, 65535);
-  ExpectSameBits(GeometricChangeMm(near, far), 65534.0, "geometric");
-  InstanceImage a(1024, 300, 1), b(1024, 300, 2);
-  ExpectSameBits(SemanticChange(a, b), 1.0, "semantic");
-  const ColorImage white(1024, 300, Rgb8{255, 255, 255}), black(1024, 300, Rgb8{0, 0, 1});
-  const RefMoments m = RefComputeMoments(white, black);
-  ExpectSameBits(NssdAndNccoeff(white, black).nssd, RefNssd(m), "nssd");
-  ExpectSameBits(NssdAndNccoeff(white, white).nssd, RefNssd(RefComputeMoments(white, white)),
-                 "nssd same");
+  for (const int simd : {0, 1}) {  // SSE2, then AVX2 where the CPU has it
+    SCOPED_TRACE(simd ? "AVX2" : "SSE2");
+    change_measures_internal::LimitSimdForTesting(simd);
+    DepthImage near(1024, 300, 1), far(1024, 300, 65535);
+    ExpectSameBits(GeometricChangeMm(near, far), 65534.0, "geometric");
+    InstanceImage a(1024, 300, 1), b(1024, 300, 2);
+    ExpectSameBits(SemanticChange(a, b), 1.0, "semantic");
+    const ColorImage white(1024, 300, Rgb8{255, 255, 255}), black(1024, 300, Rgb8{0, 0, 1});
+    const RefMoments m = RefComputeMoments(white, black);
+    ExpectSameBits(NssdAndNccoeff(white, black).nssd, RefNssd(m), "nssd");
+    ExpectSameBits(NssdAndNccoeff(white, white).nssd, RefNssd(RefComputeMoments(white, white)),
+                   "nssd same");
+  }
+  change_measures_internal::LimitSimdForTesting(-1);
 }
 
 }  // namespace
