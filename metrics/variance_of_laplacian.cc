@@ -3,6 +3,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 
@@ -50,10 +51,9 @@ __attribute__((target("avx2"))) void ToGreyAvx2(const Rgb8* color, std::uint8_t*
   const auto mask = [](int c, int v) {
     return _mm_load_si128(reinterpret_cast<const __m128i*>(kDeinterleave.bytes[c][v]));
   };
-  const __m128i rg_weights = _mm_set1_epi32(kR | (kG << 16));
-  const __m128i b1_weights = _mm_set1_epi32(kB | ((1 << (kShift - 1)) << 16));
-  const __m128i ones = _mm_set1_epi16(1);
-  const __m128i zero = _mm_setzero_si128();
+  const __m256i rg_weights = _mm256_set1_epi32(kR | (kG << 16));
+  const __m256i b1_weights = _mm256_set1_epi32(kB | ((1 << (kShift - 1)) << 16));
+  const __m256i ones = _mm256_set1_epi16(1);
   for (std::size_t step = 0; step < steps; ++step) {
     const unsigned char* at = bytes + step * 48;
     const __m128i v[3] = {_mm_loadu_si128(reinterpret_cast<const __m128i*>(at)),
@@ -65,22 +65,21 @@ __attribute__((target("avx2"))) void ToGreyAvx2(const Rgb8* color, std::uint8_t*
           _mm_or_si128(_mm_shuffle_epi8(v[0], mask(c, 0)), _mm_shuffle_epi8(v[1], mask(c, 1))),
           _mm_shuffle_epi8(v[2], mask(c, 2)));
     }
-    __m128i halves[2];
-    for (int h = 0; h < 2; ++h) {
-      const __m128i r =
-          h ? _mm_unpackhi_epi8(channel[0], zero) : _mm_unpacklo_epi8(channel[0], zero);
-      const __m128i g =
-          h ? _mm_unpackhi_epi8(channel[1], zero) : _mm_unpacklo_epi8(channel[1], zero);
-      const __m128i b =
-          h ? _mm_unpackhi_epi8(channel[2], zero) : _mm_unpacklo_epi8(channel[2], zero);
-      const __m128i lo = _mm_add_epi32(_mm_madd_epi16(_mm_unpacklo_epi16(r, g), rg_weights),
-                                       _mm_madd_epi16(_mm_unpacklo_epi16(b, ones), b1_weights));
-      const __m128i hi = _mm_add_epi32(_mm_madd_epi16(_mm_unpackhi_epi16(r, g), rg_weights),
-                                       _mm_madd_epi16(_mm_unpackhi_epi16(b, ones), b1_weights));
-      halves[h] = _mm_packs_epi32(_mm_srli_epi32(lo, kShift), _mm_srli_epi32(hi, kShift));
-    }
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(grey + step * 16),
-                     _mm_packus_epi16(halves[0], halves[1]));
+    // 16 pixels in 16-bit lanes; the in-lane unpacks and packs below undo each other.
+    const __m256i r = _mm256_cvtepu8_epi16(channel[0]);
+    const __m256i g = _mm256_cvtepu8_epi16(channel[1]);
+    const __m256i b = _mm256_cvtepu8_epi16(channel[2]);
+    const __m256i lo =
+        _mm256_add_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(r, g), rg_weights),
+                         _mm256_madd_epi16(_mm256_unpacklo_epi16(b, ones), b1_weights));
+    const __m256i hi =
+        _mm256_add_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(r, g), rg_weights),
+                         _mm256_madd_epi16(_mm256_unpackhi_epi16(b, ones), b1_weights));
+    const __m256i grey16 =
+        _mm256_packs_epi32(_mm256_srli_epi32(lo, kShift), _mm256_srli_epi32(hi, kShift));
+    _mm_storeu_si128(
+        reinterpret_cast<__m128i*>(grey + step * 16),
+        _mm_packus_epi16(_mm256_castsi256_si128(grey16), _mm256_extracti128_si256(grey16, 1)));
   }
 }
 
@@ -138,14 +137,58 @@ void AddLaplacianRowSse2(const std::uint8_t* up, const std::uint8_t* mid, const 
   }
 }
 
+[[gnu::always_inline]] __attribute__((target("avx2"))) inline __m256i Widen16(
+    const std::uint8_t* p) {
+  return _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+}
+
+// The same with AVX2: 16 columns a step widened whole (vpmovzxbw), at most 2 x 1020^2 a
+// 32-bit lane a step.
+__attribute__((target("avx2"))) void AddLaplacianRowAvx2(const std::uint8_t* up,
+                                                         const std::uint8_t* mid,
+                                                         const std::uint8_t* down, int end,
+                                                         LaplacianSums& sums) {
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i ones = _mm256_set1_epi16(1);
+  for (int begin = 1; begin < end; begin += 16 * 256) {
+    const int stop = std::min(end, begin + 16 * 256);
+    __m256i sum = zero, sum2 = zero;
+    for (int col = begin; col < stop; col += 16) {
+      const __m256i around =
+          _mm256_add_epi16(_mm256_add_epi16(Widen16(up + col), Widen16(down + col)),
+                           _mm256_add_epi16(Widen16(mid + col - 1), Widen16(mid + col + 1)));
+      const __m256i lap = _mm256_sub_epi16(around, _mm256_slli_epi16(Widen16(mid + col), 2));
+      sum = _mm256_add_epi32(sum, _mm256_madd_epi16(lap, ones));
+      sum2 = _mm256_add_epi32(sum2, _mm256_madd_epi16(lap, lap));
+    }
+    alignas(32) std::int32_t s[8], s2[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(s), sum);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(s2), sum2);
+    for (int j = 0; j < 8; ++j) {
+      sums.sum += s[j];
+      sums.sum2 += static_cast<std::uint32_t>(s2[j]);
+    }
+  }
+}
+
+std::atomic<int> simd_cap{-1};
+
+bool UseAvx2() {
+  return SimdWidthCappedAt(simd_cap.load(std::memory_order_relaxed)) >= SimdWidth::kAvx2;
+}
+
 }  // namespace
+
+namespace variance_of_laplacian_internal {
+void LimitSimdForTesting(int level) { simd_cap.store(level); }
+}  // namespace variance_of_laplacian_internal
 
 Image<std::uint8_t> ToGrey8(ImageView<Rgb8> color) {
   static_assert(sizeof(Rgb8) == 3, "the kernel reads pixels as packed RGB bytes");
   Image<std::uint8_t> grey(color.width, color.height);
   const std::size_t n = grey.pixels.size();
   std::size_t k = 0;
-  if (DetectSimdWidth() >= SimdWidth::kAvx2) {
+  if (UseAvx2()) {
     ToGreyAvx2(color.pixels.data(), grey.pixels.data(), n / 16);
     k = n - n % 16;
   }
@@ -157,13 +200,15 @@ double VarianceOfLaplacian(ImageView<std::uint8_t> grey) {
   const int w = grey.width, h = grey.height;
   if (w <= 0 || h <= 0) return 0.0;
   LaplacianSums sums;
+  const bool avx2 = UseAvx2();
   const int vector_end = w >= 18 ? 1 + (w - 2) / 16 * 16 : 1;  // loads reach col + 16 <= w - 1
   for (int row = 0; row < h; ++row) {
     const int up = Reflect101(row - 1, h), down = Reflect101(row + 1, h);
     const std::uint8_t* base = grey.pixels.data();
     if (vector_end > 1) {
-      AddLaplacianRowSse2(base + std::size_t(up) * w, base + std::size_t(row) * w,
-                          base + std::size_t(down) * w, vector_end, sums);
+      const auto row_kernel = avx2 ? AddLaplacianRowAvx2 : AddLaplacianRowSse2;
+      row_kernel(base + std::size_t(up) * w, base + std::size_t(row) * w,
+                 base + std::size_t(down) * w, vector_end, sums);
       AddLaplacianAt(grey, row, up, down, 0, sums);
     }
     for (int col = vector_end > 1 ? vector_end : 0; col < w; ++col) {

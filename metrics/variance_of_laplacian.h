@@ -23,4 +23,10 @@ double VarianceOfLaplacian(ImageView<std::uint8_t> grey);
 // ToGrey8 then VarianceOfLaplacian: the VoL column.
 double VarianceOfLaplacianOfColor(ImageView<Rgb8> color);
 
+namespace variance_of_laplacian_internal {
+// Tests only: cap the SIMD width (0: scalar grey and SSE2 Laplacian, 1 or more: AVX2 where the
+// CPU has it, -1 = detect).
+void LimitSimdForTesting(int level);
+}  // namespace variance_of_laplacian_internal
+
 }  // namespace rio10

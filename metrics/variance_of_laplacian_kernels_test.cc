@@ -92,37 +92,47 @@ ColorImage Filled(int w, int h, Fill fill, std::mt19937& rng) {
 }
 
 TEST(VarianceOfLaplacianKernels, GreyAndVolEqualThePreviousScalarCodeBitForBit) {
-  std::mt19937 rng(12);
-  std::vector<std::pair<int, int>> sizes = {{0, 0}, {0, 5}, {5, 0}, {540, 960}, {4099, 3}};
-  for (int w = 1; w <= 70; ++w) sizes.push_back({w, 1 + w % 4});
-  for (const auto& [w, h] : sizes) {
-    for (const Fill fill : {Fill::kRandom, Fill::kFlat, Fill::kChecker, Fill::kExtreme}) {
-      const ColorImage color = Filled(w, h, fill, rng);
-      const std::string what =
-          std::to_string(w) + "x" + std::to_string(h) + " fill " + std::to_string(int(fill));
-      const Image<std::uint8_t> grey = ToGrey8(color);
-      const Image<std::uint8_t> ref = RefToGrey8(color);
-      ASSERT_TRUE(grey.pixels == ref.pixels) << what;
-      ExpectSameBits(VarianceOfLaplacian(grey), RefVarianceOfLaplacian(ref), what);
-      ExpectSameBits(VarianceOfLaplacianOfColor(color), RefVarianceOfLaplacian(ref), what);
+  for (const int simd : {0, 1}) {  // scalar grey and SSE2, then AVX2 where the CPU has it
+    SCOPED_TRACE(simd ? "AVX2" : "SSE2");
+    variance_of_laplacian_internal::LimitSimdForTesting(simd);
+    std::mt19937 rng(12);
+    std::vector<std::pair<int, int>> sizes = {{0, 0}, {0, 5}, {5, 0}, {540, 960}, {4099, 3}};
+    for (int w = 1; w <= 70; ++w) sizes.push_back({w, 1 + w % 4});
+    for (const auto& [w, h] : sizes) {
+      for (const Fill fill : {Fill::kRandom, Fill::kFlat, Fill::kChecker, Fill::kExtreme}) {
+        const ColorImage color = Filled(w, h, fill, rng);
+        const std::string what =
+            std::to_string(w) + "x" + std::to_string(h) + " fill " + std::to_string(int(fill));
+        const Image<std::uint8_t> grey = ToGrey8(color);
+        const Image<std::uint8_t> ref = RefToGrey8(color);
+        ASSERT_TRUE(grey.pixels == ref.pixels) << what;
+        ExpectSameBits(VarianceOfLaplacian(grey), RefVarianceOfLaplacian(ref), what);
+        ExpectSameBits(VarianceOfLaplacianOfColor(color), RefVarianceOfLaplacian(ref), what);
+      }
     }
   }
+  variance_of_laplacian_internal::LimitSimdForTesting(-1);
 }
 
 // Every colour of a 2^24 cube's 64 x 64 x 64 lattice and its neighbours, through the grey
 // kernel at every position of its 16-pixel step.
 TEST(VarianceOfLaplacianKernels, GreyConversionEqualsTheScalarFormulaOnManyColours) {
-  ColorImage color(4 * 64 * 64 + 5, 64);
-  std::size_t k = 0;
-  for (int r = 0; r < 256; r += 4)
-    for (int g = 0; g < 256; g += 4)
-      for (int b = 0; b < 256; ++b)
-        if (k < color.pixels.size()) {
-          color.pixels[k++] = {static_cast<std::uint8_t>(r + b % 4),
-                               static_cast<std::uint8_t>(g + (b / 4) % 4),
-                               static_cast<std::uint8_t>(b)};
-        }
-  EXPECT_TRUE(ToGrey8(color).pixels == RefToGrey8(color).pixels);
+  for (const int simd : {0, 1}) {  // scalar grey and SSE2, then AVX2 where the CPU has it
+    SCOPED_TRACE(simd ? "AVX2" : "SSE2");
+    variance_of_laplacian_internal::LimitSimdForTesting(simd);
+    ColorImage color(4 * 64 * 64 + 5, 64);
+    std::size_t k = 0;
+    for (int r = 0; r < 256; r += 4)
+      for (int g = 0; g < 256; g += 4)
+        for (int b = 0; b < 256; ++b)
+          if (k < color.pixels.size()) {
+            color.pixels[k++] = {static_cast<std::uint8_t>(r + b % 4),
+                                 static_cast<std::uint8_t>(g + (b / 4) % 4),
+                                 static_cast<std::uint8_t>(b)};
+          }
+    EXPECT_TRUE(ToGrey8(color).pixels == RefToGrey8(color).pixels);
+  }
+  variance_of_laplacian_internal::LimitSimdForTesting(-1);
 }
 
 }  // namespace
