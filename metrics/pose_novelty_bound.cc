@@ -79,31 +79,29 @@ __attribute__((target("sse4.1,popcnt"))) TileBox ScanTileSse41(const std::uint16
                                                                int row0, int rows) {
   const __m128i zero = _mm_setzero_si128();
   __m128i lo = _mm_set1_epi16(-1), hi = zero;
-  unsigned any = 0;
-  int count = 0, first = -1, last = -1;
-  for (int r = 0; r < rows; ++r) {
+  unsigned any = 0, rows_valid = 0;  // columns (2 bits each) and rows with a valid pixel
+  int count2 = 0;                    // twice the count
+  for (int r = 0; r < rows; ++r) {   // branch-free: holes are common and irregular
     const __m128i raw = _mm_loadu_si128(reinterpret_cast<const __m128i*>(
         pixels + static_cast<std::size_t>(row0 + r) * stride + col));
     const __m128i is_zero = _mm_cmpeq_epi16(raw, zero);
     const unsigned valid = ~static_cast<unsigned>(_mm_movemask_epi8(is_zero)) & 0xFFFFu;
-    if (valid == 0) continue;
-    if (first < 0) first = row0 + r;
-    last = row0 + r;
     any |= valid;
-    count += __builtin_popcount(valid) / 2;
+    rows_valid |= static_cast<unsigned>(valid != 0) << r;
+    count2 += __builtin_popcount(valid);
     lo = _mm_min_epu16(lo, _mm_or_si128(raw, is_zero));  // zeros as 0xFFFF
     hi = _mm_max_epu16(hi, raw);
   }
   TileBox box{};
-  if (count == 0) return box;
+  if (count2 == 0) return box;
   box.d_lo = static_cast<std::uint16_t>(_mm_extract_epi16(_mm_minpos_epu16(lo), 0));
   box.d_hi = static_cast<std::uint16_t>(
       0xFFFF - _mm_extract_epi16(_mm_minpos_epu16(_mm_xor_si128(hi, _mm_set1_epi16(-1))), 0));
   box.col_lo = col + __builtin_ctz(any) / 2;
   box.col_hi = col + (31 - __builtin_clz(any)) / 2;
-  box.row_lo = first;
-  box.row_hi = last;
-  box.count = count;
+  box.row_lo = row0 + __builtin_ctz(rows_valid);
+  box.row_hi = row0 + (31 - __builtin_clz(rows_valid));
+  box.count = count2 / 2;
   return box;
 }
 
