@@ -29,8 +29,9 @@ struct InflateStream {
   }
 };
 
-// The PNG row filters (PNG spec, section 9) undone in place on `row` of `bytes` bytes, `prior`
-// the row above already unfiltered (zeros above the first), `bpp` bytes a pixel (at least 1).
+// The PNG row filters (the PNG standard, section 9) undone in place on `row` of `bytes` bytes,
+// `prior` the row above already unfiltered (zeros above the first), `bpp` bytes a pixel (at least
+// 1).
 void UnfilterSub(unsigned char* row, std::size_t bytes, std::size_t bpp) {
   for (std::size_t i = bpp; i < bytes; ++i)
     row[i] = static_cast<unsigned char>(row[i] + row[i - bpp]);

@@ -31,7 +31,7 @@ bool DecodePlainPng(std::string_view png, const PlainPngHeader& header, void* ou
                     std::size_t size_bytes);
 
 // The PNG Paeth predictor of left byte a, upper b, upper-left c (all 0-255) as the fast path
-// computes it (for the exhaustive test against the spec's formula).
+// computes it (for the exhaustive test against the PNG standard's formula).
 int PaethPredictor(int a, int b, int c);
 
 }  // namespace rio10
