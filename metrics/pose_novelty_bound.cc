@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "metrics/pose_novelty_rows.h"
 
@@ -103,6 +104,75 @@ __attribute__((target("sse4.1,popcnt"))) TileBox ScanTileSse41(const std::uint16
   box.row_hi = row0 + (31 - __builtin_clz(rows_valid));
   box.count = count2 / 2;
   return box;
+}
+
+// The whole tiles of one band (`rows` <= 8 rows from row0), two neighbours (16 columns) per
+// AVX2 vector, the rows read in order (the depth map streams from memory): per lane the
+// minimum, maximum, valid count (at most 8) and a bit per row with a valid pixel, then per
+// tile the lanes reduced. The same boxes as ScanTileSse41 on each tile.
+constexpr std::size_t kPairLanes = 4 * 16;  // lo, hi, count, row bits: 16 lanes each
+
+__attribute__((target("avx2,popcnt"))) void ScanBandPairsAvx2(const std::uint16_t* pixels,
+                                                              std::size_t stride, int pairs,
+                                                              int row0, int rows,
+                                                              std::vector<std::uint16_t>& lanes,
+                                                              TileBox* out) {
+  const __m256i zero = _mm256_setzero_si256(), one = _mm256_set1_epi16(1);
+  lanes.assign(static_cast<std::size_t>(pairs) * kPairLanes, 0);
+  const auto at = [&lanes](int p, int which) {
+    return reinterpret_cast<__m256i*>(lanes.data() + static_cast<std::size_t>(p) * kPairLanes +
+                                      16 * which);
+  };
+  for (int p = 0; p < pairs; ++p) _mm256_storeu_si256(at(p, 0), _mm256_set1_epi16(-1));
+  for (int r = 0; r < rows; ++r) {
+    const std::uint16_t* row = pixels + static_cast<std::size_t>(row0 + r) * stride;
+    const __m128i shift = _mm_cvtsi32_si128(r);
+    for (int p = 0; p < pairs; ++p) {
+      const __m256i raw = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + 16 * p));
+      const __m256i is_zero = _mm256_cmpeq_epi16(raw, zero);
+      const __m256i valid_one = _mm256_andnot_si256(is_zero, one);
+      // zeros as 0xFFFF for the minimum
+      _mm256_storeu_si256(
+          at(p, 0), _mm256_min_epu16(_mm256_loadu_si256(at(p, 0)), _mm256_or_si256(raw, is_zero)));
+      _mm256_storeu_si256(at(p, 1), _mm256_max_epu16(_mm256_loadu_si256(at(p, 1)), raw));
+      _mm256_storeu_si256(at(p, 2), _mm256_add_epi16(_mm256_loadu_si256(at(p, 2)), valid_one));
+      _mm256_storeu_si256(at(p, 3), _mm256_or_si256(_mm256_loadu_si256(at(p, 3)),
+                                                    _mm256_sll_epi16(valid_one, shift)));
+    }
+  }
+  for (int p = 0; p < pairs; ++p) {
+    const __m256i l_lo = _mm256_loadu_si256(at(p, 0)), l_hi = _mm256_loadu_si256(at(p, 1));
+    const __m256i l_count = _mm256_loadu_si256(at(p, 2)), l_rows = _mm256_loadu_si256(at(p, 3));
+    for (int t = 0; t < 2; ++t) {
+      const auto half = [t](__m256i v) __attribute__((target("avx2"))) {
+        return t ? _mm256_extracti128_si256(v, 1) : _mm256_castsi256_si128(v);
+      };
+      const __m128i n = half(l_count);
+      const __m128i sums = _mm_sad_epu8(n, _mm_setzero_si128());  // counts fit their low bytes
+      const int tile_count = _mm_cvtsi128_si32(sums) + _mm_extract_epi16(sums, 4);
+      TileBox box{};
+      if (tile_count > 0) {
+        const int tile_col = 16 * p + 8 * t;
+        box.d_lo = static_cast<std::uint16_t>(_mm_extract_epi16(_mm_minpos_epu16(half(l_lo)), 0));
+        box.d_hi = static_cast<std::uint16_t>(
+            0xFFFF -
+            _mm_extract_epi16(_mm_minpos_epu16(_mm_xor_si128(half(l_hi), _mm_set1_epi16(-1))), 0));
+        const unsigned cols =
+            static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpgt_epi16(n, _mm_setzero_si128())));
+        box.col_lo = tile_col + __builtin_ctz(cols) / 2;
+        box.col_hi = tile_col + (31 - __builtin_clz(cols)) / 2;
+        __m128i bits = half(l_rows);
+        bits = _mm_or_si128(bits, _mm_srli_si128(bits, 8));
+        bits = _mm_or_si128(bits, _mm_srli_si128(bits, 4));
+        bits = _mm_or_si128(bits, _mm_srli_si128(bits, 2));
+        const unsigned rows_valid = static_cast<unsigned>(_mm_extract_epi16(bits, 0));
+        box.row_lo = row0 + __builtin_ctz(rows_valid);
+        box.row_hi = row0 + (31 - __builtin_clz(rows_valid));
+        box.count = tile_count;
+      }
+      out[2 * p + t] = box;
+    }
+  }
 }
 
 void Append(const TileBox& box, NoveltyTiles* tiles) {
@@ -353,11 +423,15 @@ void MakeNoveltyTiles(DepthView depth_mm, int fine_px, int factor, NoveltyTiles*
   // 8-pixel tiles a whole tile at once; the right edge's narrower tiles row by row below.
   const bool whole_tiles = fast_chunks && fine_px == 8;
   const int whole_x = whole_tiles ? depth_mm.width / 8 : 0;
+  std::vector<std::uint16_t> lanes;
   for (int ty = 0; ty < tiles_y && whole_x > 0; ++ty) {
     const int rows = std::min(8, depth_mm.height - ty * 8);
-    for (int tx = 0; tx < whole_x; ++tx) {
-      boxes[static_cast<std::size_t>(ty) * tiles_x + tx] =
-          ScanTileSse41(depth_mm.pixels.data(), depth_mm.width, tx * 8, ty * 8, rows);
+    TileBox* box_row = &boxes[static_cast<std::size_t>(ty) * tiles_x];
+    const int tx = whole_x / 2 * 2;
+    ScanBandPairsAvx2(depth_mm.pixels.data(), depth_mm.width, whole_x / 2, ty * 8, rows, lanes,
+                      box_row);
+    if (tx < whole_x) {
+      box_row[tx] = ScanTileSse41(depth_mm.pixels.data(), depth_mm.width, tx * 8, ty * 8, rows);
     }
   }
   for (int row = 0; row < depth_mm.height; ++row) {
