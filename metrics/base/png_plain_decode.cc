@@ -51,23 +51,25 @@ void UnfilterAverage(unsigned char* row, const unsigned char* prior, std::size_t
 
 // Paeth's choice as thresholds on t = a - c, with D = b - c fixed by the row above: for D >= 0
 // it is a when t >= D or t <= -2D, else b when 2t >= -D, else c (mirrored for D < 0, t and D
-// negated). Everything but the last steps is known before the left byte a: the serial chain
-// from one byte to the next is a subtraction, a sign flip, a compare and two selects.
+// negated; u = t or -t, E = |D|). Everything but the last steps is known before the left byte
+// a: the serial chain from one byte to the next is an xor, a subtraction, compares and selects.
 struct PaethAbove {
-  int b, c, flip, e, k1;
+  int b, c, flip, c_shifted, b_threshold;
   unsigned bound;
 };
 
+// With v = u + 2E - 1 = (a ^ flip) - c_shifted: not a when v < 3E - 1 (unsigned; never when
+// E = 0, bound 0), then b when 2u >= -E, i.e. u >= -floor(E / 2), i.e. v >= b_threshold.
 inline PaethAbove PaethSetup(int b, int c) {
   const int d = b - c, flip = d >> 31, e = (d ^ flip) - flip;  // flip: -1 when D < 0
-  return {b, c, flip, e, 2 * e - 1, e ? static_cast<unsigned>(3 * e - 1) : 0u};
+  const int k1 = 2 * e - 1;
+  return {b, c, flip, (c ^ flip) - k1, k1 - (e >> 1), e ? static_cast<unsigned>(3 * e - 1) : 0u};
 }
 
 inline int PaethPick(const PaethAbove& above, int a) {
-  const int t = a - above.c, u = (t ^ above.flip) - above.flip;
-  const int b_or_c = 2 * u >= -above.e ? above.b : above.c;
-  // u in (-2E, E): not a (never when E = 0, bound 0).
-  return static_cast<unsigned>(u + above.k1) < above.bound ? b_or_c : a;
+  const int v = (a ^ above.flip) - above.c_shifted;  // (a ^ flip) - (c ^ flip) is u
+  const int b_or_c = v >= above.b_threshold ? above.b : above.c;
+  return static_cast<unsigned>(v) < above.bound ? b_or_c : a;
 }
 
 inline int Paeth(int a, int b, int c) { return PaethPick(PaethSetup(b, c), a); }
