@@ -52,7 +52,7 @@ struct PngSpec {
   std::string chunks_before_idat;  // whole chunks
   bool one_idat = false;           // else the stream is split over two IDAT chunks
   int zlib_level = 6;
-  int filter = 0;  // the row filter of every row (0-4), or -1: row r uses filter r % 5
+  int filter = 0;  // the row filter of every row (0-4), or row r uses r % 5 (-1), r / 3 % 5 (-2)
 };
 
 std::uint32_t Lcg(std::uint32_t& state) {
@@ -130,7 +130,7 @@ std::string EncodePng(const PngSpec& spec) {
     if (pass.x0 >= spec.width || pass.y0 >= spec.height) continue;
     std::string prior;  // the pass's previous row, unfiltered (zeros above the first)
     for (int row = pass.y0; row < spec.height; row += pass.dy) {
-      const int filter = spec.filter >= 0 ? spec.filter : row % 5;
+      const int filter = spec.filter >= 0 ? spec.filter : spec.filter == -1 ? row % 5 : row / 3 % 5;
       const std::size_t line_begin = raw.size();
       int bits_used = 0;
       unsigned char partial = 0;
@@ -293,7 +293,7 @@ TEST(ImageDecode, EveryRowFilterDecodesAsOpenCvDid) {
   int compared = 0;
   for (const PngKind& kind : kPngKinds) {
     for (const int depth : kind.depths) {
-      for (const int filter : {1, 2, 3, 4, -1}) {
+      for (const int filter : {1, 2, 3, 4, -1, -2}) {
         for (const int width : {1, 2, 5, 37}) {
           for (const bool interlaced : {false, true}) {
             PngSpec spec = MakePngSpec(kind.color_type, depth, interlaced, 11 + width);
@@ -323,7 +323,7 @@ TEST(ImageDecode, EveryRowFilterDecodesAsOpenCvDid) {
       }
     }
   }
-  EXPECT_EQ(compared, 15 * 5 * 4 * 2);  // 15 kinds and depths
+  EXPECT_EQ(compared, 15 * 6 * 4 * 2);  // 15 kinds and depths
   PngSpec depth = MakePngSpec(0, 16, false);
   depth.filter = -1;
   const std::string png = EncodePng(depth);
