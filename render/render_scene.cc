@@ -202,7 +202,7 @@ void RenderScene::Shade(const Intrinsics& intrinsics, const Pose& world_from_cam
     lane_shading::TracePackets(impl_->scene, cam, rect, source, target, lanes);
     return;
   }
-  // The scalar shading: the reference of the SIMD lanes (render/lane_shading_test.cc).
+  // The scalar shading: the reference of the SIMD lanes (eval/synth/lane_shading_test.cc).
   auto shade = [&](int col, int row, const Hit& hit) {
     const std::size_t p = static_cast<std::size_t>(row) * w + col;
     const std::uint16_t depth = DepthMm(hit.t);
