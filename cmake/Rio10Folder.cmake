@@ -34,8 +34,9 @@ function(rio10_library name)
                                          GTest::gtest_main)
     set_target_properties(${exe} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
     add_test(NAME ${folder}/${test_name} COMMAND ${exe})
+    # XDG_CACHE_HOME: the depth checksums of the dataset fingerprint go to the build, not home.
     set_tests_properties(${folder}/${test_name} PROPERTIES
-      ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR};RIO10_BINARY_DIR=${PROJECT_BINARY_DIR}"
+      ENVIRONMENT "RIO10_SOURCE_DIR=${PROJECT_SOURCE_DIR};RIO10_BINARY_DIR=${PROJECT_BINARY_DIR};XDG_CACHE_HOME=${PROJECT_BINARY_DIR}/test-cache"
       TIMEOUT 600)
   endforeach()
 endfunction()

@@ -59,7 +59,10 @@ Status KeepPrivate(const ServerOptions& options) {
 
 // What `rio10 worker` processes compare with their own dataset before claiming jobs.
 Status RecordFingerprint(const ServerOptions& options, ServerState& state) {
-  Expected<std::string> fingerprint = DatasetFingerprint(*state.dataset, options.hidden_gt_dir);
+  FingerprintOptions fingerprint_options;
+  fingerprint_options.quiet = options.quiet;
+  Expected<std::string> fingerprint =
+      DatasetFingerprint(*state.dataset, options.hidden_gt_dir, fingerprint_options);
   if (!fingerprint.ok()) return fingerprint.error();
   Expected<sql::Database> db = OpenLeaderboardDatabase(options.db_path);
   if (!db.ok()) return db.error();

@@ -50,6 +50,8 @@ void SendIntakeOutcome(const IntakeOutcome& outcome, httplib::Response& res) {
           res, 422, "validation_failed", outcome.message,
           Json{{"validation", outcome.validation}, {"validation_text", outcome.validation_text}});
     case IntakeVerdict::kStoreUnavailable:
+      // The store is the database with PostgreSQL: a restart fails the write like any query.
+      res.set_header("Retry-After", "2");
       return SendError(res, 503, "store_unavailable", outcome.message);
     case IntakeVerdict::kDailyQuotaExceeded:
     case IntakeVerdict::kTooManyActiveJobs:

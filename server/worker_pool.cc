@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "server/accounts.h"
+#include "server/dataset_fingerprint.h"
 #include "server/unix_time.h"
 #include "submissions/crypto.h"
 #include "submissions/deployment_facts.h"
@@ -184,9 +185,8 @@ struct WorkerPool::Impl {
       return Error{"no `rio10 serve` has recorded its dataset in " + db.location() + " yet"};
     }
     if (**recorded != options.dataset_fingerprint) {
-      return Error{"this worker's --data/--hidden-gt (fingerprint " +
-                   options.dataset_fingerprint.substr(0, 12) +
-                   ") differ from those of `rio10 serve` (" + (*recorded)->substr(0, 12) +
+      return Error{"this worker's --data/--hidden-gt differ from those of `rio10 serve` (" +
+                   FingerprintDifferences(options.dataset_fingerprint, **recorded) +
                    "): give every process the same dataset, depth maps and ground truth"};
     }
     return OkStatus();
@@ -287,10 +287,9 @@ Expected<std::unique_ptr<WorkerPool>> WorkerPool::Start(const WorkerPoolOptions&
         return Error{
             "refusing to claim jobs: this worker's --data/--hidden-gt differ from "
             "those `rio10 serve` recorded in " +
-            db->location() + " (dataset fingerprint " + options.dataset_fingerprint.substr(0, 12) +
-            " here, " + (*recorded)->substr(0, 12) +
-            " there): give every process the same dataset, depth maps and ground "
-            "truth"};
+            db->location() + " (" +
+            FingerprintDifferences(options.dataset_fingerprint, **recorded) +
+            "): give every process the same dataset, depth maps and ground truth"};
       }
     }
     Expected<int> requeued = RequeueJobsOfDeadProcesses(*db, options.queue);

@@ -281,6 +281,12 @@ std::vector<FrameId> DepthStore::Frames() const {
   return frames;
 }
 
+std::optional<std::uint64_t> DepthStore::PixelChecksum(const FrameId& frame) const {
+  const auto it = impl_->index.find(frame);
+  if (it == impl_->index.end()) return std::nullopt;
+  return impl_->entries[it->second].checksum;
+}
+
 Status DepthStore::Read(const FrameId& frame, DepthImage* depth_mm) const {
   const auto it = impl_->index.find(frame);
   // Messages are built only on failure: a read allocates nothing once the buffers are warm.

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -45,6 +46,9 @@ class DepthStore {
   std::size_t size() const;  // frames
   bool Contains(const FrameId& frame) const;
   std::vector<FrameId> Frames() const;  // in stored order
+  // The frame's pixel checksum from the index (DepthPixelChecksum of its decoded pixels, what
+  // every Read verifies); nullopt for a frame outside the store. Reads no frame data.
+  std::optional<std::uint64_t> PixelChecksum(const FrameId& frame) const;
 
   // Decodes one frame into `depth_mm` (reusing its buffer) and verifies its checksum.
   // Thread-safe: any number of threads may read at once (pread, per-thread read buffer and

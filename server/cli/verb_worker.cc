@@ -17,10 +17,12 @@
 namespace rio10 {
 namespace {
 
-Expected<std::string> WorkerFingerprint(const ScoringConfig& scoring) {
+Expected<std::string> WorkerFingerprint(const ScoringConfig& scoring, bool quiet) {
   Expected<Dataset> dataset = Dataset::Open(scoring.data_root);
   if (!dataset.ok()) return dataset.error();
-  return DatasetFingerprint(*dataset, scoring.hidden_gt_dir);
+  FingerprintOptions options;
+  options.quiet = quiet;
+  return DatasetFingerprint(*dataset, scoring.hidden_gt_dir, options);
 }
 
 }  // namespace
@@ -84,7 +86,8 @@ int RunWorker(int argc, char** argv) {
     std::fprintf(stderr, "rio10 worker: --store is required with an SQLite --db\n");
     return cli::kExitUsage;
   }
-  if (Expected<std::string> fingerprint = WorkerFingerprint(scoring); fingerprint.ok()) {
+  if (Expected<std::string> fingerprint = WorkerFingerprint(scoring, options.quiet);
+      fingerprint.ok()) {
     options.dataset_fingerprint = *fingerprint;
   } else {
     std::fprintf(stderr, "rio10 worker: %s\n", fingerprint.message().c_str());
