@@ -67,6 +67,7 @@ struct SequenceDepths {
   fs::path cache_file;  // empty: no cache
   std::vector<FrameDepth> frames;
   bool cache_changed = false;
+  std::string poses_digest;  // val without val_gt.txt: the pose.txt files are its ground truth
 };
 
 struct CachedChecksum {
@@ -231,7 +232,18 @@ std::string SequenceLine(const SequenceDepths& s) {
   }
   return std::string(SplitName(s.split)) + " " + s.sequence.ToString() +
          " frames=" + std::to_string(s.frames.size()) + " list=" + Sha256Hex(keys).substr(0, 32) +
-         " depth=" + Sha256Hex(depths).substr(0, 32) + " missing=" + std::to_string(missing) + "\n";
+         " depth=" + Sha256Hex(depths).substr(0, 32) + " missing=" + std::to_string(missing) +
+         (s.poses_digest.empty() ? "" : " poses=" + s.poses_digest) + "\n";
+}
+
+// The pose.txt files of a sequence, in frame order ("-" for a missing one).
+std::string PosesDigest(const Dataset& dataset, const SequenceDepths& s) {
+  std::string digests;
+  for (const FrameDepth& f : s.frames) {
+    Expected<std::string> text = ReadFile(dataset.PosePath(f.frame));
+    digests.append(text.ok() ? Sha256Hex(*text) : "-").append("\n");
+  }
+  return Sha256Hex(digests).substr(0, 32);
 }
 
 // "KEY1 KEY2" -> "field=value ..." of a fingerprint's lines after the header.
@@ -283,7 +295,12 @@ Expected<std::string> DatasetFingerprint(const Dataset& dataset, const fs::path&
         return taken.error();
       }
     }
-    for (SequenceDepths& s : *listed) sequences.push_back(std::move(s));
+    const bool poses_are_truth =
+        split == Split::kVal && !fs::is_regular_file(hidden_gt_dir / "val_gt.txt");
+    for (SequenceDepths& s : *listed) {
+      if (poses_are_truth) s.poses_digest = PosesDigest(dataset, s);
+      sequences.push_back(std::move(s));
+    }
   }
   const std::int64_t computed_ns = NowNs();
   ComputeChecksums(sequences, options);
@@ -292,10 +309,16 @@ Expected<std::string> DatasetFingerprint(const Dataset& dataset, const fs::path&
     SaveCache(s, computed_ns);
     fingerprint += SequenceLine(s);
   }
-  for (const char* name : {"test_gt.txt", "val_gt.txt"}) {
-    Expected<std::string> text = ReadFile(hidden_gt_dir / name);
-    fingerprint.append("hidden ").append(name).append(" ");
+  // What else scoring reads: the split and intrinsics of the data, the hidden files.
+  const auto add_file = [&fingerprint](const char* part, const fs::path& path) {
+    Expected<std::string> text = ReadFile(path);
+    fingerprint.append(part).append(" ").append(path.filename().string()).append(" ");
     fingerprint.append(text.ok() ? Sha256Hex(*text).substr(0, 32) : "-").append("\n");
+  };
+  add_file("data", dataset.root() / "metadata.json");
+  add_file("data", dataset.root() / "intrinsics.txt");
+  for (const char* name : {"test_gt.txt", "val_gt.txt", "stats.txt"}) {
+    add_file("hidden", hidden_gt_dir / name);
   }
   return fingerprint;
 }
@@ -315,8 +338,8 @@ std::string FingerprintDifferences(std::string_view here, std::string_view there
       continue;
     }
     if (other->second == fields) continue;
-    if (key.rfind("hidden ", 0) == 0) {
-      differences.push_back(key.substr(7) + " differs");
+    if (key.rfind("hidden ", 0) == 0 || key.rfind("data ", 0) == 0) {
+      differences.push_back(key.substr(key.find(' ') + 1) + " differs");
       continue;
     }
     const std::string frames = FieldOf(fields, "frames"),
@@ -334,6 +357,9 @@ std::string FingerprintDifferences(std::string_view here, std::string_view there
     } else if (frames == their_frames &&
                FieldOf(fields, "depth") != FieldOf(other->second, "depth")) {
       differences.push_back(key + ": depth maps differ");
+    }
+    if (frames == their_frames && FieldOf(fields, "poses") != FieldOf(other->second, "poses")) {
+      differences.push_back(key + ": pose.txt files (the val ground truth) differ");
     }
   }
   for (const auto& [key, fields] : theirs) {

@@ -2,13 +2,15 @@
 // database and compared by every `rio10 worker` before it claims jobs (docs/DEPLOYMENT.md,
 // "Dataset fingerprint"). One line per part:
 //   rio10.dataset-fingerprint/2
-//   SPLIT SEQUENCE frames=N list=HEX depth=HEX missing=M   (per sequence of val and test)
-//   hidden FILE HEX|-                                       (test_gt.txt, val_gt.txt)
+//   SPLIT SEQUENCE frames=N list=HEX depth=HEX missing=M [poses=HEX]  (per sequence)
+//   data FILE HEX|-                     (metadata.json, intrinsics.txt of the data root)
+//   hidden FILE HEX|-                   (test_gt.txt, val_gt.txt, stats.txt)
 // `list` digests the frame keys, `depth` the pixel checksum of every frame's depth map
 // (DepthPixelChecksum of the decoded pixels: the value a depth store keeps per frame), so a
 // split scored from PNGs and one scored from a depth store packed from them match, and one
-// changed depth value anywhere does not. Reading every depth map is the cost of the first
-// start (the test split: ~165k PNGs); the checksums are cached per sequence, keyed by path,
+// changed depth value anywhere does not; `poses` digests the val pose.txt files when no
+// val_gt.txt replaces them as the val ground truth. Reading every depth map is the cost of the
+// first start (the test split: ~165k PNGs); the checksums are cached per sequence, keyed by path,
 // size and mtime, so later starts decode only the files that changed.
 #pragma once
 

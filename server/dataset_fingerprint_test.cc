@@ -128,10 +128,22 @@ TEST_F(DatasetFingerprintTest, AMissingOrAnExtraFrameIsRefusedAndNamed) {
             "val seq01_02: 1 depth maps missing or unreadable here, 0 there");
 }
 
-TEST_F(DatasetFingerprintTest, OtherHiddenGroundTruthIsRefusedAndNamed) {
+TEST_F(DatasetFingerprintTest, OtherGroundTruthOrIntrinsicsAreRefusedAndNamed) {
   const testing::TestWorld copy = Copy("b");
   testing::WriteTextFile(copy.hidden / "test_gt.txt", "# another ground truth\n");
   EXPECT_EQ(FingerprintDifferences(Fingerprint(copy), Fingerprint(world_)), "test_gt.txt differs");
+  const testing::TestWorld intrinsics = Copy("c");
+  testing::WriteTextFile(intrinsics.data / "intrinsics.txt", "seq01_02 501 500 270 480\n");
+  EXPECT_EQ(FingerprintDifferences(Fingerprint(intrinsics), Fingerprint(world_)),
+            "intrinsics.txt differs");
+  // Without val_gt.txt the val pose.txt files are the val ground truth.
+  const testing::TestWorld poses = Copy("d");
+  testing::WriteTextFile(poses.data / "seq01" / "seq01_02" / "frame-000001.pose.txt",
+                         "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n");
+  EXPECT_EQ(FingerprintDifferences(Fingerprint(poses), Fingerprint(world_)),
+            "val seq01_02: pose.txt files (the val ground truth) differ");
+  testing::WriteTextFile(poses.hidden / "val_gt.txt", "# val truth\n");
+  EXPECT_EQ(Fingerprint(poses).find("poses="), std::string::npos);
 }
 
 TEST_F(DatasetFingerprintTest, ADepthStoreOfTheSameDepthMapsMatchesThePngs) {
