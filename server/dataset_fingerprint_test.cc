@@ -8,8 +8,12 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+#include <thread>
+
 #include "eval/dataset/depth_store.h"
 #include "metrics/base/file_io.h"
+#include "server/http.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/process_test_util.h"
 #include "tests/testing/temp_dir.h"
@@ -248,6 +252,84 @@ TEST_F(DatasetFingerprintTest, AWorkerWithAChangedDepthMapRefusesToStart) {
                                 same.data.string(), "--hidden-gt", same.hidden.string()},
                                dir_ / "worker");
   std::this_thread::sleep_for(seconds(2));
+  EXPECT_TRUE(worker.running()) << worker.Stderr();
+}
+
+// A worker scoring from depth stores beside a serve that reads the PNGs: stores packed from the
+// same PNGs are accepted and score uploads; a store packed from other depth maps is refused.
+TEST_F(DatasetFingerprintTest, AWorkerWithDepthStoresOfOtherDepthMapsRefusesToStart) {
+  ::setenv("XDG_CACHE_HOME", (dir_ / "xdg").c_str(), 1);
+  const fs::path db = dir_ / "board.db", store = dir_ / "store";
+  fs::create_directories(store);
+  const testing::CliRun added =
+      testing::RunRio10(dir_.path(), {"admin", "--db", db.string(), "add-user", "ann"});
+  ASSERT_EQ(added.exit_code, 0) << added.errors;
+  const std::string token = added.output.substr(0, added.output.find('\n'));
+  testing::ChildProcess serve(
+      {"serve", "--data", world_.data.string(), "--hidden-gt", world_.hidden.string(), "--db",
+       db.string(), "--store", store.string(), "--port", "0", "--workers", "0", "--quiet"},
+      dir_ / "serve");
+  const std::string port =
+      serve.WaitForOutput(R"(listening on http://127\.0\.0\.1:(\d+)/)", seconds(30));
+  ASSERT_FALSE(port.empty()) << serve.Stderr();
+
+  const testing::TestWorld changed = Copy("changed");
+  DepthImage depth(54, 96, 2000);
+  depth.at(7, 8) = 2100;
+  testing::WriteDepthPngFixture(ValDepth(changed, 3), depth);
+  using Packed = std::pair<const testing::TestWorld*, const char*>;
+  for (const auto& [world, name] : {Packed{&world_, "same"}, Packed{&changed, "other"}}) {
+    Expected<Dataset> dataset = Dataset::Open(world->data);
+    ASSERT_TRUE(dataset.ok());
+    for (const Split split : {Split::kVal, Split::kTest}) {
+      PackDepthOptions pack;
+      pack.split = split;
+      const fs::path out =
+          dir_ / (std::string(name) + "-" + std::string(SplitName(split)) + ".depth");
+      ASSERT_TRUE(PackDepthStore(*dataset, pack, out).ok());
+    }
+  }
+  const auto worker_args = [&](const std::string& stores) {
+    return std::vector<std::string>{"worker",
+                                    "--db",
+                                    db.string(),
+                                    "--store",
+                                    store.string(),
+                                    "--data",
+                                    world_.data.string(),
+                                    "--hidden-gt",
+                                    world_.hidden.string(),
+                                    "--depth-store",
+                                    (dir_ / (stores + "-val.depth")).string(),
+                                    "--depth-store",
+                                    (dir_ / (stores + "-test.depth")).string()};
+  };
+  std::vector<std::string> refused_args = worker_args("other");
+  refused_args.push_back("--quiet");
+  const testing::CliRun refused = testing::RunRio10(dir_.path(), refused_args);
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_NE(refused.errors.find("val seq01_02: depth maps differ"), std::string::npos)
+      << refused.errors;
+
+  testing::ChildProcess worker(worker_args("same"), dir_ / "worker");
+  httplib::Client client("127.0.0.1", std::stoi(port));
+  client.set_read_timeout(30, 0);
+  const httplib::Headers auth = {{"Authorization", "Bearer " + token}};
+  httplib::MultipartFormDataItems items = {
+      {"file", testing::ValPrediction(world_, 0.01), "pred.txt", "text/plain"},
+      {"method", "stored depth", "", ""},
+      {"split", "val", "", ""}};
+  auto uploaded = client.Post("/api/v1/submissions", auth, items);
+  ASSERT_TRUE(uploaded);
+  ASSERT_EQ(uploaded->status, 202) << uploaded->body;
+  const std::string url = nlohmann::json::parse(uploaded->body)["url"];
+  std::string status;
+  for (int i = 0; i < 300 && status != "finished" && status != "failed"; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    auto res = client.Get(url, auth);
+    if (res && res->status == 200) status = nlohmann::json::parse(res->body).value("status", "");
+  }
+  EXPECT_EQ(status, "finished") << worker.Stderr();
   EXPECT_TRUE(worker.running()) << worker.Stderr();
 }
 

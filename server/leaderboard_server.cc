@@ -61,6 +61,8 @@ Status KeepPrivate(const ServerOptions& options) {
 Status RecordFingerprint(const ServerOptions& options, ServerState& state) {
   FingerprintOptions fingerprint_options;
   fingerprint_options.quiet = options.quiet;
+  fingerprint_options.val_depth_store = options.val_depth_store;
+  fingerprint_options.test_depth_store = options.test_depth_store;
   Expected<std::string> fingerprint =
       DatasetFingerprint(*state.dataset, options.hidden_gt_dir, fingerprint_options);
   if (!fingerprint.ok()) return fingerprint.error();

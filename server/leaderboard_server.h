@@ -24,9 +24,12 @@ namespace rio10 {
 struct ServerOptions {
   std::filesystem::path data_root;      // the dataset (frames of val and test)
   std::filesystem::path hidden_gt_dir;  // DIR/test_gt.txt (+ optional DIR/val_gt.txt)
-  std::filesystem::path db_path;        // an SQLite file or a postgresql:// URI
-  std::filesystem::path store_dir;      // uploads with SQLite (PostgreSQL keeps them itself)
-  int db_connections = 64;              // the database connections of the HTTP threads, at most
+  // The depth stores the scorer reads (ScoringConfig): part of the recorded fingerprint.
+  std::optional<std::filesystem::path> val_depth_store;
+  std::optional<std::filesystem::path> test_depth_store;
+  std::filesystem::path db_path;    // an SQLite file or a postgresql:// URI
+  std::filesystem::path store_dir;  // uploads with SQLite (PostgreSQL keeps them itself)
+  int db_connections = 64;          // the database connections of the HTTP threads, at most
   std::optional<std::filesystem::path> web_dir;  // web/ (pages/ and dist/); none: no pages
   std::string host = "127.0.0.1";
   int port = 8010;  // 0: an ephemeral port (see LeaderboardServer::port)

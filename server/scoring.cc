@@ -4,12 +4,34 @@
 #include <memory>
 
 #include "eval/dataset/dataset.h"
+#include "eval/dataset/depth_store.h"
 #include "eval/formats/json_file.h"
 #include "eval/formats/pose_file.h"
 #include "eval/scoring/object_aligned_labels_render.h"
 #include "eval/scoring/sequence_scores.h"
 
 namespace rio10 {
+
+Status SortDepthStoresBySplit(const std::vector<std::filesystem::path>& files,
+                              std::optional<std::filesystem::path>& val,
+                              std::optional<std::filesystem::path>& test) {
+  for (const std::filesystem::path& file : files) {
+    Expected<DepthStore> store = DepthStore::Open(file);
+    if (!store.ok()) return Error{"--depth-store: " + store.message()};
+    if (store->split() == Split::kTrain) {
+      return Error{"--depth-store " + file.string() +
+                   ": a store of the train split (pack val or "
+                   "test with `rio10 pack-depth --split`)"};
+    }
+    std::optional<std::filesystem::path>& slot = store->split() == Split::kVal ? val : test;
+    if (slot) {
+      return Error{"--depth-store: " + slot->string() + " and " + file.string() +
+                   " both hold the " + std::string(SplitName(store->split())) + " split"};
+    }
+    slot = file;
+  }
+  return OkStatus();
+}
 
 Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config) {
   Expected<Dataset> dataset = Dataset::Open(config.data_root);
@@ -42,6 +64,7 @@ Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config) {
           options.stats_file = config.hidden_gt_dir / "stats.txt";
         }
         options.threads = config.threads_per_job;
+        options.depth_store = test ? config.test_depth_store : config.val_depth_store;
         options.quiet = true;
         options.sequence_lengths = DefaultSequenceLengths();       // the method page's Fig. 8.7
         options.instance_renderer = RenderInstancesFromLabelsPly;  // test: no semantics/

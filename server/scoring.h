@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <vector>
 
 #include "eval/scoring/evaluate.h"
 #include "metrics/base/expected.h"
@@ -19,9 +20,18 @@ struct ScoringConfig {
   std::filesystem::path data_root;
   std::filesystem::path hidden_gt_dir;  // test_gt.txt, optional val_gt.txt and stats.txt
   int threads_per_job = 1;
+  // Depth stores (`rio10 pack-depth`) a split is scored from instead of its PNGs.
+  std::optional<std::filesystem::path> val_depth_store;
+  std::optional<std::filesystem::path> test_depth_store;
   PublicRelease test_release;  // what a test summary may publish (tests use small worlds)
   bool quiet = false;          // no log of the full failure messages on stderr
 };
+
+// Sorts the `--depth-store` files into `val` and `test` by the split each holds. Errors name
+// the file: not a depth store, a store of the train split, two stores of one split.
+Status SortDepthStoresBySplit(const std::vector<std::filesystem::path>& files,
+                              std::optional<std::filesystem::path>& val,
+                              std::optional<std::filesystem::path>& test);
 
 // Opens the dataset once; the returned Scorer is thread-safe.
 Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config);

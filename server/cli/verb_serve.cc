@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "eval/cli_grammar/cli_grammar.h"
 #include "server/cli/verbs.h"
@@ -33,6 +34,7 @@ struct ServeArguments {
   int score_threads = 1;
   std::size_t max_upload_mb = ServerOptions{}.max_upload_bytes >> 20;
   std::size_t max_text_mb = ServerOptions{}.max_decompressed_bytes >> 20;
+  std::vector<std::filesystem::path> depth_stores;
 };
 
 void AddServeOptions(CLI::App& app, ServerOptions& options, ServeArguments& args) {
@@ -102,6 +104,10 @@ void AddServeOptions(CLI::App& app, ServerOptions& options, ServeArguments& args
   app.add_option("--debug-score-delay-ms", options.debug_score_delay_ms,
                  "testing only: hold every job this long before scoring")
       ->check(CLI::Range(0, 3600000));
+  app.add_option("--depth-store", args.depth_stores,
+                 "score a split from its depth store (`rio10 pack-depth`; once for val, once for "
+                 "test); workers must score from the same depth maps")
+      ->check(CLI::ExistingFile);
   cli::AddQuiet(app, options.quiet);
 }
 
@@ -128,6 +134,8 @@ Status ServeUntilStopped(const ServerOptions& options, int score_threads) {
   scoring.data_root = options.data_root;
   scoring.hidden_gt_dir = options.hidden_gt_dir;
   scoring.threads_per_job = score_threads;
+  scoring.val_depth_store = options.val_depth_store;
+  scoring.test_depth_store = options.test_depth_store;
   scoring.quiet = options.quiet;
   Expected<Scorer> scorer = MakeEvaluationScorer(scoring);
   if (!scorer.ok()) return scorer.error();
@@ -165,6 +173,12 @@ int RunServe(int argc, char** argv) {
   if (std::optional<std::string> bad = ResolveWebDir(args, options)) {
     std::fprintf(stderr, "rio10 serve: %s\n", bad->c_str());
     return cli::kExitUsage;
+  }
+  if (Status sorted = SortDepthStoresBySplit(args.depth_stores, options.val_depth_store,
+                                             options.test_depth_store);
+      !sorted.ok()) {
+    std::fprintf(stderr, "rio10 serve: %s\n", sorted.message().c_str());
+    return cli::kExitFailed;
   }
   options.max_upload_bytes = args.max_upload_mb << 20;
   options.max_decompressed_bytes = args.max_text_mb << 20;

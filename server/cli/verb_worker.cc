@@ -22,6 +22,8 @@ Expected<std::string> WorkerFingerprint(const ScoringConfig& scoring, bool quiet
   if (!dataset.ok()) return dataset.error();
   FingerprintOptions options;
   options.quiet = quiet;
+  options.val_depth_store = scoring.val_depth_store;
+  options.test_depth_store = scoring.test_depth_store;
   return DatasetFingerprint(*dataset, scoring.hidden_gt_dir, options);
 }
 
@@ -78,8 +80,19 @@ int RunWorker(int argc, char** argv) {
   app.add_flag("--all-cores", all_cores,
                "score on every core (a host without `rio10 serve`); by default scoring leaves "
                "the first core to the HTTP threads of a server on the same host");
+  std::vector<std::filesystem::path> depth_stores;
+  app.add_option("--depth-store", depth_stores,
+                 "score a split from its depth store (`rio10 pack-depth`; once for val, once for "
+                 "test): its depth maps must equal those `rio10 serve` recorded")
+      ->check(CLI::ExistingFile);
   cli::AddQuiet(app, options.quiet);
   if (const std::optional<int> exit_code = cli::Parse(app, argc, argv)) return *exit_code;
+  if (Status sorted =
+          SortDepthStoresBySplit(depth_stores, scoring.val_depth_store, scoring.test_depth_store);
+      !sorted.ok()) {
+    std::fprintf(stderr, "rio10 worker: %s\n", sorted.message().c_str());
+    return cli::kExitFailed;
+  }
   options.max_text_bytes = max_text_mb << 20;
   options.leave_core_for_http = !all_cores;
   if (!IsPostgresLocation(options.db_path) && options.store_dir.empty()) {
