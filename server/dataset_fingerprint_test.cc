@@ -75,6 +75,15 @@ void FlipOneByteOfThePixels(const fs::path& png) {
   ASSERT_EQ(fs::file_size(png), size_before);
 }
 
+// Runs `rio10 ARGS` (a worker that should refuse to start) for at most 30 s: its stderr, with a
+// failure when it was still running (it would have claimed jobs).
+std::string StderrOfARefusedWorker(const std::vector<std::string>& args, const fs::path& log) {
+  testing::ChildProcess worker(args, log);
+  (void)worker.WaitForOutput("x^", seconds(30));  // never matches: returns when it exits
+  EXPECT_FALSE(worker.running()) << "the worker started: " << worker.Stderr();
+  return worker.Stderr();
+}
+
 TEST_F(DatasetFingerprintTest, TheSameDatasetInAnotherFolderMatches) {
   const testing::TestWorld copy = Copy("b");
   const std::string here = Fingerprint(world_), there = Fingerprint(copy);
@@ -240,12 +249,12 @@ TEST_F(DatasetFingerprintTest, AWorkerWithAChangedDepthMapRefusesToStart) {
       << serve.Stderr();
   const testing::TestWorld changed = Copy("changed");
   FlipOneByteOfThePixels(ValDepth(changed, 2));
-  const testing::CliRun refused = testing::RunRio10(
-      dir_.path(), {"worker", "--db", db.string(), "--store", store.string(), "--data",
-                    changed.data.string(), "--hidden-gt", changed.hidden.string(), "--quiet"});
-  EXPECT_NE(refused.exit_code, 0);
-  EXPECT_NE(refused.errors.find("refusing to claim jobs"), std::string::npos) << refused.errors;
-  EXPECT_NE(refused.errors.find("val seq01_02"), std::string::npos) << refused.errors;
+  const std::string refused = StderrOfARefusedWorker(
+      {"worker", "--db", db.string(), "--store", store.string(), "--data", changed.data.string(),
+       "--hidden-gt", changed.hidden.string(), "--quiet"},
+      dir_ / "refused");
+  EXPECT_NE(refused.find("refusing to claim jobs"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("val seq01_02"), std::string::npos) << refused;
 
   const testing::TestWorld same = Copy("same");
   testing::ChildProcess worker({"worker", "--db", db.string(), "--store", store.string(), "--data",
@@ -306,10 +315,8 @@ TEST_F(DatasetFingerprintTest, AWorkerWithDepthStoresOfOtherDepthMapsRefusesToSt
   };
   std::vector<std::string> refused_args = worker_args("other");
   refused_args.push_back("--quiet");
-  const testing::CliRun refused = testing::RunRio10(dir_.path(), refused_args);
-  EXPECT_NE(refused.exit_code, 0);
-  EXPECT_NE(refused.errors.find("val seq01_02: depth maps differ"), std::string::npos)
-      << refused.errors;
+  const std::string refused = StderrOfARefusedWorker(refused_args, dir_ / "refused");
+  EXPECT_NE(refused.find("val seq01_02: depth maps differ"), std::string::npos) << refused;
 
   testing::ChildProcess worker(worker_args("same"), dir_ / "worker");
   httplib::Client client("127.0.0.1", std::stoi(port));
