@@ -5,7 +5,8 @@
 // a connection closed without a status, serve never dies); after the restart requests succeed
 // again without restarting serve; every acknowledged upload is in the database and gets scored;
 // an upload answered 503 left no submission behind. Also: a statement stuck behind another
-// connection's lock ends at the statement timeout with a clear error, not a hang. Skipped with
+// connection's lock ends at the statement timeout with a clear error (a request: 503), not a
+// hang. Skipped with
 // the reason when the PostgreSQL binaries are absent (tests/testing/postgres_cluster.h).
 #include <gtest/gtest.h>
 
@@ -87,28 +88,29 @@ class DatabaseRestartTest : public ::testing::Test {
     ASSERT_EQ(pclose(pipe), 0);
   }
 
-  std::unique_ptr<ChildProcess> StartServe(int& port) {
-    auto serve = std::make_unique<ChildProcess>(std::vector<std::string>{"serve",
-                                                                         "--data",
-                                                                         world_.data.string(),
-                                                                         "--hidden-gt",
-                                                                         world_.hidden.string(),
-                                                                         "--db",
-                                                                         uri_,
-                                                                         "--port",
-                                                                         "0",
-                                                                         "--workers",
-                                                                         "1",
-                                                                         "--db-connections",
-                                                                         "4",
-                                                                         "--jobs-per-user",
-                                                                         "1000",
-                                                                         "--max-attempts",
-                                                                         "50",
-                                                                         "--lease-s",
-                                                                         "3",
-                                                                         "--quiet"},
-                                                dir_ / "serve");
+  std::unique_ptr<ChildProcess> StartServe(int& port, std::vector<std::string> more = {}) {
+    std::vector<std::string> args = {"serve",
+                                     "--data",
+                                     world_.data.string(),
+                                     "--hidden-gt",
+                                     world_.hidden.string(),
+                                     "--db",
+                                     uri_,
+                                     "--port",
+                                     "0",
+                                     "--workers",
+                                     "1",
+                                     "--db-connections",
+                                     "4",
+                                     "--jobs-per-user",
+                                     "1000",
+                                     "--max-attempts",
+                                     "50",
+                                     "--lease-s",
+                                     "3",
+                                     "--quiet"};
+    args.insert(args.end(), more.begin(), more.end());
+    auto serve = std::make_unique<ChildProcess>(args, dir_ / "serve");
     const std::string found =
         serve->WaitForOutput(R"(listening on http://127\.0\.0\.1:(\d+)/)", seconds(30));
     EXPECT_FALSE(found.empty()) << "rio10 serve did not start: " << serve->Stderr();
@@ -346,6 +348,33 @@ TEST_F(DatabaseRestartTest, AStatementBlockedByALockEndsAtTheStatementTimeout) {
   const Expected<std::int64_t> after = sql::QueryInt64(*waiter, "SELECT COUNT(*) FROM users");
   ASSERT_TRUE(after.ok()) << after.message();
   EXPECT_EQ(*after, kUploaders + 1);
+}
+
+// The same through `rio10 serve --db-statement-timeout-ms`: a request whose statement waits for
+// the lock answers 503 with Retry-After once the timeout cancels it, and works after the lock.
+TEST_F(DatabaseRestartTest, ARequestBlockedByALockAnswers503AtTheStatementTimeout) {
+  int port = 0;
+  std::unique_ptr<ChildProcess> serve = StartServe(port, {"--db-statement-timeout-ms", "300"});
+  ASSERT_GT(port, 1);
+  httplib::Client client("127.0.0.1", port);
+  client.set_read_timeout(20, 0);
+  const httplib::Headers auth = {{"Authorization", "Bearer " + tokens_[0]}};
+  auto before = client.Get("/api/v1/submissions", auth);
+  ASSERT_TRUE(before);
+  ASSERT_EQ(before->status, 200) << before->body;
+
+  Expected<sql::Database> holder = OpenLeaderboardDatabase(uri_);
+  ASSERT_TRUE(holder.ok()) << holder.message();
+  ASSERT_TRUE(holder->Exec("BEGIN; LOCK TABLE users, api_tokens IN ACCESS EXCLUSIVE MODE").ok());
+  const Answer blocked =
+      AnswerOf("GET /api/v1/submissions", Phase::kOutage, client.Get("/api/v1/submissions", auth));
+  EXPECT_TRUE(IsRetryable503(blocked)) << Describe(blocked);
+  EXPECT_NE(blocked.body.find("statement timeout"), std::string::npos) << blocked.body;
+  ASSERT_TRUE(holder->Exec("COMMIT").ok());
+  auto after = client.Get("/api/v1/submissions", auth);
+  ASSERT_TRUE(after);
+  EXPECT_EQ(after->status, 200) << after->body;
+  EXPECT_TRUE(serve->running()) << serve->Stderr();
 }
 
 }  // namespace

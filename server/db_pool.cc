@@ -20,7 +20,7 @@ Expected<DbPool::Lease> DbPool::Acquire() {
     }
     ++open_;  // reserved while connecting, outside the lock
   }
-  Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
+  Expected<sql::Database> db = OpenLeaderboardDatabase(location_, db_options_);
   if (!db.ok()) {
     const std::lock_guard<std::mutex> lock(mutex_);
     --open_;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "metrics/base/expected.h"
+#include "submissions/leaderboard_db.h"
 #include "submissions/sql_db.h"
 
 namespace rio10 {
@@ -20,10 +21,12 @@ namespace rio10 {
 class DbPool {
  public:
   explicit DbPool(std::filesystem::path location, int max_connections = 64,
-                  std::chrono::milliseconds acquire_timeout = std::chrono::seconds(5))
+                  std::chrono::milliseconds acquire_timeout = std::chrono::seconds(5),
+                  LeaderboardDbOptions db_options = {})
       : location_(std::move(location)),
         max_connections_(max_connections),
-        acquire_timeout_(acquire_timeout) {}
+        acquire_timeout_(acquire_timeout),
+        db_options_(db_options) {}
 
   class Lease {
    public:
@@ -49,6 +52,7 @@ class DbPool {
   std::filesystem::path location_;
   int max_connections_;
   std::chrono::milliseconds acquire_timeout_;
+  LeaderboardDbOptions db_options_;  // the statement timeout of every connection
   mutable std::mutex mutex_;
   std::condition_variable returned_;
   int open_ = 0;  // leased + free

@@ -76,7 +76,10 @@ Status OpenData(const ServerOptions& options, ServerState& state) {
   if (Expected<sql::Database> db = OpenLeaderboardDatabase(options.db_path); !db.ok()) {
     return db.error();
   }
-  state.db_pool = std::make_unique<DbPool>(options.db_path, options.db_connections);
+  LeaderboardDbOptions pooled;
+  pooled.statement_timeout = options.db_statement_timeout;
+  state.db_pool = std::make_unique<DbPool>(options.db_path, options.db_connections,
+                                           std::chrono::seconds(5), pooled);
   Expected<UploadStore> store =
       IsPostgresLocation(options.db_path)
           ? Expected<UploadStore>(UploadStore::InDatabase(options.max_decompressed_bytes))

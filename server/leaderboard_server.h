@@ -6,6 +6,7 @@
 // uploads in submissions/upload_intake.h.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -29,7 +30,9 @@ struct ServerOptions {
   std::optional<std::filesystem::path> test_depth_store;
   std::filesystem::path db_path;    // an SQLite file or a postgresql:// URI
   std::filesystem::path store_dir;  // uploads with SQLite (PostgreSQL keeps them itself)
-  int db_connections = 64;          // the database connections of the HTTP threads, at most
+  // PostgreSQL: a request's statement running longer is cancelled (then 503 with Retry-After).
+  std::chrono::milliseconds db_statement_timeout{30000};
+  int db_connections = 64;  // the database connections of the HTTP threads, at most
   std::optional<std::filesystem::path> web_dir;  // web/ (pages/ and dist/); none: no pages
   std::string host = "127.0.0.1";
   int port = 8010;  // 0: an ephemeral port (see LeaderboardServer::port)

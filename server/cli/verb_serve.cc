@@ -35,6 +35,7 @@ struct ServeArguments {
   std::size_t max_upload_mb = ServerOptions{}.max_upload_bytes >> 20;
   std::size_t max_text_mb = ServerOptions{}.max_decompressed_bytes >> 20;
   std::vector<std::filesystem::path> depth_stores;
+  int db_statement_timeout_ms = 30000;
 };
 
 void AddServeOptions(CLI::App& app, ServerOptions& options, ServeArguments& args) {
@@ -52,6 +53,11 @@ void AddServeOptions(CLI::App& app, ServerOptions& options, ServeArguments& args
   app.add_option("--store", options.store_dir,
                  "folder for uploaded files (by content hash); required with SQLite, unused "
                  "with PostgreSQL (uploads live in the database)");
+  app.add_option("--db-statement-timeout-ms", args.db_statement_timeout_ms,
+                 "PostgreSQL: cancel a request's statement after this long (the request gets "
+                 "503 with Retry-After)")
+      ->check(CLI::Range(1, 3600000))
+      ->capture_default_str();
   app.add_option("--db-connections", options.db_connections,
                  "database connections of the HTTP threads, at most (then 503 with Retry-After)")
       ->check(CLI::Range(1, 1024))
@@ -180,6 +186,7 @@ int RunServe(int argc, char** argv) {
     std::fprintf(stderr, "rio10 serve: %s\n", sorted.message().c_str());
     return cli::kExitFailed;
   }
+  options.db_statement_timeout = std::chrono::milliseconds(args.db_statement_timeout_ms);
   options.max_upload_bytes = args.max_upload_mb << 20;
   options.max_decompressed_bytes = args.max_text_mb << 20;
   if (Status served = ServeUntilStopped(options, args.score_threads); !served) {
