@@ -59,7 +59,12 @@ Status KeepPrivate(const ServerOptions& options) {
 
 // What `rio10 worker` processes compare with their own dataset before claiming jobs.
 Status RecordFingerprint(const ServerOptions& options, ServerState& state) {
-  Expected<std::string> fingerprint = DatasetFingerprint(*state.dataset, options.hidden_gt_dir);
+  FingerprintOptions fingerprint_options;
+  fingerprint_options.quiet = options.quiet;
+  fingerprint_options.val_depth_store = options.val_depth_store;
+  fingerprint_options.test_depth_store = options.test_depth_store;
+  Expected<std::string> fingerprint =
+      DatasetFingerprint(*state.dataset, options.hidden_gt_dir, fingerprint_options);
   if (!fingerprint.ok()) return fingerprint.error();
   Expected<sql::Database> db = OpenLeaderboardDatabase(options.db_path);
   if (!db.ok()) return db.error();
@@ -71,7 +76,10 @@ Status OpenData(const ServerOptions& options, ServerState& state) {
   if (Expected<sql::Database> db = OpenLeaderboardDatabase(options.db_path); !db.ok()) {
     return db.error();
   }
-  state.db_pool = std::make_unique<DbPool>(options.db_path, options.db_connections);
+  LeaderboardDbOptions pooled;
+  pooled.statement_timeout = options.db_statement_timeout;
+  state.db_pool = std::make_unique<DbPool>(options.db_path, options.db_connections,
+                                           std::chrono::seconds(5), pooled);
   Expected<UploadStore> store =
       IsPostgresLocation(options.db_path)
           ? Expected<UploadStore>(UploadStore::InDatabase(options.max_decompressed_bytes))

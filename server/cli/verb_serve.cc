@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "eval/cli_grammar/cli_grammar.h"
 #include "server/cli/verbs.h"
@@ -33,6 +34,8 @@ struct ServeArguments {
   int score_threads = 1;
   std::size_t max_upload_mb = ServerOptions{}.max_upload_bytes >> 20;
   std::size_t max_text_mb = ServerOptions{}.max_decompressed_bytes >> 20;
+  std::vector<std::filesystem::path> depth_stores;
+  int db_statement_timeout_ms = 30000;
 };
 
 void AddServeOptions(CLI::App& app, ServerOptions& options, ServeArguments& args) {
@@ -50,6 +53,11 @@ void AddServeOptions(CLI::App& app, ServerOptions& options, ServeArguments& args
   app.add_option("--store", options.store_dir,
                  "folder for uploaded files (by content hash); required with SQLite, unused "
                  "with PostgreSQL (uploads live in the database)");
+  app.add_option("--db-statement-timeout-ms", args.db_statement_timeout_ms,
+                 "PostgreSQL: cancel a request's statement after this long (the request gets "
+                 "503 with Retry-After)")
+      ->check(CLI::Range(1, 3600000))
+      ->capture_default_str();
   app.add_option("--db-connections", options.db_connections,
                  "database connections of the HTTP threads, at most (then 503 with Retry-After)")
       ->check(CLI::Range(1, 1024))
@@ -102,6 +110,10 @@ void AddServeOptions(CLI::App& app, ServerOptions& options, ServeArguments& args
   app.add_option("--debug-score-delay-ms", options.debug_score_delay_ms,
                  "testing only: hold every job this long before scoring")
       ->check(CLI::Range(0, 3600000));
+  app.add_option("--depth-store", args.depth_stores,
+                 "score a split from its depth store (`rio10 pack-depth`; once for val, once for "
+                 "test); workers must score from the same depth maps")
+      ->check(CLI::ExistingFile);
   cli::AddQuiet(app, options.quiet);
 }
 
@@ -128,6 +140,8 @@ Status ServeUntilStopped(const ServerOptions& options, int score_threads) {
   scoring.data_root = options.data_root;
   scoring.hidden_gt_dir = options.hidden_gt_dir;
   scoring.threads_per_job = score_threads;
+  scoring.val_depth_store = options.val_depth_store;
+  scoring.test_depth_store = options.test_depth_store;
   scoring.quiet = options.quiet;
   Expected<Scorer> scorer = MakeEvaluationScorer(scoring);
   if (!scorer.ok()) return scorer.error();
@@ -166,6 +180,13 @@ int RunServe(int argc, char** argv) {
     std::fprintf(stderr, "rio10 serve: %s\n", bad->c_str());
     return cli::kExitUsage;
   }
+  if (Status sorted = SortDepthStoresBySplit(args.depth_stores, options.val_depth_store,
+                                             options.test_depth_store);
+      !sorted.ok()) {
+    std::fprintf(stderr, "rio10 serve: %s\n", sorted.message().c_str());
+    return cli::kExitFailed;
+  }
+  options.db_statement_timeout = std::chrono::milliseconds(args.db_statement_timeout_ms);
   options.max_upload_bytes = args.max_upload_mb << 20;
   options.max_decompressed_bytes = args.max_text_mb << 20;
   if (Status served = ServeUntilStopped(options, args.score_threads); !served) {
