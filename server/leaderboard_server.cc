@@ -142,6 +142,7 @@ Expected<std::unique_ptr<WorkerPool>> StartWorkers(const ServerOptions& options,
   pool.db_path = options.db_path;
   pool.store_dir = options.store_dir;
   pool.threads = options.scoring_workers;
+  pool.score_threads = options.score_threads;
   pool.queue = options.queue;
   pool.role = "serve";
   pool.leave_core_for_http = !options.legacy_board_and_scoring;

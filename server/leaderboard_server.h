@@ -33,6 +33,7 @@ struct ServerOptions {
   // One pool thread per open keep-alive connection (docs/PERFORMANCE.md, Leaderboard).
   int http_threads = 128;   // httplib task queue size
   int scoring_workers = 1;  // in-process scoring threads (0: only external workers)
+  int score_threads = 1;    // threads per scoring job (--score-threads)
   std::size_t max_upload_bytes = 64u << 20;         // request body, compressed or not
   std::size_t max_decompressed_bytes = 256u << 20;  // after gunzip
   std::size_t max_small_body_bytes = 64u << 10;     // JSON and form bodies of other routes

@@ -41,7 +41,7 @@ Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config) {
         if (std::filesystem::is_regular_file(config.hidden_gt_dir / "stats.txt")) {
           options.stats_file = config.hidden_gt_dir / "stats.txt";
         }
-        options.threads = config.threads_per_job;
+        options.in_callers_arena = true;  // the worker pool's arena of --score-threads
         options.quiet = true;
         options.sequence_lengths = DefaultSequenceLengths();       // the method page's Fig. 8.7
         options.instance_renderer = RenderInstancesFromLabelsPly;  // test: no semantics/

@@ -18,12 +18,12 @@ namespace rio10 {
 struct ScoringConfig {
   std::filesystem::path data_root;
   std::filesystem::path hidden_gt_dir;  // test_gt.txt, optional val_gt.txt and stats.txt
-  int threads_per_job = 1;
-  PublicRelease test_release;  // what a test summary may publish (tests use small worlds)
-  bool quiet = false;          // no log of the full failure messages on stderr
+  PublicRelease test_release;           // what a test summary may publish (tests use small worlds)
+  bool quiet = false;                   // no log of the full failure messages on stderr
 };
 
-// Opens the dataset once; the returned Scorer is thread-safe.
+// Opens the dataset once; the returned Scorer is thread-safe. It scores in the calling thread's
+// task arena (the worker pool's, of WorkerPoolOptions::score_threads threads).
 Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config);
 
 }  // namespace rio10

@@ -1,8 +1,11 @@
 #include "server/worker_pool.h"
 
+#include <pthread.h>
 #include <sched.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_scheduler_observer.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -29,9 +32,10 @@ constexpr int kRecordRetries = 5;
 
 // Scoring is CPU-bound: it must not take the cores from the HTTP threads of this process or
 // host (docs/PERFORMANCE.md, "The board never waits for scoring"). Per thread (Linux; the
-// threads a scoring thread starts inherit it): nice 10 under SCHED_BATCH (never preempts on
-// wake-up) and, with `leave_core`, every allowed CPU but the first, so one core runs no
-// scoring whatever the scoring does. None needs a privilege; a failure costs only latency.
+// threads a scoring thread starts inherit it, TBB's workers get it from ScoringArena): nice 10
+// under SCHED_BATCH (never preempts on wake-up) and, with `leave_core`, every allowed CPU but
+// the first, so one core runs no scoring whatever the scoring does. None needs a privilege; a
+// failure costs only latency.
 std::vector<std::string> LowerScoringPriority(bool leave_core) {
   std::vector<std::string> failures;
   const pid_t tid = gettid();
@@ -57,6 +61,46 @@ std::vector<std::string> LowerScoringPriority(bool leave_core) {
   if (sched_setaffinity(tid, sizeof(allowed), &allowed) != 0) failures.push_back("CPU affinity");
   return failures;
 }
+
+// Thread names (`top -H`, /proc/PID/task/*/comm): "rio10-score-N" for the pool's threads,
+// this for TBB's workers that joined a job's arena. At most 15 characters.
+constexpr const char* kTbbScoringThreadName = "rio10-score-tbb";
+
+void NameThisThread(const std::string& name) {
+  (void)pthread_setname_np(pthread_self(), name.substr(0, 15).c_str());
+}
+
+// The task arena a pool thread runs its jobs in. TBB's worker threads are started by TBB's own
+// pool (at `rio10 serve` start-up, by the ground truth loading at normal priority), so they
+// inherit nothing from the scoring thread: each takes the scoring priority as it joins. A
+// worker keeps it afterwards (raising a nice value back needs a privilege); no HTTP request
+// runs TBB work.
+class ScoringArena : public tbb::task_scheduler_observer {
+ public:
+  ScoringArena(int threads, bool leave_core)
+      : tbb::task_scheduler_observer(arena_), arena_(threads), leave_core_(leave_core) {
+    observe(true);
+  }
+  ~ScoringArena() override { observe(false); }
+  ScoringArena(const ScoringArena&) = delete;
+  ScoringArena& operator=(const ScoringArena&) = delete;
+
+  template <typename F>
+  void Run(F&& work) {
+    arena_.execute(std::forward<F>(work));
+  }
+
+  // The scoring thread failed the same way and logged it.
+  void on_scheduler_entry(bool is_worker) override {
+    if (!is_worker) return;
+    (void)LowerScoringPriority(leave_core_);
+    NameThisThread(kTbbScoringThreadName);
+  }
+
+ private:
+  tbb::task_arena arena_;
+  const bool leave_core_;
+};
 
 std::string HostName() {
   char name[256] = {};
@@ -132,6 +176,8 @@ struct WorkerPool::Impl {
     for (const std::string& failed : LowerScoringPriority(options.leave_core_for_http)) {
       Log("worker " + owner + ": cannot lower the scoring priority (" + failed + ")");
     }
+    NameThisThread("rio10-score-" + std::to_string(index));
+    ScoringArena arena(std::max(1, options.score_threads), options.leave_core_for_http);
     std::optional<sql::Database> db;
     std::int64_t fingerprint_checked_s = 0;
     std::string refusal;  // the last reason not to claim, logged once
@@ -171,7 +217,7 @@ struct WorkerPool::Impl {
         continue;
       }
       busy.fetch_add(1);
-      Process(*db, owner, **claimed);
+      Process(*db, owner, **claimed, arena);
       busy.fetch_sub(1);
     }
   }
@@ -208,7 +254,8 @@ struct WorkerPool::Impl {
     return recorded;
   }
 
-  void Process(sql::Database& db, const std::string& owner, const ClaimedJob& job) {
+  void Process(sql::Database& db, const std::string& owner, const ClaimedJob& job,
+               ScoringArena& arena) {
     // Keeps the lease alive while scoring runs (its own connection: this thread is busy).
     std::mutex beat_mutex;
     std::condition_variable beat_wake;
@@ -233,11 +280,10 @@ struct WorkerPool::Impl {
       std::this_thread::sleep_for(std::chrono::milliseconds(options.debug_score_delay_ms));
     }
     Expected<std::string> contents = store.Get(job.content_sha256, &db);
-    Expected<JobResult> result =
-        contents.ok() ? scorer(job, *contents)
-                      : Expected<JobResult>(Error{
-                            "the uploaded file is no longer readable on the server; upload it "
-                            "again (this did not use your quota)"});
+    Expected<JobResult> result = Error{
+        "the uploaded file is no longer readable on the server; upload it again (this did not "
+        "use your quota)"};
+    if (contents.ok()) arena.Run([&] { result = scorer(job, *contents); });
     {
       std::lock_guard<std::mutex> lock(beat_mutex);
       done = true;

@@ -30,13 +30,17 @@ struct WorkerPoolOptions {
   // (recorded by `rio10 serve`, dataset_fingerprint.h) equals it.
   std::string dataset_fingerprint;
   int threads = 1;
+  // Threads per job (--score-threads): each job runs in a task arena of this concurrency, and
+  // every thread that joins it (TBB's workers too) runs at the scoring priority below.
+  int score_threads = 1;
   QueueOptions queue;
   int poll_interval_ms = 200;
   // The cap on inflating a stored upload: the --max-text-mb it was validated under.
   std::size_t max_text_bytes = kDefaultMaxUploadTextBytes;
   int debug_score_delay_ms = 0;  // tests: hold each job this long before scoring
   std::string role = "worker";   // part of the lease owner id
-  // Scoring threads avoid the first allowed CPU and run SCHED_BATCH (always nice 10).
+  // Scoring threads (and TBB's workers in a job's arena) avoid the first allowed CPU and run
+  // SCHED_BATCH (always nice 10).
   bool leave_core_for_http = true;
   bool quiet = false;  // no log lines on stderr
 };

@@ -1,35 +1,52 @@
-// The scoring pool over a real SQLite file and store with a stand-in scorer: every queued job
-// is scored exactly once, failures become reasons, Stop finishes the job in progress and
-// leaves the rest queued, and jobs of expired leases or dead processes are taken over.
+// The scoring pool over a real database (an SQLite file and store, or a PostgreSQL database
+// holding the uploads) with a stand-in scorer: every queued job is scored exactly once,
+// failures become reasons, Stop finishes the job in progress and leaves the rest queued, jobs
+// of expired leases or dead processes are taken over, and every thread that scores (TBB's
+// workers too) runs at the scoring priority.
 #include "server/worker_pool.h"
 
 #include <gtest/gtest.h>
+#include <sched.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <tbb/parallel_for.h>
 #include <unistd.h>
 
+#include <fstream>
 #include <map>
 #include <mutex>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include "server/unix_time.h"
-#include "submissions/upload_store.h"
 #include "submissions/crypto.h"
+#include "submissions/upload_store.h"
 #include "tests/testing/leaderboard_fixture.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
 namespace {
 
-class WorkerPoolTest : public ::testing::Test {
+class WorkerPoolTest : public ::testing::TestWithParam<testing::DbBackend> {
  protected:
   void SetUp() override {
-    options_.db_path = dir_ / "lb.sqlite";
+    std::string why;
+    std::optional<std::string> location =
+        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
+    if (!location) GTEST_SKIP() << why;
+    options_.db_path = *location;
     options_.store_dir = dir_ / "store";
     options_.poll_interval_ms = 10;
     options_.quiet = true;
     Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(options_.db_path);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
+    if (GetParam() == testing::DbBackend::kPostgres) {
+      store_.emplace(UploadStore::InDatabase());
+      return;
+    }
     Expected<UploadStore> store = UploadStore::Open(options_.store_dir);
     ASSERT_TRUE(store.ok()) << store.message();
     store_.emplace(std::move(*store));
@@ -45,7 +62,7 @@ class WorkerPoolTest : public ::testing::Test {
     s.file_name = "pred.txt";
     s.validation_json = "{}";
     if (store) {
-      EXPECT_TRUE(store_->Put(contents).ok());
+      EXPECT_TRUE(store_->Put(contents, &*db_).ok());
     }
     Expected<EnqueueOutcome> outcome = EnqueueSubmission(*db_, s, NowSeconds(), {100, 100});
     EXPECT_TRUE(outcome.ok() && outcome->id);
@@ -104,7 +121,7 @@ class WorkerPoolTest : public ::testing::Test {
   std::map<std::int64_t, int> calls_;
 };
 
-TEST_F(WorkerPoolTest, ScoresEveryQueuedJobExactlyOnce) {
+TEST_P(WorkerPoolTest, ScoresEveryQueuedJobExactlyOnce) {
   std::vector<std::int64_t> ids;
   for (int i = 0; i < 8; ++i) ids.push_back(Queue("score 0." + std::to_string(i)));
   options_.threads = 3;
@@ -126,7 +143,7 @@ TEST_F(WorkerPoolTest, ScoresEveryQueuedJobExactlyOnce) {
   EXPECT_EQ((*pool)->busy(), 0);
 }
 
-TEST_F(WorkerPoolTest, AScorerErrorOrAMissingFileFailsTheJobWithAReason) {
+TEST_P(WorkerPoolTest, AScorerErrorOrAMissingFileFailsTheJobWithAReason) {
   const std::int64_t bad = Queue("garbage");
   const std::int64_t missing = Queue("score 0.5", /*store=*/false);
   Expected<std::unique_ptr<WorkerPool>> pool = WorkerPool::Start(options_, CountingScorer());
@@ -140,7 +157,7 @@ TEST_F(WorkerPoolTest, AScorerErrorOrAMissingFileFailsTheJobWithAReason) {
   EXPECT_EQ((*pool)->jobs_finished(), 0);
 }
 
-TEST_F(WorkerPoolTest, StopFinishesTheJobInProgressAndLeavesTheRestQueued) {
+TEST_P(WorkerPoolTest, StopFinishesTheJobInProgressAndLeavesTheRestQueued) {
   const std::int64_t first = Queue("score 0.1");
   const std::int64_t second = Queue("score 0.2");
   const std::int64_t third = Queue("score 0.3");
@@ -160,7 +177,7 @@ TEST_F(WorkerPoolTest, StopFinishesTheJobInProgressAndLeavesTheRestQueued) {
   (*pool)->Stop();  // a second Stop is harmless
 }
 
-TEST_F(WorkerPoolTest, TakesOverAJobWhoseLeaseExpired) {
+TEST_P(WorkerPoolTest, TakesOverAJobWhoseLeaseExpired) {
   const std::int64_t id = Queue("score 0.7");
   QueueOptions queue;
   queue.lease_s = 10;
@@ -178,7 +195,7 @@ TEST_F(WorkerPoolTest, TakesOverAJobWhoseLeaseExpired) {
   EXPECT_EQ(Calls().at(id), 1);
 }
 
-TEST_F(WorkerPoolTest, RequeuesOnlyJobsOfDeadProcessesOfThisHost) {
+TEST_P(WorkerPoolTest, RequeuesOnlyJobsOfDeadProcessesOfThisHost) {
   const pid_t child = fork();
   if (child == 0) _exit(0);
   ASSERT_GT(child, 0);
@@ -201,6 +218,130 @@ TEST_F(WorkerPoolTest, RequeuesOnlyJobsOfDeadProcessesOfThisHost) {
   EXPECT_EQ(StatusOf(job_of[mine]), "running:1:");        // alive
   EXPECT_EQ(StatusOf(job_of[other_host]), "running:1:");  // its lease decides
 }
+
+// What a thread reported about itself while it ran scoring work.
+struct ScoringThread {
+  pid_t tid = 0;
+  int policy = -1;       // sched_getscheduler
+  int nice = 0;          // getpriority
+  std::set<int> cpus;    // sched_getaffinity
+  int stat_policy = -1;  // /proc/self/task/TID/stat, field 41
+  int stat_nice = 0;     // field 19
+};
+
+std::set<int> AllowedCpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::set<int> cpus;
+  if (sched_getaffinity(0, sizeof(set), &set) != 0) return cpus;
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (CPU_ISSET(cpu, &set)) cpus.insert(cpu);
+  }
+  return cpus;
+}
+
+ScoringThread DescribeThisThread() {
+  ScoringThread thread;
+  thread.tid = gettid();
+  thread.policy = sched_getscheduler(0);
+  errno = 0;
+  thread.nice = getpriority(PRIO_PROCESS, static_cast<id_t>(thread.tid));
+  thread.cpus = AllowedCpus();
+  std::ifstream in("/proc/self/task/" + std::to_string(thread.tid) + "/stat");
+  const std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::istringstream fields(stat.substr(stat.rfind(')') + 2));  // from field 3 (state) on
+  std::vector<std::string> field((std::istream_iterator<std::string>(fields)),
+                                 std::istream_iterator<std::string>());
+  if (field.size() > 38) {
+    thread.stat_nice = std::stoi(field[19 - 3]);
+    thread.stat_policy = std::stoi(field[41 - 3]);
+  }
+  return thread;
+}
+
+// Runs `work` on two threads at once (each iteration waits, up to 20 s, for the other), as
+// tbb::parallel_for in the caller's task arena: what the real scorer does per frame.
+void OnTwoThreads(const std::function<void()>& work) {
+  std::mutex mutex;
+  std::set<pid_t> seen;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, 2, 1),
+      [&](const tbb::blocked_range<int>&) {
+        work();
+        {
+          const std::lock_guard<std::mutex> lock(mutex);
+          seen.insert(gettid());
+        }
+        for (;;) {
+          {
+            const std::lock_guard<std::mutex> lock(mutex);
+            if (seen.size() >= 2) return;
+          }
+          if (std::chrono::steady_clock::now() > deadline) return;
+          std::this_thread::yield();
+        }
+      },
+      tbb::simple_partitioner());
+}
+
+TEST_P(WorkerPoolTest, EveryThreadThatScoresRunsAtTheScoringPriority) {
+  const std::set<int> allowed = AllowedCpus();
+  if (allowed.size() < 2) {
+    GTEST_SKIP() << "one CPU allowed: no core to leave to the HTTP threads, and no second "
+                    "thread to score on";
+  }
+  // TBB's workers exist before the pool starts, started by a thread at normal priority (as at
+  // `rio10 serve` start-up, where the ground truth loads in parallel). An earlier case lowered
+  // them: back to normal (raising the nice value needs root; as a user only the first case
+  // starts from there).
+  OnTwoThreads([&] {
+    sched_param normal{};
+    (void)sched_setscheduler(0, SCHED_OTHER, &normal);
+    (void)setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 0);
+    cpu_set_t all;
+    CPU_ZERO(&all);
+    for (const int cpu : allowed) CPU_SET(cpu, &all);
+    (void)sched_setaffinity(0, sizeof(all), &all);
+  });
+  std::mutex mutex;
+  std::vector<ScoringThread> threads;
+  const Scorer scorer = [&](const ClaimedJob&, const std::string&) -> Expected<JobResult> {
+    OnTwoThreads([&] {
+      const ScoringThread self = DescribeThisThread();
+      const std::lock_guard<std::mutex> lock(mutex);
+      threads.push_back(self);
+    });
+    JobResult result;
+    result.summary_json = R"({"metrics": {}})";
+    return result;
+  };
+  const std::int64_t id = Queue("score 0.5");
+  options_.score_threads = 2;
+  Expected<std::unique_ptr<WorkerPool>> pool = WorkerPool::Start(options_, scorer);
+  ASSERT_TRUE(pool.ok()) << pool.message();
+  ASSERT_TRUE(WaitDrained());
+  (*pool)->Stop();
+  EXPECT_EQ(StatusOf(id), "finished:1:");
+  const std::lock_guard<std::mutex> lock(mutex);
+  std::set<pid_t> tids;
+  for (const ScoringThread& t : threads) tids.insert(t.tid);
+  ASSERT_EQ(tids.size(), 2u) << "the job ran on the pool's thread and one TBB worker";
+  std::set<int> off_first = allowed;
+  off_first.erase(off_first.begin());
+  for (const ScoringThread& t : threads) {
+    EXPECT_EQ(t.policy, SCHED_BATCH) << "thread " << t.tid;
+    EXPECT_EQ(t.stat_policy, SCHED_BATCH) << "thread " << t.tid;
+    EXPECT_EQ(t.nice, 10) << "thread " << t.tid;
+    EXPECT_EQ(t.stat_nice, 10) << "thread " << t.tid;
+    EXPECT_EQ(t.cpus, off_first) << "thread " << t.tid << " may run on the first CPU";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, WorkerPoolTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
 
 }  // namespace
 }  // namespace rio10

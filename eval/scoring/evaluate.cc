@@ -278,7 +278,10 @@ Expected<std::vector<EvaluationResult>> EvaluateEach(const Dataset& dataset,
   for (const PoseFile* predictions : files) {
     if (auto s = CheckPredictionsUsable(*predictions); !s) return s.error();
   }
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  tbb::task_arena arena =
+      options.in_callers_arena
+          ? tbb::task_arena(tbb::task_arena::attach{})
+          : tbb::task_arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   Expected<std::vector<PoseRecord>> truth = Error{""};
   arena.execute(
       [&] { truth = LoadGroundTruth(dataset, options.split, options.ground_truth_file); });

@@ -32,6 +32,10 @@ struct EvaluateOptions {
   bool behind_camera_counts_as_failure = false;          // off = the official arithmetic
   int threads = 0;                                       // 0 = all cores
   bool quiet = true;                                     // no progress line
+  // Score in the calling thread's task arena (its concurrency and observers: the leaderboard
+  // workers' arena, whose every thread runs at the scoring priority) instead of a new one of
+  // `threads`.
+  bool in_callers_arena = false;
   int curve_samples = 251;  // points of each cumulative curve (x = 0 .. max, inclusive)
   // Set by the leaderboard for test jobs: the summary withholds what could reveal a frame's
   // outcome (public_release.h). nullopt: full resolution, every point (`rio10 eval`).

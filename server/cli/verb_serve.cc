@@ -30,7 +30,6 @@ std::optional<std::filesystem::path> DefaultWebDir() {
 struct ServeArguments {
   std::string web_dir;
   bool no_web = false;
-  int score_threads = 1;
   std::size_t max_upload_mb = ServerOptions{}.max_upload_bytes >> 20;
   std::size_t max_text_mb = ServerOptions{}.max_decompressed_bytes >> 20;
 };
@@ -67,7 +66,7 @@ void AddServeOptions(CLI::App& app, ServerOptions& options, ServeArguments& args
                  "scoring threads inside the server (0: only `rio10 worker` processes score)")
       ->capture_default_str()
       ->check(CLI::Range(0, 64));
-  app.add_option("--score-threads", args.score_threads, "threads per scoring job")
+  app.add_option("--score-threads", options.score_threads, "threads per scoring job")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
   app.add_option("--http-threads", options.http_threads, "HTTP thread pool size")
@@ -123,11 +122,10 @@ std::optional<std::string> ResolveWebDir(const ServeArguments& args, ServerOptio
 }
 
 // The scorer, the server, then serving until SIGINT/SIGTERM.
-Status ServeUntilStopped(const ServerOptions& options, int score_threads) {
+Status ServeUntilStopped(const ServerOptions& options) {
   ScoringConfig scoring;
   scoring.data_root = options.data_root;
   scoring.hidden_gt_dir = options.hidden_gt_dir;
-  scoring.threads_per_job = score_threads;
   scoring.quiet = options.quiet;
   Expected<Scorer> scorer = MakeEvaluationScorer(scoring);
   if (!scorer.ok()) return scorer.error();
@@ -168,7 +166,7 @@ int RunServe(int argc, char** argv) {
   }
   options.max_upload_bytes = args.max_upload_mb << 20;
   options.max_decompressed_bytes = args.max_text_mb << 20;
-  if (Status served = ServeUntilStopped(options, args.score_threads); !served) {
+  if (Status served = ServeUntilStopped(options); !served) {
     std::fprintf(stderr, "rio10 serve: %s\n", served.message().c_str());
     return cli::kExitFailed;
   }

@@ -54,7 +54,7 @@ int RunWorker(int argc, char** argv) {
   app.add_option("--threads", options.threads, "jobs scored at once")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
-  app.add_option("--score-threads", scoring.threads_per_job, "threads per job")
+  app.add_option("--score-threads", options.score_threads, "threads per job")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   app.add_option("--lease-s", options.queue.lease_s, "scoring lease; renewed while scoring")

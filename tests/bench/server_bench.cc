@@ -397,7 +397,6 @@ int ServeOne(const fs::path& world, const fs::path& hidden, const fs::path& db,
   ScoringConfig scoring;
   scoring.data_root = world;
   scoring.hidden_gt_dir = hidden;
-  scoring.threads_per_job = bench.score_threads;
   scoring.quiet = true;
   Expected<Scorer> scorer = MakeEvaluationScorer(scoring);
   Check(scorer.ok(), "scorer");
@@ -412,6 +411,7 @@ int ServeOne(const fs::path& world, const fs::path& hidden, const fs::path& db,
   options.scoring_workers = 2;
   options.limits = {100000, 100000};
   options.legacy_board_and_scoring = legacy;
+  options.score_threads = bench.score_threads;
   options.quiet = true;
   Expected<std::unique_ptr<LeaderboardServer>> server = LeaderboardServer::Start(options, *scorer);
   Check(server.ok(), "server: " + (server.ok() ? "" : server.message()));
