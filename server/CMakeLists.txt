@@ -7,4 +7,6 @@ if(RIO10_BUILD_TESTS)
   # Two serve and four worker processes on one PostgreSQL database, with kills and a restart
   # of the database (about a minute).
   set_tests_properties(server/shared_database_test PROPERTIES LABELS "slow;postgres")
+  # Runs `rio10 worker` processes.
+  add_dependencies(server_verb_worker_test rio10)
 endif()
