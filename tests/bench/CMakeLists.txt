@@ -9,5 +9,6 @@ foreach(bench_source ${bench_sources})
 endforeach()
 # The image-decoding benchmark compares against OpenImageIO's texture read too.
 target_link_libraries(image_decode_bench PRIVATE PkgConfig::OIIO)
-# The backend benchmark starts a PostgreSQL cluster of its own.
+# The backend benchmark and server_bench --only scoring start a PostgreSQL cluster of their own.
 target_link_libraries(backend_bench PRIVATE rio10_testing_postgres)
+target_link_libraries(server_bench PRIVATE rio10_testing_postgres)

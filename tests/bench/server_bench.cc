@@ -11,20 +11,23 @@
 // Usage: server_bench [--connections 64] [--seconds 10] [--http-threads 128]
 //                     [--keep-alive-max 100] [--world DIR (reused)]
 //                     [--only upload|leaderboard|scoring] [--score-threads 1]
-//  3. (--only scoring) The board while two submissions of its split score, val and test,
-//     the old behaviour ("before": the board rebuilt on the request path, scoring at nice 10)
-//     and the new one side by side (issue 16, item 6).
+//  3. (--only scoring) The board while two submissions of its split score, val and test, on
+//     SQLite and on PostgreSQL (a cluster of its own, tests/testing/postgres_cluster.h), the
+//     old behaviour ("before": the board rebuilt on the request path, scoring at nice 10) and
+//     the new one side by side (issue 16, item 6).
 
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <tbb/task_arena.h>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -46,6 +49,7 @@
 #include "submissions/upload_store.h"
 #include "submissions/validation.h"
 #include "tests/testing/fixture_files.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 
 #include "server/http.h"
@@ -169,6 +173,56 @@ std::int64_t CountStatus(const fs::path& db_path, const std::string& where) {
   Expected<bool> row = q.Step();
   return row.ok() && *row ? q.GetInt64(0) : -1;
 }
+
+// Keeps two jobs running (and one queued) on the server at `port` all the time: uploads files
+// of `split` made by `make_file`, public, as the users of `tokens` in turn, while fewer than
+// three submissions of `db` are queued or running. Until Stop() or destruction.
+class Feeder {
+ public:
+  Feeder(int port, const fs::path& db, const std::vector<std::string>& tokens,
+         const std::string& split, std::function<std::string(std::mt19937&)> make_file) {
+    thread_ = std::thread([this, port, db, tokens, split, make_file] {
+      httplib::Client client("127.0.0.1", port);
+      client.set_read_timeout(60, 0);
+      std::mt19937 random(11);
+      std::size_t user = 0;
+      while (feeding_.load()) {
+        if (CountStatus(db, "status IN ('queued', 'running')") >= 3) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(20));
+          continue;
+        }
+        httplib::MultipartFormDataItems items = {
+            {"file", make_file(random), "p.txt", "text/plain"},
+            {"method", "Fed " + std::to_string(uploads_.load()), "", ""},
+            {"split", split, "", ""},
+            {"public", "true", "", ""}};
+        auto res =
+            client.Post("/api/v1/submissions",
+                        {{"Authorization", "Bearer " + tokens[user++ % tokens.size()]}}, items);
+        if (res && res->status == 202) {
+          uploads_.fetch_add(1);
+        } else {
+          std::fprintf(stderr, "feeder: upload refused: %s\n",
+                       res ? res->body.substr(0, 200).c_str() : "no answer");
+          std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        }
+      }
+    });
+  }
+  ~Feeder() { Stop(); }
+  Feeder(const Feeder&) = delete;
+  Feeder& operator=(const Feeder&) = delete;
+
+  void Stop() {
+    feeding_ = false;
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  std::atomic<bool> feeding_{true};
+  std::atomic<int> uploads_{0};
+  std::thread thread_;
+};
 
 // A val prediction for the synthetic world: ground truth plus noise.
 std::string NoisyValPrediction(const Dataset& dataset, const std::vector<FrameId>& frames,
@@ -320,30 +374,8 @@ void LeaderboardLatency(const fs::path& dir, const LatencyOptions& bench) {
     const std::vector<double> idle = ReadLoad(port, path, connections, seconds / 2, &failures);
     report("idle", idle, failures.load(), seconds / 2);
   }
-  // The feeder keeps two jobs running (and one queued) all the time.
-  std::atomic<bool> feeding{true};
-  std::atomic<int> uploads{0};
-  std::thread feeder([&] {
-    httplib::Client client("127.0.0.1", port);
-    client.set_read_timeout(60, 0);
-    std::mt19937 feed_random(11);
-    int user = 0;
-    while (feeding.load()) {
-      if (CountStatus(db_path, "status IN ('queued', 'running')") >= 3) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        continue;
-      }
-      httplib::MultipartFormDataItems items = {
-          {"file", NoisyValPrediction(*dataset, *val_frames, feed_random, 0.05), "p.txt",
-           "text/plain"},
-          {"method", "Fed " + std::to_string(uploads.load()), "", ""},
-          {"split", "val", "", ""},
-          {"public", "true", "", ""}};
-      auto res =
-          client.Post("/api/v1/submissions",
-                      {{"Authorization", "Bearer " + tokens[user++ % tokens.size()]}}, items);
-      if (res && res->status == 202) uploads.fetch_add(1);
-    }
+  Feeder feeder(port, db_path, tokens, "val", [&](std::mt19937& feed_random) {
+    return NoisyValPrediction(*dataset, *val_frames, feed_random, 0.05);
   });
   while (CountStatus(db_path, "status = 'running'") < 2) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -362,8 +394,7 @@ void LeaderboardLatency(const fs::path& dir, const LatencyOptions& bench) {
   sampling = false;
   sampler.join();
   const std::int64_t scored = CountStatus(db_path, "status = 'finished'") - finished_before;
-  feeding = false;
-  feeder.join();
+  feeder.Stop();
   report("two submissions scoring", busy, failures.load(), seconds);
   std::int64_t two = 0;
   for (std::int64_t n : running_samples) two += n >= 2;
@@ -506,38 +537,56 @@ void BoardWhileScoring(const fs::path& dir, const LatencyOptions& bench,
   Expected<Scorer> scorer = MakeEvaluationScorer(scoring);
   Check(scorer.ok(), "scorer");
 
-  // 100 public entries on each board (10 users x 10 methods).
-  const fs::path seed_db = dir / "seed.sqlite";
-  std::vector<std::string> tokens;
+  // 100 public entries on each board (10 users x 10 methods) with the summary of a real job.
+  std::map<std::string, std::string> seed_file;
+  std::map<std::string, JobResult> seed_result;
   std::mt19937 random(5);
-  {
-    Expected<sql::Database> db = OpenLeaderboardDatabase(seed_db);
-    Check(db.ok(), "db");
-    Expected<UploadStore> store = UploadStore::Open(dir / "store");
+  for (const std::string split : {"val", "test"}) {
+    seed_file[split] = NoisyPrediction(truth[split], random, 0.03);
+    ClaimedJob job;
+    job.split = split;
+    job.file_name = "pred.txt";
+    const auto score_start = Clock::now();
+    Expected<JobResult> result = Error{""};
+    tbb::task_arena(bench.score_threads).execute([&] {
+      result = (*scorer)(job, seed_file[split]);
+    });
+    Check(result.ok(), "scoring: " + (result.ok() ? "" : result.message()));
+    std::printf("one %s job scores in %.0f ms alone; summary %zu bytes\n", split.c_str(),
+                Ms(Clock::now() - score_start), result->summary_json.size());
+    seed_result[split] = std::move(*result);
+  }
+  // Both boards of a new database; the users' tokens.
+  const auto seed = [&](const std::string& db_location, const fs::path& store_dir) {
+    Expected<sql::Database> db = OpenLeaderboardDatabase(db_location);
+    Check(db.ok(), "db " + db_location + ": " + (db.ok() ? "" : db.message()));
+    Expected<UploadStore> store = IsPostgresLocation(db_location)
+                                      ? Expected<UploadStore>(UploadStore::InDatabase())
+                                      : UploadStore::Open(store_dir);
     Check(store.ok(), "store");
+    std::vector<std::string> tokens;
     for (int u = 0; u < 10; ++u)
       tokens.push_back(AddUser(*db, "user" + std::to_string(u), 0)->token);
     for (const std::string split : {"val", "test"}) {
-      const std::string prediction = NoisyPrediction(truth[split], random, 0.03);
-      ClaimedJob job;
-      job.split = split;
-      job.file_name = "pred.txt";
-      const auto score_start = Clock::now();
-      Expected<JobResult> result = (*scorer)(job, prediction);
-      Check(result.ok(), "scoring: " + (result.ok() ? "" : result.message()));
-      std::printf("one %s job scores in %.0f ms alone; summary %zu bytes\n", split.c_str(),
-                  Ms(Clock::now() - score_start), result->summary_json.size());
-      const std::string digest = *store->Put(prediction);
+      const std::string digest = *store->Put(seed_file[split], &*db);
       for (int u = 0; u < 10; ++u) {
         for (int m = 0; m < 10; ++m) {
-          SeedScoredEntry(*db, u + 1, split, u, m, digest, *result);
+          SeedScoredEntry(*db, u + 1, split, u, m, digest, seed_result[split]);
         }
       }
     }
+    return tokens;
+  };
+  std::string why;
+  testing::PostgresCluster* cluster = testing::PostgresCluster::Shared(why);
+  std::vector<std::string> backends = {"SQLite"};
+  if (cluster != nullptr) {
+    backends.push_back("PostgreSQL");
+  } else {
+    std::printf("PostgreSQL skipped: %s\n", why.c_str());
   }
-  std::map<std::string, std::string> uploads_of;  // a few different files per split
   struct Row {
-    std::string variant, split, load;
+    std::string backend, variant, split, load;
     Percentiles p;
     double seconds = 0;
     int failures = 0;
@@ -546,88 +595,69 @@ void BoardWhileScoring(const fs::path& dir, const LatencyOptions& bench,
   std::vector<Row> rows;
   int run = 0;
   for (const std::string split : {"val", "test"}) {
-    for (const ScoringVariant& variant : variants) {
-      const fs::path run_dir = dir / ("run" + std::to_string(run++));
-      fs::create_directories(run_dir);
-      fs::copy_file(seed_db, run_dir / "lb.sqlite");
-      const fs::path db_path = run_dir / "lb.sqlite";
-      const auto [child, port] =
-          SpawnServer({"--serve-one", synth.root.string(), summary.hidden_gt_dir.string(),
-                       db_path.string(), (dir / "store").string(), variant.legacy ? "1" : "0",
-                       "--http-threads", std::to_string(bench.http_threads), "--keep-alive-max",
-                       std::to_string(bench.keep_alive_max_count), "--score-threads",
-                       std::to_string(bench.score_threads)});
-      {
-        httplib::Client probe("127.0.0.1", port);
-        for (int i = 0; i < 200 && !probe.Get("/healthz"); ++i) {
-          std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        }
-      }
-      std::atomic<bool> feeding{true};
-      std::atomic<int> uploads{0};
-      std::thread feeder([&, split] {
-        httplib::Client client("127.0.0.1", port);
-        client.set_read_timeout(60, 0);
-        std::mt19937 feed_random(11);
-        int user = 0;
-        while (feeding.load()) {
-          if (CountStatus(db_path, "status IN ('queued', 'running')") >= 3) {
+    for (const std::string& backend : backends) {
+      for (const ScoringVariant& variant : variants) {
+        const fs::path run_dir = dir / ("run" + std::to_string(run++));
+        fs::create_directories(run_dir);
+        const std::string db_path =
+            backend == "PostgreSQL" ? cluster->NewDatabaseUri() : (run_dir / "lb.sqlite").string();
+        const fs::path store_dir = run_dir / "store";
+        const std::vector<std::string> tokens = seed(db_path, store_dir);
+        const auto [child, port] =
+            SpawnServer({"--serve-one", synth.root.string(), summary.hidden_gt_dir.string(),
+                         db_path, store_dir.string(), variant.legacy ? "1" : "0", "--http-threads",
+                         std::to_string(bench.http_threads), "--keep-alive-max",
+                         std::to_string(bench.keep_alive_max_count), "--score-threads",
+                         std::to_string(bench.score_threads)});
+        {
+          httplib::Client probe("127.0.0.1", port);
+          for (int i = 0; i < 200 && !probe.Get("/healthz"); ++i) {
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
-            continue;
-          }
-          httplib::MultipartFormDataItems items = {
-              {"file", NoisyPrediction(truth[split], feed_random, 0.05), "p.txt", "text/plain"},
-              {"method", "Fed " + std::to_string(uploads.load()), "", ""},
-              {"split", split, "", ""},
-              {"public", "true", "", ""}};
-          auto res =
-              client.Post("/api/v1/submissions",
-                          {{"Authorization", "Bearer " + tokens[user++ % tokens.size()]}}, items);
-          if (res && res->status == 202) {
-            uploads.fetch_add(1);
-          } else {
-            std::fprintf(stderr, "feeder: upload refused: %s\n",
-                         res ? res->body.substr(0, 200).c_str() : "no answer");
-            std::this_thread::sleep_for(std::chrono::milliseconds(200));
           }
         }
-      });
-      while (CountStatus(db_path, "status = 'running'") < 2) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        Feeder feeder(port, db_path, tokens, split, [&, split](std::mt19937& feed_random) {
+          return NoisyPrediction(truth[split], feed_random, 0.05);
+        });
+        while (CountStatus(db_path, "status = 'running'") < 2) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        }
+        Row row;
+        row.backend = backend;
+        row.variant = variant.name;
+        row.split = split;
+        row.load = LoadAverage();
+        row.seconds = bench.seconds;
+        const std::int64_t finished_before = CountStatus(db_path, "status = 'finished'");
+        std::atomic<int> failures{0};
+        const std::vector<double> latencies = ReadLoad(port, "/api/v1/leaderboard?split=" + split,
+                                                       bench.connections, bench.seconds, &failures);
+        row.scored = CountStatus(db_path, "status = 'finished'") - finished_before;
+        row.p = Summarise(latencies);
+        row.failures = failures.load();
+        feeder.Stop();
+        kill(child, SIGKILL);
+        waitpid(child, nullptr, 0);
+        std::printf(
+            "%-10s %-8s %-5s load %s: %zu requests, p50 %.2f p90 %.2f p99 %.2f max %.1f ms, "
+            "%lld scored, %d failed\n",
+            backend.c_str(), row.variant.c_str(), split.c_str(), row.load.c_str(), row.p.n,
+            row.p.p50, row.p.p90, row.p.p99, row.p.max, static_cast<long long>(row.scored),
+            row.failures);
+        std::fflush(stdout);
+        rows.push_back(row);
       }
-      Row row;
-      row.variant = variant.name;
-      row.split = split;
-      row.load = LoadAverage();
-      row.seconds = bench.seconds;
-      const std::int64_t finished_before = CountStatus(db_path, "status = 'finished'");
-      std::atomic<int> failures{0};
-      const std::vector<double> latencies = ReadLoad(port, "/api/v1/leaderboard?split=" + split,
-                                                     bench.connections, bench.seconds, &failures);
-      row.scored = CountStatus(db_path, "status = 'finished'") - finished_before;
-      row.p = Summarise(latencies);
-      row.failures = failures.load();
-      feeding = false;
-      feeder.join();
-      kill(child, SIGKILL);
-      waitpid(child, nullptr, 0);
-      std::printf(
-          "%-8s %-5s load %s: %zu requests, p50 %.2f p90 %.2f p99 %.2f max %.1f ms, "
-          "%lld scored, %d failed\n",
-          row.variant.c_str(), split.c_str(), row.load.c_str(), row.p.n, row.p.p50, row.p.p90,
-          row.p.p99, row.p.max, static_cast<long long>(row.scored), row.failures);
-      std::fflush(stdout);
-      rows.push_back(row);
     }
   }
   std::printf(
-      "\n| board | variant | load average (1/5/15 min) | requests/s | p50 | p90 | p99 | "
-      "max | jobs scored in the window | failed |\n|---|---|---|---|---|---|---|---|---|---|\n");
+      "\n| board | backend | variant | load average (1/5/15 min) | requests/s | p50 | p90 | p99 | "
+      "max | jobs scored in the window | failed |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& row : rows) {
-    std::printf("| %s | %s | %s | %.0f | %.2f ms | %.2f ms | %.2f ms | %.1f ms | %lld | %d |\n",
-                row.split.c_str(), row.variant.c_str(), row.load.c_str(), row.p.n / row.seconds,
-                row.p.p50, row.p.p90, row.p.p99, row.p.max, static_cast<long long>(row.scored),
-                row.failures);
+    std::printf(
+        "| %s | %s | %s | %s | %.0f | %.2f ms | %.2f ms | %.2f ms | %.1f ms | %lld | %d |\n",
+        row.split.c_str(), row.backend.c_str(), row.variant.c_str(), row.load.c_str(),
+        row.p.n / row.seconds, row.p.p50, row.p.p90, row.p.p99, row.p.max,
+        static_cast<long long>(row.scored), row.failures);
   }
 }
 
