@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -30,13 +31,32 @@ constexpr int kScoringNice = 10;
 constexpr std::int64_t kFingerprintRecheckS = 10;
 constexpr int kRecordRetries = 5;
 
+// Where scoring may run with `leave_core`: every CPU the calling thread may use but the first
+// (left to the HTTP threads); nullopt when all of them (one CPU, or no `leave_core`).
+std::optional<cpu_set_t> ScoringCpus(bool leave_core) {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (!leave_core || sched_getaffinity(0, sizeof(allowed), &allowed) != 0 ||
+      CPU_COUNT(&allowed) < 2) {
+    return std::nullopt;
+  }
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (CPU_ISSET(cpu, &allowed)) {
+      CPU_CLR(cpu, &allowed);
+      break;
+    }
+  }
+  return allowed;
+}
+
 // Scoring is CPU-bound: it must not take the cores from the HTTP threads of this process or
 // host (docs/PERFORMANCE.md, "The board never waits for scoring"). Per thread (Linux; the
-// threads a scoring thread starts inherit it, TBB's workers get it from ScoringArena): nice 10
-// under SCHED_BATCH (never preempts on wake-up) and, with `leave_core`, every allowed CPU but
-// the first, so one core runs no scoring whatever the scoring does. None needs a privilege; a
-// failure costs only latency.
-std::vector<std::string> LowerScoringPriority(bool leave_core) {
+// threads a scoring thread starts inherit it, TBB's workers get it from ScoringArena): nice 10,
+// with `leave_core` under SCHED_BATCH (never preempts on wake-up) and on `cpus` (ScoringCpus:
+// computed once, so a TBB worker joining again keeps the same set), so one core runs no
+// scoring whatever the scoring does. None needs a privilege; a failure costs only latency.
+std::vector<std::string> LowerScoringPriority(bool leave_core,
+                                              const std::optional<cpu_set_t>& cpus) {
   std::vector<std::string> failures;
   const pid_t tid = gettid();
   sched_param batch{};
@@ -46,19 +66,9 @@ std::vector<std::string> LowerScoringPriority(bool leave_core) {
   if (setpriority(PRIO_PROCESS, static_cast<id_t>(tid), kScoringNice) != 0) {
     failures.push_back("nice " + std::to_string(kScoringNice));
   }
-  cpu_set_t allowed;
-  CPU_ZERO(&allowed);
-  if (!leave_core || sched_getaffinity(tid, sizeof(allowed), &allowed) != 0 ||
-      CPU_COUNT(&allowed) < 2) {
-    return failures;
+  if (cpus && sched_setaffinity(tid, sizeof(*cpus), &*cpus) != 0) {
+    failures.push_back("CPU affinity");
   }
-  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
-    if (CPU_ISSET(cpu, &allowed)) {
-      CPU_CLR(cpu, &allowed);  // the first: left to the HTTP threads
-      break;
-    }
-  }
-  if (sched_setaffinity(tid, sizeof(allowed), &allowed) != 0) failures.push_back("CPU affinity");
   return failures;
 }
 
@@ -77,8 +87,11 @@ void NameThisThread(const std::string& name) {
 // runs TBB work.
 class ScoringArena : public tbb::task_scheduler_observer {
  public:
-  ScoringArena(int threads, bool leave_core)
-      : tbb::task_scheduler_observer(arena_), arena_(threads), leave_core_(leave_core) {
+  ScoringArena(int threads, bool leave_core, const std::optional<cpu_set_t>& cpus)
+      : tbb::task_scheduler_observer(arena_),
+        arena_(threads),
+        leave_core_(leave_core),
+        cpus_(cpus) {
     observe(true);
   }
   ~ScoringArena() override { observe(false); }
@@ -93,13 +106,14 @@ class ScoringArena : public tbb::task_scheduler_observer {
   // The scoring thread failed the same way and logged it.
   void on_scheduler_entry(bool is_worker) override {
     if (!is_worker) return;
-    (void)LowerScoringPriority(leave_core_);
+    (void)LowerScoringPriority(leave_core_, cpus_);
     NameThisThread(kTbbScoringThreadName);
   }
 
  private:
   tbb::task_arena arena_;
   const bool leave_core_;
+  const std::optional<cpu_set_t> cpus_;
 };
 
 std::string HostName() {
@@ -146,6 +160,7 @@ struct WorkerPool::Impl {
   WorkerPoolOptions options;
   Scorer scorer;
   UploadStore store;
+  const std::optional<cpu_set_t> scoring_cpus;  // of the thread that started the pool
   std::vector<std::thread> threads;
   std::mutex mutex;
   std::condition_variable wake;
@@ -155,7 +170,10 @@ struct WorkerPool::Impl {
   std::atomic<int> busy{0};
 
   Impl(WorkerPoolOptions o, Scorer s, UploadStore st)
-      : options(std::move(o)), scorer(std::move(s)), store(std::move(st)) {}
+      : options(std::move(o)),
+        scorer(std::move(s)),
+        store(std::move(st)),
+        scoring_cpus(ScoringCpus(options.leave_core_for_http)) {}
 
   void Log(const std::string& line) {
     if (!options.quiet) std::fprintf(stderr, "%s\n", line.c_str());
@@ -173,11 +191,13 @@ struct WorkerPool::Impl {
 
   void Run(int index) {
     const std::string owner = MakeLeaseOwner(options.role, index);
-    for (const std::string& failed : LowerScoringPriority(options.leave_core_for_http)) {
+    for (const std::string& failed :
+         LowerScoringPriority(options.leave_core_for_http, scoring_cpus)) {
       Log("worker " + owner + ": cannot lower the scoring priority (" + failed + ")");
     }
     NameThisThread("rio10-score-" + std::to_string(index));
-    ScoringArena arena(std::max(1, options.score_threads), options.leave_core_for_http);
+    ScoringArena arena(std::max(1, options.score_threads), options.leave_core_for_http,
+                       scoring_cpus);
     std::optional<sql::Database> db;
     std::int64_t fingerprint_checked_s = 0;
     std::string refusal;  // the last reason not to claim, logged once

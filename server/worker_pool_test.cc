@@ -306,27 +306,33 @@ TEST_P(WorkerPoolTest, EveryThreadThatScoresRunsAtTheScoringPriority) {
   });
   std::mutex mutex;
   std::vector<ScoringThread> threads;
-  const Scorer scorer = [&](const ClaimedJob&, const std::string&) -> Expected<JobResult> {
+  std::map<std::int64_t, std::set<pid_t>> tids_of_job;
+  const Scorer scorer = [&](const ClaimedJob& job, const std::string&) -> Expected<JobResult> {
     OnTwoThreads([&] {
       const ScoringThread self = DescribeThisThread();
       const std::lock_guard<std::mutex> lock(mutex);
       threads.push_back(self);
+      tids_of_job[job.submission_id].insert(self.tid);
     });
     JobResult result;
     result.summary_json = R"({"metrics": {}})";
     return result;
   };
-  const std::int64_t id = Queue("score 0.5");
+  // Two jobs one after the other: a TBB worker joins the arena again for the second.
+  const std::int64_t first = Queue("score 0.5");
+  const std::int64_t second = Queue("score 0.6");
   options_.score_threads = 2;
   Expected<std::unique_ptr<WorkerPool>> pool = WorkerPool::Start(options_, scorer);
   ASSERT_TRUE(pool.ok()) << pool.message();
   ASSERT_TRUE(WaitDrained());
   (*pool)->Stop();
-  EXPECT_EQ(StatusOf(id), "finished:1:");
+  EXPECT_EQ(StatusOf(first), "finished:1:");
+  EXPECT_EQ(StatusOf(second), "finished:1:");
   const std::lock_guard<std::mutex> lock(mutex);
-  std::set<pid_t> tids;
-  for (const ScoringThread& t : threads) tids.insert(t.tid);
-  ASSERT_EQ(tids.size(), 2u) << "the job ran on the pool's thread and one TBB worker";
+  ASSERT_EQ(tids_of_job.size(), 2u);
+  for (const auto& [job, tids] : tids_of_job) {
+    EXPECT_EQ(tids.size(), 2u) << "job " << job << " ran on the pool's thread and a TBB worker";
+  }
   std::set<int> off_first = allowed;
   off_first.erase(off_first.begin());
   for (const ScoringThread& t : threads) {
