@@ -19,7 +19,6 @@ namespace rio10 {
 struct ScoringConfig {
   std::filesystem::path data_root;
   std::filesystem::path hidden_gt_dir;  // test_gt.txt, optional val_gt.txt and stats.txt
-  int threads_per_job = 1;
   // Depth stores (`rio10 pack-depth`) a split is scored from instead of its PNGs.
   std::optional<std::filesystem::path> val_depth_store;
   std::optional<std::filesystem::path> test_depth_store;
@@ -33,7 +32,8 @@ Status SortDepthStoresBySplit(const std::vector<std::filesystem::path>& files,
                               std::optional<std::filesystem::path>& val,
                               std::optional<std::filesystem::path>& test);
 
-// Opens the dataset once; the returned Scorer is thread-safe.
+// Opens the dataset once; the returned Scorer is thread-safe. It scores in the calling thread's
+// task arena (the worker pool's, of WorkerPoolOptions::score_threads threads).
 Expected<Scorer> MakeEvaluationScorer(const ScoringConfig& config);
 
 }  // namespace rio10
