@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 
 #include "eval/dataset/ground_truth.h"
@@ -73,9 +74,8 @@ Status RecordFingerprint(const ServerOptions& options, ServerState& state) {
 
 // The database (migrated), the store, the dataset, its split frames and the val ground truth.
 Status OpenData(const ServerOptions& options, ServerState& state) {
-  if (Expected<sql::Database> db = OpenLeaderboardDatabase(options.db_path); !db.ok()) {
-    return db.error();
-  }
+  Expected<sql::Database> db = OpenLeaderboardDatabase(options.db_path);
+  if (!db.ok()) return db.error();
   LeaderboardDbOptions pooled;
   pooled.statement_timeout = options.db_statement_timeout;
   state.db_pool = std::make_unique<DbPool>(options.db_path, options.db_connections,
@@ -85,6 +85,13 @@ Status OpenData(const ServerOptions& options, ServerState& state) {
           ? Expected<UploadStore>(UploadStore::InDatabase(options.max_decompressed_bytes))
           : UploadStore::Open(options.store_dir, options.max_decompressed_bytes);
   if (!store.ok()) return store.error();
+  // Files an upload wrote before the process died or the database was lost (upload_store.h).
+  if (Expected<int> orphans = store->RemoveOrphans(*db); !orphans.ok()) {
+    std::fprintf(stderr, "warning: upload files without a submission were not removed: %s\n",
+                 orphans.message().c_str());
+  } else if (*orphans > 0 && !options.quiet) {
+    std::fprintf(stderr, "removed %d upload file(s) that no submission references\n", *orphans);
+  }
   if (Status owned = KeepPrivate(options); !owned.ok()) return owned;
   state.store.emplace(std::move(*store));
   Expected<Dataset> dataset = Dataset::Open(options.data_root);

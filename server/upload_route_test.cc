@@ -355,6 +355,68 @@ TEST_P(UploadRouteTest, TheConventionFieldIsStoredAndAnUnknownOneIs400) {
   EXPECT_EQ(StoredObjects(), objects);
 }
 
+// Issue 16: the database refuses the submission's insert after the upload was validated and
+// its bytes compressed (a trigger injects the failure): 503, and no stored bytes are left.
+TEST_P(UploadRouteTest, AnUploadWhoseInsertFailsLeavesNoStoredBytes) {
+  {
+    Expected<sql::Database> db = OpenLeaderboardDatabase(options_.db_path);
+    ASSERT_TRUE(db.ok()) << db.message();
+    const Status trigger = db->Exec(
+        OnPostgres() ? "CREATE FUNCTION refuse_insert() RETURNS trigger LANGUAGE plpgsql AS "
+                       "$$ BEGIN RAISE EXCEPTION 'injected failure'; END $$; "
+                       "CREATE TRIGGER refuse BEFORE INSERT ON submissions FOR EACH ROW "
+                       "EXECUTE FUNCTION refuse_insert()"
+                     : "CREATE TRIGGER refuse BEFORE INSERT ON submissions "
+                       "BEGIN SELECT RAISE(ABORT, 'injected failure'); END");
+    ASSERT_TRUE(trigger.ok()) << trigger.message();
+  }
+  StartServer();
+  const Json body = ErrorOf(Upload(*client_, ann_, ValFile(0.5)), 503, "database_unavailable");
+  EXPECT_THAT(body["error"]["message"].get<std::string>(), HasSubstr("injected failure"));
+  EXPECT_EQ(StoredObjects(), 0u);
+}
+
+// Issue 16: stored uploads that no submission references (a file written before an upload was
+// interrupted; with PostgreSQL a row stored by an older version before a refused insert) are
+// removed when the server starts, once 15 minutes old; young and referenced ones stay.
+TEST_P(UploadRouteTest, TheStartRemovesOldUploadsNoSubmissionReferences) {
+  const std::string old_text = ValFile(0.1);
+  const std::string young_text = ValFile(0.2);
+  const std::string used_text = ValFile(0.3);
+  {
+    Expected<sql::Database> db = OpenLeaderboardDatabase(options_.db_path);
+    ASSERT_TRUE(db.ok()) << db.message();
+    const std::int64_t now_s = std::time(nullptr);
+    for (const auto& [text, age_s] :
+         {std::pair{old_text, 16 * 60}, std::pair{young_text, 0}, std::pair{used_text, 3600}}) {
+      const std::string digest = Sha256Hex(text);
+      if (OnPostgres()) {
+        sql::Query insert(db->Prepare(
+            "INSERT INTO uploads (content_sha256, gzip_bytes, created_at) VALUES (?1, ?2, ?3)"));
+        insert.Bind(1, digest).BindBlob(2, Gzip(text)).Bind(3, now_s - age_s);
+        ASSERT_TRUE(insert.Run().ok());
+      } else {
+        const fs::path file = dir_ / "store" / "objects" / digest.substr(0, 2) / digest;
+        testing::WriteTextFile(file, Gzip(text));
+        fs::last_write_time(file, fs::file_time_type::clock::now() - std::chrono::seconds(age_s));
+      }
+    }
+    NewSubmission used;
+    used.user_id = ben_.user.id;
+    used.split = "val";
+    used.method = "Used";
+    used.content_sha256 = Sha256Hex(used_text);
+    used.file_name = "used.txt";
+    used.validation_json = "{}";
+    ASSERT_TRUE(EnqueueSubmission(*db, used, 0, options_.limits).ok());
+  }
+  ASSERT_EQ(StoredObjects(), 3u);
+  StartServer();
+  EXPECT_EQ(StoredObjects(), 2u);
+  EXPECT_TRUE(IsGzip(StoredBytes(Sha256Hex(young_text))));
+  EXPECT_TRUE(IsGzip(StoredBytes(Sha256Hex(used_text))));
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, UploadRouteTest,
                          ::testing::Values(testing::DbBackend::kSqlite,
                                            testing::DbBackend::kPostgres),

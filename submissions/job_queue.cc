@@ -72,7 +72,8 @@ Expected<EnqueueOutcome> CheckSubmissionLimits(sql::Database& db, std::int64_t u
 }
 
 Expected<EnqueueOutcome> EnqueueSubmission(sql::Database& db, const NewSubmission& submission,
-                                           std::int64_t now_s, const SubmissionLimits& limits) {
+                                           std::int64_t now_s, const SubmissionLimits& limits,
+                                           const EnqueueStep& before_insert) {
   Expected<Transaction> transaction = Transaction::Begin(db, Transaction::Mode::kImmediate);
   if (!transaction.ok()) return transaction.error();
   {
@@ -86,6 +87,9 @@ Expected<EnqueueOutcome> EnqueueSubmission(sql::Database& db, const NewSubmissio
   Expected<EnqueueOutcome> checked =
       CheckSubmissionLimits(db, submission.user_id, submission.split, now_s, limits);
   if (!checked.ok() || checked->refusal != EnqueueOutcome::Refusal::kNone) return checked;
+  if (before_insert) {
+    if (Status done = before_insert(db); !done.ok()) return done.error();
+  }
   EnqueueOutcome outcome;
   Query insert(db.Prepare(
       "INSERT INTO submissions (user_id, split, method, description, paper_url, code_url, "

@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -50,17 +51,24 @@ struct EnqueueOutcome {
 };
 
 // The limits of EnqueueSubmission checked without inserting: a refusal, or an outcome without
-// id or refusal when `user_id` may submit to `split` now. TakeUpload asks before it stores the
-// file, so that refused uploads are not kept (EnqueueSubmission checks again, atomically).
+// id or refusal when `user_id` may submit to `split` now. TakeUpload asks before it compresses
+// and stores the file, so that most refusals cost nothing (EnqueueSubmission checks again,
+// atomically; the uploads it refuses are discarded).
 Expected<EnqueueOutcome> CheckSubmissionLimits(sql::Database& db, std::int64_t user_id,
                                                const std::string& split, std::int64_t now_s,
                                                const SubmissionLimits& limits);
 
-// Checks the limits and inserts the queued submission in one transaction (SQLite: BEGIN
-// IMMEDIATE; PostgreSQL: holding the user's row lock), so two uploads racing for the last
-// quota slot cannot both get it, whichever server process they reach.
+// Work done inside EnqueueSubmission's transaction once the limits pass, before the insert (the
+// upload's bytes: UploadStore::Attach); an error rolls the transaction back and is returned.
+using EnqueueStep = std::function<Status(sql::Database&)>;
+
+// Checks the limits, runs `before_insert` and inserts the queued submission in one transaction
+// (SQLite: BEGIN IMMEDIATE; PostgreSQL: holding the user's row lock), so two uploads racing for
+// the last quota slot cannot both get it, whichever server process they reach, and what
+// `before_insert` wrote commits with the submission or not at all.
 Expected<EnqueueOutcome> EnqueueSubmission(sql::Database& db, const NewSubmission& submission,
-                                           std::int64_t now_s, const SubmissionLimits& limits);
+                                           std::int64_t now_s, const SubmissionLimits& limits,
+                                           const EnqueueStep& before_insert = {});
 
 struct QueueOptions {
   std::int64_t lease_s = 600;  // a running job whose lease ends goes back to the queue

@@ -101,18 +101,43 @@ std::optional<IntakeOutcome> RefusalOf(const Expected<EnqueueOutcome>& queued,
   return validated;
 }
 
-IntakeOutcome Enqueue(sql::Database& db, const NewSubmission& submission,
-                      const IntakeContext& context, std::int64_t now_s, IntakeOutcome validated) {
-  Expected<EnqueueOutcome> queued = EnqueueSubmission(db, submission, now_s, context.limits);
-  if (std::optional<IntakeOutcome> refused = RefusalOf(queued, validated)) return *refused;
-  if (!queued->id) {
+// Stores and enqueues. The bytes are staged outside the transaction (compressed; a folder
+// store writes the file), attached inside it (PostgreSQL: the uploads row commits with the
+// submission) and discarded when no submission was inserted. An object removed meanwhile by a
+// refused upload of the same text is staged again.
+IntakeOutcome StoreAndEnqueue(sql::Database& db, const std::string& text, NewSubmission submission,
+                              const IntakeContext& context, std::int64_t now_s,
+                              IntakeOutcome validated) {
+  constexpr int kAttempts = 3;
+  for (int attempt = 1;; ++attempt) {
+    Expected<StagedUpload> staged = context.store->Stage(text);
+    if (!staged.ok()) {
+      return Refusal(IntakeVerdict::kStoreUnavailable,
+                     "cannot store the upload: " + staged.message());
+    }
+    submission.content_sha256 = staged->sha256_hex;
+    bool object_gone = false;
+    const Expected<EnqueueOutcome> queued = EnqueueSubmission(
+        db, submission, now_s, context.limits, [&](sql::Database& in_transaction) -> Status {
+          Expected<bool> attached = context.store->Attach(*staged, in_transaction);
+          if (!attached.ok()) return attached.error();
+          if (*attached) return OkStatus();
+          object_gone = true;
+          return Error{"the stored upload " + staged->sha256_hex + " was removed meanwhile"};
+        });
+    if (queued.ok() && queued->id) {
+      validated.verdict = IntakeVerdict::kAccepted;
+      validated.id = *queued->id;
+      return validated;
+    }
+    // A failed removal (the database is gone) leaves the file to UploadStore::RemoveOrphans.
+    (void)context.store->Discard(*staged, db);
+    if (object_gone && attempt < kAttempts) continue;
+    if (std::optional<IntakeOutcome> refused = RefusalOf(queued, validated)) return *refused;
     validated.verdict = IntakeVerdict::kDatabaseUnavailable;
     validated.message = "the submission was not queued";
     return validated;
   }
-  validated.verdict = IntakeVerdict::kAccepted;
-  validated.id = *queued->id;
-  return validated;
 }
 
 }  // namespace
@@ -206,20 +231,15 @@ IntakeOutcome TakeUpload(sql::Database& db, UploadRequest request, const IntakeC
                         " error(s); see `validation` (nothing was stored, your quota is unchanged)";
     return validated;
   }
-  // Before storing: an upload refused by a limit leaves nothing behind (the enqueue below
-  // checks again in its transaction).
+  // Before compressing and storing: most refusals cost nothing. The enqueue checks again in
+  // its transaction (uploads racing for the last slot), and what it refuses is discarded.
   if (std::optional<IntakeOutcome> refused = RefusalOf(
           CheckSubmissionLimits(db, request.user_id, split, now_s, context.limits), validated)) {
     return *refused;
   }
-  Expected<std::string> digest = context.store->Put(decoded.text, &db);
-  if (!digest.ok()) {
-    return Refusal(IntakeVerdict::kStoreUnavailable,
-                   "cannot store the upload: " + digest.message());
-  }
-  submission->content_sha256 = *digest;
   submission->validation_json = DumpJson(validated.validation);
-  return Enqueue(db, *submission, context, now_s, std::move(validated));
+  return StoreAndEnqueue(db, decoded.text, std::move(*submission), context, now_s,
+                         std::move(validated));
 }
 
 }  // namespace rio10

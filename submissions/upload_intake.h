@@ -64,7 +64,7 @@ enum class IntakeVerdict {
   kBadGzip,               // truncated or corrupt gzip, or a gzip file inside the gzip file
   kTooManyLines,          // far more lines than the split has frames (MaxPoseFileLines)
   kValidationFailed,      // the pose file cannot be scored: `validation` says why
-  kStoreUnavailable,      // the upload folder failed
+  kStoreUnavailable,      // the upload folder failed (or compressing the upload)
   kDailyQuotaExceeded,    // test submissions of the UTC day used up: `retry_after_s`
   kTooManyActiveJobs,     // queued + running limit reached: `retry_after_s`
   kDatabaseUnavailable,
@@ -84,7 +84,10 @@ struct IntakeOutcome {
 
 // Checks, decodes (one gzip layer), bounds the lines by the split, validates, stores (gzip,
 // upload_store.h) and enqueues. Nothing is stored and no quota is used unless the verdict is
-// kAccepted.
+// kAccepted, also when parallel uploads race for the last slot of a quota or the insert fails:
+// with PostgreSQL the bytes commit with the submission; a folder store's file, written before
+// the short insert transaction, is removed again (if the process dies or the database is lost
+// in between, UploadStore::RemoveOrphans removes it at the next start of `rio10 serve`).
 IntakeOutcome TakeUpload(sql::Database& db, UploadRequest request, const IntakeContext& context,
                          std::int64_t now_s);
 

@@ -7,9 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <condition_variable>
 #include <filesystem>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include "eval/dataset/dataset.h"
 #include "eval/dataset/ground_truth.h"
@@ -32,6 +35,7 @@ class UploadIntakeTest : public ::testing::TestWithParam<testing::DbBackend> {
     const std::optional<std::string> location =
         testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
     if (!location) GTEST_SKIP() << why;
+    location_ = *location;
     world_ = testing::WriteTestWorld(dir_.path());
     Expected<Dataset> dataset = Dataset::Open(world_.data);
     ASSERT_TRUE(dataset.ok()) << dataset.message();
@@ -77,6 +81,39 @@ class UploadIntakeTest : public ::testing::TestWithParam<testing::DbBackend> {
 
   bool in_database() const { return GetParam() == testing::DbBackend::kPostgres; }
 
+  // Test uploads of user 1, one thread and connection each, started together.
+  std::vector<IntakeOutcome> TakeInParallel(const std::vector<std::string>& texts) {
+    std::mutex mutex;
+    std::condition_variable all_ready;
+    std::size_t ready = 0;
+    std::vector<IntakeOutcome> outcomes(texts.size());
+    std::vector<std::thread> threads;
+    for (std::size_t i = 0; i < texts.size(); ++i) {
+      threads.emplace_back([&, i] {
+        Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
+        {
+          std::unique_lock<std::mutex> lock(mutex);
+          ++ready;
+          all_ready.notify_all();
+          all_ready.wait(lock, [&] { return ready == texts.size(); });
+        }
+        if (!db.ok()) {
+          outcomes[i].verdict = IntakeVerdict::kDatabaseUnavailable;
+          outcomes[i].message = db.message();
+          return;
+        }
+        UploadRequest request;
+        request.user_id = 1;
+        request.file_name = "pred.txt";
+        request.file = texts[i];
+        request.fields = {{"method", "Mine"}, {"split", "test"}};
+        outcomes[i] = TakeUpload(*db, std::move(request), context_, kNoon);
+      });
+    }
+    for (std::thread& thread : threads) thread.join();
+    return outcomes;
+  }
+
   // The stored objects: files of the store folder, or rows of the uploads table.
   std::size_t StoredObjects() {
     if (in_database()) return static_cast<std::size_t>(Count("SELECT COUNT(*) FROM uploads"));
@@ -103,6 +140,7 @@ class UploadIntakeTest : public ::testing::TestWithParam<testing::DbBackend> {
   }
 
   testing::TempDir dir_;
+  std::string location_;  // the SQLite file or the PostgreSQL URI
   testing::TestWorld world_;
   std::optional<Dataset> dataset_;
   std::vector<FrameId> val_frames_;
@@ -259,6 +297,76 @@ TEST_P(UploadIntakeTest, AFailingDatabaseIsReportedAsSuch) {
   const IntakeOutcome outcome = Take(testing::ValPrediction(world_, 0.0), {{"method", "M"}}, 99);
   EXPECT_EQ(outcome.verdict, IntakeVerdict::kDatabaseUnavailable);
   EXPECT_FALSE(outcome.message.empty());
+}
+
+// Issue 16: the insert fails after the bytes were compressed and handed to the store (the
+// foreign key refuses user 99): nothing is left, in the store folder or the uploads table. An
+// object that an accepted submission references survives a failing upload of the same text.
+TEST_P(UploadIntakeTest, AnInsertThatFailsLeavesNoStoredBytes) {
+  context_.limits = {5, 5};
+  const std::string text = testing::ValPrediction(world_, 0.02);
+  EXPECT_EQ(Take(text, {{"method", "M"}}, 99).verdict, IntakeVerdict::kDatabaseUnavailable);
+  EXPECT_EQ(StoredObjects(), 0u);
+  const IntakeOutcome accepted = Take(text);
+  ASSERT_EQ(accepted.verdict, IntakeVerdict::kAccepted) << accepted.message;
+  EXPECT_EQ(Take(text, {{"method", "M"}}, 99).verdict, IntakeVerdict::kDatabaseUnavailable);
+  EXPECT_EQ(StoredObjects(), 1u);
+  EXPECT_EQ(*store_->Get(Sha256Hex(text), &*db_), text);
+}
+
+// A copy of an accepted file refused by the quota keeps the object the accepted one uses.
+TEST_P(UploadIntakeTest, ARefusedCopyOfAnAcceptedFileKeepsTheObject) {
+  context_.limits = {1, 5};
+  const std::map<std::string, std::string> test = {{"method", "Mine"}, {"split", "test"}};
+  const std::string text = testing::TestPrediction(world_);
+  ASSERT_EQ(Take(text, test).verdict, IntakeVerdict::kAccepted);
+  EXPECT_EQ(Take(text, test).verdict, IntakeVerdict::kDailyQuotaExceeded);
+  EXPECT_EQ(StoredObjects(), 1u);
+  EXPECT_EQ(*store_->Get(Sha256Hex(text), &*db_), text);
+}
+
+// Issue 16: eight uploads of one user at once (each on its own connection, as from several
+// server processes) with a daily test quota of 3. The limits checked before storing pass for
+// several of them; the queue's transaction admits exactly 3, and exactly their 3 files are
+// stored.
+TEST_P(UploadIntakeTest, ParallelUploadsOverTheQuotaKeepOnlyTheAcceptedFiles) {
+  context_.limits = {3, 100};
+  std::vector<std::string> texts;
+  for (int i = 0; i < 8; ++i) {
+    texts.push_back(testing::TestPrediction(world_) + "# upload " + std::to_string(i) + "\n");
+  }
+  const std::vector<IntakeOutcome> outcomes = TakeInParallel(texts);
+  int accepted = 0;
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    if (outcomes[i].verdict == IntakeVerdict::kAccepted) {
+      ++accepted;
+      EXPECT_TRUE(Stored(Sha256Hex(texts[i]))) << i;
+    } else {
+      EXPECT_EQ(outcomes[i].verdict, IntakeVerdict::kDailyQuotaExceeded) << outcomes[i].message;
+      EXPECT_FALSE(Stored(Sha256Hex(texts[i]))) << i;
+    }
+  }
+  EXPECT_EQ(accepted, 3);
+  EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions"), 3);
+  EXPECT_EQ(StoredObjects(), 3u);
+}
+
+// The same race with one text: the refused uploads must not remove the object that the
+// accepted ones (possibly committed a moment later) reference.
+TEST_P(UploadIntakeTest, ParallelUploadsOfOneTextKeepItsObject) {
+  context_.limits = {3, 100};
+  const std::string text = testing::TestPrediction(world_);
+  const std::vector<IntakeOutcome> outcomes = TakeInParallel(std::vector<std::string>(8, text));
+  int accepted = 0;
+  for (const IntakeOutcome& outcome : outcomes) {
+    accepted += outcome.verdict == IntakeVerdict::kAccepted ? 1 : 0;
+    if (outcome.verdict != IntakeVerdict::kAccepted) {
+      EXPECT_EQ(outcome.verdict, IntakeVerdict::kDailyQuotaExceeded) << outcome.message;
+    }
+  }
+  EXPECT_EQ(accepted, 3);
+  EXPECT_EQ(StoredObjects(), 1u);
+  EXPECT_EQ(*store_->Get(Sha256Hex(text), &*db_), text);
 }
 
 TEST_P(UploadIntakeTest, OnlyValUploadsGetTheInvertedPosesHint) {

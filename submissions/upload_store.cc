@@ -1,7 +1,10 @@
 #include "submissions/upload_store.h"
 
 #include <ctime>
+#include <optional>
+#include <set>
 #include <system_error>
+#include <vector>
 
 #include "metrics/base/file_io.h"
 #include "metrics/base/gzip.h"
@@ -47,28 +50,128 @@ bool UploadStore::Contains(std::string_view sha256_hex) const {
   return IsHexDigest(sha256_hex) && std::filesystem::exists(PathOf(sha256_hex));
 }
 
-Expected<std::string> UploadStore::Put(std::string_view text, sql::Database* db) const {
-  const std::string digest = Sha256Hex(text);
-  if (in_database_) {
-    if (db == nullptr) return Error{"the upload store is in the database: no connection given"};
-    const std::string compressed = Gzip(text, kStoreGzipLevel);
-    if (compressed.empty()) return Error{"cannot compress the upload (zlib failed)"};
-    sql::Query insert(db->Prepare(
-        "INSERT INTO uploads (content_sha256, gzip_bytes, created_at) VALUES (?1, ?2, ?3) "
-        "ON CONFLICT DO NOTHING"));
-    insert.Bind(1, digest).BindBlob(2, compressed).Bind(3, std::int64_t{std::time(nullptr)});
-    if (Status stored = insert.Run(); !stored.ok()) return stored.error();
-    return digest;
-  }
-  const std::filesystem::path target = PathOf(digest);
-  if (std::filesystem::exists(target)) return digest;
-  const std::string compressed = Gzip(text, kStoreGzipLevel);
+Expected<StagedUpload> UploadStore::Stage(std::string_view text) const {
+  StagedUpload staged;
+  staged.sha256_hex = Sha256Hex(text);
+  const std::filesystem::path target =
+      in_database_ ? std::filesystem::path() : PathOf(staged.sha256_hex);
+  if (!in_database_ && std::filesystem::exists(target)) return staged;
+  std::string compressed = Gzip(text, kStoreGzipLevel);
   if (compressed.empty()) return Error{"cannot compress the upload (zlib failed)"};
+  if (in_database_) {
+    staged.gzip_bytes = std::move(compressed);
+    return staged;
+  }
   // Durable: the rename publishes complete bytes even after a power loss.
   const Status written =
       WriteFileAtomically(target, compressed, {.durable = true, .temp_folder = root_ / "tmp"});
   if (!written.ok()) return written.error();
-  return digest;
+  staged.wrote_file = true;
+  return staged;
+}
+
+Expected<bool> UploadStore::Attach(const StagedUpload& staged, sql::Database& db) const {
+  if (!in_database_) return Contains(staged.sha256_hex);
+  sql::Query insert(
+      db.Prepare("INSERT INTO uploads (content_sha256, gzip_bytes, created_at) VALUES (?1, ?2, ?3) "
+                 "ON CONFLICT (content_sha256) DO UPDATE SET created_at = EXCLUDED.created_at"));
+  insert.Bind(1, staged.sha256_hex)
+      .BindBlob(2, staged.gzip_bytes)
+      .Bind(3, std::int64_t{std::time(nullptr)});
+  if (Status stored = insert.Run(); !stored.ok()) return stored.error();
+  return true;
+}
+
+Status UploadStore::Discard(const StagedUpload& staged, sql::Database& db) const {
+  if (in_database_ || !staged.wrote_file) return OkStatus();
+  Expected<bool> removed = RemoveIfUnreferenced(staged.sha256_hex, db);
+  if (!removed.ok()) return removed.error();
+  return OkStatus();
+}
+
+Expected<bool> UploadStore::RemoveIfUnreferenced(std::string_view sha256_hex,
+                                                 sql::Database& db) const {
+  // The write lock orders this with Attach's check in the inserting transactions.
+  Expected<sql::Transaction> transaction =
+      sql::Transaction::Begin(db, sql::Transaction::Mode::kImmediate);
+  if (!transaction.ok()) return transaction.error();
+  sql::Query used(db.Prepare("SELECT COUNT(*) FROM submissions WHERE content_sha256 = ?1"));
+  used.Bind(1, sha256_hex);
+  Expected<bool> row = used.Step();
+  if (!row.ok()) return row.error();
+  if (used.GetInt64(0) > 0) return false;
+  std::error_code ec;
+  const bool removed = std::filesystem::remove(PathOf(sha256_hex), ec);
+  if (ec) return Error{"cannot remove " + PathOf(sha256_hex).string() + ": " + ec.message()};
+  return removed;
+}
+
+Expected<int> UploadStore::RemoveOrphans(sql::Database& db, std::chrono::seconds min_age) const {
+  if (in_database_) {
+    // A row an inserting transaction uses is locked and fresh (Attach's DO UPDATE): the DELETE
+    // waits for it and then skips it.
+    sql::Query remove(db.Prepare(
+        "DELETE FROM uploads WHERE created_at < ?1 AND NOT EXISTS (SELECT 1 FROM submissions "
+        "WHERE submissions.content_sha256 = uploads.content_sha256)"));
+    remove.Bind(1, std::int64_t{std::time(nullptr)} - min_age.count());
+    if (Status run = remove.Run(); !run.ok()) return run.error();
+    return static_cast<int>(remove.Changes());
+  }
+  const auto cutoff = std::filesystem::file_time_type::clock::now() - min_age;
+  // The old files of a folder (its subfolders too); nullopt when it cannot be listed.
+  auto old_files = [&](const std::filesystem::path& folder)
+      -> std::optional<std::vector<std::filesystem::path>> {
+    std::vector<std::filesystem::path> files;
+    std::error_code ec;
+    std::filesystem::recursive_directory_iterator it(folder, ec), end;
+    for (; !ec && it != end; it.increment(ec)) {
+      std::error_code stat;
+      const bool file = it->is_regular_file(stat);
+      const auto written = it->last_write_time(stat);
+      if (!stat && file && written < cutoff) files.push_back(it->path());
+    }
+    if (ec) return std::nullopt;
+    return files;
+  };
+  const std::optional<std::vector<std::filesystem::path>> temporaries = old_files(root_ / "tmp");
+  const std::optional<std::vector<std::filesystem::path>> objects = old_files(root_ / "objects");
+  if (!temporaries || !objects) return Error{"cannot list the upload store " + root_.string()};
+  int removed = 0;
+  for (const std::filesystem::path& temporary : *temporaries) {
+    std::error_code ec;
+    removed += std::filesystem::remove(temporary, ec) ? 1 : 0;
+  }
+  // The candidates without any lock; each is checked again under the write lock before removal.
+  std::set<std::string> referenced;
+  {
+    sql::Query used(db.Prepare("SELECT DISTINCT content_sha256 FROM submissions"));
+    while (true) {
+      Expected<bool> row = used.Step();
+      if (!row.ok()) return row.error();
+      if (!*row) break;
+      referenced.insert(used.GetString(0));
+    }
+  }
+  for (const std::filesystem::path& object : *objects) {
+    const std::string digest = object.filename().string();
+    if (!IsHexDigest(digest) || referenced.count(digest) > 0) continue;
+    Expected<bool> gone = RemoveIfUnreferenced(digest, db);
+    if (!gone.ok()) return gone.error();
+    removed += *gone ? 1 : 0;
+  }
+  return removed;
+}
+
+Expected<std::string> UploadStore::Put(std::string_view text, sql::Database* db) const {
+  if (in_database_ && db == nullptr) {
+    return Error{"the upload store is in the database: no connection given"};
+  }
+  Expected<StagedUpload> staged = Stage(text);
+  if (!staged.ok()) return staged.error();
+  if (in_database_) {
+    if (Expected<bool> attached = Attach(*staged, *db); !attached.ok()) return attached.error();
+  }
+  return staged->sha256_hex;
 }
 
 Expected<std::string> UploadStore::Get(std::string_view sha256_hex, sql::Database* db) const {

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <optional>
 
 #include "metrics/base/gzip.h"
 #include "submissions/crypto.h"
+#include "submissions/job_queue.h"
 #include "tests/testing/fixture_files.h"
+#include "tests/testing/leaderboard_fixture.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
@@ -91,6 +95,120 @@ TEST(UploadStore, InflatesAtMostTheTextCap) {
       << refused.message();
   EXPECT_EQ(UploadStore::Open(dir / "store", 1001)->Get(digest)->size(), 1001u);
 }
+
+// A queued submission of user 1 (ann) referencing `sha256_hex`.
+void Reference(sql::Database& db, const std::string& sha256_hex) {
+  NewSubmission submission;
+  submission.user_id = 1;
+  submission.split = "val";
+  submission.method = "M";
+  submission.content_sha256 = sha256_hex;
+  submission.file_name = "pred.txt";
+  submission.validation_json = "{}";
+  Expected<EnqueueOutcome> queued = EnqueueSubmission(db, submission, 0, {10, 10});
+  ASSERT_TRUE(queued.ok() && queued->id) << (queued.ok() ? queued->message : queued.message());
+}
+
+void MakeOld(const std::filesystem::path& path) {
+  std::filesystem::last_write_time(
+      path, std::filesystem::file_time_type::clock::now() - std::chrono::hours(1));
+}
+
+// Issue 16: what a crash between writing the file and inserting the submission left is removed
+// at start-up: objects no submission references and temporaries, once older than the minimum
+// age; referenced objects and young ones (an upload being stored) stay.
+TEST(UploadStore, RemoveOrphansRemovesOldUnreferencedFilesOnly) {
+  testing::TempDir dir;
+  Expected<UploadStore> store = UploadStore::Open(dir / "store");
+  ASSERT_TRUE(store.ok()) << store.message();
+  Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(dir / "lb.sqlite");
+  ASSERT_TRUE(db.ok()) << db.message();
+  const std::string used = *store->Put("used\n");
+  const std::string orphan = *store->Put("orphan\n");
+  const std::string young = *store->Put("young\n");
+  Reference(*db, used);
+  testing::WriteTextFile(dir / "store/tmp/upload.123.tmp", "half");
+  for (const std::string& digest : {used, orphan}) MakeOld(store->PathOf(digest));
+  MakeOld(dir / "store/tmp/upload.123.tmp");
+  Expected<int> removed = store->RemoveOrphans(*db, std::chrono::minutes(15));
+  ASSERT_TRUE(removed.ok()) << removed.message();
+  EXPECT_EQ(*removed, 2);
+  EXPECT_TRUE(store->Contains(used));
+  EXPECT_FALSE(store->Contains(orphan));
+  EXPECT_TRUE(store->Contains(young));
+  EXPECT_TRUE(std::filesystem::is_empty(dir / "store/tmp"));
+  EXPECT_EQ(*store->Get(used), "used\n");
+  EXPECT_EQ(*store->RemoveOrphans(*db, std::chrono::minutes(15)), 0);
+}
+
+// Discard removes the file only when this upload wrote it and no submission references it.
+TEST(UploadStore, DiscardRemovesOnlyAnUnreferencedFileThisUploadWrote) {
+  testing::TempDir dir;
+  Expected<UploadStore> store = UploadStore::Open(dir / "store");
+  ASSERT_TRUE(store.ok()) << store.message();
+  Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(dir / "lb.sqlite");
+  ASSERT_TRUE(db.ok()) << db.message();
+  const Expected<StagedUpload> first = store->Stage("text\n");
+  ASSERT_TRUE(first.ok()) << first.message();
+  EXPECT_TRUE(first->wrote_file);
+  const Expected<StagedUpload> again = store->Stage("text\n");  // the file exists
+  EXPECT_FALSE(again->wrote_file);
+  ASSERT_TRUE(store->Discard(*again, *db).ok());
+  EXPECT_TRUE(store->Contains(first->sha256_hex));
+  Reference(*db, first->sha256_hex);
+  ASSERT_TRUE(store->Discard(*first, *db).ok());
+  EXPECT_TRUE(store->Contains(first->sha256_hex)) << "a referenced object is kept";
+
+  const Expected<StagedUpload> refused = store->Stage("refused\n");
+  ASSERT_TRUE(store->Discard(*refused, *db).ok());
+  EXPECT_FALSE(store->Contains(refused->sha256_hex));
+  EXPECT_EQ(*store->Attach(*refused, *db), false) << "gone: the caller stages again";
+}
+
+// Both stores: bytes attached inside a transaction that rolls back leave nothing (the uploads
+// row goes with it; a folder store's file goes with Discard); a committed one stays.
+class UploadStoreStepsTest : public ::testing::TestWithParam<testing::DbBackend> {};
+
+TEST_P(UploadStoreStepsTest, AttachedBytesCommitOrRollBackWithTheTransaction) {
+  testing::TempDir dir;
+  std::string why;
+  const std::optional<std::string> location =
+      testing::TestDatabaseLocation(GetParam(), dir / "lb.sqlite", why);
+  if (!location) GTEST_SKIP() << why;
+  Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(*location);
+  ASSERT_TRUE(db.ok()) << db.message();
+  const bool in_database = GetParam() == testing::DbBackend::kPostgres;
+  const UploadStore store =
+      in_database ? UploadStore::InDatabase() : *UploadStore::Open(dir / "store");
+  auto stored = [&](const std::string& digest) {
+    return in_database ? store.Get(digest, &*db).ok() : store.Contains(digest);
+  };
+  const Expected<StagedUpload> rolled_back = store.Stage("rolled back\n");
+  const Expected<StagedUpload> committed = store.Stage("committed\n");
+  ASSERT_TRUE(rolled_back.ok() && committed.ok());
+  {
+    Expected<sql::Transaction> transaction =
+        sql::Transaction::Begin(*db, sql::Transaction::Mode::kImmediate);
+    ASSERT_TRUE(transaction.ok()) << transaction.message();
+    EXPECT_EQ(*store.Attach(*rolled_back, *db), true);
+  }  // rolled back
+  ASSERT_TRUE(store.Discard(*rolled_back, *db).ok());
+  EXPECT_FALSE(stored(rolled_back->sha256_hex));
+  {
+    Expected<sql::Transaction> transaction =
+        sql::Transaction::Begin(*db, sql::Transaction::Mode::kImmediate);
+    ASSERT_TRUE(transaction.ok()) << transaction.message();
+    EXPECT_EQ(*store.Attach(*committed, *db), true);
+    ASSERT_TRUE(transaction->Commit().ok());
+  }
+  EXPECT_TRUE(stored(committed->sha256_hex));
+  EXPECT_EQ(*store.Get(committed->sha256_hex, &*db), "committed\n");
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, UploadStoreStepsTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
 
 TEST(DecodeUpload, PassesPlainTextAndInflatesGzipIncludingMultipleMembers) {
   const DecodedUpload plain = DecodeUpload("a b c\n", 100);
