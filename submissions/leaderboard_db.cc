@@ -65,6 +65,12 @@ Expected<int> ReadSchemaVersion(sql::Database& db) { return db.connection().Read
 
 Status MigrateLeaderboardDatabase(sql::Database& db) {
   const int latest = LatestLeaderboardSchemaVersion();
+  // Up to date: no write transaction and no migration lock, so a process frozen while it
+  // opens a connection (SIGSTOP, a paused VM) cannot block every other process's opening.
+  Expected<int> current = ReadSchemaVersion(db);
+  if (!current.ok()) return current.error();
+  if (*current > latest) return NewerSchema(db.location(), *current, latest);
+  if (*current == latest) return OkStatus();
   for (const Migration& migration : LeaderboardMigrations(db.backend())) {
     Expected<sql::Transaction> transaction =
         sql::Transaction::Begin(db, sql::Transaction::Mode::kImmediate);
