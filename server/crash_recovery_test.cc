@@ -288,7 +288,9 @@ TEST_P(CrashRecoveryTest, FrozenWorkerThatLostItsLeaseDoesNotRecordASecondResult
   const Row claimed = WaitFor(
       id, [](const Row& r) { return r.status == "running"; }, seconds(10));
   ASSERT_TRUE(OwnedBy(claimed, frozen->pid())) << claimed.lease_owner;
-  frozen->Stop();  // SIGSTOP: alive (so not re-queued as dead) but its heartbeat stops
+  // SIGSTOP: alive (so not re-queued as dead) but its heartbeat stops. It may freeze while its
+  // heartbeat opens a connection: that must not block the others' opening (leaderboard_db_test).
+  frozen->Stop();
   auto other = StartWorker("other", 30, 0);
   const Row done = WaitFor(
       id, [](const Row& r) { return r.status == "finished"; }, seconds(20));

@@ -1,7 +1,8 @@
 // A bounded loopback load test (a few seconds): 24 keep-alive clients read the leaderboard
 // and one polls a submission while two submissions are being scored by the in-process
 // workers (the real scorer, each job also burning 1.5 s of CPU as a full-size evaluation
-// would). Every request must succeed, quickly, and the scores must land meanwhile.
+// would). Every request must succeed, quickly, and the scores must land meanwhile. On both
+// database backends (tests/testing/postgres_cluster.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include "server/leaderboard_server.h"
 #include "server/scoring.h"
 #include "submissions/leaderboard_db.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
 
@@ -36,13 +38,19 @@ void BurnCpu(std::chrono::milliseconds duration) {
   }
 }
 
-TEST(LoadTest, LeaderboardReadsSucceedQuicklyWhileSubmissionsScore) {
+class LoadTest : public ::testing::TestWithParam<testing::DbBackend> {};
+
+TEST_P(LoadTest, LeaderboardReadsSucceedQuicklyWhileSubmissionsScore) {
   testing::TempDir dir;
+  std::string why;
+  const std::optional<std::string> location =
+      testing::TestDatabaseLocation(GetParam(), dir / "lb.sqlite", why);
+  if (!location) GTEST_SKIP() << why;
   const testing::TestWorld world = testing::WriteTestWorld(dir.path());
   ServerOptions options;
   options.data_root = world.data;
   options.hidden_gt_dir = world.hidden;
-  options.db_path = dir / "lb.sqlite";
+  options.db_path = *location;
   options.store_dir = dir / "store";
   options.port = 0;
   options.scoring_workers = 2;  // http_threads: the default
@@ -153,6 +161,11 @@ TEST(LoadTest, LeaderboardReadsSucceedQuicklyWhileSubmissionsScore) {
   (*server)->Stop();
   serving.join();
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, LoadTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
 
 }  // namespace
 }  // namespace rio10

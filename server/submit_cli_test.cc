@@ -1,7 +1,8 @@
 // `rio10 admin` and `rio10 submit` against a real `rio10 serve` process (the real scorer on the
 // tiny test world): a token printed once, an upload that shows the validation report, waits
 // and prints the score table; a broken file's line-level report; gzip; the daily test quota;
-// reset and disabled tokens (issue 8, items 2 and 7).
+// reset and disabled tokens (issue 8, items 2 and 7). On both database backends
+// (tests/testing/postgres_cluster.h).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -11,6 +12,7 @@
 #include "eval/formats/pose_file.h"
 #include "metrics/base/gzip.h"
 #include "tests/testing/fixture_files.h"
+#include "tests/testing/postgres_cluster.h"
 #include "tests/testing/process_test_util.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
@@ -26,12 +28,16 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using testing::RunRio10;
 
-class SubmitCliTest : public ::testing::Test {
+class SubmitCliTest : public ::testing::TestWithParam<testing::DbBackend> {
  protected:
   void SetUp() override {
+    std::string why;
+    const std::optional<std::string> location =
+        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
+    if (!location) GTEST_SKIP() << why;
+    db_ = *location;
     world_ = testing::WriteTestWorld(dir_.path());
     std::filesystem::create_directories(dir_ / "store");
-    db_ = (dir_ / "lb.sqlite").string();
     const CliRun added = RunRio10(dir_.path(), {"admin", "--db", db_, "add-user", "ann"});
     ASSERT_EQ(added.exit_code, 0) << added.errors;
     EXPECT_THAT(added.errors, HasSubstr("shown once"));
@@ -76,7 +82,7 @@ class SubmitCliTest : public ::testing::Test {
   std::unique_ptr<testing::ChildProcess> serve_;
 };
 
-TEST_F(SubmitCliTest, UploadsShowsTheReportWaitsAndPrintsTheTable) {
+TEST_P(SubmitCliTest, UploadsShowsTheReportWaitsAndPrintsTheTable) {
   const std::string pred = WriteFile("pred.txt", testing::ValPrediction(world_, 0.01));
   const CliRun run = Submit(token_, pred, {"--method", "CLI method", "--public"});
   ASSERT_EQ(run.exit_code, 0) << run.output << run.errors;
@@ -90,7 +96,7 @@ TEST_F(SubmitCliTest, UploadsShowsTheReportWaitsAndPrintsTheTable) {
 
 // Issue 12, item 2: the validation hint says "--convention world-to-camera", and submit takes
 // it. The same poses written world-to-camera score exactly like the camera-to-world file.
-TEST_F(SubmitCliTest, AWorldToCameraFileWithItsConventionScoresLikeTheCameraToWorldFile) {
+TEST_P(SubmitCliTest, AWorldToCameraFileWithItsConventionScoresLikeTheCameraToWorldFile) {
   const std::string text = testing::ValPrediction(world_, 0.01);
   // Same file name in two folders: the summary text names the file.
   std::filesystem::create_directories(dir_ / "c2w");
@@ -121,7 +127,7 @@ TEST_F(SubmitCliTest, AWorldToCameraFileWithItsConventionScoresLikeTheCameraToWo
   EXPECT_EQ(first["summary_text"], second["summary_text"]);
 }
 
-TEST_F(SubmitCliTest, AnUnknownConventionExits2ListingTheNames) {
+TEST_P(SubmitCliTest, AnUnknownConventionExits2ListingTheNames) {
   const std::string pred = WriteFile("pred.txt", testing::ValPrediction(world_, 0.01));
   const CliRun run = Submit(token_, pred, {"--method", "M", "--convention", "cam2world"});
   EXPECT_EQ(run.exit_code, 2);
@@ -133,7 +139,7 @@ TEST_F(SubmitCliTest, AnUnknownConventionExits2ListingTheNames) {
   EXPECT_THAT(help.output, HasSubstr("--convention"));
 }
 
-TEST_F(SubmitCliTest, ABrokenFileShowsTheLineLevelReportAndFails) {
+TEST_P(SubmitCliTest, ABrokenFileShowsTheLineLevelReportAndFails) {
   const std::string bad = WriteFile(
       "bad.txt", testing::ValPrediction(world_, 0.0) + "seq01_02/frame-000009 1 0 0 0 x 0 0\n");
   const CliRun run = Submit(token_, bad, {"--method", "Broken"});
@@ -143,7 +149,7 @@ TEST_F(SubmitCliTest, ABrokenFileShowsTheLineLevelReportAndFails) {
   EXPECT_THAT(run.output, Not(HasSubstr("accepted")));
 }
 
-TEST_F(SubmitCliTest, GzipTestUploadsAndTheDailyQuota) {
+TEST_P(SubmitCliTest, GzipTestUploadsAndTheDailyQuota) {
   const std::string text = testing::TestPrediction(world_);
   const std::string gz = Gzip(text);
   const std::string file = WriteFile("test.txt.gz", gz);
@@ -158,7 +164,7 @@ TEST_F(SubmitCliTest, GzipTestUploadsAndTheDailyQuota) {
   EXPECT_THAT(refused.errors, HasSubstr("test submissions for today"));
 }
 
-TEST_F(SubmitCliTest, ResetAndDisabledTokensAreRefused) {
+TEST_P(SubmitCliTest, ResetAndDisabledTokensAreRefused) {
   const std::string pred = WriteFile("pred.txt", testing::ValPrediction(world_, 0.01));
   const CliRun reset = RunRio10(dir_.path(), {"admin", "--db", db_, "reset-token", "ann"});
   ASSERT_EQ(reset.exit_code, 0) << reset.errors;
@@ -176,6 +182,11 @@ TEST_F(SubmitCliTest, ResetAndDisabledTokensAreRefused) {
   EXPECT_THAT(list.output, HasSubstr("disabled"));
   EXPECT_THAT(list.output, Not(HasSubstr(fresh)));  // tokens are never shown again
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, SubmitCliTest,
+                         ::testing::Values(testing::DbBackend::kSqlite,
+                                           testing::DbBackend::kPostgres),
+                         testing::DbBackendName());
 
 }  // namespace
 }  // namespace rio10
