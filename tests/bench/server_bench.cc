@@ -8,13 +8,11 @@
 //  2. Upload and validate a 165,744-line test file (the size of the full test split) over
 //     HTTP against a data root with the official test frame list: plain and gzip, client
 //     wall time to the 202, and the validation alone in-process.
-// Usage: server_bench [--connections 64] [--seconds 10] [--http-threads 128]
-//                     [--keep-alive-max 100] [--world DIR (reused)]
-//                     [--only upload|leaderboard|scoring] [--score-threads 1]
-//  3. (--only scoring) The board while two submissions of its split score, val and test, on
+//  3. The board while two submissions of its split score, val and test, on
 //     SQLite and on PostgreSQL (a cluster of its own, tests/testing/postgres_cluster.h), the
 //     old behaviour ("before": the board rebuilt on the request path, scoring at nice 10) and
 //     the new one side by side (issue 16, item 6).
+// Without --only all three run, in that order; usage: server_bench --help.
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -70,6 +68,14 @@ std::int64_t Now() {
              std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
+
+constexpr const char* kUsage =
+    "usage: server_bench [--connections 64] [--seconds 10] [--http-threads 128]\n"
+    "                    [--keep-alive-max 100] [--world DIR (reused)] [--score-threads 1]\n"
+    "                    [--only upload|leaderboard|scoring]\n"
+    "The leaderboard service under load over loopback: the upload and validation of a\n"
+    "full-size test file, the leaderboard latency idle and while scoring, and the board\n"
+    "while scoring on SQLite and PostgreSQL. Without --only every scenario runs.\n";
 
 void Check(bool ok, const std::string& what) {
   if (!ok) {
@@ -662,7 +668,8 @@ void BoardWhileScoring(const fs::path& dir, const LatencyOptions& bench,
 }
 
 // A data root whose test split lists the official 54 test sequences with 165,744 frames in
-// all (empty frame files: only the names matter for validation) and 10 frames per val scan.
+// all (empty frame files: only the names matter for validation) and 10 frames per val scan,
+// each with an identity pose.txt (the server loads the val ground truth at start).
 void WriteOfficialFrameList(const fs::path& root) {
   const Benchmark& official = Benchmark::Official();
   const std::vector<SequenceId> test = official.Sequences(Split::kTest);
@@ -670,8 +677,12 @@ void WriteOfficialFrameList(const fs::path& root) {
   for (const SequenceId sequence : official.Sequences(Split::kVal)) {
     const fs::path seq_dir = root / sequence.ToString().substr(0, 5) / sequence.ToString();
     fs::create_directories(seq_dir);
-    for (int i = 0; i < 10; ++i)
-      touch(seq_dir / FrameId{sequence, i}.FileStem().append(".color.jpg"));
+    for (int i = 0; i < 10; ++i) {
+      const std::string stem = FrameId{sequence, i}.FileStem();
+      touch(seq_dir / (stem + ".color.jpg"));
+      const Status written = WritePoseMatrixFile(seq_dir / (stem + ".pose.txt"), Pose{});
+      Check(written.ok(), "val pose: " + (written.ok() ? "" : written.message()));
+    }
   }
   for (std::size_t s = 0; s < test.size(); ++s) {
     const fs::path seq_dir = root / test[s].ToString().substr(0, 5) / test[s].ToString();
@@ -803,9 +814,22 @@ int main(int argc, char** argv) {
     return rio10::ServeOne(argv[2], argv[3], argv[4], argv[5], std::string(argv[6]) == "1",
                            latency);
   }
-  bool upload = true, board = true, scoring = false;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i], value = argv[i + 1];
+  bool upload = true, board = true, scoring = true;
+  for (int i = 1; i < argc; i += 2) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      std::fputs(rio10::kUsage, stdout);
+      return 0;
+    }
+    const bool known = flag == "--connections" || flag == "--seconds" || flag == "--http-threads" ||
+                       flag == "--keep-alive-max" || flag == "--world" ||
+                       flag == "--score-threads" || flag == "--only";
+    if (!known || i + 1 >= argc) {
+      std::fprintf(stderr, "server_bench: %s %s\n%s", flag.c_str(),
+                   known ? "needs a value" : "is not an option", rio10::kUsage);
+      return 2;
+    }
+    const std::string value = argv[i + 1];
     if (flag == "--connections") latency.connections = std::atoi(value.c_str());
     if (flag == "--seconds") latency.seconds = std::atof(value.c_str());
     if (flag == "--http-threads") latency.http_threads = std::atoi(value.c_str());
@@ -813,6 +837,11 @@ int main(int argc, char** argv) {
     if (flag == "--world") latency.world = value;
     if (flag == "--score-threads") latency.score_threads = std::atoi(value.c_str());
     if (flag == "--only") {
+      if (value != "upload" && value != "leaderboard" && value != "scoring") {
+        std::fprintf(stderr, "server_bench: --only %s: expected upload, leaderboard or scoring\n",
+                     value.c_str());
+        return 2;
+      }
       upload = value == "upload";
       board = value == "leaderboard";
       scoring = value == "scoring";
