@@ -28,8 +28,9 @@ int LatestLeaderboardSchemaVersion();
 Expected<int> ReadSchemaVersion(sql::Database& db);
 
 // Applies the missing migrations inside one write transaction each (so two processes
-// starting together migrate once). Fails, touching nothing, when the database's version is
-// newer than LatestLeaderboardSchemaVersion(); the message says which versions and why.
+// starting together migrate once); an up-to-date database is only read, taking no lock.
+// Fails, touching nothing, when the database's version is newer than
+// LatestLeaderboardSchemaVersion(); the message says which versions and why.
 Status MigrateLeaderboardDatabase(sql::Database& db);
 
 struct LeaderboardDbOptions {
