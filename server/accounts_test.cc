@@ -13,6 +13,7 @@
 #include "submissions/crypto.h"
 #include "submissions/leaderboard_db.h"
 #include "submissions/upload_store.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 
@@ -25,14 +26,12 @@ bool IsLowerHex(const std::string& text) {
   return text.find_first_not_of("0123456789abcdef") == std::string::npos;
 }
 
-class AccountsTest : public ::testing::TestWithParam<testing::DbBackend> {
+class AccountsTest : public testing::BackendTest {
  protected:
   void SetUp() override {
-    std::string why;
-    const std::optional<std::string> location =
-        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-    if (!location) GTEST_SKIP() << why;
-    location_ = *location;
+    BackendTest::SetUp();
+    if (IsSkipped()) return;
+    location_ = database_;
     Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
@@ -58,7 +57,6 @@ class AccountsTest : public ::testing::TestWithParam<testing::DbBackend> {
     return session.ok() ? *session : std::nullopt;
   }
 
-  testing::TempDir dir_;
   std::string location_;  // the SQLite file or the PostgreSQL URI
   std::optional<sql::Database> db_;
 };
@@ -246,10 +244,7 @@ TEST_P(AccountsTest, NewCredentialsEndTheSessions) {
   EXPECT_TRUE(ByPassword("ann", "correct horse"));
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, AccountsTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(AccountsTest);
 
 TEST(Secrets, CompareInFullAndAreRandomHex) {
   EXPECT_TRUE(SecretsEqual("abc", "abc"));

@@ -13,6 +13,7 @@
 #include "server/accounts.h"
 #include "server/leaderboard_server.h"
 #include "submissions/leaderboard_db.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/running_server.h"
@@ -33,18 +34,16 @@ Expected<JobResult> NoScore(const ClaimedJob&, const std::string&) {
   return result;
 }
 
-class ConventionHintsServerTest : public ::testing::TestWithParam<testing::DbBackend> {
+class ConventionHintsServerTest : public testing::BackendTest {
  protected:
   void SetUp() override {
-    std::string why;
-    std::optional<std::string> location =
-        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-    if (!location) GTEST_SKIP() << why;
+    BackendTest::SetUp();
+    if (IsSkipped()) return;
     world_ = testing::WriteTestWorld(dir_.path(), 6);
     ServerOptions options;
     options.data_root = world_.data;
     options.hidden_gt_dir = world_.hidden;
-    options.db_path = *location;
+    options.db_path = database_;
     options.store_dir = dir_ / "store";
     options.port = 0;
     options.scoring_workers = 0;
@@ -84,7 +83,6 @@ class ConventionHintsServerTest : public ::testing::TestWithParam<testing::DbBac
     return codes;
   }
 
-  testing::TempDir dir_;
   testing::TestWorld world_;
   std::string token_;
   std::unique_ptr<LeaderboardServer> server_;
@@ -120,10 +118,7 @@ TEST_P(ConventionHintsServerTest, ValAndTestUploadsStoreTheHint) {
       Codes(UploadAndRead(testing::ReadTextFile(world_.hidden / "test_gt.txt"), "test")).empty());
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, ConventionHintsServerTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(ConventionHintsServerTest);
 
 }  // namespace
 }  // namespace rio10

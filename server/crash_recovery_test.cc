@@ -10,6 +10,8 @@
 
 #include "submissions/leaderboard_db.h"
 #include "submissions/sql_db.h"
+#include "tests/testing/backend_test.h"
+#include "tests/testing/leaderboard_fixture.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/process_test_util.h"
 #include "tests/testing/temp_dir.h"
@@ -34,18 +36,14 @@ struct Row {
   std::string result_worker;  // who wrote it
 };
 
-class CrashRecoveryTest : public ::testing::TestWithParam<testing::DbBackend> {
+class CrashRecoveryTest : public testing::BackendTest {
  protected:
   void SetUp() override {
+    BackendTest::SetUp();
+    if (IsSkipped()) return;
+    db_path_ = database_;
     world_ = testing::WriteTestWorld(dir_.path());
     std::filesystem::create_directories(dir_ / "store");
-    {
-      std::string why;
-      std::optional<std::string> location =
-          testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-      if (!location) GTEST_SKIP() << why;
-      db_path_ = *location;
-    }
     const testing::CliRun added =
         testing::RunRio10(dir_.path(), {"admin", "--db", db_path_.string(), "add-user", "ann"});
     ASSERT_EQ(added.exit_code, 0) << added.errors;
@@ -139,12 +137,7 @@ class CrashRecoveryTest : public ::testing::TestWithParam<testing::DbBackend> {
     return row;
   }
 
-  std::int64_t Count(const std::string& sql) {
-    Expected<sql::Database> db = OpenLeaderboardDatabase(db_path_);
-    sql::Query q(db->Prepare(sql));
-    Expected<bool> row = q.Step();
-    return row.ok() && *row ? q.GetInt64(0) : -1;
-  }
+  std::int64_t Count(const std::string& sql) { return testing::QueryCount(db_path_, sql); }
 
   // Polls the database until `done(row)` or the timeout; returns the last row.
   template <typename Predicate>
@@ -177,7 +170,6 @@ class CrashRecoveryTest : public ::testing::TestWithParam<testing::DbBackend> {
     return Json::parse(res->body);
   }
 
-  testing::TempDir dir_;
   testing::TestWorld world_;
   std::filesystem::path db_path_;
   std::string token_;
@@ -312,10 +304,7 @@ TEST_P(CrashRecoveryTest, FrozenWorkerThatLostItsLeaseDoesNotRecordASecondResult
   EXPECT_EQ(after.attempts, 2);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, CrashRecoveryTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(CrashRecoveryTest);
 
 }  // namespace
 }  // namespace rio10

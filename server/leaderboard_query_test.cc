@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "submissions/job_queue.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/leaderboard_fixture.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
@@ -17,14 +18,12 @@ namespace {
 using Json = nlohmann::json;
 constexpr std::int64_t kNow = 1'700'000'000;
 
-class LeaderboardQueryTest : public ::testing::TestWithParam<testing::DbBackend> {
+class LeaderboardQueryTest : public testing::BackendTest {
  protected:
   void SetUp() override {
-    std::string why;
-    const std::optional<std::string> location =
-        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-    if (!location) GTEST_SKIP() << why;
-    Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(*location);
+    BackendTest::SetUp();
+    if (IsSkipped()) return;
+    Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(database_);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
   }
@@ -76,7 +75,6 @@ class LeaderboardQueryTest : public ::testing::TestWithParam<testing::DbBackend>
     return ids;
   }
 
-  testing::TempDir dir_;
   std::optional<sql::Database> db_;
 };
 
@@ -199,10 +197,7 @@ TEST_P(LeaderboardQueryTest, CountsPerStatusIncludeEveryStatus) {
   EXPECT_EQ(*counts, expected);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, LeaderboardQueryTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(LeaderboardQueryTest);
 
 TEST(LeaderboardMetrics, KnowTheirKeysAndDirections) {
   ASSERT_NE(FindLeaderboardMetric("e_a_0.05m_5deg"), nullptr);

@@ -27,6 +27,7 @@
 #include "metrics/base/gzip.h"
 #include "server/accounts.h"
 #include "submissions/leaderboard_db.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
@@ -136,14 +137,12 @@ RawAnswer RawExchange(int port, const std::string& first, const std::string& the
   return answer;
 }
 
-class ServerTest : public ::testing::TestWithParam<testing::DbBackend> {
+class ServerTest : public testing::BackendTest {
  protected:
   void SetUp() override {
-    std::string why;
-    std::optional<std::string> location =
-        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-    if (!location) GTEST_SKIP() << why;
-    db_location_ = *location;
+    BackendTest::SetUp();
+    if (IsSkipped()) return;
+    db_location_ = database_;
   }
   // `adjust` changes the options before the start; without `run` the socket listens but
   // nothing accepts until RunServer().
@@ -241,7 +240,6 @@ class ServerTest : public ::testing::TestWithParam<testing::DbBackend> {
     EXPECT_EQ(res->get_header_value("Content-Type"), "application/json");
   }
 
-  testing::TempDir dir_;
   std::string db_location_;  // the SQLite file or the PostgreSQL URI
   testing::TestWorld world_;
   std::string ann_, ben_;
@@ -946,14 +944,8 @@ TEST_P(ServerTest, TheListenBacklogHoldsABurstOfConnections) {
   EXPECT_EQ(served, kConnections);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, ProxyAddressTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
-INSTANTIATE_TEST_SUITE_P(Backends, ServerTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(ProxyAddressTest);
+RIO10_INSTANTIATE_BACKENDS(ServerTest);
 
 }  // namespace
 }  // namespace rio10

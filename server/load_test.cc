@@ -15,6 +15,7 @@
 #include "server/leaderboard_server.h"
 #include "server/scoring.h"
 #include "submissions/leaderboard_db.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
@@ -38,20 +39,15 @@ void BurnCpu(std::chrono::milliseconds duration) {
   }
 }
 
-class LoadTest : public ::testing::TestWithParam<testing::DbBackend> {};
+class LoadTest : public testing::BackendTest {};
 
 TEST_P(LoadTest, LeaderboardReadsSucceedQuicklyWhileSubmissionsScore) {
-  testing::TempDir dir;
-  std::string why;
-  const std::optional<std::string> location =
-      testing::TestDatabaseLocation(GetParam(), dir / "lb.sqlite", why);
-  if (!location) GTEST_SKIP() << why;
-  const testing::TestWorld world = testing::WriteTestWorld(dir.path());
+  const testing::TestWorld world = testing::WriteTestWorld(dir_.path());
   ServerOptions options;
   options.data_root = world.data;
   options.hidden_gt_dir = world.hidden;
-  options.db_path = *location;
-  options.store_dir = dir / "store";
+  options.db_path = database_;
+  options.store_dir = dir_ / "store";
   options.port = 0;
   options.scoring_workers = 2;  // http_threads: the default
   options.quiet = true;
@@ -162,10 +158,7 @@ TEST_P(LoadTest, LeaderboardReadsSucceedQuicklyWhileSubmissionsScore) {
   serving.join();
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, LoadTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(LoadTest);
 
 }  // namespace
 }  // namespace rio10

@@ -17,6 +17,7 @@
 #include "server/leaderboard_server.h"
 #include "server/scoring.h"
 #include "submissions/leaderboard_db.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/outcome_attack.h"
 #include "tests/testing/postgres_cluster.h"
@@ -35,15 +36,12 @@ constexpr int kTestFrames = 240;
 // See eval/scoring/evaluation_summary_test.cc: one group's spread at 100 frames.
 constexpr double kChanceMargin = 0.05;
 
-class PublicReleaseTest : public ::testing::TestWithParam<testing::DbBackend> {
+class PublicReleaseTest : public testing::BackendTest {
  protected:
   // The test world with seq01_03 grown to kTestFrames frames (all hidden ground truth).
   void SetUp() override {
-    std::string why;
-    std::optional<std::string> location =
-        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-    if (!location) GTEST_SKIP() << why;
-    db_location_ = *location;
+    BackendTest::SetUp();
+    if (IsSkipped()) return;
     world_ = testing::WriteTestWorld(dir_.path());
     const DepthImage depth(54, 96, 2000);
     std::string test_gt = "# hidden test ground truth\n";
@@ -66,7 +64,7 @@ class PublicReleaseTest : public ::testing::TestWithParam<testing::DbBackend> {
     ServerOptions options;
     options.data_root = world_.data;
     options.hidden_gt_dir = world_.hidden;
-    options.db_path = db_location_;
+    options.db_path = database_;
     options.store_dir = dir_ / "store";
     options.port = 0;
     options.http_threads = 4;
@@ -132,8 +130,6 @@ class PublicReleaseTest : public ::testing::TestWithParam<testing::DbBackend> {
     return Json::parse(anonymous->body, nullptr, false);
   }
 
-  testing::TempDir dir_;
-  std::string db_location_;
   testing::TestWorld world_;
   std::string token_;
   std::vector<bool> correct_;
@@ -180,10 +176,7 @@ TEST_P(PublicReleaseTest, TheSameAttackRecoversEveryFrameFromAFullResolutionCurv
   EXPECT_LT(outcome.baseline, 0.6);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, PublicReleaseTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(PublicReleaseTest);
 
 }  // namespace
 }  // namespace rio10

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "submissions/leaderboard_db.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 
@@ -18,14 +19,12 @@ namespace {
 
 using Json = nlohmann::json;
 
-class RequestAuthTest : public ::testing::TestWithParam<testing::DbBackend> {
+class RequestAuthTest : public testing::BackendTest {
  protected:
   void SetUp() override {
-    std::string why;
-    const std::optional<std::string> location =
-        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-    if (!location) GTEST_SKIP() << why;
-    Expected<sql::Database> db = OpenLeaderboardDatabase(*location);
+    BackendTest::SetUp();
+    if (IsSkipped()) return;
+    Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
     Expected<NewToken> ann = AddUser(*db_, "ann", 0);
@@ -48,7 +47,6 @@ class RequestAuthTest : public ::testing::TestWithParam<testing::DbBackend> {
     return Json::parse(res.body)["error"]["code"].get<std::string>();
   }
 
-  testing::TempDir dir_;
   std::optional<sql::Database> db_;
   std::string token_;
   Session session_;
@@ -116,10 +114,7 @@ TEST_P(RequestAuthTest, CookieWritesNeedTheSessionsCsrfToken) {
   EXPECT_FALSE(Authenticate(header, ok, *db_, Access::kUserWrite).refused);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, RequestAuthTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(RequestAuthTest);
 
 TEST(CookieFlags, AreStrictAndSecureOnRequest) {
   EXPECT_EQ(CookieFlags(60, false), "; Path=/; HttpOnly; SameSite=Strict; Max-Age=60");

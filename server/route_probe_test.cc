@@ -20,6 +20,7 @@
 #include "server/leaderboard_server.h"
 #include "server/scoring.h"
 #include "submissions/leaderboard_db.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/json_schema_check.h"
 #include "tests/testing/postgres_cluster.h"
@@ -64,9 +65,11 @@ struct Answer {
   std::string headers;
 };
 
-class RouteProbeTest : public ::testing::TestWithParam<testing::DbBackend> {
+class RouteProbeTest : public testing::BackendTest {
  protected:
   void SetUp() override {
+    BackendTest::SetUp();
+    if (IsSkipped()) return;
     world_ = testing::WriteTestWorld(dir_.path());
     // Installed pages and a bundle, so the page routes answer 200 too.
     for (const char* page : {"leaderboard", "method", "upload", "mine", "login"}) {
@@ -79,13 +82,7 @@ class RouteProbeTest : public ::testing::TestWithParam<testing::DbBackend> {
     ServerOptions options;
     options.data_root = world_.data;
     options.hidden_gt_dir = world_.hidden;
-    {
-      std::string why;
-      std::optional<std::string> location =
-          testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-      if (!location) GTEST_SKIP() << why;
-      options.db_path = *location;
-    }
+    options.db_path = database_;
     options.store_dir = dir_ / "store";
     options.web_dir = dir_ / "web";
     options.port = 0;
@@ -218,7 +215,6 @@ class RouteProbeTest : public ::testing::TestWithParam<testing::DbBackend> {
     return secrets;
   }
 
-  testing::TempDir dir_;
   testing::TestWorld world_;
   std::string ann_, ben_, session_cookie_, session_csrf_;
   std::unique_ptr<LeaderboardServer> server_;
@@ -562,10 +558,7 @@ TEST_P(RouteProbeTest, LeaderboardIsPrecompressedGzipNotBrotliPerRequest) {
   EXPECT_TRUE(health->get_header_value("Content-Encoding").empty());
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, RouteProbeTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(RouteProbeTest);
 
 }  // namespace
 }  // namespace rio10

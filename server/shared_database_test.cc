@@ -12,7 +12,8 @@
 
 #include "submissions/leaderboard_db.h"
 #include "submissions/sql_db.h"
-#include "tests/testing/postgres_cluster.h"
+#include "tests/testing/backend_test.h"
+#include "tests/testing/leaderboard_fixture.h"
 #include "tests/testing/process_test_util.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
@@ -31,13 +32,11 @@ constexpr int kUsers = 20;
 constexpr int kUploadsPerUser = 10;  // 4 of them test-split: one more than the quota
 constexpr int kTestQuota = 3;
 
-class SharedDatabaseTest : public ::testing::Test {
+class SharedDatabaseTest : public testing::PostgresTest {
  protected:
   void SetUp() override {
-    std::string why;
-    cluster_ = testing::PostgresCluster::Shared(why);
-    if (cluster_ == nullptr) GTEST_SKIP() << why;
-    uri_ = cluster_->NewDatabaseUri();
+    PostgresTest::SetUp();
+    if (IsSkipped()) return;
     world_ = testing::WriteTestWorld(dir_.path());
     for (int u = 0; u < kUsers; ++u) {
       const testing::CliRun added = testing::RunRio10(
@@ -69,15 +68,8 @@ class SharedDatabaseTest : public ::testing::Test {
         dir_ / ("worker" + std::to_string(index) + "-" + std::to_string(++worker_runs_)));
   }
 
-  std::int64_t Count(const std::string& sql) {
-    Expected<sql::Database> db = OpenLeaderboardDatabase(uri_);
-    if (!db.ok()) return -1;
-    Expected<std::int64_t> value = sql::QueryInt64(*db, sql);
-    return value.ok() ? *value : -1;
-  }
+  std::int64_t Count(const std::string& sql) { return testing::QueryCount(uri_, sql); }
 
-  testing::PostgresCluster* cluster_ = nullptr;
-  std::string uri_;
   testing::TempDir dir_;
   testing::TestWorld world_;
   std::vector<std::string> tokens_;

@@ -11,6 +11,7 @@
 
 #include "eval/formats/pose_file.h"
 #include "metrics/base/gzip.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/process_test_util.h"
@@ -28,14 +29,12 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using testing::RunRio10;
 
-class SubmitCliTest : public ::testing::TestWithParam<testing::DbBackend> {
+class SubmitCliTest : public testing::BackendTest {
  protected:
   void SetUp() override {
-    std::string why;
-    const std::optional<std::string> location =
-        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-    if (!location) GTEST_SKIP() << why;
-    db_ = *location;
+    BackendTest::SetUp();
+    if (IsSkipped()) return;
+    db_ = database_;
     world_ = testing::WriteTestWorld(dir_.path());
     std::filesystem::create_directories(dir_ / "store");
     const CliRun added = RunRio10(dir_.path(), {"admin", "--db", db_, "add-user", "ann"});
@@ -76,7 +75,6 @@ class SubmitCliTest : public ::testing::TestWithParam<testing::DbBackend> {
     return (dir_ / name).string();
   }
 
-  testing::TempDir dir_;
   testing::TestWorld world_;
   std::string db_, token_, url_;
   std::unique_ptr<testing::ChildProcess> serve_;
@@ -183,10 +181,7 @@ TEST_P(SubmitCliTest, ResetAndDisabledTokensAreRefused) {
   EXPECT_THAT(list.output, Not(HasSubstr(fresh)));  // tokens are never shown again
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, SubmitCliTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(SubmitCliTest);
 
 }  // namespace
 }  // namespace rio10

@@ -17,6 +17,7 @@
 #include "server/leaderboard_server.h"
 #include "submissions/crypto.h"
 #include "submissions/leaderboard_db.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
@@ -76,17 +77,15 @@ class UploadGate {
   bool released_ = false;
 };
 
-class UploadRouteTest : public ::testing::TestWithParam<testing::DbBackend> {
+class UploadRouteTest : public testing::BackendTest {
  protected:
   void SetUp() override {
-    std::string why;
-    const std::optional<std::string> location =
-        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-    if (!location) GTEST_SKIP() << why;
+    BackendTest::SetUp();
+    if (IsSkipped()) return;
     world_ = testing::WriteTestWorld(dir_.path());
     options_.data_root = world_.data;
     options_.hidden_gt_dir = world_.hidden;
-    options_.db_path = *location;
+    options_.db_path = database_;
     options_.store_dir = dir_ / "store";
     options_.port = 0;
     options_.http_threads = 8;
@@ -190,7 +189,6 @@ class UploadRouteTest : public ::testing::TestWithParam<testing::DbBackend> {
     return row.ok() && *row ? select.GetString(0) : std::string();
   }
 
-  testing::TempDir dir_;
   testing::TestWorld world_;
   ServerOptions options_;
   UploadGate gate_;
@@ -417,10 +415,7 @@ TEST_P(UploadRouteTest, TheStartRemovesOldUploadsNoSubmissionReferences) {
   EXPECT_TRUE(IsGzip(StoredBytes(Sha256Hex(used_text))));
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, UploadRouteTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(UploadRouteTest);
 
 }  // namespace
 }  // namespace rio10

@@ -3,7 +3,6 @@
 // default and use every CPU with --all-cores; both run at nice 10. Read from
 // /proc/PID/task/*/status while a job is held (--debug-score-delay-ms) and after it scored.
 #include <gtest/gtest.h>
-#include <sched.h>
 #include <sys/resource.h>
 
 #include <fstream>
@@ -19,11 +18,13 @@
 #include "submissions/deployment_facts.h"
 #include "submissions/job_queue.h"
 #include "submissions/upload_store.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/leaderboard_fixture.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/process_test_util.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_world.h"
+#include "tests/testing/thread_priority.h"
 
 namespace rio10 {
 namespace {
@@ -73,41 +74,23 @@ std::map<pid_t, ThreadFacts> ThreadsOf(pid_t pid) {
         facts.cpus = ParseCpuList(line.substr(line.find_first_not_of(" \t", 18)));
       }
     }
-    const std::string stat = ReadFile(entry.path() / "stat");
-    const std::size_t paren = stat.rfind(')');
-    if (facts.name.empty() || paren == std::string::npos) continue;  // the thread ended
-    std::istringstream fields(stat.substr(paren + 2));               // from field 3 (state) on
-    std::vector<std::string> field((std::istream_iterator<std::string>(fields)),
-                                   std::istream_iterator<std::string>());
-    if (field.size() <= 38) continue;
-    facts.nice = std::stoi(field[19 - 3]);
-    facts.policy = std::stoi(field[41 - 3]);
+    const std::optional<testing::StatPriority> priority =
+        testing::ReadStatPriority(entry.path() / "stat");
+    if (facts.name.empty() || !priority) continue;  // the thread ended
+    facts.nice = priority->nice;
+    facts.policy = priority->policy;
     threads[std::stoi(entry.path().filename().string())] = facts;
   }
   return threads;
 }
 
-std::set<int> AllowedCpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  std::set<int> cpus;
-  if (sched_getaffinity(0, sizeof(set), &set) != 0) return cpus;
-  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
-    if (CPU_ISSET(cpu, &set)) cpus.insert(cpu);
-  }
-  return cpus;
-}
-
-class VerbWorkerTest : public ::testing::TestWithParam<testing::DbBackend> {
+class VerbWorkerTest : public testing::BackendTest {
  protected:
   void SetUp() override {
-    std::string why;
-    std::optional<std::string> location =
-        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-    if (!location) GTEST_SKIP() << why;
-    db_location_ = *location;
+    BackendTest::SetUp();
+    if (IsSkipped()) return;
     world_ = testing::WriteTestWorld(dir_.path());
-    Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(db_location_);
+    Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(database_);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
     // What `rio10 serve` records at its start: the worker claims only under the same dataset.
@@ -126,16 +109,9 @@ class VerbWorkerTest : public ::testing::TestWithParam<testing::DbBackend> {
     Expected<UploadStore> store = postgres ? Expected<UploadStore>(UploadStore::InDatabase())
                                            : UploadStore::Open(dir_ / "store");
     EXPECT_TRUE(store.ok() && store->Put(contents, &*db_).ok());
-    NewSubmission s;
-    s.user_id = 1;
-    s.split = "val";
-    s.method = "m";
-    s.content_sha256 = Sha256Hex(contents);
-    s.file_name = "pred.txt";
-    s.validation_json = "{}";
-    Expected<EnqueueOutcome> outcome = EnqueueSubmission(*db_, s, NowSeconds(), {100, 100});
-    EXPECT_TRUE(outcome.ok() && outcome->id);
-    return outcome.ok() ? outcome->id.value_or(0) : 0;
+    const std::int64_t id = testing::EnqueueValSubmission(*db_, contents, NowSeconds());
+    EXPECT_NE(id, 0);
+    return id;
   }
 
   std::string StatusOf(std::int64_t id) {
@@ -161,7 +137,7 @@ class VerbWorkerTest : public ::testing::TestWithParam<testing::DbBackend> {
                                               ThreadFacts& main) {
     std::vector<std::string> args = {"worker",
                                      "--db",
-                                     db_location_,
+                                     database_,
                                      "--data",
                                      world_.data.string(),
                                      "--hidden-gt",
@@ -192,15 +168,13 @@ class VerbWorkerTest : public ::testing::TestWithParam<testing::DbBackend> {
     return scoring;
   }
 
-  testing::TempDir dir_;
-  std::string db_location_;
   testing::TestWorld world_;
   std::optional<sql::Database> db_;
   int runs_ = 0;
 };
 
 TEST_P(VerbWorkerTest, ScoringLeavesTheFirstCpuUnlessAllCores) {
-  const std::set<int> allowed = AllowedCpus();
+  const std::set<int> allowed = testing::AllowedCpus();
   if (allowed.size() < 2) GTEST_SKIP() << "one CPU allowed: there is no first core to leave";
   std::set<int> off_first = allowed;
   off_first.erase(off_first.begin());
@@ -222,10 +196,7 @@ TEST_P(VerbWorkerTest, ScoringLeavesTheFirstCpuUnlessAllCores) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, VerbWorkerTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(VerbWorkerTest);
 
 }  // namespace
 }  // namespace rio10

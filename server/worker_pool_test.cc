@@ -12,31 +12,29 @@
 #include <tbb/parallel_for.h>
 #include <unistd.h>
 
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <set>
-#include <sstream>
 #include <thread>
 
 #include "server/unix_time.h"
 #include "submissions/crypto.h"
 #include "submissions/upload_store.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/leaderboard_fixture.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
+#include "tests/testing/thread_priority.h"
 
 namespace rio10 {
 namespace {
 
-class WorkerPoolTest : public ::testing::TestWithParam<testing::DbBackend> {
+class WorkerPoolTest : public testing::BackendTest {
  protected:
   void SetUp() override {
-    std::string why;
-    std::optional<std::string> location =
-        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-    if (!location) GTEST_SKIP() << why;
-    options_.db_path = *location;
+    BackendTest::SetUp();
+    if (IsSkipped()) return;
+    options_.db_path = database_;
     options_.store_dir = dir_ / "store";
     options_.poll_interval_ms = 10;
     options_.quiet = true;
@@ -54,19 +52,12 @@ class WorkerPoolTest : public ::testing::TestWithParam<testing::DbBackend> {
 
   // A queued submission whose stored file is `contents` (not stored when `store` is false).
   std::int64_t Queue(const std::string& contents, bool store = true) {
-    NewSubmission s;
-    s.user_id = 1;
-    s.split = "val";
-    s.method = "m";
-    s.content_sha256 = Sha256Hex(contents);
-    s.file_name = "pred.txt";
-    s.validation_json = "{}";
     if (store) {
       EXPECT_TRUE(store_->Put(contents, &*db_).ok());
     }
-    Expected<EnqueueOutcome> outcome = EnqueueSubmission(*db_, s, NowSeconds(), {100, 100});
-    EXPECT_TRUE(outcome.ok() && outcome->id);
-    return outcome.ok() ? outcome->id.value_or(0) : 0;
+    const std::int64_t id = testing::EnqueueValSubmission(*db_, contents, NowSeconds());
+    EXPECT_NE(id, 0);
+    return id;
   }
 
   // Scores "score X" files; counts the calls per submission.
@@ -113,7 +104,6 @@ class WorkerPoolTest : public ::testing::TestWithParam<testing::DbBackend> {
     return calls_;
   }
 
-  testing::TempDir dir_;
   WorkerPoolOptions options_;
   std::optional<sql::Database> db_;
   std::optional<UploadStore> store_;
@@ -229,32 +219,18 @@ struct ScoringThread {
   int stat_nice = 0;     // field 19
 };
 
-std::set<int> AllowedCpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  std::set<int> cpus;
-  if (sched_getaffinity(0, sizeof(set), &set) != 0) return cpus;
-  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
-    if (CPU_ISSET(cpu, &set)) cpus.insert(cpu);
-  }
-  return cpus;
-}
-
 ScoringThread DescribeThisThread() {
   ScoringThread thread;
   thread.tid = gettid();
   thread.policy = sched_getscheduler(0);
   errno = 0;
   thread.nice = getpriority(PRIO_PROCESS, static_cast<id_t>(thread.tid));
-  thread.cpus = AllowedCpus();
-  std::ifstream in("/proc/self/task/" + std::to_string(thread.tid) + "/stat");
-  const std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::istringstream fields(stat.substr(stat.rfind(')') + 2));  // from field 3 (state) on
-  std::vector<std::string> field((std::istream_iterator<std::string>(fields)),
-                                 std::istream_iterator<std::string>());
-  if (field.size() > 38) {
-    thread.stat_nice = std::stoi(field[19 - 3]);
-    thread.stat_policy = std::stoi(field[41 - 3]);
+  thread.cpus = testing::AllowedCpus();
+  const std::optional<testing::StatPriority> stat =
+      testing::ReadStatPriority("/proc/self/task/" + std::to_string(thread.tid) + "/stat");
+  if (stat) {
+    thread.stat_nice = stat->nice;
+    thread.stat_policy = stat->policy;
   }
   return thread;
 }
@@ -286,7 +262,7 @@ void OnTwoThreads(const std::function<void()>& work) {
 }
 
 TEST_P(WorkerPoolTest, EveryThreadThatScoresRunsAtTheScoringPriority) {
-  const std::set<int> allowed = AllowedCpus();
+  const std::set<int> allowed = testing::AllowedCpus();
   if (allowed.size() < 2) {
     GTEST_SKIP() << "one CPU allowed: no core to leave to the HTTP threads, and no second "
                     "thread to score on";
@@ -344,10 +320,7 @@ TEST_P(WorkerPoolTest, EveryThreadThatScoresRunsAtTheScoringPriority) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, WorkerPoolTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(WorkerPoolTest);
 
 }  // namespace
 }  // namespace rio10

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "submissions/leaderboard_db.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 
@@ -16,14 +17,12 @@ namespace {
 
 constexpr std::int64_t kNoon = 1'700'000'000 - 1'700'000'000 % 86400 + 43200;  // 12:00 UTC
 
-class JobQueueTest : public ::testing::TestWithParam<testing::DbBackend> {
+class JobQueueTest : public testing::BackendTest {
  protected:
   void SetUp() override {
-    std::string why;
-    std::optional<std::string> location =
-        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-    if (!location) GTEST_SKIP() << why;
-    location_ = *location;
+    BackendTest::SetUp();
+    if (IsSkipped()) return;
+    location_ = database_;
     Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
@@ -55,7 +54,6 @@ class JobQueueTest : public ::testing::TestWithParam<testing::DbBackend> {
     EXPECT_TRUE(*q.Step());
     return q.GetString(0);
   }
-  testing::TempDir dir_;
   std::string location_;  // the SQLite file or the PostgreSQL URI
   std::optional<sql::Database> db_;
   EnqueueOutcome last_;
@@ -236,10 +234,7 @@ TEST_P(JobQueueTest, ParallelUploadsNeverExceedTheDailyTestQuota) {
   EXPECT_EQ(refused.load(), 21);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, JobQueueTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(JobQueueTest);
 
 }  // namespace
 }  // namespace rio10

@@ -12,6 +12,7 @@
 
 #include "submissions/postgres_db.h"
 #include "submissions/sqlite_db.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
@@ -47,22 +48,14 @@ std::string Lines(sql::Database& db, const std::string& sql) {
   }
 }
 
-class LeaderboardDbTest : public ::testing::TestWithParam<DbBackend> {
+class LeaderboardDbTest : public testing::BackendTest {
  protected:
-  void SetUp() override {
-    std::string why;
-    std::optional<std::string> location =
-        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-    if (!location) GTEST_SKIP() << why;
-    location_ = *location;
-  }
-
   bool Postgres() const { return GetParam() == DbBackend::kPostgres; }
 
   // A connection with no settings and no migrations: what the database holds as it is.
   sql::Database OpenRaw() {
-    Expected<sql::Database> db = Postgres() ? postgres::Connect(location_)
-                                            : sqlite::Open(location_, sqlite::OpenMode::kReadWrite);
+    Expected<sql::Database> db = Postgres() ? postgres::Connect(database_)
+                                            : sqlite::Open(database_, sqlite::OpenMode::kReadWrite);
     EXPECT_TRUE(db.ok()) << db.message();
     return std::move(*db);
   }
@@ -85,7 +78,7 @@ class LeaderboardDbTest : public ::testing::TestWithParam<DbBackend> {
     if (!Postgres()) {
       std::filesystem::copy_file(
           testing::SourceDir() / "tests/fixtures/leaderboard_db" / "v1_with_data.sqlite",
-          location_);
+          database_);
       return;
     }
     sql::Database db = OpenRaw();
@@ -104,9 +97,6 @@ class LeaderboardDbTest : public ::testing::TestWithParam<DbBackend> {
     ASSERT_TRUE(transaction->Commit().ok());
     EXPECT_EQ(*ReadSchemaVersion(db), 1);
   }
-
-  testing::TempDir dir_;
-  std::string location_;
 };
 
 TEST_P(LeaderboardDbTest, CompiledMigrationsMatchTheSqlFiles) {
@@ -130,13 +120,13 @@ TEST_P(LeaderboardDbTest, CompiledMigrationsMatchTheSqlFiles) {
 
 TEST_P(LeaderboardDbTest, CreatesAFreshDatabaseAndReopensIt) {
   {
-    Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
     ASSERT_TRUE(db.ok()) << db.message();
     EXPECT_EQ(*ReadSchemaVersion(*db), 3);
     EXPECT_EQ(LeaderboardTables(*db), 6);
     ASSERT_TRUE(db->Exec("INSERT INTO users (name, created_at) VALUES ('bob', 1)").ok());
   }
-  Expected<sql::Database> again = OpenLeaderboardDatabase(location_);
+  Expected<sql::Database> again = OpenLeaderboardDatabase(database_);
   ASSERT_TRUE(again.ok()) << again.message();
   EXPECT_EQ(*ReadSchemaVersion(*again), 3);
   EXPECT_EQ(Count(*again, "SELECT COUNT(*) FROM users"), 1);
@@ -145,7 +135,7 @@ TEST_P(LeaderboardDbTest, CreatesAFreshDatabaseAndReopensIt) {
 // Version 2 adds the pose convention: the rows of a version 1 database read as camera-to-world.
 TEST_P(LeaderboardDbTest, MigratesAVersion1DatabaseKeepingItsRows) {
   WriteVersion1WithData();
-  Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
+  Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
   ASSERT_TRUE(db.ok()) << db.message();
   EXPECT_EQ(*ReadSchemaVersion(*db), 3);
   EXPECT_EQ(LeaderboardTables(*db), 6);
@@ -168,7 +158,7 @@ TEST_P(LeaderboardDbTest, RefusesANewerVersionAndLeavesTheDatabaseUntouched) {
   std::function<std::string()> snapshot;
   if (Postgres()) {
     {
-      Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
+      Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
       ASSERT_TRUE(db.ok()) << db.message();
       ASSERT_TRUE(db->Exec("INSERT INTO users (name, created_at) VALUES ('carol', 1)").ok());
     }
@@ -184,14 +174,14 @@ TEST_P(LeaderboardDbTest, RefusesANewerVersionAndLeavesTheDatabaseUntouched) {
              Lines(db, "SELECT name FROM users ORDER BY id");
     };
   } else {
-    std::filesystem::remove(location_);
+    std::filesystem::remove(database_);
     std::filesystem::copy_file(
-        testing::SourceDir() / "tests/fixtures/leaderboard_db/v99_future.sqlite", location_);
-    snapshot = [this] { return testing::ReadTextFile(location_); };
+        testing::SourceDir() / "tests/fixtures/leaderboard_db/v99_future.sqlite", database_);
+    snapshot = [this] { return testing::ReadTextFile(database_); };
   }
   const std::string before = snapshot();
   ASSERT_FALSE(before.empty());
-  Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
+  Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
   ASSERT_FALSE(db.ok());
   EXPECT_NE(db.message().find("schema version 99"), std::string::npos) << db.message();
   EXPECT_NE(db.message().find("up to 3"), std::string::npos) << db.message();
@@ -204,10 +194,10 @@ TEST_P(LeaderboardDbTest, RefusesANewerVersionAndLeavesTheDatabaseUntouched) {
 // lock. Before, the frozen worker of server/crash_recovery_test.cc blocked every open.
 TEST_P(LeaderboardDbTest, AnUpToDateDatabaseOpensWhileAnotherConnectionHoldsTheMigrationLock) {
   {
-    Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
     ASSERT_TRUE(db.ok()) << db.message();
   }
-  Expected<sql::Database> holder = OpenLeaderboardDatabase(location_);
+  Expected<sql::Database> holder = OpenLeaderboardDatabase(database_);
   ASSERT_TRUE(holder.ok()) << holder.message();
   Expected<sql::Transaction> held =
       sql::Transaction::Begin(*holder, sql::Transaction::Mode::kImmediate);
@@ -216,15 +206,13 @@ TEST_P(LeaderboardDbTest, AnUpToDateDatabaseOpensWhileAnotherConnectionHoldsTheM
   LeaderboardDbOptions quick;
   quick.busy_timeout = std::chrono::milliseconds(300);
   quick.statement_timeout = std::chrono::milliseconds(3000);
-  Expected<sql::Database> other = OpenLeaderboardDatabase(location_, quick);
+  Expected<sql::Database> other = OpenLeaderboardDatabase(database_, quick);
   ASSERT_TRUE(other.ok()) << other.message();
   EXPECT_EQ(*ReadSchemaVersion(*other), 3);
   EXPECT_EQ(Count(*other, "SELECT COUNT(*) FROM users"), 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, LeaderboardDbTest,
-                         ::testing::Values(DbBackend::kSqlite, DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(LeaderboardDbTest);
 
 // SQLite only: an empty file written by the sqlite3 CLI, and the WAL journal mode.
 TEST(LeaderboardDb, MigratesAnEmptyVersion0SqliteFile) {

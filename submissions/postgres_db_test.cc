@@ -6,22 +6,12 @@
 #include <gtest/gtest.h>
 
 #include "submissions/leaderboard_db.h"
-#include "tests/testing/postgres_cluster.h"
+#include "tests/testing/backend_test.h"
 
 namespace rio10 {
 namespace {
 
-class PostgresDbTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::string why;
-    cluster_ = testing::PostgresCluster::Shared(why);
-    if (cluster_ == nullptr) GTEST_SKIP() << why;
-    uri_ = cluster_->NewDatabaseUri();
-  }
-  testing::PostgresCluster* cluster_ = nullptr;
-  std::string uri_;
-};
+using PostgresDbTest = testing::PostgresTest;
 
 TEST(PostgresPlaceholders, NumberedAndBareBecomeDollarsOutsideLiterals) {
   EXPECT_EQ(postgres::DollarPlaceholders("a = ?1 AND b = ?12"), "a = $1 AND b = $12");

@@ -4,20 +4,19 @@
 #include <gtest/gtest.h>
 
 #include "submissions/leaderboard_db.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
 namespace {
 
-class UniqueViolationTest : public ::testing::TestWithParam<testing::DbBackend> {
+class UniqueViolationTest : public testing::BackendTest {
  protected:
   void SetUp() override {
-    std::string why;
-    const std::optional<std::string> location =
-        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-    if (!location) GTEST_SKIP() << why;
-    Expected<sql::Database> db = OpenLeaderboardDatabase(*location);
+    BackendTest::SetUp();
+    if (IsSkipped()) return;
+    Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
   }
@@ -36,7 +35,6 @@ class UniqueViolationTest : public ::testing::TestWithParam<testing::DbBackend> 
     return {!run.ok(), insert.ViolatedUnique()};
   }
 
-  testing::TempDir dir_;
   std::optional<sql::Database> db_;
 };
 
@@ -55,10 +53,7 @@ TEST_P(UniqueViolationTest, IsSetByADuplicateKeyOnly) {
   EXPECT_FALSE(token.ViolatedUnique());
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, UniqueViolationTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(UniqueViolationTest);
 
 }  // namespace
 }  // namespace rio10

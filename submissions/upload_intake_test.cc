@@ -17,6 +17,7 @@
 #include "eval/dataset/dataset.h"
 #include "eval/dataset/ground_truth.h"
 #include "submissions/crypto.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/leaderboard_fixture.h"
 #include "tests/testing/postgres_cluster.h"
@@ -28,14 +29,12 @@ namespace {
 
 constexpr std::int64_t kNoon = 1'700'000'000 - 1'700'000'000 % 86400 + 43200;  // 12:00 UTC
 
-class UploadIntakeTest : public ::testing::TestWithParam<testing::DbBackend> {
+class UploadIntakeTest : public testing::BackendTest {
  protected:
   void SetUp() override {
-    std::string why;
-    const std::optional<std::string> location =
-        testing::TestDatabaseLocation(GetParam(), dir_ / "lb.sqlite", why);
-    if (!location) GTEST_SKIP() << why;
-    location_ = *location;
+    BackendTest::SetUp();
+    if (IsSkipped()) return;
+    location_ = database_;
     world_ = testing::WriteTestWorld(dir_.path());
     Expected<Dataset> dataset = Dataset::Open(world_.data);
     ASSERT_TRUE(dataset.ok()) << dataset.message();
@@ -52,7 +51,7 @@ class UploadIntakeTest : public ::testing::TestWithParam<testing::DbBackend> {
       ASSERT_TRUE(store.ok()) << store.message();
       store_.emplace(std::move(*store));
     }
-    Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(*location);
+    Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(database_);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
     context_.benchmark = &dataset_->benchmark();
@@ -139,7 +138,6 @@ class UploadIntakeTest : public ::testing::TestWithParam<testing::DbBackend> {
     return q.GetString(0);
   }
 
-  testing::TempDir dir_;
   std::string location_;  // the SQLite file or the PostgreSQL URI
   testing::TestWorld world_;
   std::optional<Dataset> dataset_;
@@ -496,14 +494,8 @@ TEST_P(UploadIntakeTest, AnUnknownConventionIsABadFieldListingTheNames) {
   EXPECT_EQ(Count("SELECT COUNT(*) FROM submissions"), 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, UploadIntakeTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
-INSTANTIATE_TEST_SUITE_P(Backends, ConventionHintsTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(UploadIntakeTest);
+RIO10_INSTANTIATE_BACKENDS(ConventionHintsTest);
 
 TEST(MetadataRules, NameTheFieldAndTheRule) {
   EXPECT_TRUE(CheckMethodName("My method").ok());

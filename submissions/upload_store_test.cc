@@ -8,6 +8,7 @@
 #include "metrics/base/gzip.h"
 #include "submissions/crypto.h"
 #include "submissions/job_queue.h"
+#include "tests/testing/backend_test.h"
 #include "tests/testing/fixture_files.h"
 #include "tests/testing/leaderboard_fixture.h"
 #include "tests/testing/postgres_cluster.h"
@@ -167,19 +168,14 @@ TEST(UploadStore, DiscardRemovesOnlyAnUnreferencedFileThisUploadWrote) {
 
 // Both stores: bytes attached inside a transaction that rolls back leave nothing (the uploads
 // row goes with it; a folder store's file goes with Discard); a committed one stays.
-class UploadStoreStepsTest : public ::testing::TestWithParam<testing::DbBackend> {};
+class UploadStoreStepsTest : public testing::BackendTest {};
 
 TEST_P(UploadStoreStepsTest, AttachedBytesCommitOrRollBackWithTheTransaction) {
-  testing::TempDir dir;
-  std::string why;
-  const std::optional<std::string> location =
-      testing::TestDatabaseLocation(GetParam(), dir / "lb.sqlite", why);
-  if (!location) GTEST_SKIP() << why;
-  Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(*location);
+  Expected<sql::Database> db = testing::OpenLeaderboardWithUsers(database_);
   ASSERT_TRUE(db.ok()) << db.message();
   const bool in_database = GetParam() == testing::DbBackend::kPostgres;
   const UploadStore store =
-      in_database ? UploadStore::InDatabase() : *UploadStore::Open(dir / "store");
+      in_database ? UploadStore::InDatabase() : *UploadStore::Open(dir_ / "store");
   auto stored = [&](const std::string& digest) {
     return in_database ? store.Get(digest, &*db).ok() : store.Contains(digest);
   };
@@ -205,10 +201,7 @@ TEST_P(UploadStoreStepsTest, AttachedBytesCommitOrRollBackWithTheTransaction) {
   EXPECT_EQ(*store.Get(committed->sha256_hex, &*db), "committed\n");
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, UploadStoreStepsTest,
-                         ::testing::Values(testing::DbBackend::kSqlite,
-                                           testing::DbBackend::kPostgres),
-                         testing::DbBackendName());
+RIO10_INSTANTIATE_BACKENDS(UploadStoreStepsTest);
 
 TEST(DecodeUpload, PassesPlainTextAndInflatesGzipIncludingMultipleMembers) {
   const DecodedUpload plain = DecodeUpload("a b c\n", 100);
