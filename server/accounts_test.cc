@@ -31,8 +31,7 @@ class AccountsTest : public testing::BackendTest {
   void SetUp() override {
     BackendTest::SetUp();
     if (IsSkipped()) return;
-    location_ = database_;
-    Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
   }
@@ -57,7 +56,6 @@ class AccountsTest : public testing::BackendTest {
     return session.ok() ? *session : std::nullopt;
   }
 
-  std::string location_;  // the SQLite file or the PostgreSQL URI
   std::optional<sql::Database> db_;
 };
 
@@ -111,7 +109,7 @@ TEST_P(AccountsTest, TwoCreationsOfOneNameAtOnceMakeOneUserAndOneClearRefusal) {
   const bool postgres = GetParam() == testing::DbBackend::kPostgres;
   std::vector<sql::Database> connections;
   for (int i = 0; i < 3; ++i) {
-    Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
     ASSERT_TRUE(db.ok()) << db.message();
     connections.push_back(std::move(*db));
   }

@@ -139,11 +139,6 @@ RawAnswer RawExchange(int port, const std::string& first, const std::string& the
 
 class ServerTest : public testing::BackendTest {
  protected:
-  void SetUp() override {
-    BackendTest::SetUp();
-    if (IsSkipped()) return;
-    db_location_ = database_;
-  }
   // `adjust` changes the options before the start; without `run` the socket listens but
   // nothing accepts until RunServer().
   void StartServer(int scoring_workers, SubmissionLimits limits = {3, 10},
@@ -152,7 +147,7 @@ class ServerTest : public testing::BackendTest {
     ServerOptions options;
     options.data_root = world_.data;
     options.hidden_gt_dir = world_.hidden;
-    options.db_path = db_location_;
+    options.db_path = database_;
     options.store_dir = dir_ / "store";
     options.port = 0;
     options.http_threads = 8;
@@ -240,7 +235,6 @@ class ServerTest : public testing::BackendTest {
     EXPECT_EQ(res->get_header_value("Content-Type"), "application/json");
   }
 
-  std::string db_location_;  // the SQLite file or the PostgreSQL URI
   testing::TestWorld world_;
   std::string ann_, ben_;
   std::unique_ptr<LeaderboardServer> server_;
@@ -306,7 +300,7 @@ TEST_P(ServerTest, ValidationFailureIs422WithTheLineLevelReportAndStoresNothing)
   if (GetParam() == testing::DbBackend::kSqlite) {
     EXPECT_TRUE(std::filesystem::is_empty(dir_ / "store/objects"));
   } else {  // PostgreSQL keeps uploads in the database
-    Expected<sql::Database> db = OpenLeaderboardDatabase(db_location_);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
     ASSERT_TRUE(db.ok()) << db.message();
     EXPECT_EQ(*sql::QueryInt64(*db, "SELECT COUNT(*) FROM uploads"), 0);
   }
@@ -591,7 +585,7 @@ TEST_P(ServerTest, InvalidUtf8NeverAbortsOrBreaksTheBoard) {
   const std::int64_t id = Json::parse(accepted->body)["id"].get<std::int64_t>();
   WaitFinished(id, ann_);
   {
-    Expected<sql::Database> db = OpenLeaderboardDatabase(db_location_);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
     ASSERT_TRUE(db.ok()) << db.message();
     if (GetParam() == testing::DbBackend::kPostgres) {
       GTEST_SKIP() << "PostgreSQL refuses invalid UTF-8 in text columns itself: no such row "

@@ -22,8 +22,7 @@ class JobQueueTest : public testing::BackendTest {
   void SetUp() override {
     BackendTest::SetUp();
     if (IsSkipped()) return;
-    location_ = database_;
-    Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
+    Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
     ASSERT_TRUE(db.ok()) << db.message();
     db_.emplace(std::move(*db));
     ASSERT_TRUE(db_->Exec("INSERT INTO users (id, name, created_at) VALUES (1, 'ann', 0), "
@@ -54,7 +53,6 @@ class JobQueueTest : public testing::BackendTest {
     EXPECT_TRUE(*q.Step());
     return q.GetString(0);
   }
-  std::string location_;  // the SQLite file or the PostgreSQL URI
   std::optional<sql::Database> db_;
   EnqueueOutcome last_;
 };
@@ -95,7 +93,7 @@ TEST_P(JobQueueTest, ConcurrentClaimersOverSeparateConnectionsNeverShareAJob) {
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t) {
     threads.emplace_back([&, t] {
-      Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
+      Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
       ASSERT_TRUE(db.ok());
       while (true) {
         Expected<std::optional<ClaimedJob>> job =
@@ -213,7 +211,7 @@ TEST_P(JobQueueTest, ParallelUploadsNeverExceedTheDailyTestQuota) {
   std::vector<std::thread> threads;
   for (int t = 0; t < 8; ++t) {
     threads.emplace_back([&] {
-      Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
+      Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
       ASSERT_TRUE(db.ok()) << db.message();
       for (int i = 0; i < 3; ++i) {
         NewSubmission s;

@@ -34,7 +34,6 @@ class UploadIntakeTest : public testing::BackendTest {
   void SetUp() override {
     BackendTest::SetUp();
     if (IsSkipped()) return;
-    location_ = database_;
     world_ = testing::WriteTestWorld(dir_.path());
     Expected<Dataset> dataset = Dataset::Open(world_.data);
     ASSERT_TRUE(dataset.ok()) << dataset.message();
@@ -89,7 +88,7 @@ class UploadIntakeTest : public testing::BackendTest {
     std::vector<std::thread> threads;
     for (std::size_t i = 0; i < texts.size(); ++i) {
       threads.emplace_back([&, i] {
-        Expected<sql::Database> db = OpenLeaderboardDatabase(location_);
+        Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
         {
           std::unique_lock<std::mutex> lock(mutex);
           ++ready;
@@ -138,7 +137,6 @@ class UploadIntakeTest : public testing::BackendTest {
     return q.GetString(0);
   }
 
-  std::string location_;  // the SQLite file or the PostgreSQL URI
   testing::TestWorld world_;
   std::optional<Dataset> dataset_;
   std::vector<FrameId> val_frames_;
