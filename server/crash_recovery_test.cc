@@ -76,8 +76,7 @@ class CrashRecoveryTest : public testing::BackendTest {
                                      "--quiet"};
     args.insert(args.end(), extra.begin(), extra.end());
     auto serve = std::make_unique<ChildProcess>(args, dir_ / ("serve" + std::to_string(++runs_)));
-    const std::string port =
-        serve->WaitForOutput(R"(listening on http://127\.0\.0\.1:(\d+)/)", seconds(20));
+    const std::string port = serve->WaitForListeningPort(seconds(20));
     EXPECT_FALSE(port.empty()) << "rio10 serve did not start: " << serve->Stderr();
     client_ = std::make_unique<httplib::Client>("127.0.0.1", port.empty() ? 1 : std::stoi(port));
     client_->set_read_timeout(20, 0);

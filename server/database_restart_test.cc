@@ -110,8 +110,7 @@ class DatabaseRestartTest : public testing::PostgresTest {
                                      "--quiet"};
     args.insert(args.end(), more.begin(), more.end());
     auto serve = std::make_unique<ChildProcess>(args, dir_ / "serve");
-    const std::string found =
-        serve->WaitForOutput(R"(listening on http://127\.0\.0\.1:(\d+)/)", seconds(30));
+    const std::string found = serve->WaitForListeningPort(seconds(30));
     EXPECT_FALSE(found.empty()) << "rio10 serve did not start: " << serve->Stderr();
     port = found.empty() ? 1 : std::stoi(found);
     return serve;

@@ -244,9 +244,7 @@ TEST_F(DatasetFingerprintTest, AWorkerWithAChangedDepthMapRefusesToStart) {
       {"serve", "--data", world_.data.string(), "--hidden-gt", world_.hidden.string(), "--db",
        db.string(), "--store", store.string(), "--port", "0", "--workers", "0", "--quiet"},
       dir_ / "serve");
-  ASSERT_FALSE(
-      serve.WaitForOutput(R"(listening on http://127\.0\.0\.1:(\d+)/)", seconds(30)).empty())
-      << serve.Stderr();
+  ASSERT_FALSE(serve.WaitForListeningPort(seconds(30)).empty()) << serve.Stderr();
   const testing::TestWorld changed = Copy("changed");
   FlipOneByteOfThePixels(ValDepth(changed, 2));
   const std::string refused = StderrOfARefusedWorker(
@@ -278,8 +276,7 @@ TEST_F(DatasetFingerprintTest, AWorkerWithDepthStoresOfOtherDepthMapsRefusesToSt
       {"serve", "--data", world_.data.string(), "--hidden-gt", world_.hidden.string(), "--db",
        db.string(), "--store", store.string(), "--port", "0", "--workers", "0", "--quiet"},
       dir_ / "serve");
-  const std::string port =
-      serve.WaitForOutput(R"(listening on http://127\.0\.0\.1:(\d+)/)", seconds(30));
+  const std::string port = serve.WaitForListeningPort(seconds(30));
   ASSERT_FALSE(port.empty()) << serve.Stderr();
 
   const testing::TestWorld changed = Copy("changed");

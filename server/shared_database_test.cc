@@ -53,8 +53,7 @@ class SharedDatabaseTest : public testing::PostgresTest {
                                  "0", "--jobs-per-user", "100", "--test-per-day",
                                  std::to_string(kTestQuota), "--max-attempts", "20", "--quiet"},
         dir_ / ("serve" + std::to_string(index)));
-    const std::string found =
-        serve->WaitForOutput(R"(listening on http://127\.0\.0\.1:(\d+)/)", seconds(30));
+    const std::string found = serve->WaitForListeningPort(seconds(30));
     EXPECT_FALSE(found.empty()) << "rio10 serve did not start: " << serve->Stderr();
     port = found.empty() ? 1 : std::stoi(found);
     return serve;

@@ -47,8 +47,7 @@ class SubmitCliTest : public testing::BackendTest {
             "serve", "--data", world_.data.string(), "--hidden-gt", world_.hidden.string(), "--db",
             db_, "--store", (dir_ / "store").string(), "--port", "0", "--workers", "1", "--quiet"},
         dir_ / "serve");
-    const std::string port = serve_->WaitForOutput(R"(listening on http://127\.0\.0\.1:(\d+)/)",
-                                                   std::chrono::seconds(20));
+    const std::string port = serve_->WaitForListeningPort(std::chrono::seconds(20));
     ASSERT_FALSE(port.empty()) << serve_->Stderr();
     url_ = "http://127.0.0.1:" + port;
   }

@@ -60,8 +60,7 @@ TEST(ServePortTest, ASecondServerOnAPortInUseIsRefusedAndNamesThePort) {
   testing::TempDir dir;
   const testing::TestWorld world = testing::WriteTestWorld(dir.path());
   ChildProcess first(ServeArgs(world, dir.path(), "first", "0"), dir / "first");
-  const std::string port =
-      first.WaitForOutput(R"(listening on http://127\.0\.0\.1:(\d+)/)", std::chrono::seconds(30));
+  const std::string port = first.WaitForListeningPort(std::chrono::seconds(30));
   ASSERT_FALSE(port.empty()) << first.Stderr();
 
   // Through timeout(1): without the fix the second server would run (and answer) forever.

@@ -89,6 +89,11 @@ class ChildProcess {
     }
     return "";
   }
+  // The port of `rio10 serve`'s "listening on http://127.0.0.1:PORT/" line; empty when it ended
+  // or did not print it within `timeout`.
+  std::string WaitForListeningPort(std::chrono::milliseconds timeout) {
+    return WaitForOutput(R"(listening on http://127\.0\.0\.1:(\d+)/)", timeout);
+  }
 
  private:
   int SignalAndWait(int signal) {
