@@ -14,6 +14,7 @@
 #include "submissions/leaderboard_db.h"
 #include "submissions/upload_store.h"
 #include "tests/testing/backend_test.h"
+#include "tests/testing/leaderboard_backend_test.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 
@@ -26,15 +27,8 @@ bool IsLowerHex(const std::string& text) {
   return text.find_first_not_of("0123456789abcdef") == std::string::npos;
 }
 
-class AccountsTest : public testing::BackendTest {
+class AccountsTest : public testing::LeaderboardBackendTest {
  protected:
-  void SetUp() override {
-    BackendTest::SetUp();
-    if (IsSkipped()) return;
-    Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
-    ASSERT_TRUE(db.ok()) << db.message();
-    db_.emplace(std::move(*db));
-  }
   std::string Text(const std::string& sql) {
     sql::Query q(db_->Prepare(sql));
     EXPECT_TRUE(*q.Step()) << sql;
@@ -55,8 +49,6 @@ class AccountsTest : public testing::BackendTest {
     EXPECT_TRUE(session.ok()) << session.message();
     return session.ok() ? *session : std::nullopt;
   }
-
-  std::optional<sql::Database> db_;
 };
 
 TEST(UserNames, AllowLettersDigitsAndPunctuationWithinForty) {

@@ -9,6 +9,7 @@
 
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/backend_test.h"
+#include "tests/testing/leaderboard_backend_test.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 
@@ -19,14 +20,11 @@ namespace {
 
 using Json = nlohmann::json;
 
-class RequestAuthTest : public testing::BackendTest {
+class RequestAuthTest : public testing::LeaderboardBackendTest {
  protected:
   void SetUp() override {
-    BackendTest::SetUp();
-    if (IsSkipped()) return;
-    Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
-    ASSERT_TRUE(db.ok()) << db.message();
-    db_.emplace(std::move(*db));
+    LeaderboardBackendTest::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
     Expected<NewToken> ann = AddUser(*db_, "ann", 0);
     ASSERT_TRUE(ann.ok()) << ann.message();
     token_ = ann->token;
@@ -47,7 +45,6 @@ class RequestAuthTest : public testing::BackendTest {
     return Json::parse(res.body)["error"]["code"].get<std::string>();
   }
 
-  std::optional<sql::Database> db_;
   std::string token_;
   Session session_;
 };

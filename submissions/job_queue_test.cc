@@ -9,6 +9,7 @@
 
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/backend_test.h"
+#include "tests/testing/leaderboard_backend_test.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 
@@ -17,14 +18,11 @@ namespace {
 
 constexpr std::int64_t kNoon = 1'700'000'000 - 1'700'000'000 % 86400 + 43200;  // 12:00 UTC
 
-class JobQueueTest : public testing::BackendTest {
+class JobQueueTest : public testing::LeaderboardBackendTest {
  protected:
   void SetUp() override {
-    BackendTest::SetUp();
-    if (IsSkipped()) return;
-    Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
-    ASSERT_TRUE(db.ok()) << db.message();
-    db_.emplace(std::move(*db));
+    LeaderboardBackendTest::SetUp();
+    if (IsSkipped() || HasFatalFailure()) return;
     ASSERT_TRUE(db_->Exec("INSERT INTO users (id, name, created_at) VALUES (1, 'ann', 0), "
                           "(2, 'ben', 0)")
                     .ok());
@@ -53,7 +51,6 @@ class JobQueueTest : public testing::BackendTest {
     EXPECT_TRUE(*q.Step());
     return q.GetString(0);
   }
-  std::optional<sql::Database> db_;
   EnqueueOutcome last_;
 };
 

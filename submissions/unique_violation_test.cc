@@ -5,21 +5,15 @@
 
 #include "submissions/leaderboard_db.h"
 #include "tests/testing/backend_test.h"
+#include "tests/testing/leaderboard_backend_test.h"
 #include "tests/testing/postgres_cluster.h"
 #include "tests/testing/temp_dir.h"
 
 namespace rio10 {
 namespace {
 
-class UniqueViolationTest : public testing::BackendTest {
+class UniqueViolationTest : public testing::LeaderboardBackendTest {
  protected:
-  void SetUp() override {
-    BackendTest::SetUp();
-    if (IsSkipped()) return;
-    Expected<sql::Database> db = OpenLeaderboardDatabase(database_);
-    ASSERT_TRUE(db.ok()) << db.message();
-    db_.emplace(std::move(*db));
-  }
   // Runs the insert of a user row; returns whether it failed and ViolatedUnique afterwards.
   std::pair<bool, bool> InsertUser(std::optional<std::int64_t> id, std::string_view name,
                                    std::optional<std::int64_t> created_at) {
@@ -34,8 +28,6 @@ class UniqueViolationTest : public testing::BackendTest {
     const Status run = insert.Run();
     return {!run.ok(), insert.ViolatedUnique()};
   }
-
-  std::optional<sql::Database> db_;
 };
 
 TEST_P(UniqueViolationTest, IsSetByADuplicateKeyOnly) {
