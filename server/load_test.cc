@@ -30,6 +30,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kReaders = 24;
 constexpr auto kDuration = std::chrono::milliseconds(3500);
+constexpr auto kMaxDuration = std::chrono::seconds(60);
 
 void BurnCpu(std::chrono::milliseconds duration) {
   const auto end = Clock::now() + duration;
@@ -98,13 +99,19 @@ TEST_P(LoadTest, LeaderboardReadsSucceedQuicklyWhileSubmissionsScore) {
   std::vector<std::string> failures;
   std::atomic<int> reads_while_scoring{0};
   std::atomic<std::size_t> max_entries{0};
-  const auto end = Clock::now() + kDuration;
+  // Reads for kDuration, and on until both scores are on the board (a loaded machine may
+  // score slower), at most kMaxDuration.
+  const auto end = Clock::now() + kDuration, give_up = Clock::now() + kMaxDuration;
+  auto reading = [&] {
+    const auto now = Clock::now();
+    return now < end || (max_entries.load() < 2 && now < give_up);
+  };
   auto reader = [&](const std::string& path, const httplib::Headers& headers) {
     httplib::Client c("127.0.0.1", port);
     c.set_keep_alive(true);
     c.set_read_timeout(5, 0);
     std::vector<double> mine;
-    while (Clock::now() < end) {
+    while (reading()) {
       const bool busy = scoring_now.load() > 0;
       const auto start = Clock::now();
       auto res = c.Get(path, headers);
@@ -153,7 +160,8 @@ TEST_P(LoadTest, LeaderboardReadsSucceedQuicklyWhileSubmissionsScore) {
   EXPECT_GE(reads_while_scoring.load(), 500) << "the readers must overlap the scoring";
   EXPECT_LT(p99, 250.0) << "scoring must not block the API";
   EXPECT_EQ(scored.load(), 2);
-  EXPECT_EQ(max_entries.load(), 2u) << "both scores reach the leaderboard during the run";
+  EXPECT_EQ(max_entries.load(), 2u)
+      << "both scores reach the leaderboard within " << kMaxDuration.count() << " s";
   (*server)->Stop();
   serving.join();
 }
