@@ -163,19 +163,19 @@ Expected<std::vector<SequenceDepths>> ListDepths(const Dataset& dataset, Split s
 
 // Decodes every depth map without a checksum yet, on `threads` threads, with progress.
 void ComputeChecksums(std::vector<SequenceDepths>& sequences, const FingerprintOptions& options) {
-  std::vector<FrameDepth*> todo;
+  std::vector<FrameDepth*> unread;
   for (SequenceDepths& s : sequences) {
     for (FrameDepth& f : s.frames) {
-      if (!f.checksum && f.stamp.exists) todo.push_back(&f);
+      if (!f.checksum && f.stamp.exists) unread.push_back(&f);
     }
   }
-  if (todo.empty()) return;
-  Progress progress("dataset fingerprint: depth maps read", todo.size(), options.quiet);
+  if (unread.empty()) return;
+  Progress progress("dataset fingerprint: depth maps read", unread.size(), options.quiet);
   std::atomic<std::size_t> next{0};
   const auto work = [&] {
     DepthImage depth_mm;
-    for (std::size_t i = next.fetch_add(1); i < todo.size(); i = next.fetch_add(1)) {
-      FrameDepth& f = *todo[i];
+    for (std::size_t i = next.fetch_add(1); i < unread.size(); i = next.fetch_add(1)) {
+      FrameDepth& f = *unread[i];
       if (ReadDepthPngFast(f.file, &depth_mm).ok()) {
         f.checksum = DepthPixelChecksum(depth_mm.pixels.data(), depth_mm.pixels.size());
       }
@@ -184,7 +184,7 @@ void ComputeChecksums(std::vector<SequenceDepths>& sequences, const FingerprintO
   };
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const std::size_t threads = std::min<std::size_t>(
-      todo.size(), options.threads > 0 ? static_cast<std::size_t>(options.threads) : cores);
+      unread.size(), options.threads > 0 ? static_cast<std::size_t>(options.threads) : cores);
   std::vector<std::thread> pool;
   for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
