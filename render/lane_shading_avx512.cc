@@ -161,6 +161,38 @@ RIO10_AVX512 void ShadePacket(const RTCRayHit16& rh, const int* valid, int col0,
   }
 }
 
+// lane_rows.h's SetUpRow for both rows at once, in whole 512-bit stores: Embree loads each field
+// of the packet in one 512-bit load, which two 256-bit stores could not forward to.
+RIO10_AVX512 inline void SetUpPacket(const RayCamera& cam, int col0, int row0, __m512i valid_lanes,
+                                     RTCRayHit16& rh, int* valid) {
+  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7);
+  const __m512 fc = _mm512_cvtepi32_ps(_mm512_add_epi32(Set(col0), lane));
+  const __m512 fr = _mm512_mask_blend_ps(0xFF00, Set(static_cast<float>(row0)),
+                                         Set(static_cast<float>(row0 + 1)));
+  _mm512_store_si512(valid, valid_lanes);
+  _mm512_store_ps(rh.ray.org_x, Set(cam.org[0]));
+  _mm512_store_ps(rh.ray.org_y, Set(cam.org[1]));
+  _mm512_store_ps(rh.ray.org_z, Set(cam.org[2]));
+  auto dir = [&](int k) RIO10_AVX512 {
+    return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(fc, Set(cam.dir_col[k])),
+                                       _mm512_mul_ps(fr, Set(cam.dir_row[k]))),
+                         Set(cam.dir_base[k]));
+  };
+  _mm512_store_ps(rh.ray.dir_x, dir(0));
+  _mm512_store_ps(rh.ray.dir_y, dir(1));
+  _mm512_store_ps(rh.ray.dir_z, dir(2));
+  _mm512_store_ps(rh.ray.tnear, Set(cam.near_m));
+  _mm512_store_ps(rh.ray.tfar, Set(cam.far_m));
+  _mm512_store_ps(rh.ray.time, _mm512_setzero_ps());
+  _mm512_store_si512(rh.ray.mask, Set(-1));
+  _mm512_store_si512(rh.ray.id, _mm512_setzero_si512());
+  _mm512_store_si512(rh.ray.flags, _mm512_setzero_si512());
+  const __m512i invalid_id = Set(static_cast<int>(RTC_INVALID_GEOMETRY_ID));
+  _mm512_store_si512(rh.hit.geomID, invalid_id);
+  _mm512_store_si512(rh.hit.primID, invalid_id);
+  _mm512_store_si512(rh.hit.instID[0], invalid_id);
+}
+
 }  // namespace
 
 RIO10_AVX512 void TraceTileAvx512(RTCScene scene, RTCIntersectContext& context,
@@ -173,8 +205,9 @@ RIO10_AVX512 void TraceTileAvx512(RTCScene scene, RTCIntersectContext& context,
       alignas(64) RTCRayHit16 rh;
       alignas(64) int valid[16];
       const __m256i inside = ColumnsInside(pc0, col1);
-      SetUpRow(cam, pc0, pr0, inside, 0, rh, valid);
-      SetUpRow(cam, pc0, pr0 + 1, pr0 + 1 < row1 ? inside : _mm256_setzero_si256(), 8, rh, valid);
+      const __m512i valid_lanes = _mm512_inserti64x4(
+          _mm512_castsi256_si512(inside), pr0 + 1 < row1 ? inside : _mm256_setzero_si256(), 1);
+      SetUpPacket(cam, pc0, pr0, valid_lanes, rh, valid);
       rtcIntersect16(valid, scene, &context, &rh);
       ShadePacket(rh, valid, pc0, pr0, pr0 + 1 < row1 ? 2 : 1,
                   std::min(ray_trace::kPacketCols, col1 - pc0), source, target);
