@@ -11,10 +11,15 @@
 
 namespace rio10 {
 
+// How the prefilter walks its lines: eight at once in AVX-512 lanes where the CPU has them,
+// else two per SSE2 register (kTwoLanes forces that walk; both make the same decisions).
+enum class ChainWalk { kWidest, kTwoLanes };
+
 struct ViewContextOptions {
   // Discard, before Qhull, points proven not to be hull vertices (below). Off: every valid
   // pixel goes to Qhull (the reference; same volume to rounding, slower).
   bool prefilter = true;
+  ChainWalk walk = ChainWalk::kWidest;
 };
 
 struct ViewContextResult {

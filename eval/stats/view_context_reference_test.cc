@@ -3,7 +3,8 @@
 // at a time): the points handed to Qhull and the volume must be the same to the bit, on the
 // depth maps of a synthetic world and on ones built for near-ties (flat walls, depth steps,
 // sparse rows, the rows and columns through the optical axis), where the 2D form of the test
-// must hand the close calls to the 3D definition.
+// must hand the close calls to the 3D definition. Both walks are checked: eight lines in AVX-512
+// lanes (where the CPU has them) and two per SSE2 register.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -99,15 +100,24 @@ ViewContextResult ReferenceViewContext(DepthView depth_mm, const Intrinsics& int
   return result;
 }
 
-// Returns the prefilter's result (for its counters).
+// Both walks of the prefilter (AVX-512 lanes where this CPU has them, and the SSE2 one)
+// against the reference; returns the prefilter's result (for its counters).
 ViewContextResult ExpectSameAsReference(const DepthImage& depth, const Intrinsics& k,
                                         const std::string& what) {
-  const ViewContextResult fast = ViewContext(depth, k).value();
   const ViewContextResult reference = ReferenceViewContext(depth, k);
-  EXPECT_EQ(fast.points, reference.points) << what;
-  EXPECT_EQ(fast.hull_input, reference.hull_input) << what;
-  EXPECT_EQ(fast.volume_m3, reference.volume_m3) << what;  // to the bit
-  EXPECT_LE(fast.exact_side_tests, fast.side_tests) << what;
+  ViewContextOptions two_lanes;
+  two_lanes.walk = ChainWalk::kTwoLanes;
+  const ViewContextResult fast = ViewContext(depth, k).value();
+  const ViewContextResult sse2 = ViewContext(depth, k, two_lanes).value();
+  for (const ViewContextResult* walk : {&fast, &sse2}) {
+    const std::string which = what + (walk == &fast ? ", widest walk" : ", two-lane walk");
+    EXPECT_EQ(walk->points, reference.points) << which;
+    EXPECT_EQ(walk->hull_input, reference.hull_input) << which;
+    EXPECT_EQ(walk->volume_m3, reference.volume_m3) << which;  // to the bit
+    EXPECT_LE(walk->exact_side_tests, walk->side_tests) << which;
+  }
+  EXPECT_EQ(fast.side_tests, sse2.side_tests) << what;
+  EXPECT_EQ(fast.exact_side_tests, sse2.exact_side_tests) << what;
   return fast;
 }
 
