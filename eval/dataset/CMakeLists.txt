@@ -8,7 +8,7 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/benchmark_data/official_benchmark_dat
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              benchmark_data/metadata.json benchmark_data/intrinsics.txt)
 rio10_library(dataset DEPS rio10_formats rio10_metrics nlohmann_json::nlohmann_json TBB::tbb
-              PkgConfig::ZSTD PkgConfig::DEFLATE)
+              PkgConfig::ZSTD)
 target_sources(rio10_dataset PRIVATE ${RIO10_BENCHMARK_CC})
 # The depth store (depth_store_codec.cc): lz4 or zstd frames, XXH3 checksums.
 target_link_libraries(rio10_dataset PRIVATE PkgConfig::LZ4 PkgConfig::XXHASH)

@@ -20,30 +20,41 @@ std::string SceneFolder(SequenceId sequence) {
   return sequence.ToString().substr(0, 5);  // "seq02"
 }
 
-// The bytes of a dataset image: missing and empty files told apart (the decoders of
-// metrics/base/image_decode.h check the signature and say why the rest fails).
-Expected<std::string> ReadImageBytes(const fs::path& path) {
+// The bytes of a dataset image into `bytes`: missing and empty files told apart (the decoders
+// of metrics/base/image_decode.h check the signature and say why the rest fails).
+Status ReadImageBytesInto(const fs::path& path, std::string& bytes) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return Error{path.string() + ": file not found"};
-  Expected<std::string> bytes = ReadFile(path);
-  if (!bytes) return bytes.error();
-  if (bytes->empty()) return Error{path.string() + ": file is empty"};
-  return bytes;
+  if (Status read = ReadFileInto(path, bytes); !read) return read;
+  if (bytes.empty()) return Error{path.string() + ": file is empty"};
+  return OkStatus();
 }
 
-// A one-channel PNG (IMREAD_UNCHANGED) of an allowed bit depth; `what` names the image kind.
-Expected<Image<std::uint16_t>> ReadGreyPngFile(const fs::path& path, bool eight_bit_allowed,
-                                               const char* what) {
-  Expected<std::string> bytes = ReadImageBytes(path);
-  if (!bytes) return bytes.error();
+// A one-channel PNG (IMREAD_UNCHANGED) of an allowed bit depth into `image`; `what` names the
+// image kind; `bytes` and `image` are buffers the caller may reuse.
+Status ReadGreyPngInto(const fs::path& path, bool eight_bit_allowed, const char* what,
+                       std::string& bytes, Image<std::uint16_t>& image) {
+  if (Status read = ReadImageBytesInto(path, bytes); !read) return read;
   const std::string name = path.string();
-  Expected<PngLayout> layout = ReadPngLayout(*bytes, name);
+  Expected<PngLayout> layout = ReadPngLayout(bytes, name);
   if (!layout) return layout.error();
   if (layout->channels != 1 || (layout->bit_depth == 8 && !eight_bit_allowed)) {
     return Error{name + ": expected " + what + ", found " + layout->Describe()};
   }
-  return DecodeGreyPng(*bytes, name);
+  return DecodeGreyPngInto(bytes, name, image);
 }
+
+Expected<Image<std::uint16_t>> ReadGreyPngFile(const fs::path& path, bool eight_bit_allowed,
+                                               const char* what) {
+  std::string bytes;
+  Image<std::uint16_t> image;
+  if (Status s = ReadGreyPngInto(path, eight_bit_allowed, what, bytes, image); !s) {
+    return s.error();
+  }
+  return image;
+}
+
+constexpr const char* kDepthPngKind = "a 16-bit single-channel depth PNG";
 
 }  // namespace
 
@@ -165,13 +176,17 @@ Status WritePoseMatrixFile(const fs::path& path, const Pose& world_from_cam) {
 }
 
 Expected<DepthImage> ReadDepthPng(const fs::path& path) {
-  return ReadGreyPngFile(path, false, "a 16-bit single-channel depth PNG");
+  return ReadGreyPngFile(path, false, kDepthPngKind);
+}
+
+Status ReadDepthPngInto(const fs::path& path, std::string& file_bytes, DepthImage& depth_mm) {
+  return ReadGreyPngInto(path, false, kDepthPngKind, file_bytes, depth_mm);
 }
 
 Expected<ColorImage> ReadColorImage(const fs::path& path) {
-  Expected<std::string> bytes = ReadImageBytes(path);
-  if (!bytes) return bytes.error();
-  return DecodeColorImage(*bytes, path.string());
+  std::string bytes;
+  if (Status read = ReadImageBytesInto(path, bytes); !read) return read.error();
+  return DecodeColorImage(bytes, path.string());
 }
 
 Expected<InstanceImage> ReadInstancePng(const fs::path& path) {

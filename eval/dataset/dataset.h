@@ -56,6 +56,10 @@ Status WritePoseMatrixFile(const std::filesystem::path& path, const Pose& world_
 
 // 16-bit single-channel PNG, depth in millimetres (0 = no surface).
 Expected<DepthImage> ReadDepthPng(const std::filesystem::path& path);
+// ReadDepthPng into `depth_mm` with the file read into `file_bytes`, both buffers reused across
+// calls (eval/dataset/depth_png.h keeps one a thread): the same checks and messages.
+Status ReadDepthPngInto(const std::filesystem::path& path, std::string& file_bytes,
+                        DepthImage& depth_mm);
 // 8-bit colour image (JPG or PNG), returned as RGB.
 Expected<ColorImage> ReadColorImage(const std::filesystem::path& path);
 // Instance ids per pixel: 16-bit or 8-bit single-channel PNG (0 = none).

@@ -1,8 +1,8 @@
-// Fast reader for the 16-bit greyscale depth PNGs of the RIO10 layout
-// (docs/FORMATS.md#dataset-layout): chunks parsed here, the zlib stream inflated with libdeflate
-// (about 2-3x faster than zlib, which libspng uses), PNG row filters undone in place.
-// Only what depth maps use: 16-bit, greyscale, not interlaced; anything else falls back to the
-// general decoder (eval/dataset/dataset.h ReadDepthPng), so every valid PNG is still read.
+// The eval path's depth reader for the 16-bit greyscale depth PNGs of the RIO10 layout
+// (docs/FORMATS.md#dataset-layout): ReadDepthPng (eval/dataset/dataset.h) with the file bytes
+// in a thread's buffer and the pixels in the caller's, so reading one depth map a frame
+// allocates nothing. The same checks, decoder (metrics/base/image_decode.h, whose fast path
+// metrics/base/png_plain_decode.h is the one PNG inflate and unfilter code) and messages.
 #pragma once
 
 #include <filesystem>

@@ -31,10 +31,27 @@ DepthImage Pattern(int width, int height) {
   return depth;
 }
 
+// The IDAT chunks of a PNG file (by their type bytes; the test images hold no such text).
+int IdatCount(const fs::path& path) {
+  const std::string bytes = testing::ReadTextFile(path);
+  int count = 0;
+  for (std::size_t at = bytes.find("IDAT"); at != std::string::npos;
+       at = bytes.find("IDAT", at + 4))
+    ++count;
+  return count;
+}
+
 TEST(ReadDepthPngFast, SameAsOpenCvAtEveryCompressionLevel) {
   testing::TempDir dir;
   const DepthImage depth = Pattern(135, 240);
   cv::Mat mat(depth.height, depth.width, CV_16UC1, const_cast<std::uint16_t*>(depth.pixels.data()));
+  bool several_idats = false;
+  // A small one in one IDAT chunk (libpng writes chunks of 8 KiB).
+  testing::WriteDepthPngFixture(dir / "small.png", Pattern(9, 7));
+  ASSERT_EQ(IdatCount(dir / "small.png"), 1);
+  DepthImage small;
+  ASSERT_TRUE(ReadDepthPngFast(dir / "small.png", &small).ok());
+  EXPECT_EQ(small.pixels, Pattern(9, 7).pixels);
   for (const int level : {0, 1, 6, 9}) {
     for (const int strategy : {cv::IMWRITE_PNG_STRATEGY_DEFAULT, cv::IMWRITE_PNG_STRATEGY_FILTERED,
                                cv::IMWRITE_PNG_STRATEGY_RLE}) {
@@ -51,8 +68,37 @@ TEST(ReadDepthPngFast, SameAsOpenCvAtEveryCompressionLevel) {
       EXPECT_EQ(fast.height, depth.height);
       EXPECT_EQ(fast.pixels, depth.pixels) << "level " << level << " strategy " << strategy;
       EXPECT_EQ(fast.pixels, ReadDepthPng(path)->pixels);
+      if (IdatCount(path) > 1) several_idats = true;
     }
   }
+  EXPECT_TRUE(several_idats);
+}
+
+// A flipped byte anywhere (the compressed data, its CRC, the header): the same verdict and
+// message as ReadDepthPng, which decides through libspng on every file not certainly intact.
+TEST(ReadDepthPngFast, DamagedFilesAreRefusedAsByReadDepthPng) {
+  testing::TempDir dir;
+  testing::WriteDepthPngFixture(dir / "d.png", Pattern(54, 96));
+  const std::string bytes = testing::ReadTextFile(dir / "d.png");
+  int refused = 0;
+  DepthImage fast;
+  for (std::size_t at = 8; at < bytes.size(); at += 5) {
+    std::string damaged = bytes;
+    damaged[at] = static_cast<char>(damaged[at] ^ 0x24);
+    testing::WriteTextFile(dir / "damaged.png", damaged);
+    const Status read = ReadDepthPngFast(dir / "damaged.png", &fast);
+    const auto general = ReadDepthPng(dir / "damaged.png");
+    ASSERT_EQ(read.ok(), general.ok())
+        << at << ": " << (read.ok() ? general.message() : read.message());
+    if (!read.ok()) {
+      ++refused;
+      EXPECT_EQ(read.message(), general.message()) << at;
+      EXPECT_NE(read.message().find("damaged.png: "), std::string::npos) << read.message();
+    } else {
+      EXPECT_EQ(fast.pixels, general->pixels) << at;
+    }
+  }
+  EXPECT_GT(refused, static_cast<int>(bytes.size() / 5) * 9 / 10);  // a CRC fails nearly always
 }
 
 TEST(ReadDepthPngFast, OtherPngKindsFallBackToTheGeneralReader) {

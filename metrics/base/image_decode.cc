@@ -193,6 +193,25 @@ Error SpngError(std::string_view name, int code) {
   return Fail(name, std::string("cannot decode the PNG: ") + spng_strerror(code));
 }
 
+// Whether the chunks from the signature on run past the end of `bytes` before an IEND chunk.
+bool IsCutPng(std::string_view bytes) {
+  std::size_t pos = 8;
+  while (pos + 12 <= bytes.size()) {
+    const std::uint32_t length = BigEndian32(bytes, pos);
+    if (length > bytes.size() - pos - 12) return true;
+    if (bytes.substr(pos + 4, 4) == "IEND") return false;
+    pos += 12 + length;
+  }
+  return true;
+}
+
+// SpngError, said as a truncation when the file is cut ("end of stream" alone does not say so).
+Error SpngDecodeError(std::string_view bytes, std::string_view name, int code) {
+  if (IsCutPng(bytes))
+    return Fail(name, std::string("truncated PNG (") + spng_strerror(code) + ")");
+  return SpngError(name, code);
+}
+
 // A PNG opened up to its first image data: header, palette, transparency, EXIF.
 struct OpenedPng {
   std::string_view bytes;
@@ -213,10 +232,12 @@ Expected<OpenedPng> OpenPng(std::string_view bytes, std::string_view name) {
   spng_set_crc_action(ctx, SPNG_CRC_ERROR, SPNG_CRC_DISCARD);
   spng_set_chunk_limits(ctx, std::size_t{1} << 24, std::size_t{1} << 26);
   if (int e = spng_set_png_buffer(ctx, bytes.data(), bytes.size()); e) return SpngError(name, e);
-  if (int e = spng_get_ihdr(ctx, &png.ihdr); e) return SpngError(name, e);
+  if (int e = spng_get_ihdr(ctx, &png.ihdr); e) return SpngDecodeError(bytes, name, e);
   spng_trns trns{};
   const int trns_result = spng_get_trns(ctx, &trns);
-  if (trns_result != 0 && trns_result != SPNG_ECHUNKAVAIL) return SpngError(name, trns_result);
+  if (trns_result != 0 && trns_result != SPNG_ECHUNKAVAIL) {
+    return SpngDecodeError(bytes, name, trns_result);
+  }
   png.has_trns = trns_result == 0;
   const int type = png.ihdr.color_type;
   png.layout.width = static_cast<int>(png.ihdr.width);
@@ -278,9 +299,9 @@ Status DecodeStored(OpenedPng& png, std::string_view name, void* out, std::size_
   if (DecodePlainPng(png.bytes, header, out, size_bytes)) return OkStatus();
   spng_ctx* ctx = png.ctx.get();
   if (int e = spng_decode_image(ctx, out, size_bytes, SPNG_FMT_PNG, 0); e) {
-    return SpngError(name, e);
+    return SpngDecodeError(png.bytes, name, e);
   }
-  if (int e = spng_decode_chunks(ctx); e) return SpngError(name, e);
+  if (int e = spng_decode_chunks(ctx); e) return SpngDecodeError(png.bytes, name, e);
   if (!HasCompleteIend(png.bytes)) return Fail(name, "truncated PNG (its end chunk is cut)");
   return OkStatus();
 }
@@ -474,12 +495,18 @@ Expected<PngLayout> ReadPngLayout(std::string_view bytes, std::string_view name)
 }
 
 Expected<Image<std::uint16_t>> DecodeGreyPng(std::string_view bytes, std::string_view name) {
+  Image<std::uint16_t> image;
+  if (Status s = DecodeGreyPngInto(bytes, name, image); !s) return s.error();
+  return image;
+}
+
+Status DecodeGreyPngInto(std::string_view bytes, std::string_view name,
+                         Image<std::uint16_t>& image) {
   auto png = OpenPng(bytes, name);
   if (!png) return png.error();
   if (png->layout.channels != 1) {
     return Fail(name, "expected a single-channel PNG, found " + png->layout.Describe());
   }
-  Image<std::uint16_t> image;
   image.width = png->layout.width;
   image.height = png->layout.height;
   const int bits = png->ihdr.bit_depth;
@@ -488,10 +515,7 @@ Expected<Image<std::uint16_t>> DecodeGreyPng(std::string_view bytes, std::string
     if (!size_bytes) return size_bytes.error();
     image.pixels.resize(std::size_t(image.width) * image.height);
     if (*size_bytes != image.pixels.size() * 2) return Fail(name, "bad PNG row size");
-    if (Status s = DecodeStored(*png, name, image.pixels.data(), *size_bytes); !s) {
-      return s.error();
-    }
-    return image;
+    return DecodeStored(*png, name, image.pixels.data(), *size_bytes);
   }
   auto samples = DecodeSamples(*png, name);
   if (!samples) return samples.error();
@@ -499,7 +523,7 @@ Expected<Image<std::uint16_t>> DecodeGreyPng(std::string_view bytes, std::string
   if (bits < 8) {
     for (std::uint16_t& sample : image.pixels) sample = GreyTo8(sample, bits);
   }
-  return image;
+  return OkStatus();
 }
 
 Expected<ColorImage> DecodeColorImage(std::string_view bytes, std::string_view name) {

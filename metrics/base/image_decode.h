@@ -42,6 +42,10 @@ Expected<PngLayout> ReadPngLayout(std::string_view bytes, std::string_view name)
 // The samples of a one-channel PNG (`layout.channels == 1`) as IMREAD_UNCHANGED: 16-bit
 // values as stored, 8-bit values, 1/2/4-bit values scaled to 8 bits (x 255, 85, 17).
 Expected<Image<std::uint16_t>> DecodeGreyPng(std::string_view bytes, std::string_view name);
+// DecodeGreyPng into `image`, whose pixel buffer is reused (a reader of one depth map a frame
+// allocates it once); `image` is unspecified after an error.
+Status DecodeGreyPngInto(std::string_view bytes, std::string_view name,
+                         Image<std::uint16_t>& image);
 
 // 8-bit RGB of a PNG or JPEG as cv::imdecode(IMREAD_COLOR) (which orders it BGR): alpha
 // dropped, 16-bit samples cut to their high byte, grey repeated, palettes expanded, the EXIF
