@@ -82,7 +82,7 @@ void BM_DepthPng_Spng(benchmark::State& state) {
   const std::string& bytes = TheWorld().depth_bytes;
   for (auto _ : state) benchmark::DoNotOptimize(DecodeGreyPng(bytes, "d.png"));
 }
-// The eval path's own reader (libdeflate), from the file: for comparison.
+// The eval path's reader (ReadDepthPng with a thread's file buffer and the caller's pixels).
 void BM_DepthPng_FastReader(benchmark::State& state) {
   const fs::path& path = TheWorld().depth;
   DepthImage depth;
