@@ -259,6 +259,15 @@ TEST(PngPlainDecode, DamagedOrCutFilesAreNotDecoded) {
     for (std::size_t length = 0; length < png.file.size(); ++length) {
       EXPECT_FALSE(Decodes(png, png.file.substr(0, length), &out)) << length;
     }
+    // Intact data under a wrong CRC (of the first IDAT, of IEND): libspng's call too.
+    for (const std::size_t crc_at : {png.file.find("IDAT") - 4, png.file.size() - 12}) {
+      std::string wrong_crc = png.file;
+      const std::size_t length =
+          (std::size_t(static_cast<unsigned char>(wrong_crc[crc_at + 2])) << 8) |
+          static_cast<unsigned char>(wrong_crc[crc_at + 3]);
+      wrong_crc[crc_at + 8 + length] = static_cast<char>(wrong_crc[crc_at + 8 + length] ^ 1);
+      EXPECT_FALSE(Decodes(png, wrong_crc, &out)) << "CRC of the chunk at " << crc_at;
+    }
     ASSERT_TRUE(Decodes(png, png.file, &out));
     EXPECT_EQ(out, png.decoded);
   }
