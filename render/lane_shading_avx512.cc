@@ -106,27 +106,44 @@ RIO10_AVX512 void ShadePacket(const RTCRayHit16& rh, const int* valid, int col0,
   // Lanes not shaded read triangle 0 (there is one: something was traced) and write 0.
   const __m512i prim = _mm512_maskz_mov_epi32(shaded, _mm512_load_si512(rh.hit.primID));
   const __m512i corner0 = _mm512_add_epi32(prim, _mm512_add_epi32(prim, prim));
+  // Most packets (about 9 in 10) lie on one triangle: its corner attributes are then loaded once
+  // and broadcast instead of gathered per lane.
+  const std::uint32_t first_prim = rh.hit.primID[__builtin_ctz(shaded)];
+  const bool one_triangle =
+      _mm512_mask_cmpneq_epi32_mask(shaded, prim, Set(static_cast<int>(first_prim))) == 0;
+  const std::size_t first_corner = std::size_t{3} * first_prim;
   const __m512 u = _mm512_load_ps(rh.hit.u), v = _mm512_load_ps(rh.hit.v);
   const __m512 w0 = _mm512_sub_ps(_mm512_sub_ps(Set(1.0f), u), v);
 
   __m512i rgb = _mm512_setzero_si512(), ids = _mm512_setzero_si512();
   if (target.color != nullptr) {
     if (source.corner_uvs != nullptr) {
-      const float* uvs = source.corner_uvs;
-      const __m512i uv0 = _mm512_add_epi32(corner0, corner0);  // s of corner 0; t follows
-      auto uv = [&](int k) RIO10_AVX512 {                      // component k of s0 t0 s1 t1 s2 t2
-        return _mm512_i32gather_ps(_mm512_add_epi32(uv0, Set(k)), uvs, 4);
-      };
+      __m512 uv[6];  // s0 t0 s1 t1 s2 t2
+      if (one_triangle) {
+        for (int k = 0; k < 6; ++k) uv[k] = Set(source.corner_uvs[2 * first_corner + k]);
+      } else {
+        const __m512i uv0 = _mm512_add_epi32(corner0, corner0);  // s of corner 0; t follows
+        for (int k = 0; k < 6; ++k) {
+          uv[k] = _mm512_i32gather_ps(_mm512_add_epi32(uv0, Set(k)), source.corner_uvs, 4);
+        }
+      }
       // (w0 * uv0 + u * uv1) + v * uv2 per component, as Eigen evaluates it.
       auto mix = [&](__m512 a, __m512 b, __m512 c) RIO10_AVX512 {
         return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(w0, a), _mm512_mul_ps(u, b)),
                              _mm512_mul_ps(v, c));
       };
-      rgb = BilinearTexels(*source.texture, mix(uv(0), uv(2), uv(4)), mix(uv(1), uv(3), uv(5)));
+      rgb = BilinearTexels(*source.texture, mix(uv[0], uv[2], uv[4]), mix(uv[1], uv[3], uv[5]));
     } else if (source.corner_colors != nullptr) {
-      const __m512i a = Gather(source.corner_colors, corner0);
-      const __m512i b = Gather(source.corner_colors, _mm512_add_epi32(corner0, Set(1)));
-      const __m512i d = Gather(source.corner_colors, _mm512_add_epi32(corner0, Set(2)));
+      __m512i a, b, d;  // corners 0, 1, 2
+      if (one_triangle) {
+        const std::uint32_t* c = source.corner_colors + first_corner;
+        a = Set(static_cast<int>(c[0])), b = Set(static_cast<int>(c[1]));
+        d = Set(static_cast<int>(c[2]));
+      } else {
+        a = Gather(source.corner_colors, corner0);
+        b = Gather(source.corner_colors, _mm512_add_epi32(corner0, Set(1)));
+        d = Gather(source.corner_colors, _mm512_add_epi32(corner0, Set(2)));
+      }
       auto mix = [&](__m512 x, __m512 y, __m512 z) RIO10_AVX512 {
         return RoundToBytes(_mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(w0, x), _mm512_mul_ps(u, y)),
                                           _mm512_mul_ps(v, z)));
@@ -147,8 +164,11 @@ RIO10_AVX512 void ShadePacket(const RTCRayHit16& rh, const int* valid, int col0,
     const __mmask16 v_wins = _mm512_cmp_ps_mask(v, best_w, _CMP_GT_OQ);
     const __m512i corner =
         _mm512_mask_mov_epi32(_mm512_maskz_mov_epi32(u_wins, Set(1)), v_wins, Set(2));
-    ids = _mm512_maskz_mov_epi32(shaded,
-                                 Gather(source.corner_ids, _mm512_add_epi32(corner0, corner)));
+    const __m512i corner_ids =
+        one_triangle ? _mm512_permutexvar_epi32(
+                           corner, _mm512_maskz_loadu_epi32(0x7, source.corner_ids + first_corner))
+                     : Gather(source.corner_ids, _mm512_add_epi32(corner0, corner));
+    ids = _mm512_maskz_mov_epi32(shaded, corner_ids);
   }
   const __m512i instance = _mm512_and_si512(ids, Set(0xFFFF));
   const __m512i klass = _mm512_srli_epi32(ids, 16);

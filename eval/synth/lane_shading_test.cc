@@ -132,6 +132,24 @@ TEST(LaneShading, TexelCentresAndExactEdgesMatchScalar) {
   ExpectLanesMatchScalar(mesh);
 }
 
+TEST(LaneShading, TinyAndOddTexturesClampLikeScalar) {
+  // One texel wide or high (both neighbours of a lookup are the same texel), two, and odd sizes;
+  // coordinates past every edge so that rows and columns clamp on both sides.
+  for (const auto& [w, h] :
+       std::vector<std::pair<int, int>>{{1, 1}, {2, 1}, {1, 2}, {3, 5}, {7, 3}}) {
+    Mesh mesh = ScanMesh();
+    mesh.texture = ColorImage(w, h);
+    for (int i = 0; i < w * h; ++i) {
+      mesh.texture.pixels[static_cast<std::size_t>(i)] = {static_cast<std::uint8_t>(40 + 50 * i),
+                                                          static_cast<std::uint8_t>(250 - 30 * i),
+                                                          static_cast<std::uint8_t>(7 * i * i)};
+    }
+    for (Eigen::Vector2f& uv : mesh.corner_uvs) uv = uv * 1.7f - Eigen::Vector2f(0.35f, 0.4f);
+    SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + " texture");
+    ExpectLanesMatchScalar(mesh, w * h == 1 ? 2 : 50);
+  }
+}
+
 TEST(LaneShading, VertexColoursMatchScalar) {
   Mesh mesh = ScanMesh();
   ASSERT_FALSE(mesh.vertex_colors.empty());
