@@ -18,18 +18,24 @@ RIO10_AVX512 inline __m512i Set(int x) { return _mm512_set1_epi32(x); }
 
 // texture_sampling::RoundToByte on 16 lanes, as 32-bit integers.
 RIO10_AVX512 inline __m512i RoundToBytes(__m512 x) {
-  const __mmask16 positive = _mm512_cmp_ps_mask(x, _mm512_setzero_ps(), _CMP_GT_OQ);
-  const __mmask16 saturated = _mm512_cmp_ps_mask(x, Set(255.0f), _CMP_GE_OQ);
-  const __m512i whole = _mm512_cvttps_epi32(x);
-  const __m512 fraction = _mm512_sub_ps(x, _mm512_cvtepi32_ps(whole));
+  // max(x, 0) is 0 for NaN (the second operand) and for x <= 0, as the scalar rule gives.
+  const __m512 clamped = _mm512_min_ps(_mm512_max_ps(x, _mm512_setzero_ps()), Set(255.0f));
+  const __m512i whole = _mm512_cvttps_epi32(clamped);
+  const __m512 fraction = _mm512_sub_ps(clamped, _mm512_cvtepi32_ps(whole));
   const __mmask16 up = _mm512_cmp_ps_mask(fraction, Set(0.5f), _CMP_GE_OQ);
-  const __m512i rounded = _mm512_mask_add_epi32(whole, up, whole, Set(1));
-  return _mm512_maskz_mov_epi32(positive, _mm512_mask_mov_epi32(rounded, saturated, Set(255)));
+  return _mm512_mask_add_epi32(whole, up, whole, Set(1));
 }
 
+// One byte channel of r | g << 8 | b << 16 words, as floats: byte kShift / 8 of each word, moved
+// down and zero-extended by one shuffle.
 template <int kShift>
 RIO10_AVX512 inline __m512 Channel(__m512i words) {
-  return _mm512_cvtepi32_ps(_mm512_and_si512(_mm512_srli_epi32(words, kShift), Set(0xFF)));
+  const char b = kShift / 8, z = -1;
+  const __m512i pick = _mm512_set_epi8(z, z, z, b + 12, z, z, z, b + 8, z, z, z, b + 4, z, z, z, b,
+                                       z, z, z, b + 12, z, z, z, b + 8, z, z, z, b + 4, z, z, z, b,
+                                       z, z, z, b + 12, z, z, z, b + 8, z, z, z, b + 4, z, z, z, b,
+                                       z, z, z, b + 12, z, z, z, b + 8, z, z, z, b + 4, z, z, z, b);
+  return _mm512_cvtepi32_ps(_mm512_shuffle_epi8(words, pick));
 }
 
 RIO10_AVX512 inline __m512i PackRgb(__m512i r, __m512i g, __m512i b) {
