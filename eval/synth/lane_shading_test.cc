@@ -83,8 +83,6 @@ std::string FirstDifference(const RenderedFrame& simd, const RenderedFrame& scal
   return {};
 }
 
-// Renders every pose at several sizes both ways and expects the same bytes; returns how many
-// distinct colours and instance ids the scalar renders had (so a test sees it shaded something).
 // The SIMD paths this CPU runs: the widest (16 lanes with AVX-512) and 8 AVX2 lanes.
 std::vector<ShadeMode> SimdModes() {
   if (lane_shading::AvailableLanes() == 0) return {};
@@ -92,6 +90,9 @@ std::vector<ShadeMode> SimdModes() {
   return {ShadeMode::kSimdLanes, ShadeMode::kAvx2Lanes};
 }
 
+// Renders every pose at several sizes with each SIMD path and the scalar one and expects the same
+// bytes; the scalar renders must have at least `min_colors` distinct colours (so that a test sees
+// it shaded something).
 void ExpectLanesMatchScalar(const Mesh& mesh, std::size_t min_colors = 2) {
   if (SimdModes().empty()) GTEST_SKIP() << "no AVX2 on this CPU";
   const auto scene = RenderScene::Create(mesh);
@@ -102,8 +103,12 @@ void ExpectLanesMatchScalar(const Mesh& mesh, std::size_t min_colors = 2) {
     int pose_index = 0;
     for (const Pose& pose : Poses()) {
       const RenderedFrame scalar = scene->Render(k, pose, AllImages(ShadeMode::kScalar));
-      const RenderedFrame simd = scene->Render(k, pose, AllImages(ShadeMode::kSimdLanes));
-      EXPECT_EQ(FirstDifference(simd, scalar), "") << w << "x" << h << " pose " << pose_index;
+      for (const ShadeMode mode : SimdModes()) {
+        const RenderedFrame simd = scene->Render(k, pose, AllImages(mode));
+        EXPECT_EQ(FirstDifference(simd, scalar), "")
+            << w << "x" << h << " pose " << pose_index
+            << (mode == ShadeMode::kAvx2Lanes ? ", 8 AVX2 lanes" : ", widest lanes");
+      }
       for (const Rgb8& c : scalar.color.pixels) colors.insert(c.r | c.g << 8 | c.b << 16);
       ++pose_index;
     }
