@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "metrics/base/simd.h"
 #include "render/lane_rows.h"
 
 namespace rio10::lane_shading {
@@ -224,14 +225,15 @@ CornerTables MakeCornerTables(const Mesh& mesh, const std::vector<unsigned>& ind
 }
 
 int AvailableLanes() {
-  static const int lanes = [] {
-    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-        __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl")) {
+  switch (DetectSimdWidth()) {
+    case SimdWidth::kAvx512:
       return 16;
-    }
-    return __builtin_cpu_supports("avx2") ? 8 : 0;
-  }();
-  return lanes;
+    case SimdWidth::kAvx2:
+      return 8;
+    case SimdWidth::kScalar:
+      break;
+  }
+  return 0;
 }
 
 bool Addressable(std::size_t triangle_count, const texture_sampling::PackedTexture& texture) {

@@ -5,6 +5,8 @@
 
 #include <emmintrin.h>
 
+#include "metrics/base/simd.h"
+
 namespace rio10::view_context {
 namespace {
 
@@ -177,9 +179,6 @@ void RunChainsTwoLanes(ChainBuffers& buffers, std::size_t count, const LineGeome
   counters.exact += exact;
 }
 
-bool HaveAvx512Chains() {
-  static const bool have = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
-  return have;
-}
+bool HaveAvx512Chains() { return DetectSimdWidth() == SimdWidth::kAvx512; }
 
 }  // namespace rio10::view_context

@@ -7,8 +7,11 @@ namespace {
 
 SimdWidth Detect() {
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f")) return SimdWidth::kAvx512;
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return SimdWidth::kAvx2;
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
+  if (avx2 && avx512) return SimdWidth::kAvx512;
+  if (avx2) return SimdWidth::kAvx2;
   return SimdWidth::kScalar;
 }
 

@@ -7,8 +7,10 @@ namespace {
 
 TEST(SimdWidth, DetectedMatchesTheCpuAndCapsNeverWiden) {
   __builtin_cpu_init();
-  const bool avx512 = __builtin_cpu_supports("avx512f");
   const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  const bool avx512 = avx2 && __builtin_cpu_supports("avx512f") &&
+                      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
+                      __builtin_cpu_supports("avx512vl");
   const SimdWidth expected = avx512 ? SimdWidth::kAvx512
                              : avx2 ? SimdWidth::kAvx2
                                     : SimdWidth::kScalar;
