@@ -123,6 +123,21 @@ void BM_RenderOwn(benchmark::State& state) {
 }
 STAGE_BENCHMARK(BM_RenderOwn)->DenseRange(0, 3);
 
+// RenderOwn/3 shaded in 8 AVX2 lanes even on an AVX-512 CPU: the cost of the path CPUs without
+// AVX-512 (e.g. AMD Zen 2 and 3) take.
+void BM_RenderOwnAvx2Lanes(benchmark::State& state) {
+  const World& w = SharedWorld();
+  RenderOptions options;
+  options.color = options.instances = true;
+  options.shade_mode = ShadeMode::kAvx2Lanes;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const StatsFrameInputs& in = w.Frame(i++);
+    benchmark::DoNotOptimize(w.scan.Render(w.DepthK(in), in.world_from_cam, options));
+  }
+}
+STAGE_BENCHMARK(BM_RenderOwnAvx2Lanes);
+
 struct RenderPair {
   RenderedFrame own, ref;
 };
