@@ -21,6 +21,14 @@ namespace rio10::lane_shading::rows {
 using ray_trace::PixelRect;
 using ray_trace::RayCamera;
 
+// The byte shuffle that takes one byte channel of r | g << 8 | b << 16 words, byte kShift / 8 of
+// each 32-bit word moved down and the other three zero: 64-bit word `half` (0 or 1) of each
+// 128-bit lane's pattern (a constant, so that either width folds it into one).
+constexpr std::uint64_t ChannelPickWord(int shift, int half) {
+  const std::uint64_t first = static_cast<std::uint64_t>(shift / 8 + 8 * half);
+  return 0xFFFFFF00FFFFFF00u | first | (first + 4) << 32;
+}
+
 RIO10_AVX2 inline __m128i PackU16(__m256i x) {
   return _mm_packus_epi32(_mm256_castsi256_si128(x), _mm256_extracti128_si256(x, 1));
 }

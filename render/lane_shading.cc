@@ -14,6 +14,7 @@ namespace {
 
 using ray_trace::PixelRect;
 using ray_trace::RayCamera;
+using rows::ChannelPickWord;
 using rows::ClearRow;
 using rows::ColumnsInside;
 using rows::SetUpRow;
@@ -21,21 +22,21 @@ using rows::StoreRow;
 
 // texture_sampling::RoundToByte on eight lanes, as 32-bit integers.
 RIO10_AVX2 inline __m256i RoundToBytes(__m256 x) {
-  const __m256 positive = _mm256_cmp_ps(x, _mm256_setzero_ps(), _CMP_GT_OQ);
-  const __m256 saturated = _mm256_cmp_ps(x, _mm256_set1_ps(255.0f), _CMP_GE_OQ);
-  const __m256i whole = _mm256_cvttps_epi32(x);
-  const __m256 fraction = _mm256_sub_ps(x, _mm256_cvtepi32_ps(whole));
+  // max(x, 0) is 0 for NaN (the second operand) and for x <= 0, as the scalar rule gives.
+  const __m256 clamped =
+      _mm256_min_ps(_mm256_max_ps(x, _mm256_setzero_ps()), _mm256_set1_ps(255.0f));
+  const __m256i whole = _mm256_cvttps_epi32(clamped);
+  const __m256 fraction = _mm256_sub_ps(clamped, _mm256_cvtepi32_ps(whole));
   const __m256i up = _mm256_castps_si256(_mm256_cmp_ps(fraction, _mm256_set1_ps(0.5f), _CMP_GE_OQ));
-  const __m256i rounded = _mm256_blendv_epi8(_mm256_sub_epi32(whole, up), _mm256_set1_epi32(255),
-                                             _mm256_castps_si256(saturated));
-  return _mm256_and_si256(rounded, _mm256_castps_si256(positive));
+  return _mm256_sub_epi32(whole, up);  // up is -1 where the fraction rounds up
 }
 
-// One byte channel of r | g << 8 | b << 16 words, as floats.
+// One byte channel of r | g << 8 | b << 16 words, as floats, by one shuffle.
 template <int kShift>
 RIO10_AVX2 inline __m256 Channel(__m256i words) {
-  return _mm256_cvtepi32_ps(
-      _mm256_and_si256(_mm256_srli_epi32(words, kShift), _mm256_set1_epi32(0xFF)));
+  constexpr auto lo = static_cast<long long>(ChannelPickWord(kShift, 0));
+  constexpr auto hi = static_cast<long long>(ChannelPickWord(kShift, 1));
+  return _mm256_cvtepi32_ps(_mm256_shuffle_epi8(words, _mm256_setr_epi64x(lo, hi, lo, hi)));
 }
 
 RIO10_AVX2 inline __m256i PackRgb(__m256i r, __m256i g, __m256i b) {
@@ -125,34 +126,48 @@ RIO10_AVX2 void ShadeRow(const RayHit& rh, const int* valid, int lane0, int col0
   const __m256i prim = _mm256_and_si256(
       _mm256_load_si256(reinterpret_cast<const __m256i*>(&rh.hit.primID[lane0])), shaded);
   const __m256i corner0 = _mm256_add_epi32(prim, _mm256_add_epi32(prim, prim));
+  // Most rows lie on one triangle: its corner attributes are then loaded once and broadcast
+  // instead of gathered per lane.
+  const int first_lane = __builtin_ctz(_mm256_movemask_ps(_mm256_castsi256_ps(shaded)));
+  const std::uint32_t first_prim = rh.hit.primID[lane0 + first_lane];
+  const __m256i on_first =
+      _mm256_cmpeq_epi32(prim, _mm256_set1_epi32(static_cast<int>(first_prim)));
+  const bool one_triangle = _mm256_testc_si256(on_first, shaded) != 0;  // no shaded lane off it
+  const std::size_t first_corner = std::size_t{3} * first_prim;
   const __m256 u = _mm256_load_ps(&rh.hit.u[lane0]), v = _mm256_load_ps(&rh.hit.v[lane0]);
   const __m256 w0 = _mm256_sub_ps(_mm256_sub_ps(_mm256_set1_ps(1.0f), u), v);
 
   __m256i rgb = _mm256_setzero_si256(), ids = _mm256_setzero_si256();
   if (target.color != nullptr) {
     if (source.corner_uvs != nullptr) {
+      __m256 uv[6];  // s0 t0 s1 t1 s2 t2
+      if (one_triangle) {
+        for (int k = 0; k < 6; ++k) uv[k] = _mm256_set1_ps(source.corner_uvs[2 * first_corner + k]);
+      } else {
+        const __m256i uv0 = _mm256_add_epi32(corner0, corner0);  // s of corner 0; t follows
+        for (int k = 0; k < 6; ++k) {
+          uv[k] = _mm256_i32gather_ps(source.corner_uvs,
+                                      _mm256_add_epi32(uv0, _mm256_set1_epi32(k)), 4);
+        }
+      }
       // (w0 * uv0 + u * uv1) + v * uv2 per component, as Eigen evaluates it.
-      const __m256i s0 = _mm256_add_epi32(corner0, corner0);
-      const __m256i s1 = _mm256_add_epi32(s0, _mm256_set1_epi32(2));
-      const __m256i s2 = _mm256_add_epi32(s0, _mm256_set1_epi32(4));
-      const __m256i t_offset = _mm256_set1_epi32(1);
-      const float* uvs = source.corner_uvs;
-      auto mix = [&](__m256i at0, __m256i at1, __m256i at2) RIO10_AVX2 {
-        const __m256 a = _mm256_i32gather_ps(uvs, at0, 4), b = _mm256_i32gather_ps(uvs, at1, 4);
-        const __m256 c = _mm256_i32gather_ps(uvs, at2, 4);
+      auto mix = [&](__m256 a, __m256 b, __m256 c) RIO10_AVX2 {
         return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(w0, a), _mm256_mul_ps(u, b)),
                              _mm256_mul_ps(v, c));
       };
-      const __m256 st_s = mix(s0, s1, s2);
-      const __m256 st_t = mix(_mm256_add_epi32(s0, t_offset), _mm256_add_epi32(s1, t_offset),
-                              _mm256_add_epi32(s2, t_offset));
-      rgb = BilinearTexels(*source.texture, st_s, st_t);
+      rgb = BilinearTexels(*source.texture, mix(uv[0], uv[2], uv[4]), mix(uv[1], uv[3], uv[5]));
     } else if (source.corner_colors != nullptr) {
-      const __m256i a = Gather(source.corner_colors, corner0);
-      const __m256i b =
-          Gather(source.corner_colors, _mm256_add_epi32(corner0, _mm256_set1_epi32(1)));
-      const __m256i d =
-          Gather(source.corner_colors, _mm256_add_epi32(corner0, _mm256_set1_epi32(2)));
+      __m256i a, b, d;  // corners 0, 1, 2
+      if (one_triangle) {
+        const std::uint32_t* c = source.corner_colors + first_corner;
+        a = _mm256_set1_epi32(static_cast<int>(c[0]));
+        b = _mm256_set1_epi32(static_cast<int>(c[1]));
+        d = _mm256_set1_epi32(static_cast<int>(c[2]));
+      } else {
+        a = Gather(source.corner_colors, corner0);
+        b = Gather(source.corner_colors, _mm256_add_epi32(corner0, _mm256_set1_epi32(1)));
+        d = Gather(source.corner_colors, _mm256_add_epi32(corner0, _mm256_set1_epi32(2)));
+      }
       auto mix = [&](__m256 x, __m256 y, __m256 z) RIO10_AVX2 {
         return RoundToBytes(_mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(w0, x), _mm256_mul_ps(u, y)),
                                           _mm256_mul_ps(v, z)));
@@ -167,8 +182,16 @@ RIO10_AVX2 void ShadeRow(const RayHit& rh, const int* valid, int lane0, int col0
   }
   if (source.corner_ids != nullptr &&
       (target.instance_ids != nullptr || target.class_ids != nullptr)) {
-    const __m256i corner = _mm256_add_epi32(corner0, NearestCorner(w0, u, v));
-    ids = _mm256_and_si256(Gather(source.corner_ids, corner), shaded);
+    const __m256i corner = NearestCorner(w0, u, v);
+    // One triangle: its three ids (the lanes past them are not read) permuted by corner.
+    const __m256i corner_ids =
+        one_triangle ? _mm256_permutevar8x32_epi32(
+                           _mm256_maskload_epi32(
+                               reinterpret_cast<const int*>(source.corner_ids + first_corner),
+                               _mm256_setr_epi32(-1, -1, -1, 0, 0, 0, 0, 0)),
+                           corner)
+                     : Gather(source.corner_ids, _mm256_add_epi32(corner0, corner));
+    ids = _mm256_and_si256(corner_ids, shaded);
   }
   const __m256i low16 = _mm256_set1_epi32(0xFFFF);
   const __m256i instance = _mm256_and_si256(ids, low16), klass = _mm256_srli_epi32(ids, 16);

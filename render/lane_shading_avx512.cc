@@ -30,12 +30,10 @@ RIO10_AVX512 inline __m512i RoundToBytes(__m512 x) {
 // down and zero-extended by one shuffle.
 template <int kShift>
 RIO10_AVX512 inline __m512 Channel(__m512i words) {
-  const char b = kShift / 8, z = -1;
-  const __m512i pick = _mm512_set_epi8(z, z, z, b + 12, z, z, z, b + 8, z, z, z, b + 4, z, z, z, b,
-                                       z, z, z, b + 12, z, z, z, b + 8, z, z, z, b + 4, z, z, z, b,
-                                       z, z, z, b + 12, z, z, z, b + 8, z, z, z, b + 4, z, z, z, b,
-                                       z, z, z, b + 12, z, z, z, b + 8, z, z, z, b + 4, z, z, z, b);
-  return _mm512_cvtepi32_ps(_mm512_shuffle_epi8(words, pick));
+  constexpr auto lo = static_cast<long long>(ChannelPickWord(kShift, 0));
+  constexpr auto hi = static_cast<long long>(ChannelPickWord(kShift, 1));
+  return _mm512_cvtepi32_ps(
+      _mm512_shuffle_epi8(words, _mm512_set_epi64(hi, lo, hi, lo, hi, lo, hi, lo)));
 }
 
 RIO10_AVX512 inline __m512i PackRgb(__m512i r, __m512i g, __m512i b) {

@@ -93,7 +93,8 @@ std::vector<ShadeMode> SimdModes() {
 // Renders every pose at several sizes with each SIMD path and the scalar one and expects the same
 // bytes; the scalar renders must have at least `min_colors` distinct colours (so that a test sees
 // it shaded something).
-void ExpectLanesMatchScalar(const Mesh& mesh, std::size_t min_colors = 2) {
+void ExpectLanesMatchScalar(const Mesh& mesh, std::size_t min_colors = 2,
+                            const std::vector<Pose>& poses = Poses()) {
   if (SimdModes().empty()) GTEST_SKIP() << "no AVX2 on this CPU";
   const auto scene = RenderScene::Create(mesh);
   ASSERT_TRUE(scene.ok()) << scene.message();
@@ -101,7 +102,7 @@ void ExpectLanesMatchScalar(const Mesh& mesh, std::size_t min_colors = 2) {
   for (const auto& [w, h] : std::vector<std::pair<int, int>>{{540, 960}, {97, 61}, {13, 3}}) {
     const Intrinsics k = Camera(w, h);
     int pose_index = 0;
-    for (const Pose& pose : Poses()) {
+    for (const Pose& pose : poses) {
       const RenderedFrame scalar = scene->Render(k, pose, AllImages(ShadeMode::kScalar));
       for (const ShadeMode mode : SimdModes()) {
         const RenderedFrame simd = scene->Render(k, pose, AllImages(mode));
@@ -152,6 +153,62 @@ TEST(LaneShading, TinyAndOddTexturesClampLikeScalar) {
     for (Eigen::Vector2f& uv : mesh.corner_uvs) uv = uv * 1.7f - Eigen::Vector2f(0.35f, 0.4f);
     SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + " texture");
     ExpectLanesMatchScalar(mesh, w * h == 1 ? 2 : 50);
+  }
+}
+
+// A wall 2 m in front of the identity pose, 4 m wide and high, cut into n x n squares of two
+// triangles: texture coordinates, colours and ids differ per vertex.
+Mesh WallMesh(int n) {
+  Mesh mesh;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      const float x = static_cast<float>(i) / n, y = static_cast<float>(j) / n;
+      const int k = j * (n + 1) + i;
+      mesh.vertices.emplace_back(4 * x - 2, 4 * y - 2, 2 + 0.3f * x);
+      mesh.vertex_colors.push_back({static_cast<std::uint8_t>(37 * k),
+                                    static_cast<std::uint8_t>(91 * k + 5),
+                                    static_cast<std::uint8_t>(k * k)});
+      mesh.vertex_instance_ids.push_back(static_cast<std::uint16_t>(1 + k % 61));
+      mesh.vertex_class_ids.push_back(static_cast<std::uint16_t>(1 + k % 17));
+    }
+  }
+  auto vertex = [&](int i, int j) { return j * (n + 1) + i; };
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      for (const Eigen::Vector3i& t :
+           {Eigen::Vector3i(vertex(i, j), vertex(i + 1, j), vertex(i + 1, j + 1)),
+            Eigen::Vector3i(vertex(i, j), vertex(i + 1, j + 1), vertex(i, j + 1))}) {
+        mesh.triangles.push_back(t);
+        for (int c = 0; c < 3; ++c) {
+          const Eigen::Vector3f& p = mesh.vertices[static_cast<std::size_t>(t[c])];
+          mesh.corner_uvs.emplace_back((p.x() + 2) / 4, (p.y() + 2) / 4);
+        }
+      }
+    }
+  }
+  mesh.texture = ColorImage(64, 48);
+  for (std::size_t i = 0; i < mesh.texture.pixels.size(); ++i) {
+    mesh.texture.pixels[i] = {static_cast<std::uint8_t>(3 * i), static_cast<std::uint8_t>(i / 5),
+                              static_cast<std::uint8_t>(255 - i % 199)};
+  }
+  return mesh;
+}
+
+TEST(LaneShading, CoarseAndFineTrianglesMatchScalar) {
+  // Squares larger than the image (every row of 8 lanes on one triangle but along the diagonal),
+  // tens of pixels, and a pixel or less (rows on up to 8 triangles); straight on and turned.
+  Pose turned;
+  turned.rotation = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()) *
+                    Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitX());
+  turned.translation = Eigen::Vector3d(0.4, -0.1, 0.5);
+  for (const int n : {1, 8, 300}) {
+    SCOPED_TRACE(std::to_string(n) + " x " + std::to_string(n) + " squares");
+    Mesh textured = WallMesh(n);
+    ExpectLanesMatchScalar(textured, 50, {Pose(), turned});
+    Mesh coloured = std::move(textured);
+    coloured.corner_uvs.clear();
+    coloured.texture = ColorImage();
+    ExpectLanesMatchScalar(coloured, n == 1 ? 50 : 1000, {Pose(), turned});
   }
 }
 
