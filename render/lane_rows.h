@@ -1,5 +1,6 @@
 // Internal to render/lane_shading.cc and render/lane_shading_avx512.cc: what the 8-lane (AVX2)
-// and 16-lane (AVX-512) paths share, setting up a packet row's rays and writing a row of pixels.
+// and 16-lane (AVX-512) paths share: setting up a packet row's rays, writing a row of pixels and
+// the shuffle that takes a byte channel of packed colours.
 #pragma once
 
 #include <immintrin.h>

@@ -1,10 +1,11 @@
 // RenderScene::Render's packet loop with the hits shaded in SIMD lanes (render/render_scene.h):
 // 16-ray packets as in ray_trace::TraceTilePackets, generated and shaded 16 lanes at a time with
-// AVX-512 (render/lane_shading_avx512.cc) or 8 with AVX2 (a packet row of 8 pixels), texels and
-// corner attributes fetched by gathers. Every
-// lane does exactly the float operations of the scalar shading in render_scene.cc, in the same
-// order and without fused multiply-adds, so the images are byte-identical (render/
-// lane_shading_test.cc compares them). Chosen at run time: CPUs without AVX2 take the scalar path.
+// AVX-512 (render/lane_shading_avx512.cc) or 8 with AVX2 (a packet row of 8 pixels), texels
+// fetched by gathers, corner attributes too unless every shaded lane lies on one triangle (then
+// loaded once and broadcast). Every lane does exactly the float operations of the scalar shading in
+// render_scene.cc, in the same order and without fused multiply-adds, so the images are
+// byte-identical (eval/synth/lane_shading_test.cc compares them). Chosen at run time: CPUs without
+// AVX2 take the scalar path.
 #pragma once
 
 #include <embree3/rtcore.h>
