@@ -10,6 +10,7 @@
 #include <mutex>
 #include <unordered_map>
 
+#include "eval/dataset/depth_png.h"
 #include "eval/dataset/ground_truth.h"
 #include "eval/formats/pose_file.h"
 #include "eval/formats/stats_writer.h"
@@ -213,9 +214,10 @@ Expected<ChangeStats> StatsOfFrame(const Dataset& dataset, const PosesByFrame& g
     }
     in.world_from_cam = *pose;
   }
-  auto depth = ReadDepthPng(dataset.DepthPath(frame));
-  if (!depth) return fail(depth.message());
-  in.depth_mm = std::move(*depth);
+  // The file's bytes go through a buffer kept per thread (depth_png.h), not a fresh one a frame.
+  if (Status depth = ReadDepthPngFast(dataset.DepthPath(frame), &in.depth_mm); !depth) {
+    return fail(depth.message());
+  }
   auto color = ReadColorImage(dataset.ColorPath(frame));
   if (!color) return fail(color.message());
   in.color = std::move(*color);
